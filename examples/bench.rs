@@ -1,0 +1,120 @@
+//! Benchmark: the paper's Monte Carlo (n_t = 5000) against the fast method
+//! on Examples 1 and 2 at 200×200, in the same run, plus memory.
+//!
+//! `cargo run --release --example bench [-- --grid 200 --samples 5000 --seed 1 --3d N]`
+//!
+//! Prints a Markdown table: wall time, nodes reachable per branch, nodes
+//! found by one method and not the other, and the speed ratio. With `--3d N`
+//! it also computes a 3D slice of Example 1 (N³ nodes, p_z ∈ [−40, 40]) with
+//! the fast method and prints its time, the engine's memory estimate and the
+//! process's peak resident memory.
+
+use std::time::Instant;
+
+use hyrecro::Robot;
+use hyrecro::workspace::grid::Axis;
+use hyrecro::workspace::scene::Scene;
+use hyrecro::workspace::{self, Method, Options, Workspace, memory_estimate};
+
+fn arg(name: &str) -> Option<String> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|k| args.get(k + 1).cloned())
+}
+
+fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+fn run(
+    robot: &Robot,
+    scene: &Scene,
+    method: Method,
+    samples: usize,
+    seed: u64,
+) -> (Workspace, f64) {
+    let options = Options {
+        method,
+        samples,
+        seed,
+        ..Options::default()
+    };
+    let start = Instant::now();
+    let ws = workspace::compute(robot, &scene.slice, &options).expect("workspace");
+    (ws, start.elapsed().as_secs_f64())
+}
+
+fn main() {
+    let n: usize = arg("--grid").map_or(200, |s| s.parse().expect("--grid N"));
+    let samples: usize = arg("--samples").map_or(5000, |s| s.parse().expect("--samples N"));
+    let seed: u64 = arg("--seed").map_or(1, |s| s.parse().expect("--seed S"));
+    let robot = Robot::default();
+    println!(
+        "machine: {} logical CPUs ({}), rayon threads {}",
+        std::thread::available_parallelism().map_or(0, |n| n.get()),
+        std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(
+                |c| c.lines().find(|l| l.starts_with("model name")).map(|l| l
+                    .split(':')
+                    .nth(1)
+                    .unwrap_or("")
+                    .trim()
+                    .to_string())
+            )
+            .unwrap_or_else(|| "unknown CPU".into()),
+        rayon::current_num_threads()
+    );
+    println!("grid {n}×{n}, Monte Carlo n_t = {samples}, seed {seed}\n");
+    println!(
+        "| scene | branch | monte-carlo reachable | fast reachable | MC only | fast only | MC time (s) | fast time (s) | speed-up |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for example in [1u8, 2] {
+        let mut scene = Scene::example(example).expect("embedded scene");
+        scene.slice.grid.axes[0].n = n;
+        scene.slice.grid.axes[1].n = n;
+        let (mc, t_mc) = run(&robot, &scene, Method::MonteCarlo, samples, seed);
+        let (fast, t_fast) = run(&robot, &scene, Method::Fast, samples, seed);
+        for (b_mc, b_fast) in mc.branches.iter().zip(&fast.branches) {
+            let mc_only = b_mc.reachable.difference(&b_fast.reachable).count();
+            let fast_only = b_fast.reachable.difference(&b_mc.reachable).count();
+            println!(
+                "| {} | {} | {} | {} | {} | {} | {:.3} | {:.4} | {:.0}× |",
+                scene.name,
+                b_mc.branch.label(),
+                b_mc.reachable.count(),
+                b_fast.reachable.count(),
+                mc_only,
+                fast_only,
+                t_mc,
+                t_fast,
+                t_mc / t_fast
+            );
+        }
+    }
+    if let Some(n3) = arg("--3d") {
+        let n3: usize = n3.parse().expect("--3d N");
+        let mut scene = Scene::example(1).expect("embedded scene");
+        scene.slice.grid.axes[0].n = n3;
+        scene.slice.grid.axes[1].n = n3;
+        scene.slice.grid.axes[2] = Axis {
+            min: -40.0,
+            max: 40.0,
+            n: n3,
+        };
+        let before = peak_rss_mib().unwrap_or(0.0);
+        let (ws, t) = run(&robot, &scene, Method::Fast, samples, seed);
+        let reach: Vec<usize> = ws.branches.iter().map(|b| b.reachable.count()).collect();
+        println!(
+            "\n3D slice of Example 1, {n3}³ nodes, fast: {t:.1} s, reachable per branch {reach:?}, \
+             engine estimate {} MiB, peak RSS {:.0} MiB (before: {before:.0} MiB)",
+            memory_estimate(&ws.slice.grid, ws.branches.len()) >> 20,
+            peak_rss_mib().unwrap_or(f64::NAN)
+        );
+    }
+}

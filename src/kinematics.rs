@@ -1,0 +1,422 @@
+//! Forward and inverse kinematics of the whole robot (paper Section 2,
+//! `MODEL.md` "Forward kinematics" and "Inverse kinematics").
+//!
+//! Every pose is of foot B in frame {A} of foot A: origin at foot A's pivot,
+//! y along the foot normal (away from the climbed surface), x in leg A's plane
+//! of motion, z = x × y. Lengths in cm, angles in radians.
+
+use std::f64::consts::{PI, TAU};
+
+use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
+
+use crate::error::{Error, Result};
+use crate::leg::{LegCoords, LegLimit};
+use crate::robot::Robot;
+
+/// A rigid pose: rotation matrix and translation (cm), foot B in frame {A}.
+pub type Pose = IsometryMatrix3<f64>;
+
+/// Below this S = hypot(r31, r32) the legs' planes of motion are parallel
+/// (z_A ∥ z_B) and the inverse kinematics uses case 2 (`MODEL.md`).
+pub const PARALLEL_PLANES_TOL: f64 = 1e-12;
+
+/// Largest accepted ‖RᵀR − I‖ (largest entry) of an input rotation matrix.
+pub const ORTHONORMAL_TOL: f64 = 1e-6;
+
+/// The eight intermediate coordinates that fix the posture of the robot
+/// (paper: φ1A, φ2A, φ1B, φ2B, ψA, ψB, θA, θB; ψ1j are eliminated).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Posture {
+    /// φ1A: foot A's revolute, from foot A's y axis to body A's axis (rad).
+    pub phi1_a: f64,
+    /// φ2A: leg A's hip-side revolute (rad).
+    pub phi2_a: f64,
+    /// ψA: foot A's pivot to hip pivot A (cm).
+    pub psi_a: f64,
+    /// θA: hip joint A, about leg A's hip axis (rad).
+    pub theta_a: f64,
+    /// φ1B: foot B's revolute (rad).
+    pub phi1_b: f64,
+    /// φ2B: leg B's hip-side revolute (rad).
+    pub phi2_b: f64,
+    /// ψB: foot B's pivot to hip pivot B (cm).
+    pub psi_b: f64,
+    /// θB: hip joint B (rad).
+    pub theta_b: f64,
+}
+
+impl Posture {
+    /// Leg A's intermediate coordinates.
+    pub fn leg_a(&self) -> LegCoords {
+        LegCoords {
+            phi1: self.phi1_a,
+            phi2: self.phi2_a,
+            psi: self.psi_a,
+        }
+    }
+
+    /// Leg B's intermediate coordinates.
+    pub fn leg_b(&self) -> LegCoords {
+        LegCoords {
+            phi1: self.phi1_b,
+            phi2: self.phi2_b,
+            psi: self.psi_b,
+        }
+    }
+
+    /// The decision variables (φ1B, ψB, αB = φ1B + φ2B) of this posture.
+    pub fn decision(&self) -> Decision {
+        Decision {
+            phi1_b: self.phi1_b,
+            psi_b: self.psi_b,
+            alpha_b: wrap_angle(self.phi1_b + self.phi2_b),
+        }
+    }
+
+    /// Both legs within their passive-joint and actuator limits; `Err` names
+    /// the first leg that is not, with the limit.
+    pub fn check_limits(&self, robot: &Robot) -> std::result::Result<(), (char, LegLimit)> {
+        self.leg_a().check_limits(robot).map_err(|e| ('A', e))?;
+        self.leg_b().check_limits(robot).map_err(|e| ('B', e))
+    }
+}
+
+/// Decision variables of the inverse kinematics: the coordinates whose values
+/// the redundancy leaves free (paper: φ1B, ψB, and φ2B in case 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// φ1B (rad).
+    pub phi1_b: f64,
+    /// ψB (cm).
+    pub psi_b: f64,
+    /// αB = φ1B + φ2B, the hip axis direction in foot B's frame (rad); a
+    /// decision variable only in case 2, computed from R in case 1.
+    pub alpha_b: f64,
+}
+
+/// An IK branch (σ1, σ2). In case 2 (parallel planes) σ1 is 0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Branch {
+    /// σ1 = sign sin(θA − θB) ∈ {−1, 1}; 0 in case 2.
+    pub sigma1: i8,
+    /// σ2 = sign cos θA ∈ {−1, 1}.
+    pub sigma2: i8,
+}
+
+impl Branch {
+    /// The four branches of case 1 in the order of `MODEL.md`:
+    /// (1,1), (1,−1), (−1,1), (−1,−1).
+    pub const CASE1: [Branch; 4] = [
+        Branch::new(1, 1),
+        Branch::new(1, -1),
+        Branch::new(-1, 1),
+        Branch::new(-1, -1),
+    ];
+    /// The two branches of case 2: σ2 = +1, then −1.
+    pub const CASE2: [Branch; 2] = [Branch::new(0, 1), Branch::new(0, -1)];
+
+    /// The branch (σ1, σ2).
+    pub const fn new(sigma1: i8, sigma2: i8) -> Self {
+        Branch { sigma1, sigma2 }
+    }
+
+    /// The branch a posture lies on: σ1 = sign sin Δ, σ2 = sign cos θA (+1 on
+    /// a tie); σ1 = 0 when the posture is in case 2 (`parallel`).
+    pub fn of_posture(posture: &Posture, parallel: bool) -> Branch {
+        let sign = |x: f64| if x < 0.0 { -1 } else { 1 };
+        let sigma1 = if parallel {
+            0
+        } else {
+            sign((posture.theta_a - posture.theta_b).sin())
+        };
+        Branch::new(sigma1, sign(posture.theta_a.cos()))
+    }
+
+    /// Short label such as `σ1=+1 σ2=−1` or `σ2=+1`.
+    pub fn label(&self) -> String {
+        let s = |x: i8| if x > 0 { "+1" } else { "-1" };
+        if self.sigma1 == 0 {
+            format!("sigma2={}", s(self.sigma2))
+        } else {
+            format!("sigma1={} sigma2={}", s(self.sigma1), s(self.sigma2))
+        }
+    }
+}
+
+/// Wraps an angle (rad) into (−π, π].
+pub fn wrap_angle(angle: f64) -> f64 {
+    let r = (angle + PI).rem_euclid(TAU) - PI;
+    if r <= -PI { r + TAU } else { r }
+}
+
+/// d(φ) = Rz(φ)·e_y = (−sin φ, cos φ, 0): the body axis of a leg at angle φ.
+pub fn d(phi: f64) -> Vector3<f64> {
+    let (s, c) = phi.sin_cos();
+    Vector3::new(-s, c, 0.0)
+}
+
+fn rot_z(angle: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::z_axis(), angle)
+}
+
+fn rot_y(angle: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::y_axis(), angle)
+}
+
+fn iso(translation: Vector3<f64>, rotation: Rotation3<f64>) -> Pose {
+    IsometryMatrix3::from_parts(Translation3::from(translation), rotation)
+}
+
+/// Checks that `m` is a rotation (‖mᵀm − I‖ ≤ [`ORTHONORMAL_TOL`] entrywise,
+/// det > 0) and returns it re-orthonormalised; the error names `field`.
+pub fn rotation_from_matrix(m: &Matrix3<f64>, field: &str) -> Result<Rotation3<f64>> {
+    if m.iter().any(|x| !x.is_finite()) {
+        return Err(Error::invalid(field, "entries must be finite numbers"));
+    }
+    let defect = (m.transpose() * m - Matrix3::identity()).abs().max();
+    if defect > ORTHONORMAL_TOL {
+        return Err(Error::invalid(
+            field,
+            format!("not orthonormal: max |RᵀR − I| = {defect:.3e} > {ORTHONORMAL_TOL:e}"),
+        ));
+    }
+    if m.determinant() <= 0.0 {
+        return Err(Error::invalid(
+            field,
+            "determinant is not positive (a reflection, not a rotation)",
+        ));
+    }
+    let svd = m.svd(true, true);
+    let (u, v_t) = (svd.u.expect("u requested"), svd.v_t.expect("v_t requested"));
+    Ok(Rotation3::from_matrix_unchecked(u * v_t))
+}
+
+/// Rotation R = Rz(z)·Ry(y)·Rx(x) from ZYX Euler angles in degrees `[z, y, x]`.
+pub fn rotation_from_euler_zyx_deg(zyx: [f64; 3]) -> Rotation3<f64> {
+    let [z, y, x] = zyx.map(f64::to_radians);
+    rot_z(z) * rot_y(y) * Rotation3::from_axis_angle(&Vector3::x_axis(), x)
+}
+
+/// Forward kinematics in closed form: the pose ᴬT_B of foot B in {A}.
+///
+/// R = Rz(αA) Ry(Δ) Rz(−αB), p = ψA d(φ1A) + t (cos θA cos αA, cos θA sin αA, −sin θA) − ψB R d(φ1B).
+pub fn forward(robot: &Robot, q: &Posture) -> Pose {
+    let alpha_a = q.phi1_a + q.phi2_a;
+    let alpha_b = q.phi1_b + q.phi2_b;
+    let rotation = rot_z(alpha_a) * rot_y(q.theta_a - q.theta_b) * rot_z(-alpha_b);
+    let t = robot.geometry.t;
+    let (sa, ca) = alpha_a.sin_cos();
+    let (st, ct) = q.theta_a.sin_cos();
+    let hip = Vector3::new(t * ct * ca, t * ct * sa, -t * st);
+    let position = q.psi_a * d(q.phi1_a) + hip - q.psi_b * (rotation * d(q.phi1_b));
+    iso(position, rotation)
+}
+
+/// Frames of every link in {A}, by composing the chain of `MODEL.md`:
+/// {A} → body A → {DA} → hip → {DB} → body B → {B}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkFrames {
+    /// Body frame of leg A: Rz(φ1A) at foot A's pivot (body axis = y).
+    pub body_a: Pose,
+    /// Distal frame {DA} at hip pivot A; its y axis is hip axis A.
+    pub distal_a: Pose,
+    /// Distal frame {DB} at hip pivot B; its y axis is hip axis B.
+    pub distal_b: Pose,
+    /// Body frame of leg B: Rz(φ1B) at foot B's pivot, seen from {A}.
+    pub body_b: Pose,
+    /// Frame {B} of foot B: the forward kinematics ᴬT_B.
+    pub foot_b: Pose,
+}
+
+impl LinkFrames {
+    /// Composes the kinematic chain for posture `q`.
+    pub fn new(robot: &Robot, q: &Posture) -> Self {
+        let body_a = iso(Vector3::zeros(), rot_z(q.phi1_a));
+        let distal_a = body_a * iso(Vector3::new(0.0, q.psi_a, 0.0), rot_z(q.phi2_a));
+        let hip = iso(Vector3::zeros(), rot_y(q.theta_a))
+            * iso(Vector3::new(robot.geometry.t, 0.0, 0.0), rot_y(-q.theta_b));
+        let distal_b = distal_a * hip;
+        let body_b = distal_b
+            * iso(Vector3::zeros(), rot_z(-q.phi2_b))
+            * iso(Vector3::new(0.0, -q.psi_b, 0.0), Rotation3::identity());
+        let foot_b = body_b * iso(Vector3::zeros(), rot_z(-q.phi1_b));
+        LinkFrames {
+            body_a,
+            distal_a,
+            distal_b,
+            body_b,
+            foot_b,
+        }
+    }
+}
+
+/// Why a pose has no posture on a branch for given decision variables.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IkFailure {
+    /// |sin θA| > 1: the hip cannot span the height difference (value given).
+    HipOutOfReach(f64),
+}
+
+impl std::fmt::Display for IkFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            IkFailure::HipOutOfReach(s) => write!(
+                f,
+                "|sin theta_a| = {:.6} > 1: the hip cannot reach foot B with these decision variables",
+                s.abs()
+            ),
+        }
+    }
+}
+
+/// The inverse kinematics of one pose: everything that depends on (R, p)
+/// only, computed once so that many decision points are cheap to solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InverseKinematics {
+    rotation: Matrix3<f64>,
+    position: Vector3<f64>,
+    t: f64,
+    /// True in case 2 (z_A ∥ z_B, S ≤ [`PARALLEL_PLANES_TOL`]).
+    parallel: bool,
+    /// S = hypot(r31, r32) = |sin Δ|.
+    s: f64,
+}
+
+impl InverseKinematics {
+    /// Prepares the IK of pose `pose` (R must already be a rotation).
+    pub fn new(robot: &Robot, pose: &Pose) -> Self {
+        let rotation = *pose.rotation.matrix();
+        let s = rotation[(2, 0)].hypot(rotation[(2, 1)]);
+        InverseKinematics {
+            rotation,
+            position: pose.translation.vector,
+            t: robot.geometry.t,
+            parallel: s <= PARALLEL_PLANES_TOL,
+            s,
+        }
+    }
+
+    /// True in case 2 (the legs' planes of motion are parallel).
+    pub fn is_parallel(&self) -> bool {
+        self.parallel
+    }
+
+    /// The branches of this pose, in the order of `MODEL.md`.
+    pub fn branches(&self) -> &'static [Branch] {
+        if self.parallel {
+            &Branch::CASE2
+        } else {
+            &Branch::CASE1
+        }
+    }
+
+    /// The pose being solved.
+    pub fn pose(&self) -> Pose {
+        iso(
+            self.position,
+            Rotation3::from_matrix_unchecked(self.rotation),
+        )
+    }
+
+    /// Specialises to a branch (σ1 is ignored in case 2).
+    pub fn branch(&self, branch: Branch) -> BranchIk {
+        let r = &self.rotation;
+        let (delta, fixed_alpha_b) = if self.parallel {
+            (if r[(2, 2)] > 0.0 { 0.0 } else { PI }, None)
+        } else {
+            let s1 = f64::from(branch.sigma1.signum().max(-1));
+            let s1 = if s1 == 0.0 { 1.0 } else { s1 };
+            let sin_delta = s1 * self.s;
+            let delta = sin_delta.atan2(r[(2, 2)]);
+            let alpha_b = (-s1 * r[(2, 1)]).atan2(-s1 * r[(2, 0)]);
+            (delta, Some(alpha_b))
+        };
+        let mut ik = BranchIk {
+            rotation: self.rotation,
+            position: self.position,
+            t: self.t,
+            sigma2: if branch.sigma2 < 0 { -1.0 } else { 1.0 },
+            delta,
+            fixed_alpha_b,
+            alpha_a: 0.0,
+            hip_dir: [1.0, 0.0],
+        };
+        if let Some(alpha_b) = fixed_alpha_b {
+            ik.alpha_a = ik.alpha_a_of(alpha_b);
+            ik.hip_dir = [ik.alpha_a.cos(), ik.alpha_a.sin()];
+        }
+        ik
+    }
+}
+
+/// The inverse kinematics of one pose on one branch (paper Eqs. 2–15).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchIk {
+    rotation: Matrix3<f64>,
+    position: Vector3<f64>,
+    t: f64,
+    sigma2: f64,
+    /// Δ = θA − θB (rad).
+    delta: f64,
+    /// αB fixed by R in case 1; `None` in case 2 (αB is a decision variable).
+    fixed_alpha_b: Option<f64>,
+    alpha_a: f64,
+    hip_dir: [f64; 2],
+}
+
+impl BranchIk {
+    /// αB fixed by the orientation in case 1, `None` in case 2.
+    pub fn fixed_alpha_b(&self) -> Option<f64> {
+        self.fixed_alpha_b
+    }
+
+    /// Δ = θA − θB on this branch (rad).
+    pub fn delta(&self) -> f64 {
+        self.delta
+    }
+
+    /// αA = atan2(−u_x, u_y) with u = R d(αB): the hip axis in foot A's frame.
+    fn alpha_a_of(&self, alpha_b: f64) -> f64 {
+        let u = self.rotation * d(alpha_b);
+        (-u.x).atan2(u.y)
+    }
+
+    /// sin θA as a function of ψB at fixed φ1B: sin θA = a + b ψB. Returns (a, b).
+    pub fn sin_theta_a_affine(&self, phi1_b: f64) -> (f64, f64) {
+        let w = self.rotation * d(phi1_b);
+        (-self.position.z / self.t, -w.z / self.t)
+    }
+
+    /// Solves the posture for decision variables `dv` (αB ignored in case 1).
+    pub fn solve(&self, dv: &Decision) -> std::result::Result<Posture, IkFailure> {
+        let (alpha_b, alpha_a, hip_dir) = match self.fixed_alpha_b {
+            Some(alpha_b) => (alpha_b, self.alpha_a, self.hip_dir),
+            None => {
+                let alpha_a = self.alpha_a_of(dv.alpha_b);
+                let (s, c) = alpha_a.sin_cos();
+                (dv.alpha_b, alpha_a, [c, s])
+            }
+        };
+        let w = self.rotation * d(dv.phi1_b);
+        let p = &self.position;
+        let sin_ta = -(p.z + dv.psi_b * w.z) / self.t;
+        if sin_ta.abs() > 1.0 {
+            return Err(IkFailure::HipOutOfReach(sin_ta));
+        }
+        let cos_ta = self.sigma2 * (1.0 - sin_ta * sin_ta).sqrt();
+        let theta_a = sin_ta.atan2(cos_ta);
+        let qx = p.x + dv.psi_b * w.x - self.t * cos_ta * hip_dir[0];
+        let qy = p.y + dv.psi_b * w.y - self.t * cos_ta * hip_dir[1];
+        let phi1_a = (-qx).atan2(qy);
+        Ok(Posture {
+            phi1_a,
+            phi2_a: wrap_angle(alpha_a - phi1_a),
+            psi_a: qx.hypot(qy),
+            theta_a,
+            phi1_b: wrap_angle(dv.phi1_b),
+            phi2_b: wrap_angle(alpha_b - dv.phi1_b),
+            psi_b: dv.psi_b,
+            theta_b: wrap_angle(theta_a - self.delta),
+        })
+    }
+}

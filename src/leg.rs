@@ -1,0 +1,150 @@
+//! A leg: two parallel mechanisms in series, R(φ1)–P–P–R(φ2), with the
+//! internal motion (sliding of the central body) eliminated exactly.
+//!
+//! Lengths in cm, angles in radians.
+
+use crate::mechanism::{Interval, actuator_lengths, psi_interval, psi_interval_sc};
+use crate::robot::Robot;
+
+/// Intermediate coordinates of one leg j ∈ {A, B}: the passive revolutes
+/// φ1j, φ2j (rad) and the pivot-to-pivot length ψj = ψ1j + h + ψ2j (cm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegCoords {
+    /// φ1j: revolute at the foot pivot, from foot y axis to body axis (rad).
+    pub phi1: f64,
+    /// φ2j: revolute at the hip pivot, from body axis to the hip-end platform (rad).
+    pub phi2: f64,
+    /// ψj: distance from the foot pivot to the hip pivot along the body (cm).
+    pub psi: f64,
+}
+
+/// Joint coordinates of one leg: the four actuator lengths (cm), with the
+/// body at the middle of its feasible sliding range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegJoints {
+    /// u1j: −x actuator of the foot-side mechanism (cm).
+    pub u1: f64,
+    /// v1j: +x actuator of the foot-side mechanism (cm).
+    pub v1: f64,
+    /// u2j: −x actuator of the hip-side mechanism (cm).
+    pub u2: f64,
+    /// v2j: +x actuator of the hip-side mechanism (cm).
+    pub v2: f64,
+    /// ψ1j chosen: foot pivot to lower end of the body (cm).
+    pub psi1: f64,
+    /// ψ2j = ψj − h − ψ1j: upper end of the body to hip pivot (cm).
+    pub psi2: f64,
+}
+
+/// Which actuator limit a leg violates, for messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegLimit {
+    /// |φ1j| > φ_max.
+    Phi1,
+    /// |φ2j| > φ_max.
+    Phi2,
+    /// No ψ1j puts all four actuators within [p0, p0 + Δp]: the leg is too short.
+    TooShort,
+    /// Same, the leg is too long.
+    TooLong,
+    /// The actuator intervals of a mechanism are empty at this angle.
+    Mechanism,
+}
+
+impl std::fmt::Display for LegLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            LegLimit::Phi1 => "|phi1| exceeds phi_max",
+            LegLimit::Phi2 => "|phi2| exceeds phi_max",
+            LegLimit::TooShort => "psi is too short for the actuator limits",
+            LegLimit::TooLong => "psi is too long for the actuator limits",
+            LegLimit::Mechanism => "no actuator lengths within limits at this angle",
+        })
+    }
+}
+
+/// The interval of leg lengths ψj (cm) that the actuator limits allow at
+/// angles (φ1, φ2): h + I(φ1) ⊕ I(φ2). Empty when either angle exceeds φ_max.
+pub fn leg_psi_interval(robot: &Robot, phi1: f64, phi2: f64) -> Interval {
+    let sum = psi_interval(robot, phi1).minkowski_sum(&psi_interval(robot, phi2));
+    Interval::new(sum.lo + robot.geometry.h, sum.hi + robot.geometry.h)
+}
+
+/// [`leg_psi_interval`] from precomputed sines and cosines; the caller has
+/// already checked |φ1|, |φ2| ≤ φ_max.
+#[inline]
+pub fn leg_psi_interval_sc(robot: &Robot, s1: f64, c1: f64, s2: f64, c2: f64) -> Interval {
+    let sum = psi_interval_sc(robot, s1, c1).minkowski_sum(&psi_interval_sc(robot, s2, c2));
+    Interval::new(sum.lo + robot.geometry.h, sum.hi + robot.geometry.h)
+}
+
+impl LegCoords {
+    /// Checks the leg against the passive-joint and actuator limits (exact
+    /// Minkowski-sum rule); `Err` says which limit fails first.
+    pub fn check_limits(&self, robot: &Robot) -> Result<(), LegLimit> {
+        let phi_max = robot.phi_max();
+        if self.phi1.abs() > phi_max {
+            return Err(LegLimit::Phi1);
+        }
+        if self.phi2.abs() > phi_max {
+            return Err(LegLimit::Phi2);
+        }
+        let range = leg_psi_interval(robot, self.phi1, self.phi2);
+        if range.is_empty() {
+            Err(LegLimit::Mechanism)
+        } else if self.psi < range.lo {
+            Err(LegLimit::TooShort)
+        } else if self.psi > range.hi {
+            Err(LegLimit::TooLong)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// True when [`LegCoords::check_limits`] passes.
+    pub fn is_feasible(&self, robot: &Robot) -> bool {
+        self.check_limits(robot).is_ok()
+    }
+
+    /// The feasible sliding positions ψ1j (cm): I(φ1) ∩ (ψ − h − I(φ2)).
+    pub fn psi1_interval(&self, robot: &Robot) -> Interval {
+        let i1 = psi_interval(robot, self.phi1);
+        let i2 = psi_interval(robot, self.phi2);
+        let rest = self.psi - robot.geometry.h;
+        i1.intersect(&Interval::new(rest - i2.hi, rest - i2.lo))
+    }
+
+    /// Joint coordinates with ψ1j at the middle of its feasible interval, or
+    /// `None` when the leg is infeasible.
+    pub fn joints(&self, robot: &Robot) -> Option<LegJoints> {
+        self.check_limits(robot).ok()?;
+        let psi1 = self.psi1_interval(robot).mid();
+        Some(self.joints_at(robot, psi1))
+    }
+
+    /// Actuator lengths for a given sliding position ψ1j (cm), feasible or not.
+    pub fn joints_at(&self, robot: &Robot, psi1: f64) -> LegJoints {
+        let psi2 = self.psi - robot.geometry.h - psi1;
+        let (u1, v1) = actuator_lengths(robot, self.phi1, psi1);
+        let (u2, v2) = actuator_lengths(robot, self.phi2, psi2);
+        LegJoints {
+            u1,
+            v1,
+            u2,
+            v2,
+            psi1,
+            psi2,
+        }
+    }
+
+    /// A sliding position for drawing: the middle of the feasible interval
+    /// when there is one, else the middle of the body's travel (cm).
+    pub fn display_psi1(&self, robot: &Robot) -> f64 {
+        let feasible = self.psi1_interval(robot);
+        if !feasible.is_empty() && self.is_feasible(robot) {
+            feasible.mid()
+        } else {
+            (0.5 * (self.psi - robot.geometry.h)).max(0.0)
+        }
+    }
+}

@@ -1,0 +1,151 @@
+//! One planar parallel mechanism of a leg (2RPR-PR, paper Fig. 2c).
+//!
+//! The mechanism joins two platforms by a passive revolute φ and a passive
+//! prismatic ψ, and by two linear actuators u (joining the −x anchors) and v
+//! (joining the +x anchors). Anchors sit at ±p/2 on the foot or hip-end
+//! platform and at ±b/2 on the central body. Lengths in cm, angles in radians.
+
+use crate::robot::Robot;
+
+/// A closed interval [lo, hi] of real numbers (cm or rad); empty when lo > hi.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+impl Interval {
+    /// The interval [lo, hi] (may be empty).
+    pub const fn new(lo: f64, hi: f64) -> Self {
+        Interval { lo, hi }
+    }
+
+    /// True when no number lies in the interval.
+    pub fn is_empty(&self) -> bool {
+        !(self.lo <= self.hi)
+    }
+
+    /// True when `x` lies in the interval (ends included).
+    pub fn contains(&self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+
+    /// Intersection of two intervals.
+    pub fn intersect(&self, other: &Interval) -> Interval {
+        Interval::new(self.lo.max(other.lo), self.hi.min(other.hi))
+    }
+
+    /// Minkowski sum {a + b : a ∈ self, b ∈ other}.
+    pub fn minkowski_sum(&self, other: &Interval) -> Interval {
+        Interval::new(self.lo + other.lo, self.hi + other.hi)
+    }
+
+    /// Midpoint (lo + hi)/2.
+    pub fn mid(&self) -> f64 {
+        0.5 * (self.lo + self.hi)
+    }
+
+    /// Length hi − lo (negative when empty).
+    pub fn width(&self) -> f64 {
+        self.hi - self.lo
+    }
+}
+
+/// Actuator lengths (u, v) in cm of a mechanism at revolute angle `phi` (rad)
+/// and prismatic length `psi` (cm), for the robot's anchor widths b and p:
+///
+/// u² = (ψ − (p/2) sin φ)² + (b/2 − (p/2) cos φ)²,
+/// v² = (ψ + (p/2) sin φ)² + (b/2 − (p/2) cos φ)².
+pub fn actuator_lengths(robot: &Robot, phi: f64, psi: f64) -> (f64, f64) {
+    let half_p = 0.5 * robot.geometry.p;
+    let (s, c) = phi.sin_cos();
+    let lateral = 0.5 * robot.geometry.b - half_p * c;
+    let u = (psi - half_p * s).hypot(lateral);
+    let v = (psi + half_p * s).hypot(lateral);
+    (u, v)
+}
+
+/// The exact interval I(φ) of prismatic lengths ψ (cm) for which both
+/// actuators of a mechanism at angle `phi` (rad) lie in [p0, p0 + Δp] and
+/// |φ| ≤ φ_max:
+///
+/// I(φ) = [(p/2)|sin φ| + √(L0² − K), −(p/2)|sin φ| + √(L1² − K)],
+/// K = (b/2 − (p/2) cos φ)².
+///
+/// Returns an empty interval when the bounds cross or |φ| > φ_max. Exact
+/// because the robot guarantees p0 ≥ (b + p)/2 (so L0² ≥ K + (p/2)² sin² φ).
+pub fn psi_interval(robot: &Robot, phi: f64) -> Interval {
+    if phi.abs() > robot.phi_max() {
+        return Interval::new(f64::INFINITY, f64::NEG_INFINITY);
+    }
+    let (s, c) = phi.sin_cos();
+    psi_interval_sc(robot, s, c)
+}
+
+/// [`psi_interval`] from a precomputed (sin φ, cos φ), without the φ_max test.
+#[inline]
+pub fn psi_interval_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> Interval {
+    let half_p = 0.5 * robot.geometry.p;
+    let lateral = 0.5 * robot.geometry.b - half_p * cos_phi;
+    let k = lateral * lateral;
+    let l0 = robot.l_min();
+    let l1 = robot.l_max();
+    let slide = half_p * sin_phi.abs();
+    Interval::new(slide + (l0 * l0 - k).sqrt(), -slide + (l1 * l1 - k).sqrt())
+}
+
+/// Whether both actuators at (φ, ψ) are within [p0, p0 + Δp] and |φ| ≤ φ_max,
+/// by evaluating the actuator lengths directly (the definition I(φ) encodes).
+pub fn within_limits(robot: &Robot, phi: f64, psi: f64) -> bool {
+    if phi.abs() > robot.phi_max() {
+        return false;
+    }
+    let (u, v) = actuator_lengths(robot, phi, psi);
+    let ok = |l: f64| robot.l_min() <= l && l <= robot.l_max();
+    ok(u) && ok(v)
+}
+
+/// Range of the leg length ψj (cm) over all feasible legs:
+/// [h + 2 min I_lo, h + 2 max I_hi] over |φ| ≤ φ_max ([54, 69] cm for the
+/// paper's robot). Found by a dense scan of φ (20 001 samples) refined by
+/// golden-section search around the best sample.
+pub fn leg_length_range(robot: &Robot) -> Interval {
+    let phi_max = robot.phi_max();
+    let lo = extreme_over_phi(phi_max, |phi| psi_interval(robot, phi).lo, false);
+    let hi = extreme_over_phi(phi_max, |phi| psi_interval(robot, phi).hi, true);
+    let h = robot.geometry.h;
+    Interval::new(h + 2.0 * lo, h + 2.0 * hi)
+}
+
+fn extreme_over_phi(phi_max: f64, f: impl Fn(f64) -> f64, maximise: bool) -> f64 {
+    const SAMPLES: usize = 20_001;
+    let sign = if maximise { 1.0 } else { -1.0 };
+    let g = |phi: f64| sign * f(phi);
+    let step = 2.0 * phi_max / (SAMPLES - 1) as f64;
+    let (mut best_phi, mut best) = (0.0, f64::NEG_INFINITY);
+    for i in 0..SAMPLES {
+        let phi = -phi_max + step * i as f64;
+        let value = g(phi);
+        if value > best {
+            best = value;
+            best_phi = phi;
+        }
+    }
+    let (mut a, mut b) = (
+        (best_phi - step).max(-phi_max),
+        (best_phi + step).min(phi_max),
+    );
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let x1 = b - ratio * (b - a);
+        let x2 = a + ratio * (b - a);
+        if g(x1) >= g(x2) {
+            b = x2;
+        } else {
+            a = x1;
+        }
+    }
+    sign * best.max(g(0.5 * (a + b)))
+}

@@ -1,0 +1,168 @@
+//! Robot description: the design parameters of the paper plus our
+//! reconstruction choices, read from TOML and validated.
+//!
+//! All lengths are in cm. Angles are degrees in the file and radians in the
+//! accessors (see [`Robot::phi_max`]).
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+
+/// The robot of the paper (Peidró et al., ICINCO 2016), embedded in the binary.
+pub const DEFAULT_ROBOT_TOML: &str = include_str!("../assets/robot/icinco2016.toml");
+
+/// Geometric design parameters of the paper (cm).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Geometry {
+    /// Width of the central body of a leg; its actuator anchors sit at ±b/2 (cm).
+    pub b: f64,
+    /// Length of the central body of a leg (cm).
+    pub h: f64,
+    /// Width of the feet and of the hip-end platform; anchors at ±p/2 (cm).
+    pub p: f64,
+    /// Separation of the two hip axes, i.e. length of the hip link (cm).
+    pub t: f64,
+}
+
+/// Limits of the eight linear actuators (cm).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Actuators {
+    /// Minimum actuator length p0 (cm).
+    pub p0: f64,
+    /// Stroke Δp: every actuator length lies in [p0, p0 + Δp] (cm).
+    pub stroke: f64,
+}
+
+/// Limits of the passive revolute joints (our reconstruction).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// |φij| ≤ φ_max for the four passive revolutes φ1A, φ2A, φ1B, φ2B (degrees).
+    pub phi_max_deg: f64,
+}
+
+/// Sizes of the collision cuboids (our reconstruction, cm).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionSizes {
+    /// Foot box height, along the foot normal y (cm).
+    pub foot_height: f64,
+    /// Foot box depth, along z of the foot frame (cm).
+    pub foot_depth: f64,
+    /// Leg box width, along x of the body frame (cm); its own parameter, not `b`.
+    pub body_width: f64,
+    /// Leg box depth, along z of the body frame (cm).
+    pub body_depth: f64,
+}
+
+/// A complete, validated robot description.
+///
+/// Construct it with [`Robot::from_toml_str`], [`Robot::from_file`] or
+/// [`Robot::default`] (the paper's design); the constructors validate every
+/// field, so the kinematics can rely on the invariants of `MODEL.md`
+/// (positive lengths, `p0 ≥ (b + p)/2`, `0 < φ_max ≤ 180°`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Free-form name shown in summaries.
+    #[serde(default)]
+    pub name: String,
+    /// Geometric design parameters.
+    pub geometry: Geometry,
+    /// Actuator limits.
+    pub actuators: Actuators,
+    /// Passive-joint limits.
+    pub limits: Limits,
+    /// Collision cuboid sizes.
+    pub collision: CollisionSizes,
+}
+
+impl Default for Robot {
+    /// The paper's robot (b = p = 4, h = 16, t = 15.6, p0 = 19, Δp = 7.5 cm).
+    fn default() -> Self {
+        Robot::from_toml_str(DEFAULT_ROBOT_TOML, "<embedded icinco2016.toml>")
+            .expect("the embedded robot description is valid")
+    }
+}
+
+impl Robot {
+    /// Parses and validates a robot description; `origin` names the source in errors.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
+        let robot: Robot = toml::from_str(text).map_err(|e| Error::Toml {
+            path: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        robot.validate()?;
+        Ok(robot)
+    }
+
+    /// Reads, parses and validates a robot description file.
+    pub fn from_file(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Robot::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Checks the invariants of `MODEL.md`; the error names the first bad field.
+    pub fn validate(&self) -> Result<()> {
+        let g = &self.geometry;
+        let c = &self.collision;
+        let lengths = [
+            ("geometry.b", g.b),
+            ("geometry.h", g.h),
+            ("geometry.p", g.p),
+            ("geometry.t", g.t),
+            ("actuators.p0", self.actuators.p0),
+            ("actuators.stroke", self.actuators.stroke),
+            ("collision.foot_height", c.foot_height),
+            ("collision.foot_depth", c.foot_depth),
+            ("collision.body_width", c.body_width),
+            ("collision.body_depth", c.body_depth),
+        ];
+        for (field, value) in lengths {
+            if !value.is_finite() {
+                return Err(Error::invalid(
+                    field,
+                    format!("{value} is not a finite number"),
+                ));
+            }
+            if value <= 0.0 {
+                return Err(Error::invalid(field, format!("{value} cm must be > 0")));
+            }
+        }
+        let phi_max = self.limits.phi_max_deg;
+        if !phi_max.is_finite() || phi_max <= 0.0 || phi_max > 180.0 {
+            return Err(Error::invalid(
+                "limits.phi_max_deg",
+                format!("{phi_max}° must lie in (0°, 180°]"),
+            ));
+        }
+        let min_p0 = (g.b + g.p) / 2.0;
+        if self.actuators.p0 < min_p0 {
+            return Err(Error::invalid(
+                "actuators.p0",
+                format!(
+                    "{} cm must be ≥ (b + p)/2 = {min_p0} cm (shorter actuators could fold past the anchors)",
+                    self.actuators.p0
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// φ_max in radians.
+    pub fn phi_max(&self) -> f64 {
+        self.limits.phi_max_deg.to_radians()
+    }
+
+    /// Shortest actuator length L0 = p0 (cm).
+    pub fn l_min(&self) -> f64 {
+        self.actuators.p0
+    }
+
+    /// Longest actuator length L1 = p0 + Δp (cm).
+    pub fn l_max(&self) -> f64 {
+        self.actuators.p0 + self.actuators.stroke
+    }
+}

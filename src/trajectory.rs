@@ -1,0 +1,349 @@
+//! Trajectory attempts at constant orientation (`MODEL.md`, "Trajectories
+//! at constant orientation"; paper Fig. 5).
+//!
+//! Foot B moves along a polyline in {A} in steps of at most `step` cm. At
+//! every step the branch is kept and the feasible posture nearest to the
+//! previous one in the max-norm over (φ1B [deg], αB [deg], ψB [cm]) is taken;
+//! the motion is blocked when none lies within 20·step degrees and 2·step cm.
+
+use nalgebra::Vector3;
+use rand::Rng;
+use rand::rngs::SmallRng;
+
+use crate::check::{Assessment, assess};
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
+use crate::robot::Robot;
+use crate::workspace::Workspace;
+use crate::workspace::search::{NodeProblem, node_rng};
+
+/// Options of a trajectory attempt.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrajectoryOptions {
+    /// Largest step along the path (cm).
+    pub step: f64,
+    /// Largest change of φ1B and αB per cm of path (degrees per cm).
+    pub angle_per_cm: f64,
+    /// Largest change of ψB per cm of path (cm per cm).
+    pub psi_per_cm: f64,
+    /// Candidates drawn per search shell around the previous posture.
+    pub samples_per_shell: usize,
+    /// Seed of the local search.
+    pub seed: u64,
+}
+
+impl Default for TrajectoryOptions {
+    fn default() -> Self {
+        TrajectoryOptions {
+            step: 0.5,
+            angle_per_cm: 20.0,
+            psi_per_cm: 2.0,
+            samples_per_shell: 400,
+            seed: 1,
+        }
+    }
+}
+
+/// One step of a trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// Position of foot B in {A} aimed at (cm).
+    pub position: Vector3<f64>,
+    /// The posture taken, or for a blocked step the nearest (infeasible) one:
+    /// the previous decision variables solved at this position.
+    pub posture: Option<Posture>,
+    /// Decision variables of `posture`.
+    pub decision: Decision,
+    /// Max-norm jump from the previous step's decision, as a fraction of the
+    /// allowed bound (≤ 1 for a feasible step).
+    pub jump: f64,
+    /// Limits, joints and interference of `posture`.
+    pub assessment: Option<Assessment>,
+    /// True when the step continues the motion.
+    pub feasible: bool,
+}
+
+/// How an attempt ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Foot B reached the goal.
+    Reached,
+    /// No posture continues the motion at step `step`.
+    Blocked {
+        /// Index of the blocked step in [`Trajectory::steps`].
+        step: usize,
+        /// Why: colliding pair, violated limit or hip reach.
+        reason: String,
+        /// Last position reached with a feasible posture (cm).
+        last_feasible: Vector3<f64>,
+    },
+    /// No feasible start posture on the branch.
+    NoStart {
+        /// Why.
+        reason: String,
+    },
+}
+
+/// A trajectory attempt.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The branch kept along the way.
+    pub branch: Branch,
+    /// The path of foot B (cm).
+    pub waypoints: Vec<Vector3<f64>>,
+    /// Every step, the start first; ends with the blocked step if any.
+    pub steps: Vec<Step>,
+    /// How it ended.
+    pub outcome: Outcome,
+}
+
+impl Trajectory {
+    /// True when the motion was blocked.
+    pub fn is_blocked(&self) -> bool {
+        matches!(self.outcome, Outcome::Blocked { .. })
+    }
+}
+
+/// The points of a polyline at most `step` apart, ends included.
+pub fn discretise(waypoints: &[Vector3<f64>], step: f64) -> Vec<Vector3<f64>> {
+    let mut points = vec![waypoints[0]];
+    for pair in waypoints.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let n = ((b - a).norm() / step).ceil().max(1.0) as usize;
+        points.extend((1..=n).map(|k| a + (b - a) * (k as f64 / n as f64)));
+    }
+    points
+}
+
+/// Max-norm distance between decisions, each coordinate divided by its bound.
+fn scaled_distance(a: &Decision, b: &Decision, angle: f64, psi: f64) -> f64 {
+    let da = crate::kinematics::wrap_angle(a.phi1_b - b.phi1_b).abs() / angle;
+    let dal = crate::kinematics::wrap_angle(a.alpha_b - b.alpha_b).abs() / angle;
+    let dp = (a.psi_b - b.psi_b).abs() / psi;
+    da.max(dal).max(dp)
+}
+
+/// The feasible decision nearest to `prev` within the bounds (angle rad, psi
+/// cm) at the problem's pose: `prev` itself when feasible, else shells of
+/// growing radius (1/64 … 1 of the bounds), then bisection towards `prev`.
+pub fn nearest_feasible(
+    problem: &NodeProblem,
+    prev: &Decision,
+    angle: f64,
+    psi: f64,
+    samples_per_shell: usize,
+    rng: &mut SmallRng,
+) -> Option<(Decision, Posture)> {
+    let prev = problem.normalise(*prev);
+    if let Some(q) = problem.evaluate(&prev) {
+        return Some((prev, q));
+    }
+    let mut best: Option<(f64, Decision, Posture)> = None;
+    for shell in (0..=6).rev() {
+        let r = 0.5f64.powi(shell);
+        for _ in 0..samples_per_shell {
+            let phi1_b = prev.phi1_b + rng.random_range(-r..=r) * angle;
+            let alpha_b = problem
+                .fixed_alpha_b()
+                .unwrap_or_else(|| prev.alpha_b + rng.random_range(-r..=r) * angle);
+            let window =
+                crate::mechanism::Interval::new(prev.psi_b - r * psi, prev.psi_b + r * psi)
+                    .intersect(&problem.psi_b_interval(phi1_b, alpha_b));
+            if window.is_empty() {
+                continue;
+            }
+            let psi_b = if window.width() > 0.0 {
+                rng.random_range(window.lo..=window.hi)
+            } else {
+                window.lo
+            };
+            let dv = Decision {
+                phi1_b,
+                psi_b,
+                alpha_b,
+            };
+            if let Some(q) = problem.evaluate(&dv) {
+                let dist = scaled_distance(&dv, &prev, angle, psi);
+                if best.as_ref().is_none_or(|b| dist < b.0) {
+                    best = Some((dist, dv, q));
+                }
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    let (_, mut dv, mut q) = best?;
+    // Bisection along the segment from the best sample (feasible, λ = 0)
+    // towards `prev` (infeasible, λ = 1): the feasible set ends in between.
+    let start = dv;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..20 {
+        let mid = 0.5 * (lo + hi);
+        let cand = Decision {
+            phi1_b: start.phi1_b + mid * (prev.phi1_b - start.phi1_b),
+            psi_b: start.psi_b + mid * (prev.psi_b - start.psi_b),
+            alpha_b: start.alpha_b + mid * (prev.alpha_b - start.alpha_b),
+        };
+        match problem.evaluate(&cand) {
+            Some(cq) => {
+                lo = mid;
+                dv = cand;
+                q = cq;
+            }
+            None => hi = mid,
+        }
+    }
+    Some((dv, q))
+}
+
+fn pose_at(ws: &Workspace, p: Vector3<f64>) -> Pose {
+    Pose::from_parts(p.into(), ws.slice.rotation)
+}
+
+/// Attempts to move foot B along `waypoints` at the slice's orientation on
+/// `branch`, starting from the witness of the grid node nearest the start.
+pub fn attempt(
+    robot: &Robot,
+    ws: &Workspace,
+    branch: Branch,
+    waypoints: &[Vector3<f64>],
+    options: &TrajectoryOptions,
+) -> Trajectory {
+    let points = discretise(waypoints, options.step);
+    let angle = (options.angle_per_cm * options.step).to_radians();
+    let psi = options.psi_per_cm * options.step;
+    let mut rng = node_rng(options.seed, 0, 99);
+    let mut traj = Trajectory {
+        branch,
+        waypoints: waypoints.to_vec(),
+        steps: Vec::with_capacity(points.len()),
+        outcome: Outcome::Reached,
+    };
+    let Some(b) = ws.branch_index(branch) else {
+        traj.outcome = Outcome::NoStart {
+            reason: format!("{} is not a branch of this slice", branch.label()),
+        };
+        return traj;
+    };
+    let start_node = ws.slice.grid.nearest(&points[0]);
+    let Some(witness) = ws.branches[b].witness(start_node) else {
+        traj.outcome = Outcome::NoStart {
+            reason: format!(
+                "the grid node nearest the start ({:.1}, {:.1}, {:.1}) is not reachable on {}",
+                points[0].x,
+                points[0].y,
+                points[0].z,
+                branch.label()
+            ),
+        };
+        return traj;
+    };
+    let mut prev = witness;
+    let mut last_feasible = points[0];
+    for (k, &p) in points.iter().enumerate() {
+        let pose = pose_at(ws, p);
+        let problem = NodeProblem::new(robot, &pose, branch);
+        // The start re-solves the witness; a larger search box is allowed there
+        // (the witness belongs to the nearest node, up to half a cell away).
+        let scale = if k == 0 { 4.0 } else { 1.0 };
+        match nearest_feasible(
+            &problem,
+            &prev,
+            angle * scale,
+            psi * scale,
+            options.samples_per_shell,
+            &mut rng,
+        ) {
+            Some((dv, q)) => {
+                let jump = if k == 0 {
+                    0.0
+                } else {
+                    scaled_distance(&dv, &problem.normalise(prev), angle, psi)
+                };
+                traj.steps.push(Step {
+                    position: p,
+                    posture: Some(q),
+                    decision: dv,
+                    jump,
+                    assessment: Some(assess(robot, &q)),
+                    feasible: true,
+                });
+                prev = dv;
+                last_feasible = p;
+            }
+            None => {
+                let ik = InverseKinematics::new(robot, &pose).branch(branch);
+                let dv = problem.normalise(prev);
+                let (posture, assessment, reason) = match ik.solve(&dv) {
+                    Ok(q) => {
+                        let a = assess(robot, &q);
+                        let reason = blocked_reason(&a);
+                        (Some(q), Some(a), reason)
+                    }
+                    Err(e) => (None, None, e.to_string()),
+                };
+                traj.steps.push(Step {
+                    position: p,
+                    posture,
+                    decision: dv,
+                    jump: f64::INFINITY,
+                    assessment,
+                    feasible: false,
+                });
+                traj.outcome = if k == 0 {
+                    Outcome::NoStart { reason }
+                } else {
+                    Outcome::Blocked {
+                        step: k,
+                        reason,
+                        last_feasible,
+                    }
+                };
+                break;
+            }
+        }
+    }
+    traj
+}
+
+fn blocked_reason(a: &Assessment) -> String {
+    let mut parts = Vec::new();
+    if !a.interference.intersecting.is_empty() {
+        let names: Vec<String> = a
+            .interference
+            .intersecting
+            .iter()
+            .map(|p| p.name())
+            .collect();
+        parts.push(format!("legs interfere: {}", names.join(", ")));
+    }
+    if let Some(r) = a.limit_reason() {
+        parts.push(r);
+    }
+    if parts.is_empty() {
+        parts.push("no feasible posture within the continuity bounds".to_string());
+    }
+    format!(
+        "blocked: {} (nearest posture: the previous decision variables at this position)",
+        parts.join("; ")
+    )
+}
+
+/// Whether a blocked attempt stopped "at the barrier": its last feasible
+/// position lies within 2 grid nodes (Chebyshev, in node indices) of a
+/// boundary or barrier node of its branch.
+pub fn blocked_at_barrier(ws: &Workspace, traj: &Trajectory) -> bool {
+    let Outcome::Blocked { last_feasible, .. } = &traj.outcome else {
+        return false;
+    };
+    let Some(b) = ws.branch_index(traj.branch) else {
+        return false;
+    };
+    let grid = &ws.slice.grid;
+    let c = grid.coords(grid.nearest(last_feasible));
+    let bw = &ws.branches[b];
+    bw.boundary.iter().chain(bw.barrier.iter()).any(|i| {
+        let n = grid.coords(i);
+        (0..3).all(|k| n[k].abs_diff(c[k]) <= 2)
+    })
+}

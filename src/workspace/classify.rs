@@ -1,0 +1,65 @@
+//! Per-branch boundaries, internal barriers and connected components
+//! (`MODEL.md`, "Workspace by inverse kinematics").
+
+use std::collections::VecDeque;
+
+use crate::workspace::bitset::NodeSet;
+use crate::workspace::grid::Grid;
+
+/// Boundary nodes of one branch: reachable nodes with an in-grid face
+/// neighbour (4 in 2D, 6 in 3D) that the branch does not reach. Neighbours
+/// outside the grid are ignored, so the box edge is not a boundary.
+pub fn boundary(grid: &Grid, reachable: &NodeSet) -> NodeSet {
+    NodeSet::from_fn_par(grid.len(), |i| {
+        reachable.contains(i) && grid.face_neighbours(i).any(|n| !reachable.contains(n))
+    })
+}
+
+/// Internal barriers of one branch: its boundary nodes whose every face
+/// neighbour is reachable by some branch (`union`). The other boundary
+/// nodes lie on the external boundary.
+pub fn barrier(grid: &Grid, boundary: &NodeSet, union: &NodeSet) -> NodeSet {
+    NodeSet::from_fn_par(grid.len(), |i| {
+        boundary.contains(i) && grid.face_neighbours(i).all(|n| union.contains(n))
+    })
+}
+
+/// Connected components of a branch's reachable nodes (8-connectivity in
+/// 2D, 26 in 3D), numbered 1 = largest (ties: lowest first node first).
+/// Returns the label of every node (0 = unreachable) and the sizes, largest first.
+pub fn components(grid: &Grid, reachable: &NodeSet) -> (Vec<u32>, Vec<usize>) {
+    let mut labels = vec![0u32; grid.len()];
+    let mut sizes = Vec::new();
+    let mut queue = VecDeque::new();
+    for start in reachable.iter() {
+        if labels[start] != 0 {
+            continue;
+        }
+        let label = sizes.len() as u32 + 1;
+        labels[start] = label;
+        queue.push_back(start);
+        let mut size = 0;
+        while let Some(i) = queue.pop_front() {
+            size += 1;
+            for n in grid.all_neighbours(i) {
+                if labels[n] == 0 && reachable.contains(n) {
+                    labels[n] = label;
+                    queue.push_back(n);
+                }
+            }
+        }
+        sizes.push(size);
+    }
+    // Relabel by decreasing size (stable: equal sizes keep discovery order).
+    let mut order: Vec<usize> = (0..sizes.len()).collect();
+    order.sort_by_key(|&k| std::cmp::Reverse(sizes[k]));
+    let mut new_label = vec![0u32; sizes.len() + 1];
+    for (rank, &k) in order.iter().enumerate() {
+        new_label[k + 1] = rank as u32 + 1;
+    }
+    for l in labels.iter_mut() {
+        *l = new_label[*l as usize];
+    }
+    let sizes = order.iter().map(|&k| sizes[k]).collect();
+    (labels, sizes)
+}

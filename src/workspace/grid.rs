@@ -1,0 +1,157 @@
+//! The Cartesian grid of a slice: n nodes per free axis at
+//! `linspace(min, max, n)` inclusive; a fixed axis has one node.
+//!
+//! `ix, iy, iz` always index p_x, p_y, p_z of foot B in frame {A} (cm).
+
+use nalgebra::Vector3;
+
+/// One axis of the grid (cm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    /// First node (cm).
+    pub min: f64,
+    /// Last node (cm); equal to `min` on a fixed axis.
+    pub max: f64,
+    /// Number of nodes (1 on a fixed axis).
+    pub n: usize,
+}
+
+impl Axis {
+    /// A fixed coordinate: one node at `value` (cm).
+    pub fn fixed(value: f64) -> Self {
+        Axis {
+            min: value,
+            max: value,
+            n: 1,
+        }
+    }
+
+    /// Whether the axis is free (more than one node).
+    pub fn is_free(&self) -> bool {
+        self.n > 1
+    }
+
+    /// Coordinate of node `i` (cm).
+    pub fn value(&self, i: usize) -> f64 {
+        if self.n <= 1 {
+            self.min
+        } else {
+            self.min + (self.max - self.min) * i as f64 / (self.n - 1) as f64
+        }
+    }
+
+    /// Node spacing (cm), 0 on a fixed axis.
+    pub fn spacing(&self) -> f64 {
+        if self.n <= 1 {
+            0.0
+        } else {
+            (self.max - self.min) / (self.n - 1) as f64
+        }
+    }
+
+    /// Index of the node nearest to `x` (cm), clamped to the axis.
+    pub fn nearest(&self, x: f64) -> usize {
+        if self.n <= 1 {
+            return 0;
+        }
+        let f = (x - self.min) / self.spacing();
+        f.round().clamp(0.0, (self.n - 1) as f64) as usize
+    }
+}
+
+/// A regular grid over p_x, p_y, p_z; nodes are numbered x fastest, then y, then z.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// The three axes, for p_x, p_y, p_z.
+    pub axes: [Axis; 3],
+}
+
+impl Grid {
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.n).product()
+    }
+
+    /// True when the grid has no node (never, for a validated grid).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Node counts per axis.
+    pub fn dims(&self) -> [usize; 3] {
+        self.axes.map(|a| a.n)
+    }
+
+    /// Number of free axes (2 for a plane slice, 3 for a volume).
+    pub fn dimension(&self) -> usize {
+        self.axes.iter().filter(|a| a.is_free()).count()
+    }
+
+    /// Linear index of node (ix, iy, iz).
+    pub fn index(&self, [ix, iy, iz]: [usize; 3]) -> usize {
+        let [nx, ny, _] = self.dims();
+        ix + nx * (iy + ny * iz)
+    }
+
+    /// Node indices (ix, iy, iz) of linear index `i`.
+    pub fn coords(&self, i: usize) -> [usize; 3] {
+        let [nx, ny, _] = self.dims();
+        [i % nx, (i / nx) % ny, i / (nx * ny)]
+    }
+
+    /// Position of foot B at node `i`, in {A} (cm).
+    pub fn position(&self, i: usize) -> Vector3<f64> {
+        let c = self.coords(i);
+        Vector3::new(
+            self.axes[0].value(c[0]),
+            self.axes[1].value(c[1]),
+            self.axes[2].value(c[2]),
+        )
+    }
+
+    /// The node nearest to a position (cm).
+    pub fn nearest(&self, p: &Vector3<f64>) -> usize {
+        self.index([0, 1, 2].map(|k| self.axes[k].nearest(p[k])))
+    }
+
+    /// In-grid face neighbours of node `i` (4 in 2D, 6 in 3D).
+    pub fn face_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        let c = self.coords(i);
+        let dims = self.dims();
+        (0..3).flat_map(move |k| {
+            [-1i64, 1].into_iter().filter_map(move |step| {
+                let v = c[k] as i64 + step;
+                (v >= 0 && (v as usize) < dims[k]).then(|| {
+                    let mut n = c;
+                    n[k] = v as usize;
+                    self.index(n)
+                })
+            })
+        })
+    }
+
+    /// In-grid neighbours of node `i` sharing a face, edge or corner
+    /// (8 in 2D, 26 in 3D): the connectivity of components.
+    pub fn all_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        let c = self.coords(i).map(|v| v as i64);
+        let dims = self.dims().map(|v| v as i64);
+        let range = |k: usize| {
+            let lo = if dims[k] > 1 { -1 } else { 0 };
+            let hi = if dims[k] > 1 { 1 } else { 0 };
+            lo..=hi
+        };
+        let (rx, ry, rz) = (range(0), range(1), range(2));
+        rz.flat_map(move |dz| {
+            let rx = rx.clone();
+            ry.clone()
+                .flat_map(move |dy| rx.clone().map(move |dx| [dx, dy, dz]))
+        })
+        .filter(|d| *d != [0, 0, 0])
+        .filter_map(move |d| {
+            let n = [c[0] + d[0], c[1] + d[1], c[2] + d[2]];
+            (0..3)
+                .all(|k| n[k] >= 0 && n[k] < dims[k])
+                .then(|| self.index(n.map(|v| v as usize)))
+        })
+    }
+}

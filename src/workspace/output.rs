@@ -1,0 +1,197 @@
+//! Files written by `hyrecro workspace`: `summary.json` and `nodes.csv`
+//! (or `nodes.bin` for 3D slices), each written to a temporary file in the
+//! output directory and renamed into place, so no half-written file remains.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde_json::{Value, json};
+
+use crate::error::{Error, Result};
+use crate::kinematics::InverseKinematics;
+use crate::robot::Robot;
+use crate::workspace::Workspace;
+
+/// Writes `path` atomically: `write` fills a temporary file beside it, which
+/// is then renamed to `path`. On any error the temporary file is removed.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".hyrecro-")
+        .suffix(".tmp")
+        .tempfile_in(&dir)
+        .map_err(|e| Error::io(&dir, e))?;
+    {
+        let mut out = std::io::BufWriter::new(tmp.as_file_mut());
+        write(&mut out).map_err(|e| Error::io(path, e))?;
+        out.flush().map_err(|e| Error::io(path, e))?;
+    }
+    tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
+    Ok(())
+}
+
+/// Creates the output directory (and parents) or explains why it cannot.
+pub fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let probe = tempfile::tempfile_in(dir).map_err(|e| Error::io(dir, e))?;
+    drop(probe);
+    Ok(())
+}
+
+/// The summary of a workspace as JSON (see the README for the fields).
+pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
+    let r = ws.slice.rotation.matrix();
+    let axes: Vec<Value> = ["x", "y", "z"]
+        .iter()
+        .zip(ws.slice.grid.axes.iter())
+        .map(|(name, a)| {
+            if a.is_free() {
+                json!({"axis": name, "min": a.min, "max": a.max, "n": a.n})
+            } else {
+                json!({"axis": name, "value": a.min})
+            }
+        })
+        .collect();
+    let branches: Vec<Value> = ws
+        .branches
+        .iter()
+        .map(|b| {
+            let boundary = b.boundary.count();
+            let barrier = b.barrier.count();
+            json!({
+                "sigma1": b.branch.sigma1,
+                "sigma2": b.branch.sigma2,
+                "reachable": b.reachable.count(),
+                "boundary": boundary,
+                "barrier": barrier,
+                "external_boundary": boundary - barrier,
+                "components": b.component_sizes.len(),
+                "component_sizes": b.component_sizes,
+            })
+        })
+        .collect();
+    json!({
+        "scene": scene_name,
+        "robot": robot.name,
+        "slice": {
+            "rotation": (0..3).map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]).collect::<Vec<_>>(),
+            "case": if ws.parallel { 2 } else { 1 },
+            "grid": axes,
+        },
+        "method": ws.method.name(),
+        "samples": ws.samples,
+        "seed": ws.seed,
+        "grid": ws.slice.grid.dims(),
+        "nodes": ws.slice.grid.len(),
+        "time_s": ws.elapsed.as_secs_f64(),
+        "union_reachable": ws.union.count(),
+        "branches": branches,
+    })
+}
+
+/// Writes `nodes.csv`: one row per (node, branch), branches in order, nodes
+/// in grid order; degrees and cm; witness columns empty when unreachable.
+pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b"
+    )?;
+    let grid = &ws.slice.grid;
+    for b in &ws.branches {
+        for i in 0..grid.len() {
+            let [ix, iy, iz] = grid.coords(i);
+            let p = grid.position(i);
+            write!(
+                out,
+                "{ix},{iy},{iz},{},{},{},{},{},{},{},{},",
+                p.x,
+                p.y,
+                p.z,
+                b.branch.sigma1,
+                b.branch.sigma2,
+                u8::from(b.reachable.contains(i)),
+                u8::from(b.boundary.contains(i)),
+                u8::from(b.barrier.contains(i)),
+            )?;
+            match b.witness(i) {
+                Some(dv) => {
+                    let alpha_b = InverseKinematics::new(robot, &ws.pose(i))
+                        .branch(b.branch)
+                        .fixed_alpha_b()
+                        .unwrap_or(dv.alpha_b);
+                    writeln!(
+                        out,
+                        "{},{},{},{}",
+                        b.components[i],
+                        dv.phi1_b.to_degrees(),
+                        dv.psi_b,
+                        alpha_b.to_degrees()
+                    )?;
+                }
+                None => writeln!(out, ",,,")?,
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes `nodes.bin`, the compact form for 3D slices: the magic `HYRECRO1`,
+/// then u32 little-endian nx, ny, nz, branch count, then per branch σ1, σ2
+/// (i8) and per node one flags byte (bit 0 reachable, 1 boundary, 2 barrier)
+/// followed, for reachable nodes, by the witness φ1B [deg], ψB [cm], αB [deg]
+/// as f32.
+pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<()> {
+    out.write_all(b"HYRECRO1")?;
+    for n in ws.slice.grid.dims() {
+        out.write_all(&(n as u32).to_le_bytes())?;
+    }
+    out.write_all(&(ws.branches.len() as u32).to_le_bytes())?;
+    for b in &ws.branches {
+        out.write_all(&[b.branch.sigma1 as u8, b.branch.sigma2 as u8])?;
+        for i in 0..ws.slice.grid.len() {
+            let flags = u8::from(b.reachable.contains(i))
+                | u8::from(b.boundary.contains(i)) << 1
+                | u8::from(b.barrier.contains(i)) << 2;
+            out.write_all(&[flags])?;
+            if let Some(dv) = b.witness(i) {
+                for v in [dv.phi1_b.to_degrees(), dv.psi_b, dv.alpha_b.to_degrees()] {
+                    out.write_all(&(v as f32).to_le_bytes())?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes every output of a workspace into `dir`; returns the files written.
+pub fn write_all(
+    dir: &Path,
+    ws: &Workspace,
+    robot: &Robot,
+    scene_name: &str,
+    csv: bool,
+) -> Result<Vec<PathBuf>> {
+    create_dir(dir)?;
+    let mut written = Vec::new();
+    let summary = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&summary_json(ws, robot, scene_name))
+        .expect("JSON of plain values");
+    write_atomically(&summary, |out| writeln!(out, "{text}"))?;
+    written.push(summary);
+    if csv {
+        let path = dir.join("nodes.csv");
+        write_atomically(&path, |out| write_nodes_csv(out, ws, robot))?;
+        written.push(path);
+    } else {
+        let path = dir.join("nodes.bin");
+        write_atomically(&path, |out| write_nodes_bin(out, ws))?;
+        written.push(path);
+    }
+    Ok(written)
+}

@@ -1,0 +1,223 @@
+//! `hyrecro fk` / `hyrecro ik` as JSON lines, and the CLI's error handling.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+use serde_json::Value;
+
+fn run(args: &[&str], input: &str) -> (Vec<Value>, String, bool) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hyrecro"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let lines = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    (
+        lines,
+        String::from_utf8(out.stderr).unwrap(),
+        out.status.success(),
+    )
+}
+
+#[test]
+fn fk_then_ik_round_trips_and_malformed_lines_get_errors() {
+    let input = concat!(
+        r#"{"phi1_a":10,"phi2_a":-5,"psi_a":60,"theta_a":0,"phi1_b":3,"phi2_b":2,"psi_b":58,"theta_b":0}"#,
+        "\n",
+        "not json\n",
+        r#"{"phi1_a":10}"#,
+        "\n",
+        r#"{"phi1_a":20,"phi2_a":-5,"psi_a":60,"theta_a":30,"phi1_b":3,"phi2_b":2,"psi_b":58,"theta_b":-40}"#,
+        "\n",
+    );
+    let (out, _, ok) = run(&["fk"], input);
+    assert!(ok);
+    assert_eq!(out.len(), 4);
+    for k in [1, 2] {
+        assert!(
+            out[k]["error"].as_str().unwrap().contains("malformed"),
+            "{}",
+            out[k]
+        );
+    }
+    let first = &out[0];
+    for key in [
+        "rotation",
+        "position",
+        "joints",
+        "limits_ok",
+        "interference",
+        "pairs",
+        "min_separation",
+        "sigma1",
+        "sigma2",
+    ] {
+        assert!(first.get(key).is_some(), "missing {key} in {first}");
+    }
+    assert_eq!(first["sigma1"], 0, "R has r33 = 1: case 2");
+    assert_eq!(first["limits_ok"], true);
+    let joints = &first["joints"];
+    for key in [
+        "u1_a", "v1_a", "u2_a", "v2_a", "u1_b", "v1_b", "u2_b", "v2_b", "theta_a", "theta_b",
+    ] {
+        let v = joints[key].as_f64().unwrap();
+        if key.starts_with('u') || key.starts_with('v') {
+            assert!((19.0..=26.5).contains(&v), "{key} = {v}");
+        }
+    }
+    // Feed the poses back to ik on the reported branch with the same decision variables.
+    let mut ik_input = String::new();
+    for (k, phi1_b, psi_b, alpha_b) in [(0usize, 3.0, 58.0, 5.0), (3, 3.0, 58.0, 5.0)] {
+        let o = &out[k];
+        ik_input += &serde_json::json!({
+            "rotation": o["rotation"], "position": o["position"],
+            "sigma1": o["sigma1"], "sigma2": o["sigma2"],
+            "phi1_b": phi1_b, "psi_b": psi_b, "alpha_b": alpha_b,
+        })
+        .to_string();
+        ik_input.push('\n');
+    }
+    ik_input += r#"{"rotation":[[1,0.2,0],[0,1,0],[0,0,1]],"position":[0,0,0],"sigma2":1,"phi1_b":0,"psi_b":60,"alpha_b":0}"#;
+    ik_input += "\n";
+    ik_input += r#"{"rotation":[[1,0,0],[0,1,0],[0,0,1]],"position":[0,0,40],"sigma2":1,"phi1_b":0,"psi_b":60,"alpha_b":0}"#;
+    ik_input += "\n";
+    ik_input += r#"{"rotation":[[1,0,0],[0,1,0],[0,0,1]],"position":[0,0,0],"sigma2":1,"phi1_b":0,"psi_b":60}"#;
+    ik_input += "\n";
+    let (back, _, ok) = run(&["ik"], &ik_input);
+    assert!(ok);
+    let expected = [
+        (10.0, -5.0, 60.0, 0.0, 3.0, 2.0, 58.0, 0.0),
+        (20.0, -5.0, 60.0, 30.0, 3.0, 2.0, 58.0, -40.0),
+    ];
+    for (k, e) in expected.iter().enumerate() {
+        let b = &back[k];
+        let got = [
+            b["phi1_a"].as_f64().unwrap(),
+            b["phi2_a"].as_f64().unwrap(),
+            b["psi_a"].as_f64().unwrap(),
+            b["theta_a"].as_f64().unwrap(),
+            b["phi1_b"].as_f64().unwrap(),
+            b["phi2_b"].as_f64().unwrap(),
+            b["psi_b"].as_f64().unwrap(),
+            b["theta_b"].as_f64().unwrap(),
+        ];
+        let want = [e.0, e.1, e.2, e.3, e.4, e.5, e.6, e.7];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-9, "line {k}: {got:?} vs {want:?}");
+        }
+        assert!(b.get("limits_ok").is_some() && b.get("interference").is_some());
+    }
+    assert!(
+        back[2]["error"].as_str().unwrap().contains("orthonormal"),
+        "{}",
+        back[2]
+    );
+    assert!(
+        back[3]["error"].as_str().unwrap().contains("sin theta_a"),
+        "{}",
+        back[3]
+    );
+    assert!(
+        back[4]["error"].as_str().unwrap().contains("alpha_b"),
+        "{}",
+        back[4]
+    );
+}
+
+#[test]
+fn ik_reports_the_leg_out_of_limits() {
+    let input = r#"{"rotation":[[1,0,0],[0,1,0],[0,0,1]],"position":[150,0,0],"sigma2":1,"phi1_b":0,"psi_b":60,"alpha_b":0}"#;
+    let (out, _, ok) = run(&["ik"], &format!("{input}\n"));
+    assert!(ok);
+    assert_eq!(out[0]["limits_ok"], false);
+    assert!(
+        out[0]["reason"].as_str().unwrap().contains("leg A"),
+        "{}",
+        out[0]
+    );
+}
+
+#[test]
+fn bad_robot_file_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("robot.toml");
+    std::fs::write(
+        &path,
+        hyrecro::robot::DEFAULT_ROBOT_TOML.replace("h = 16.0", "h = -1.0"),
+    )
+    .unwrap();
+    let (_, err, ok) = run(&["fk", "--robot", path.to_str().unwrap()], "");
+    assert!(!ok);
+    assert!(
+        err.contains("geometry.h") && err.contains("must be > 0"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn unwritable_output_is_a_clear_error_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, "x").unwrap();
+    let out = blocker.join("sub");
+    let (_, err, ok) = run(
+        &[
+            "workspace",
+            "--example",
+            "1",
+            "--grid",
+            "5x4",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(!ok);
+    assert!(err.contains("error") && err.contains("file"), "{err}");
+    let rrd = blocker.join("x.rrd");
+    let (_, err, ok) = run(
+        &["--grid", "5x4", "--quiet", "--save", rrd.to_str().unwrap()],
+        "",
+    );
+    assert!(!ok, "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn too_large_grid_is_refused_before_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, err, ok) = run(
+        &[
+            "workspace",
+            "--example",
+            "1",
+            "--grid",
+            "100000x100000",
+            "--quiet",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(!ok);
+    assert!(err.contains("--max-memory") && err.contains("MiB"), "{err}");
+    assert!(
+        std::fs::read_dir(dir.path()).unwrap().next().is_none(),
+        "no file written"
+    );
+}

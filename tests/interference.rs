@@ -1,0 +1,197 @@
+//! Interference of the leg boxes: hand-built cases and an independent SAT.
+
+use hyrecro::Robot;
+use hyrecro::collision::{OrientedBox, Pair, Part, RobotBoxes};
+use hyrecro::kinematics::Posture;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use proptest::prelude::*;
+
+/// Independent separating-axis test of two boxes (15 axes), touching = intersecting.
+fn sat_intersects(a: &OrientedBox, b: &OrientedBox) -> bool {
+    let axes_a: Vec<Vector3<f64>> = (0..3)
+        .map(|k| a.pose.rotation * Vector3::ith(k, 1.0))
+        .collect();
+    let axes_b: Vec<Vector3<f64>> = (0..3)
+        .map(|k| b.pose.rotation * Vector3::ith(k, 1.0))
+        .collect();
+    let mut axes = axes_a.clone();
+    axes.extend(axes_b.iter().cloned());
+    for u in &axes_a {
+        for v in &axes_b {
+            let c = u.cross(v);
+            if c.norm() > 1e-9 {
+                axes.push(c.normalize());
+            }
+        }
+    }
+    let d = b.pose.translation.vector - a.pose.translation.vector;
+    for n in axes {
+        let ra: f64 = (0..3)
+            .map(|k| a.half_extents[k] * axes_a[k].dot(&n).abs())
+            .sum();
+        let rb: f64 = (0..3)
+            .map(|k| b.half_extents[k] * axes_b[k].dot(&n).abs())
+            .sum();
+        if d.dot(&n).abs() > ra + rb {
+            return false;
+        }
+    }
+    true
+}
+
+fn oriented_box(c: (f64, f64, f64), rot: (f64, f64, f64), h: (f64, f64, f64)) -> OrientedBox {
+    OrientedBox {
+        pose: Isometry3::from_parts(
+            Translation3::new(c.0, c.1, c.2),
+            UnitQuaternion::from_euler_angles(rot.0, rot.1, rot.2),
+        ),
+        half_extents: Vector3::new(h.0, h.1, h.2),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 10_000, ..ProptestConfig::default() })]
+
+    /// parry's test agrees with an independent SAT, except in a 1e-6 band
+    /// around touching where rounding decides; distance is 0 iff intersecting.
+    #[test]
+    fn parry_agrees_with_independent_sat(
+        c in (-6.0..6.0f64, -6.0..6.0f64, -6.0..6.0f64),
+        r1 in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
+        r2 in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
+        h1 in (0.2..4.0f64, 0.2..4.0f64, 0.2..4.0f64),
+        h2 in (0.2..4.0f64, 0.2..4.0f64, 0.2..4.0f64),
+    ) {
+        let a = oriented_box((0.0, 0.0, 0.0), r1, h1);
+        let b = oriented_box(c, r2, h2);
+        let ours = a.intersects(&b);
+        let independent = sat_intersects(&a, &b);
+        if ours != independent {
+            // Only boxes at the edge of touching may disagree.
+            let grown = OrientedBox { half_extents: b.half_extents.add_scalar(1e-6), ..b };
+            let shrunk = OrientedBox { half_extents: b.half_extents.add_scalar(-1e-6), ..b };
+            prop_assert!(sat_intersects(&a, &grown) != sat_intersects(&a, &shrunk));
+        }
+        let dist = a.distance(&b);
+        if ours { prop_assert!(dist <= 1e-9) } else { prop_assert!(dist > 0.0) }
+    }
+}
+
+/// A posture with given leg-A and leg-B coordinates and hips at zero.
+fn posture(
+    phi1_a: f64,
+    phi2_a: f64,
+    psi_a: f64,
+    phi1_b: f64,
+    phi2_b: f64,
+    psi_b: f64,
+    theta_b: f64,
+) -> Posture {
+    Posture {
+        phi1_a: phi1_a.to_radians(),
+        phi2_a: phi2_a.to_radians(),
+        psi_a,
+        theta_a: 0.0,
+        phi1_b: phi1_b.to_radians(),
+        phi2_b: phi2_b.to_radians(),
+        psi_b,
+        theta_b: theta_b.to_radians(),
+    }
+}
+
+#[test]
+fn legs_far_apart_do_not_interfere() {
+    let robot = Robot::default();
+    // Leg A leans right, leg B hangs down from the hip further right: an arch.
+    let q = posture(-40.0, 40.0, 60.0, 40.0, -40.0, 60.0, 180.0);
+    let report = RobotBoxes::new(&robot, &q).report();
+    assert!(!report.interferes(), "{report:?}");
+    assert!(report.min_separation > 1.0, "{report:?}");
+}
+
+#[test]
+fn feet_overlapping_interfere() {
+    let robot = Robot::default();
+    // Foot B lands on foot A: legs fold back onto each other.
+    // Leg A up, hip turned back down (θB = θA − π), leg B straight down to the origin.
+    let q = Posture {
+        phi1_a: 0.0,
+        phi2_a: 0.0,
+        psi_a: 60.0,
+        theta_a: 0.0,
+        phi1_b: 0.0,
+        phi2_b: 0.0,
+        psi_b: 60.0,
+        theta_b: 0.0,
+    };
+    // With θA = θB = 0 the hip runs along +x: foot B at (t, 0, 0), overlapping foot A? No:
+    // shift: t = 15.6 > foot width, so check the fully folded case instead.
+    let far = RobotBoxes::new(&robot, &q).report();
+    assert!(!far.intersecting.contains(&Pair(Part::FootA, Part::FootB)));
+    // Folded: leg B comes back over leg A (θB = π flips the hip), foot B at the origin region.
+    let mut folded = q;
+    folded.theta_a = std::f64::consts::PI;
+    folded.theta_b = std::f64::consts::PI;
+    let boxes = RobotBoxes::new(&robot, &folded);
+    let pos = hyrecro::kinematics::forward(&robot, &folded)
+        .translation
+        .vector;
+    assert!((pos - Vector3::new(-15.6, 0.0, 0.0)).norm() < 1e-9, "{pos}");
+    // Leg B parallel to leg A at −t: bodies are 15.6 − 4 apart, no interference.
+    assert!(!boxes.legs_interfere());
+    // Now make the hip short enough to overlap (a robot with t = 2).
+    let mut short = robot.clone();
+    short.geometry.t = 2.0;
+    let report = RobotBoxes::new(&short, &folded).report();
+    assert!(
+        report
+            .intersecting
+            .contains(&Pair(Part::FootA, Part::FootB)),
+        "{report:?}"
+    );
+    assert!(
+        report
+            .intersecting
+            .contains(&Pair(Part::BodyA, Part::BodyB)),
+        "{report:?}"
+    );
+    assert_eq!(report.min_separation, 0.0);
+}
+
+#[test]
+fn crossing_legs_interfere_body_to_body() {
+    let robot = Robot::default();
+    // Leg A leans left 30°, leg B comes back across it: a scissor.
+    let q = posture(30.0, -60.0, 60.0, -30.0, 60.0, 60.0, 180.0);
+    let boxes = RobotBoxes::new(&robot, &q);
+    let report = boxes.report();
+    // independent check with the test's SAT on every pair
+    for (i, pair) in Pair::ALL.iter().enumerate() {
+        let ours = boxes.part(pair.0).intersects(boxes.part(pair.1));
+        assert_eq!(
+            ours,
+            sat_intersects(boxes.part(pair.0), boxes.part(pair.1)),
+            "{}",
+            pair.name()
+        );
+        assert_eq!(ours, report.intersecting.contains(pair));
+        if !ours {
+            assert!(report.separations[i] > 0.0);
+        }
+    }
+    assert!(report.interferes(), "{report:?}");
+}
+
+#[test]
+fn boxes_have_the_documented_geometry() {
+    let robot = Robot::default();
+    let q = posture(30.0, 0.0, 60.0, 0.0, 0.0, 60.0, 0.0);
+    let boxes = RobotBoxes::new(&robot, &q);
+    // foot A: centre (0, -1, 0), half-extents (2, 1, 2)
+    assert!((boxes.foot_a.pose.translation.vector - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-12);
+    assert_eq!(boxes.foot_a.half_extents, Vector3::new(2.0, 1.0, 2.0));
+    // body A: centre (ψA/2) d(φ1A)
+    let d = Vector3::new(-(30f64.to_radians()).sin(), 30f64.to_radians().cos(), 0.0);
+    assert!((boxes.body_a.pose.translation.vector - 30.0 * d).norm() < 1e-12);
+    assert_eq!(boxes.body_a.half_extents, Vector3::new(2.0, 30.0, 2.0));
+}

@@ -1,0 +1,245 @@
+//! Property tests of the kinematic core: IK∘FK, FK∘IK, branches, I(φ), legs.
+
+use std::f64::consts::PI;
+
+use hyrecro::Robot;
+use hyrecro::kinematics::{
+    Branch, Decision, InverseKinematics, LinkFrames, Pose, Posture, forward, wrap_angle,
+};
+use hyrecro::leg::LegCoords;
+use hyrecro::mechanism::{leg_length_range, psi_interval, within_limits};
+use nalgebra::{Rotation3, Vector3};
+use proptest::prelude::*;
+
+const CASES: u32 = 10_000;
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: CASES,
+        ..ProptestConfig::default()
+    }
+}
+
+fn angle_close(a: f64, b: f64, tol: f64) -> bool {
+    wrap_angle(a - b).abs() <= tol
+}
+
+fn postures_close(p: &Posture, q: &Posture, tol: f64) -> bool {
+    angle_close(p.phi1_a, q.phi1_a, tol)
+        && angle_close(p.phi2_a, q.phi2_a, tol)
+        && (p.psi_a - q.psi_a).abs() <= tol
+        && angle_close(p.theta_a, q.theta_a, tol)
+        && angle_close(p.phi1_b, q.phi1_b, tol)
+        && angle_close(p.phi2_b, q.phi2_b, tol)
+        && (p.psi_b - q.psi_b).abs() <= tol
+        && angle_close(p.theta_b, q.theta_b, tol)
+}
+
+fn poses_close(a: &Pose, b: &Pose, tol: f64) -> bool {
+    (a.rotation.matrix() - b.rotation.matrix()).abs().max() <= tol
+        && (a.translation.vector - b.translation.vector).abs().max() <= tol
+}
+
+/// A posture on branch (σ1, σ2) of case 1: θA with sign cos θA = σ2,
+/// Δ = θA − θB with sign sin Δ = σ1, kept away from the case-2 planes.
+fn case1_posture(branch: Branch, legs: [f64; 6], theta: f64, delta: f64) -> Posture {
+    let theta_a = if (theta.cos() >= 0.0) == (branch.sigma2 > 0) {
+        theta
+    } else {
+        PI - theta
+    };
+    let delta = if (delta.sin() >= 0.0) == (branch.sigma1 > 0) {
+        delta
+    } else {
+        -delta
+    };
+    Posture {
+        phi1_a: legs[0],
+        phi2_a: legs[1],
+        psi_a: legs[2],
+        theta_a: wrap_angle(theta_a),
+        phi1_b: legs[3],
+        phi2_b: legs[4],
+        psi_b: legs[5],
+        theta_b: wrap_angle(theta_a - delta),
+    }
+}
+
+fn legs() -> impl Strategy<Value = [f64; 6]> {
+    (
+        -PI..PI,
+        -PI..PI,
+        20.0..90.0f64,
+        -PI..PI,
+        -PI..PI,
+        20.0..90.0f64,
+    )
+        .prop_map(|(a, b, c, d, e, f)| [a, b, c, d, e, f])
+}
+
+fn branch1() -> impl Strategy<Value = Branch> {
+    (0..4usize).prop_map(|k| Branch::CASE1[k])
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// IK∘FK is the identity on all four branches of case 1, and the branch
+    /// reported for the posture is the one it lies on.
+    #[test]
+    fn ik_of_fk_is_identity_case1(branch in branch1(), l in legs(), theta in -PI..PI, delta in 0.01..(PI - 0.01)) {
+        let robot = Robot::default();
+        let q = case1_posture(branch, l, theta, delta);
+        prop_assume!(q.theta_a.cos().abs() > 1e-6);
+        let pose = forward(&robot, &q);
+        let ik = InverseKinematics::new(&robot, &pose);
+        prop_assert!(!ik.is_parallel());
+        let reported = Branch::of_posture(&q, false);
+        prop_assert_eq!(reported, branch);
+        let back = ik.branch(reported).solve(&Decision { phi1_b: q.phi1_b, psi_b: q.psi_b, alpha_b: 0.0 }).unwrap();
+        prop_assert!(postures_close(&q, &back, 1e-9), "{:?}\n{:?}", q, back);
+    }
+
+    /// IK∘FK is the identity in case 2 (parallel planes, Δ = 0 or π).
+    #[test]
+    fn ik_of_fk_is_identity_case2(l in legs(), theta in -PI..PI, flip in any::<bool>(), s2 in any::<bool>()) {
+        let robot = Robot::default();
+        let sigma2: i8 = if s2 { 1 } else { -1 };
+        let theta_a = if (theta.cos() >= 0.0) == (sigma2 > 0) { theta } else { wrap_angle(PI - theta) };
+        prop_assume!(theta_a.cos().abs() > 1e-6);
+        let q = Posture {
+            phi1_a: l[0], phi2_a: l[1], psi_a: l[2], theta_a,
+            phi1_b: l[3], phi2_b: l[4], psi_b: l[5],
+            theta_b: wrap_angle(theta_a - if flip { PI } else { 0.0 }),
+        };
+        let pose = forward(&robot, &q);
+        let ik = InverseKinematics::new(&robot, &pose);
+        prop_assert!(ik.is_parallel());
+        let branch = Branch::of_posture(&q, true);
+        prop_assert_eq!(branch, Branch::new(0, sigma2));
+        let dv = q.decision();
+        let back = ik.branch(branch).solve(&dv).unwrap();
+        prop_assert!(postures_close(&q, &back, 1e-9), "{:?}\n{:?}", q, back);
+    }
+
+    /// FK∘IK reproduces the pose to 1e-9 on every branch, whatever the
+    /// decision variables, whenever the IK has a solution.
+    #[test]
+    fn fk_of_ik_reproduces_pose(
+        axis in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), angle in -PI..PI,
+        p in (-60.0..60.0f64, -60.0..60.0f64, -20.0..20.0f64),
+        k in 0..4usize, phi1_b in -PI..PI, psi_b in 30.0..80.0f64, alpha_b in -PI..PI,
+        parallel in any::<bool>(),
+    ) {
+        let robot = Robot::default();
+        let v = Vector3::new(axis.0, axis.1, axis.2);
+        prop_assume!(v.norm() > 1e-3);
+        let rotation = if parallel {
+            Rotation3::from_axis_angle(&Vector3::z_axis(), angle)
+                * if k % 2 == 0 { Rotation3::identity() } else { Rotation3::from_axis_angle(&Vector3::x_axis(), PI) }
+        } else {
+            Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(v), angle)
+        };
+        let pose = Pose::from_parts(Vector3::new(p.0, p.1, if parallel { p.2.clamp(-10.0, 10.0) } else { p.2 }).into(), rotation);
+        let ik = InverseKinematics::new(&robot, &pose);
+        let branch = ik.branches()[k % ik.branches().len()];
+        if let Ok(q) = ik.branch(branch).solve(&Decision { phi1_b, psi_b, alpha_b }) {
+            let again = forward(&robot, &q);
+            prop_assert!(poses_close(&again, &pose, 1e-9), "{:?}\n{:?}", again, pose);
+            // The chain of link frames agrees with the closed form.
+            let frames = LinkFrames::new(&robot, &q);
+            prop_assert!(poses_close(&frames.foot_b, &pose, 1e-9));
+            let s = pose.rotation.matrix()[(2, 0)].hypot(pose.rotation.matrix()[(2, 1)]);
+            if s > 1e-6 || ik.is_parallel() {
+                prop_assert_eq!(Branch::of_posture(&q, ik.is_parallel()), branch);
+            }
+        }
+    }
+
+    /// I(φ) matches a dense scan of ψ with the actuator formulas, both ends,
+    /// on random valid robots.
+    #[test]
+    fn interval_matches_brute_force(
+        b in 1.0..8.0f64, p in 1.0..8.0f64, extra in 0.0..10.0f64, stroke in 0.5..12.0f64,
+        phi_max in 10.0..180.0f64, frac in -1.0..1.0f64,
+    ) {
+        let mut robot = Robot::default();
+        robot.geometry.b = b;
+        robot.geometry.p = p;
+        robot.actuators.p0 = (b + p) / 2.0 + extra;
+        robot.actuators.stroke = stroke;
+        robot.limits.phi_max_deg = phi_max;
+        robot.validate().unwrap();
+        let phi = frac * phi_max.to_radians() * 1.05;
+        let interval = psi_interval(&robot, phi);
+        let step = 1e-3;
+        let ok: Vec<f64> = (0..((robot.l_max() + 10.0) / step) as usize)
+            .map(|k| k as f64 * step)
+            .filter(|&psi| within_limits(&robot, phi, psi))
+            .collect();
+        if ok.is_empty() {
+            prop_assert!(interval.is_empty() || interval.width() < 2.0 * step, "{:?}", interval);
+        } else {
+            prop_assert!(!interval.is_empty());
+            prop_assert!((ok[0] - interval.lo).abs() <= step, "lo {} vs {}", ok[0], interval.lo);
+            prop_assert!((ok[ok.len() - 1] - interval.hi).abs() <= step, "hi {} vs {}", ok[ok.len()-1], interval.hi);
+            // contiguous: the scan finds no gap inside the interval
+            prop_assert_eq!(ok.len() as f64, ((ok[ok.len()-1] - ok[0]) / step).round() + 1.0);
+        }
+    }
+
+    /// Feasibility by the Minkowski-sum rule agrees with sampling ψ1.
+    #[test]
+    fn leg_feasibility_matches_sampling(phi1 in -1.8..1.8f64, phi2 in -1.8..1.8f64, psi in 50.0..72.0f64) {
+        let robot = Robot::default();
+        let leg = LegCoords { phi1, phi2, psi };
+        let by_rule = leg.is_feasible(&robot);
+        let step = 2e-3;
+        let by_sampling = (0..(psi / step) as usize).map(|k| k as f64 * step).any(|psi1| {
+            within_limits(&robot, phi1, psi1) && within_limits(&robot, phi2, psi - robot.geometry.h - psi1)
+        });
+        // Only legs within one sampling step of the feasibility edge may disagree.
+        if by_rule != by_sampling {
+            let near_edge = [psi - 2.0 * step, psi + 2.0 * step]
+                .iter()
+                .any(|&x| LegCoords { psi: x, ..leg }.is_feasible(&robot) != by_rule);
+            prop_assert!(near_edge, "rule {} sampling {} for {:?}", by_rule, by_sampling, leg);
+        }
+        if by_rule {
+            let j = leg.joints(&robot).unwrap();
+            for l in [j.u1, j.v1, j.u2, j.v2] {
+                prop_assert!(l >= robot.l_min() - 1e-9 && l <= robot.l_max() + 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn paper_leg_length_range_is_54_to_69() {
+    let r = leg_length_range(&Robot::default());
+    assert!((r.lo - 54.0).abs() < 1e-9, "{:?}", r);
+    assert!((r.hi - 69.0).abs() < 1e-9, "{:?}", r);
+}
+
+#[test]
+fn interval_empty_beyond_phi_max() {
+    let robot = Robot::default();
+    assert!(psi_interval(&robot, 91f64.to_radians()).is_empty());
+    assert!(!psi_interval(&robot, 89f64.to_radians()).is_empty());
+}
+
+#[test]
+fn hip_out_of_reach_is_reported() {
+    let robot = Robot::default();
+    let pose = Pose::from_parts(Vector3::new(0.0, 0.0, 40.0).into(), Rotation3::identity());
+    let ik = InverseKinematics::new(&robot, &pose);
+    let err = ik
+        .branch(Branch::new(0, 1))
+        .solve(&Decision {
+            phi1_b: 0.0,
+            psi_b: 60.0,
+            alpha_b: 0.0,
+        })
+        .unwrap_err();
+    assert!(err.to_string().contains("sin theta_a"), "{err}");
+}

@@ -1,0 +1,119 @@
+//! The main job's .rrd, read back with the SDK's own decoder.
+
+use std::process::Command;
+
+use hyrecro::Robot;
+use hyrecro::kinematics::Branch;
+use hyrecro::logging::branch_path;
+use hyrecro::recording::read_recording;
+use hyrecro::trajectory::{self, TrajectoryOptions};
+use hyrecro::workspace::scene::Scene;
+use hyrecro::workspace::{self, Options};
+
+#[test]
+fn main_job_recording_holds_the_engines_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("example1.rrd");
+    let out = Command::new(env!("CARGO_BIN_EXE_hyrecro"))
+        .args(["--grid", "120x100", "--inspect-barriers", "5", "--save"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("wrote") && stdout.contains("rerun "),
+        "{stdout}"
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(leftovers.len(), 1, "only the .rrd remains: {leftovers:?}");
+
+    // The same computation in-process.
+    let robot = Robot::default();
+    let mut scene = Scene::example(1).unwrap();
+    scene.slice.grid.axes[0].n = 120;
+    scene.slice.grid.axes[1].n = 100;
+    let ws = workspace::compute(&robot, &scene.slice, &Options::default()).unwrap();
+    let spec = scene.trajectory.as_ref().unwrap();
+    let traj = trajectory::attempt(
+        &robot,
+        &ws,
+        Branch::new(0, spec.sigma2),
+        &spec.waypoints,
+        &TrajectoryOptions {
+            step: spec.step,
+            ..TrajectoryOptions::default()
+        },
+    );
+    assert!(traj.is_blocked());
+
+    let rec = read_recording(&path).unwrap();
+    assert!(rec.blueprint_messages > 0, "a default layout is shipped");
+    let world = &rec.entities["world"];
+    assert!(
+        world.instances.contains_key("ViewCoordinates:xyz"),
+        "{:?}",
+        world.instances
+    );
+    for bw in &ws.branches {
+        let base = format!("world/workspace/{}", branch_path(bw.branch));
+        let count = |leaf: &str| {
+            let e = &rec.entities[&format!("{base}/{leaf}")];
+            assert!(
+                e.static_rows > 0 && e.temporal_rows == 0,
+                "{base}/{leaf} is static"
+            );
+            e.instances["Points3D:positions"]
+        };
+        assert_eq!(count("reachable"), bw.reachable.count());
+        assert_eq!(count("barrier"), bw.barrier.count());
+        assert_eq!(count("boundary"), bw.boundary.count() - bw.barrier.count());
+        assert_eq!(
+            rec.entities[&format!("{base}/reachable")].instances["Points3D:class_ids"],
+            bw.reachable.count()
+        );
+    }
+    for part in [
+        "foot_a",
+        "body_a",
+        "foot_b",
+        "body_b",
+        "hip",
+        "actuators",
+        "hip_axes",
+    ] {
+        let e = &rec.entities[&format!("world/trajectory/robot/{part}")];
+        assert!(e.timelines.contains("step"), "{part}");
+        let e = &rec.entities[&format!("world/inspection/robot/{part}")];
+        assert!(e.timelines.contains("barrier"), "{part}");
+    }
+    assert_eq!(
+        rec.entities["world/trajectory/robot/actuators"].instances["LineStrips3D:strips"],
+        8
+    );
+    assert_eq!(rec.timelines["step"].len(), traj.steps.len());
+    assert_eq!(rec.timelines["barrier"].len(), 5);
+    for name in ["u1_a", "v2_b"] {
+        assert!(
+            rec.entities
+                .contains_key(&format!("plots/actuators/{name}"))
+        );
+    }
+    assert!(rec.entities["plots/separation"].timelines.contains("step"));
+    let events = &rec.entities["events"].texts;
+    assert!(
+        events
+            .iter()
+            .any(|t| t.contains("blocked") && t.contains("body_a/body_b")),
+        "{events:?}"
+    );
+    assert!(rec.entities["summary"].texts[0].contains("Example 1"));
+    assert!(rec.entities.contains_key("world/scene/beams"));
+}

@@ -1,0 +1,290 @@
+//! The workspace engine: witnesses, fast ⊇ Monte Carlo, the paper's findings.
+
+use hyrecro::Robot;
+use hyrecro::check::assess;
+use hyrecro::kinematics::{Branch, forward};
+use hyrecro::workspace::bitset::NodeSet;
+use hyrecro::workspace::grid::{Axis, Grid};
+use hyrecro::workspace::scene::Scene;
+use hyrecro::workspace::{self, Method, Options, Workspace, classify, memory_estimate};
+
+fn scene(example: u8, nx: usize, ny: usize) -> Scene {
+    let mut s = Scene::example(example).unwrap();
+    s.slice.grid.axes[0].n = nx;
+    s.slice.grid.axes[1].n = ny;
+    s
+}
+
+fn compute(scene: &Scene, method: Method, seed: u64) -> Workspace {
+    let options = Options {
+        method,
+        seed,
+        ..Options::default()
+    };
+    workspace::compute(&Robot::default(), &scene.slice, &options).unwrap()
+}
+
+/// Every witness re-solves to a posture whose FK is the node's pose, within
+/// limits and without interference, on the branch it is stored for.
+fn assert_witnesses_valid(ws: &Workspace) {
+    let robot = Robot::default();
+    for (b, bw) in ws.branches.iter().enumerate() {
+        for i in bw.reachable.iter() {
+            let q = ws.witness_posture(&robot, b, i).expect("witness solves");
+            let pose = forward(&robot, &q);
+            let target = ws.pose(i);
+            let err = (pose.translation.vector - target.translation.vector)
+                .abs()
+                .max()
+                + (pose.rotation.matrix() - target.rotation.matrix())
+                    .abs()
+                    .max();
+            assert!(err < 1e-9, "node {i}: FK error {err}");
+            let a = assess(&robot, &q);
+            assert!(a.limits.is_ok(), "node {i}: {:?}", a.limits);
+            assert!(
+                !a.interference.interferes(),
+                "node {i}: {:?}",
+                a.interference
+            );
+            assert_eq!(Branch::of_posture(&q, ws.parallel), bw.branch);
+        }
+    }
+}
+
+#[test]
+fn fast_finds_every_node_monte_carlo_finds_on_example1_41x26() {
+    let s = scene(1, 41, 26);
+    let fast = compute(&s, Method::Fast, 1);
+    assert_witnesses_valid(&fast);
+    for seed in [1, 2, 3] {
+        let mc = compute(&s, Method::MonteCarlo, seed);
+        assert_witnesses_valid(&mc);
+        for (bm, bf) in mc.branches.iter().zip(&fast.branches) {
+            let missed: Vec<usize> = bm.reachable.difference(&bf.reachable).iter().collect();
+            assert!(
+                missed.is_empty(),
+                "seed {seed} {}: fast misses {missed:?}",
+                bm.branch.label()
+            );
+            assert!(bm.reachable.count() > 100);
+        }
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let s = scene(1, 41, 26);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    for method in [Method::Fast, Method::MonteCarlo] {
+        let a = one.install(|| compute(&s, method, 7));
+        let b = compute(&s, method, 7);
+        for (x, y) in a.branches.iter().zip(&b.branches) {
+            assert_eq!(x.reachable, y.reachable);
+            assert_eq!(
+                x.witnesses
+                    .iter()
+                    .map(|w| w.map(f32::to_bits))
+                    .collect::<Vec<_>>(),
+                y.witnesses
+                    .iter()
+                    .map(|w| w.map(f32::to_bits))
+                    .collect::<Vec<_>>()
+            );
+        }
+    }
+}
+
+#[test]
+fn example1_matches_the_paper() {
+    let ws = compute(&scene(1, 81, 51), Method::Fast, 1);
+    assert_witnesses_valid(&ws);
+    let grid = &ws.slice.grid;
+    let [plus, minus] = [&ws.branches[0], &ws.branches[1]];
+    assert_eq!(plus.branch, Branch::new(0, 1));
+    // Each branch covers one half of the plane: σ2 = +1 the right, σ2 = −1 the left.
+    let frac = |set: &NodeSet, pred: &dyn Fn(f64) -> bool| {
+        let nodes: Vec<usize> = (0..grid.len())
+            .filter(|&i| pred(grid.position(i).x))
+            .collect();
+        nodes.iter().filter(|&&i| set.contains(i)).count() as f64 / nodes.len() as f64
+    };
+    assert!(frac(&plus.reachable, &|x| x > 25.0) > 0.99);
+    assert!(frac(&plus.reachable, &|x| x < -25.0) < 0.01);
+    assert!(frac(&minus.reachable, &|x| x < -25.0) > 0.99);
+    assert!(frac(&minus.reachable, &|x| x > 25.0) < 0.01);
+    // The centre is void on both branches.
+    let centre = grid.nearest(&nalgebra::Vector3::new(0.0, 0.0, 0.0));
+    assert!(!ws.union.contains(centre));
+    // Barrier nodes above and below foot A, on each branch.
+    for bw in &ws.branches {
+        let barrier: Vec<_> = bw.barrier.iter().map(|i| grid.position(i)).collect();
+        assert!(
+            barrier.iter().any(|p| p.x.abs() < 25.0 && p.y > 5.0),
+            "{}",
+            bw.branch.label()
+        );
+        assert!(
+            barrier.iter().any(|p| p.x.abs() < 25.0 && p.y < -5.0),
+            "{}",
+            bw.branch.label()
+        );
+    }
+}
+
+#[test]
+fn example2_matches_the_paper() {
+    let ws = compute(&scene(2, 61, 61), Method::Fast, 1);
+    assert_witnesses_valid(&ws);
+    let [plus, minus] = [&ws.branches[0], &ws.branches[1]];
+    assert!(plus.reachable.count() > 2 * minus.reachable.count());
+    let big = |sizes: &[usize], total: usize| sizes.iter().filter(|&&s| s * 100 >= total).count();
+    assert_eq!(
+        big(&minus.component_sizes, minus.reachable.count()),
+        2,
+        "{:?}",
+        minus.component_sizes
+    );
+    // The small component lies near the corner (80, 80).
+    let grid = &ws.slice.grid;
+    let small: Vec<_> = (0..grid.len())
+        .filter(|&i| minus.components[i] == 2)
+        .map(|i| grid.position(i))
+        .collect();
+    assert!(small.iter().all(|p| p.x > 50.0 && p.y > 50.0), "{small:?}");
+}
+
+#[test]
+fn perpendicular_scene_has_four_branches() {
+    let ws = compute(&scene(3, 41, 41), Method::Fast, 1);
+    assert!(!ws.parallel);
+    assert_eq!(ws.branches.len(), 4);
+    for bw in &ws.branches {
+        assert!(bw.reachable.count() > 0, "{}", bw.branch.label());
+    }
+    assert_witnesses_valid(&ws);
+}
+
+#[test]
+fn classification_on_a_hand_made_set() {
+    // 5×3 grid, branch reaches columns 0..=2, another branch column 3: the node
+    // pairs (2, y) are boundary; barrier where every neighbour is reached by some branch.
+    let grid = Grid {
+        axes: [
+            Axis {
+                min: 0.0,
+                max: 4.0,
+                n: 5,
+            },
+            Axis {
+                min: 0.0,
+                max: 2.0,
+                n: 3,
+            },
+            Axis::fixed(0.0),
+        ],
+    };
+    let a = NodeSet::from_fn_par(grid.len(), |i| grid.coords(i)[0] <= 2);
+    let b = NodeSet::from_fn_par(grid.len(), |i| grid.coords(i)[0] == 3);
+    let union = a.union(&b);
+    let boundary = classify::boundary(&grid, &a);
+    let expected: Vec<usize> = (0..3).map(|y| grid.index([2, y, 0])).collect();
+    assert_eq!(boundary.iter().collect::<Vec<_>>(), expected);
+    let barrier = classify::barrier(&grid, &boundary, &union);
+    assert_eq!(
+        barrier.iter().collect::<Vec<_>>(),
+        expected,
+        "column 3 is reached by b"
+    );
+    let boundary_b = classify::boundary(&grid, &b);
+    assert_eq!(boundary_b.count(), 3, "column 4 is unreached");
+    assert_eq!(
+        classify::barrier(&grid, &boundary_b, &union).count(),
+        0,
+        "external"
+    );
+    // Components: two diagonal-touching blobs form one (8-connectivity); sizes ordered.
+    let c = NodeSet::from_fn_par(grid.len(), |i| {
+        matches!(
+            grid.coords(i),
+            [0, 0, 0] | [1, 1, 0] | [4, 0, 0] | [4, 1, 0] | [4, 2, 0]
+        )
+    });
+    let (labels, sizes) = classify::components(&grid, &c);
+    assert_eq!(sizes, vec![3, 2]);
+    assert_eq!(labels[grid.index([4, 0, 0])], 1);
+    assert_eq!(labels[grid.index([0, 0, 0])], 2);
+    assert_eq!(labels[grid.index([1, 1, 0])], 2);
+    assert_eq!(labels[grid.index([2, 2, 0])], 0);
+}
+
+#[test]
+fn a_200_cubed_slice_fits_in_a_few_hundred_mb() {
+    let grid = Grid {
+        axes: [Axis {
+            min: -80.0,
+            max: 80.0,
+            n: 200,
+        }; 3],
+    };
+    let four_branches = memory_estimate(&grid, 4);
+    assert!(four_branches < 600 << 20, "{} MiB", four_branches >> 20);
+    let s = {
+        let mut s = Scene::example(1).unwrap();
+        s.slice.grid = Grid {
+            axes: [Axis {
+                min: -80.0,
+                max: 80.0,
+                n: 2000,
+            }; 3],
+        };
+        s
+    };
+    let err = workspace::compute(&Robot::default(), &s.slice, &Options::default()).unwrap_err();
+    assert!(err.to_string().contains("--max-memory"), "{err}");
+}
+
+#[test]
+fn outputs_are_complete_and_atomic() {
+    let s = scene(1, 21, 11);
+    let ws = compute(&s, Method::Fast, 1);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let files = workspace::output::write_all(&out, &ws, &Robot::default(), &s.name, true).unwrap();
+    assert_eq!(files.len(), 2);
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(names.iter().all(|n| !n.contains("tmp")), "{names:?}");
+    let csv = std::fs::read_to_string(out.join("nodes.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 21 * 11 * 2);
+    let reachable = rows.iter().filter(|r| r[8] == "1").count();
+    assert_eq!(
+        reachable,
+        ws.branches
+            .iter()
+            .map(|b| b.reachable.count())
+            .sum::<usize>()
+    );
+    for r in &rows {
+        assert_eq!(r.len(), 15);
+        assert_eq!(r[12].is_empty(), r[8] == "0");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["branches"][0]["reachable"],
+        ws.branches[0].reachable.count()
+    );
+    assert_eq!(summary["method"], "fast");
+}
