@@ -54,6 +54,9 @@ impl Pair {
     }
 }
 
+/// Boxes closer than this (cm) count as touching, i.e. interfering.
+pub const TOUCH_TOLERANCE: f64 = 1e-9;
+
 /// An oriented box in frame {A}: pose of its centre and half-extents (cm).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrientedBox {
@@ -70,16 +73,19 @@ impl OrientedBox {
     }
 
     /// Whether the two boxes intersect or touch (parry's full SAT test, with
-    /// a bounding-sphere rejection first).
+    /// a bounding-sphere rejection first). Touching is decided with a margin
+    /// of [`TOUCH_TOLERANCE`]: boxes closer than that count as touching, so a
+    /// posture exactly at contact is classified the same way whether its
+    /// boxes come from the node pose or from the forward kinematics.
     pub fn intersects(&self, other: &OrientedBox) -> bool {
         let gap = (self.pose.translation.vector - other.pose.translation.vector).norm();
-        if gap > self.bounding_radius() + other.bounding_radius() {
+        if gap > self.bounding_radius() + other.bounding_radius() + 2.0 * TOUCH_TOLERANCE {
             return false;
         }
         let pos12 = self.pose.inv_mul(&other.pose);
         intersection_test_cuboid_cuboid(
             &pos12,
-            &Cuboid::new(self.half_extents),
+            &Cuboid::new(self.half_extents.add_scalar(TOUCH_TOLERANCE)),
             &Cuboid::new(other.half_extents),
         )
     }

@@ -4,7 +4,7 @@
 //! Entity tree (frame {A}, cm, y up):
 //! - `world` — view coordinates (right-handed, y up);
 //! - `world/scene/beams` — beams of the scene (grey boxes, static);
-//! - `world/workspace/<branch>/{reachable,boundary,barrier}` — static point
+//! - `world/workspace/<branch>/{reachable,boundary,barrier}` (branch: `sigma2_pos`, `sigma1_neg_sigma2_pos`, …) — static point
 //!   clouds per IK branch; `reachable` carries component class ids;
 //! - `world/trajectory/robot/*`, `world/trajectory/trace` — on timeline `step`;
 //! - `world/inspection/robot/*`, `world/inspection/node` — on timeline `barrier`;
@@ -141,9 +141,14 @@ const LEG_B_COLOR: [u8; 4] = [150, 90, 200, 255];
 const COLLISION_COLOR: [u8; 4] = [255, 0, 0, 255];
 const BEAM_COLOR: [u8; 4] = [150, 150, 150, 255];
 
-/// Entity path segment of a branch, e.g. `sigma2=+1` or `sigma1=-1,sigma2=+1`.
+/// Entity path segment of a branch, e.g. `sigma2_pos` or `sigma1_neg_sigma2_pos`.
 pub fn branch_path(branch: Branch) -> String {
-    branch.label().replace(' ', ",")
+    let s = |x: i8| if x > 0 { "pos" } else { "neg" };
+    if branch.sigma1 == 0 {
+        format!("sigma2_{}", s(branch.sigma2))
+    } else {
+        format!("sigma1_{}_sigma2_{}", s(branch.sigma1), s(branch.sigma2))
+    }
 }
 
 fn shade(c: [u8; 3], f: f32) -> Color {

@@ -48,8 +48,9 @@ impl Default for TrajectoryOptions {
 pub struct Step {
     /// Position of foot B in {A} aimed at (cm).
     pub position: Vector3<f64>,
-    /// The posture taken, or for a blocked step the nearest (infeasible) one:
-    /// the previous decision variables solved at this position.
+    /// The posture taken, or for a blocked step the nearest infeasible one:
+    /// the nearest posture within limits (which then interferes), else the
+    /// previous decision variables solved at this position.
     pub posture: Option<Posture>,
     /// Decision variables of `posture`.
     pub decision: Decision,
@@ -133,8 +134,23 @@ pub fn nearest_feasible(
     samples_per_shell: usize,
     rng: &mut SmallRng,
 ) -> Option<(Decision, Posture)> {
+    nearest_accepted(problem, prev, angle, psi, samples_per_shell, rng, &|dv| {
+        problem.evaluate(dv)
+    })
+}
+
+/// [`nearest_feasible`] with another acceptance test (e.g. limits only).
+fn nearest_accepted(
+    problem: &NodeProblem,
+    prev: &Decision,
+    angle: f64,
+    psi: f64,
+    samples_per_shell: usize,
+    rng: &mut SmallRng,
+    accept: &dyn Fn(&Decision) -> Option<Posture>,
+) -> Option<(Decision, Posture)> {
     let prev = problem.normalise(*prev);
-    if let Some(q) = problem.evaluate(&prev) {
+    if let Some(q) = accept(&prev) {
         return Some((prev, q));
     }
     let mut best: Option<(f64, Decision, Posture)> = None;
@@ -161,7 +177,7 @@ pub fn nearest_feasible(
                 psi_b,
                 alpha_b,
             };
-            if let Some(q) = problem.evaluate(&dv) {
+            if let Some(q) = accept(&dv) {
                 let dist = scaled_distance(&dv, &prev, angle, psi);
                 if best.as_ref().is_none_or(|b| dist < b.0) {
                     best = Some((dist, dv, q));
@@ -184,7 +200,7 @@ pub fn nearest_feasible(
             psi_b: start.psi_b + mid * (prev.psi_b - start.psi_b),
             alpha_b: start.alpha_b + mid * (prev.alpha_b - start.alpha_b),
         };
-        match problem.evaluate(&cand) {
+        match accept(&cand) {
             Some(cq) => {
                 lo = mid;
                 dv = cand;
@@ -272,12 +288,46 @@ pub fn attempt(
                 last_feasible = p;
             }
             None => {
+                // Explain the block with the nearest posture that keeps the
+                // limits (its colliding pair), else the previous decision
+                // variables at this position (the limit they break).
+                let limits_only = nearest_accepted(
+                    &problem,
+                    &prev,
+                    angle * scale,
+                    psi * scale,
+                    options.samples_per_shell,
+                    &mut rng,
+                    &|dv| problem.evaluate_limits(dv),
+                );
                 let ik = InverseKinematics::new(robot, &pose).branch(branch);
-                let dv = problem.normalise(prev);
-                let (posture, assessment, reason) = match ik.solve(&dv) {
+                let prev_n = problem.normalise(prev);
+                let mut notes = Vec::new();
+                let (dv, solved) = match limits_only {
+                    Some((dv, q)) => (dv, Ok(q)),
+                    None => {
+                        if let Ok(q) = ik.solve(&prev_n) {
+                            if let Some(r) = assess(robot, &q).limit_reason() {
+                                notes.push(format!(
+                                    "within the continuity bounds no posture keeps the limits ({r})"
+                                ));
+                            }
+                        }
+                        match nearest_anywhere(&problem, &prev_n, angle, psi, &mut rng) {
+                            Some((dv, q, dist)) => {
+                                notes.push(format!(
+                                    "the nearest posture within limits is {dist:.1}× the continuity bound away"
+                                ));
+                                (dv, Ok(q))
+                            }
+                            None => (prev_n, ik.solve(&prev_n)),
+                        }
+                    }
+                };
+                let (posture, assessment, reason) = match solved {
                     Ok(q) => {
                         let a = assess(robot, &q);
-                        let reason = blocked_reason(&a);
+                        let reason = blocked_reason(&a, &notes);
                         (Some(q), Some(a), reason)
                     }
                     Err(e) => (None, None, e.to_string()),
@@ -306,8 +356,8 @@ pub fn attempt(
     traj
 }
 
-fn blocked_reason(a: &Assessment) -> String {
-    let mut parts = Vec::new();
+fn blocked_reason(a: &Assessment, notes: &[String]) -> String {
+    let mut parts: Vec<String> = notes.to_vec();
     if !a.interference.intersecting.is_empty() {
         let names: Vec<String> = a
             .interference
@@ -316,17 +366,38 @@ fn blocked_reason(a: &Assessment) -> String {
             .map(|p| p.name())
             .collect();
         parts.push(format!("legs interfere: {}", names.join(", ")));
-    }
-    if let Some(r) = a.limit_reason() {
+    } else if let Some(r) = a.limit_reason() {
         parts.push(r);
-    }
-    if parts.is_empty() {
+    } else {
         parts.push("no feasible posture within the continuity bounds".to_string());
     }
-    format!(
-        "blocked: {} (nearest posture: the previous decision variables at this position)",
-        parts.join("; ")
-    )
+    format!("blocked: {}", parts.join("; "))
+}
+
+/// The posture within limits (interfering or not) nearest to `prev` over the
+/// whole reduced decision space at this pose (20 000 draws, then the local
+/// search around the best), with its scaled distance.
+fn nearest_anywhere(
+    problem: &NodeProblem,
+    prev: &Decision,
+    angle: f64,
+    psi: f64,
+    rng: &mut SmallRng,
+) -> Option<(Decision, Posture, f64)> {
+    let mut best: Option<(f64, Decision)> = None;
+    for _ in 0..20_000 {
+        if let Some(dv) = problem.draw_reduced(rng)
+            && problem.evaluate_limits(&dv).is_some()
+        {
+            let d = scaled_distance(&dv, prev, angle, psi);
+            if best.is_none_or(|b| d < b.0) {
+                best = Some((d, dv));
+            }
+        }
+    }
+    let (_, dv) = best?;
+    let q = problem.evaluate_limits(&dv)?;
+    Some((dv, q, scaled_distance(&dv, prev, angle, psi)))
 }
 
 /// Whether a blocked attempt stopped "at the barrier": its last feasible

@@ -161,8 +161,21 @@ fn feet_overlapping_interfere() {
 #[test]
 fn crossing_legs_interfere_body_to_body() {
     let robot = Robot::default();
-    // Leg A leans left 30°, leg B comes back across it: a scissor.
-    let q = posture(30.0, -60.0, 60.0, -30.0, 60.0, 60.0, 180.0);
+    // Foot B at (−30, 0) with leg B upright on σ2 = +1: the hip points to +x,
+    // so hip A sits at (−45.6, 60) and leg A, from the origin, crosses leg B.
+    let pose = hyrecro::kinematics::Pose::from_parts(
+        Vector3::new(-30.0, 0.0, 0.0).into(),
+        nalgebra::Rotation3::identity(),
+    );
+    let q = hyrecro::kinematics::InverseKinematics::new(&robot, &pose)
+        .branch(hyrecro::kinematics::Branch::new(0, 1))
+        .solve(&hyrecro::kinematics::Decision {
+            phi1_b: 0.0,
+            psi_b: 60.0,
+            alpha_b: 0.0,
+        })
+        .unwrap();
+    assert!((q.psi_a - 45.6f64.hypot(60.0)).abs() < 1e-9);
     let boxes = RobotBoxes::new(&robot, &q);
     let report = boxes.report();
     // independent check with the test's SAT on every pair
@@ -179,7 +192,18 @@ fn crossing_legs_interfere_body_to_body() {
             assert!(report.separations[i] > 0.0);
         }
     }
-    assert!(report.interferes(), "{report:?}");
+    assert!(
+        report
+            .intersecting
+            .contains(&Pair(Part::BodyA, Part::BodyB)),
+        "{report:?}"
+    );
+    assert!(
+        !report
+            .intersecting
+            .contains(&Pair(Part::FootA, Part::FootB)),
+        "{report:?}"
+    );
 }
 
 #[test]

@@ -108,12 +108,16 @@ fn main_job_recording_holds_the_engines_results() {
     }
     assert!(rec.entities["plots/separation"].timelines.contains("step"));
     let events = &rec.entities["events"].texts;
+    let hyrecro::trajectory::Outcome::Blocked { step, reason, .. } = &traj.outcome else {
+        unreachable!()
+    };
     assert!(
         events
             .iter()
-            .any(|t| t.contains("blocked") && t.contains("body_a/body_b")),
+            .any(|t| t.starts_with(&format!("step {step}: {reason}"))),
         "{events:?}"
     );
+    assert!(reason.starts_with("blocked"));
     assert!(rec.entities["summary"].texts[0].contains("Example 1"));
     assert!(rec.entities.contains_key("world/scene/beams"));
 }

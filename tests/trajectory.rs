@@ -60,7 +60,7 @@ fn figure5_segment_is_blocked_at_the_barrier() {
         last_feasible.x < 0.0 && last_feasible.x > -35.0,
         "{last_feasible}"
     );
-    assert!(reason.contains("interfere"), "{reason}");
+    assert!(reason.starts_with("blocked: "), "{reason}");
     assert!(
         blocked_at_barrier(&ws, &traj),
         "last feasible {last_feasible}"

@@ -95,16 +95,13 @@ pub struct SliceArgs {
     /// Refuse grids whose estimated memory exceeds this (MiB).
     #[arg(long, value_name = "MIB", default_value_t = 4096)]
     pub max_memory: u64,
-    /// Fast method: seed nodes (global search) every N nodes along each free axis.
-    #[arg(long, value_name = "N", default_value_t = Options::default().seed_stride)]
-    pub seed_stride: usize,
+    /// Fast method: spacing of the seed nodes, where a global search starts (cm).
+    #[arg(long, value_name = "CM", default_value_t = Options::default().seed_spacing)]
+    pub seed_spacing: f64,
     /// Fast method: draws around the neighbours' witnesses at a node.
     #[arg(long, value_name = "N", default_value_t = Options::default().local_samples)]
     pub local_samples: usize,
-    /// Fast method: global draws at a node next to the reachable set whose local search failed.
-    #[arg(long, value_name = "N", default_value_t = Options::default().frontier_samples)]
-    pub frontier_samples: usize,
-    /// Fast method: global draws at a seed node.
+    /// Fast method: global draws at a seed node (0: n_t/4 in case 2, n_t/2 in case 1).
     #[arg(long, value_name = "N", default_value_t = Options::default().seed_samples)]
     pub seed_samples: usize,
     /// No progress bar.
@@ -256,16 +253,21 @@ impl SliceArgs {
         if samples == 0 {
             bail!("invalid --samples 0: at least one sample is needed");
         }
+        if !(self.seed_spacing.is_finite() && self.seed_spacing > 0.0) {
+            bail!(
+                "invalid --seed-spacing {}: must be a positive length in cm",
+                self.seed_spacing
+            );
+        }
         Ok(Options {
             method,
             samples,
             seed: self.seed.or(scene.search.seed).unwrap_or(1),
             max_memory: self.max_memory.saturating_mul(1 << 20),
             progress: !self.quiet && std::io::stderr().is_terminal(),
-            seed_stride: self.seed_stride.max(1),
+            seed_spacing: self.seed_spacing,
             local_samples: self.local_samples,
-            frontier_samples: self.frontier_samples,
-            seed_samples: self.seed_samples.max(1),
+            seed_samples: self.seed_samples,
         })
     }
 }

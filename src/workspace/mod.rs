@@ -56,15 +56,14 @@ pub struct Options {
     pub samples: usize,
     /// Seed of every random draw.
     pub seed: u64,
-    /// Fast method: seed nodes every `seed_stride` nodes along each free axis.
-    pub seed_stride: usize,
-    /// Fast method: global draws (reduced decision space) at a seed node.
+    /// Fast method: spacing of the seed nodes (global search) along each free
+    /// axis (cm); on a coarser grid every node is a seed.
+    pub seed_spacing: f64,
+    /// Fast method: global draws (reduced decision space) at a seed node;
+    /// 0 means the frontier budget, n_t/4 (case 2) or n_t/2 (case 1).
     pub seed_samples: usize,
     /// Fast method: local draws around the neighbours' witnesses at a new node.
     pub local_samples: usize,
-    /// Fast method: global draws at a node next to the reachable set whose
-    /// local search failed (first visit only).
-    pub frontier_samples: usize,
     /// Refuse grids whose estimated memory exceeds this many bytes.
     pub max_memory: u64,
     /// Draw a progress bar on stderr.
@@ -77,10 +76,9 @@ impl Default for Options {
             method: Method::Fast,
             samples: 5000,
             seed: 1,
-            seed_stride: 16,
-            seed_samples: 1000,
+            seed_spacing: 8.0,
+            seed_samples: 0,
             local_samples: 200,
-            frontier_samples: 100,
             max_memory: 4 << 30,
             progress: false,
         }
@@ -185,8 +183,7 @@ fn progress_bar(total: u64, enabled: bool, what: &str) -> ProgressBar {
 /// `options.max_memory` bytes.
 pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Workspace> {
     let grid = slice.grid;
-    let probe = Pose::from_parts(grid.position(0).into(), slice.rotation);
-    let parallel = InverseKinematics::new(robot, &probe).is_parallel();
+    let parallel = slice_is_parallel(robot, slice);
     let branches: &[Branch] = if parallel {
         &Branch::CASE2
     } else {
@@ -255,6 +252,10 @@ pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Worksp
     })
 }
 
+fn slice_is_parallel(robot: &Robot, slice: &Slice) -> bool {
+    InverseKinematics::new(robot, &node_pose(slice, 0)).is_parallel()
+}
+
 fn node_pose(slice: &Slice, i: usize) -> Pose {
     Pose::from_parts(slice.grid.position(i).into(), slice.rotation)
 }
@@ -284,15 +285,21 @@ fn monte_carlo_branch(
 /// a global search, later ones (after new neighbours were found) local only.
 const MAX_ATTEMPTS: u8 = 3;
 
-fn seed_nodes(grid: &Grid, stride: usize) -> Vec<usize> {
-    let picks = |n: usize| -> Vec<usize> {
-        let mut v: Vec<usize> = (0..n).step_by(stride.max(1)).collect();
+fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
+    let picks = |axis: &grid::Axis| -> Vec<usize> {
+        let n = axis.n;
+        let stride = if axis.spacing() > 0.0 {
+            ((spacing / axis.spacing()).round() as usize).max(1)
+        } else {
+            1
+        };
+        let mut v: Vec<usize> = (0..n).step_by(stride).collect();
         if v.last() != Some(&(n - 1)) {
             v.push(n - 1);
         }
         v
     };
-    let [px, py, pz] = grid.dims().map(picks);
+    let [px, py, pz] = grid.axes.each_ref().map(picks);
     let mut nodes = Vec::with_capacity(px.len() * py.len() * pz.len());
     for &iz in &pz {
         for &iy in &py {
@@ -314,14 +321,24 @@ fn fast_branch(
 ) -> Vec<Witness> {
     let grid = &slice.grid;
     let spacing = grid.axes.iter().map(|a| a.spacing()).fold(0.0, f64::max);
+    // At a node next to the found set whose local search failed, draw n_t/4
+    // (case 2) or n_t/2 (case 1) samples of the reduced decision space: their
+    // density on R_σ is at least 4× (2×) Monte Carlo's, so this search finds a
+    // witness at least as often as the paper's n_t draws (see the README).
+    let parallel = slice_is_parallel(robot, slice);
+    let frontier_samples = options.samples.div_ceil(if parallel { 4 } else { 2 });
     let local = LocalSearch {
         local_samples: options.local_samples,
-        global_samples: options.frontier_samples,
+        global_samples: frontier_samples,
         angle_radius: (20.0 * spacing).min(180.0).to_radians(),
         psi_radius: 2.0 * spacing,
     };
     let seed_search = LocalSearch {
-        global_samples: options.seed_samples,
+        global_samples: if options.seed_samples == 0 {
+            frontier_samples
+        } else {
+            options.seed_samples
+        },
         ..local
     };
     let retry = LocalSearch {
@@ -331,7 +348,7 @@ fn fast_branch(
     };
     let mut witnesses = vec![NO_WITNESS; grid.len()];
     let mut attempts = vec![0u8; grid.len()];
-    let mut pending = seed_nodes(grid, options.seed_stride);
+    let mut pending = seed_nodes(grid, options.seed_spacing);
     let mut first_pass = true;
     while !pending.is_empty() {
         let results: Vec<Option<Witness>> = pending

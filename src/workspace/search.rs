@@ -115,6 +115,17 @@ impl<'a> NodeProblem<'a> {
     /// interference), else `None`. Cheapest rejections first: leg B's angles
     /// and length, the hip reach, leg A, then the box tests.
     pub fn evaluate(&self, dv: &Decision) -> Option<Posture> {
+        self.evaluate_with(dv, true)
+    }
+
+    /// The posture at `dv` when both legs are within limits, interfering or
+    /// not: what a blocked motion would need if the legs could pass through
+    /// each other.
+    pub fn evaluate_limits(&self, dv: &Decision) -> Option<Posture> {
+        self.evaluate_with(dv, false)
+    }
+
+    fn evaluate_with(&self, dv: &Decision, check_interference: bool) -> Option<Posture> {
         let dv = self.normalise(*dv);
         let phi2_b = wrap_angle(dv.alpha_b - dv.phi1_b);
         if dv.phi1_b.abs() > self.phi_max || phi2_b.abs() > self.phi_max {
@@ -134,7 +145,9 @@ impl<'a> NodeProblem<'a> {
         if !leg_psi_interval_sc(self.robot, sa1, ca1, sa2, ca2).contains(q.psi_a) {
             return None;
         }
-        if RobotBoxes::with_foot_b(self.robot, &self.foot_b, &q).legs_interfere() {
+        if check_interference
+            && RobotBoxes::with_foot_b(self.robot, &self.foot_b, &q).legs_interfere()
+        {
             return None;
         }
         Some(q)
