@@ -7,15 +7,17 @@
 //! - `world/workspace/<branch>/{reachable,boundary,barrier}` (branch: `sigma2_pos`, `sigma1_neg_sigma2_pos`, …) — static point
 //!   clouds per IK branch; `reachable` carries component class ids;
 //! - `world/trajectory/robot/*`, `world/trajectory/trace` — on timeline `step`;
+//!   `world/trajectory/blocked/*` — the blocked posture, static;
 //! - `world/inspection/robot/*`, `world/inspection/node` — on timeline `barrier`;
 //! - `plots/actuators/<u1_a…>`, `plots/separation` — scalars on `step`;
 //! - `events` — text log (start, blocked step, inspections); `summary` — static text.
 
 use std::path::{Path, PathBuf};
 
+use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, Horizontal, Spatial3DView, TextDocumentView, TextLogView,
-    TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView,
+    TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{
     AnnotationContext, Arrows3D, Boxes3D, Color, FillMode, LineStrips3D, Points3D, Quaternion,
@@ -324,6 +326,25 @@ pub fn log_robot(
     q: &Posture,
     highlight: &[Pair],
 ) -> Result<()> {
+    log_robot_as(rec, base, robot, q, highlight, false)
+}
+
+/// [`log_robot`], as static data when `as_static` (visible on every timeline step).
+pub fn log_robot_as(
+    rec: &RecordingStream,
+    base: &str,
+    robot: &Robot,
+    q: &Posture,
+    highlight: &[Pair],
+    as_static: bool,
+) -> Result<()> {
+    let log = |path: String, what: &dyn rerun::AsComponents| -> Result<()> {
+        if as_static {
+            rec.log_static(path, what).map_err(rerun_err)
+        } else {
+            rec.log(path, what).map_err(rerun_err)
+        }
+    };
     let boxes = RobotBoxes::new(robot, q);
     let parts = [Part::FootA, Part::BodyA, Part::FootB, Part::BodyB];
     let red = |p: Part| highlight.iter().any(|pair| pair.0 == p || pair.1 == p);
@@ -344,7 +365,7 @@ pub fn log_robot(
         } else {
             220
         };
-        rec.log(
+        log(
             format!("{base}/{}", part.name()),
             &Boxes3D::from_centers_and_half_sizes(
                 [vec3(&b.pose.translation.vector)],
@@ -355,12 +376,11 @@ pub fn log_robot(
             .with_fill_mode(FillMode::Solid)
             .with_labels([part.name()])
             .with_show_labels(false),
-        )
-        .map_err(rerun_err)?;
+        )?;
     }
     let segments = actuator_segments(robot, q);
     let (lo, hi) = (robot.l_min() - 1e-9, robot.l_max() + 1e-9);
-    rec.log(
+    log(
         format!("{base}/actuators"),
         &LineStrips3D::new(
             segments
@@ -380,31 +400,28 @@ pub fn log_robot(
         .with_radii([0.25])
         .with_labels(ACTUATORS)
         .with_show_labels(false),
-    )
-    .map_err(rerun_err)?;
+    )?;
     let f = LinkFrames::new(robot, q);
     let ha = f.distal_a.translation.vector;
     let hb = f.distal_b.translation.vector;
-    rec.log(
+    log(
         format!("{base}/hip"),
         &LineStrips3D::new([[vec3(&ha), vec3(&hb)]])
             .with_colors([Color::from_rgb(60, 60, 60)])
             .with_radii([0.6])
             .with_labels(["hip"])
             .with_show_labels(false),
-    )
-    .map_err(rerun_err)?;
+    )?;
     let axis_a = f.distal_a.rotation * nalgebra::Vector3::y() * 5.0;
     let axis_b = f.distal_b.rotation * nalgebra::Vector3::y() * 5.0;
-    rec.log(
+    log(
         format!("{base}/hip_axes"),
         &Arrows3D::from_vectors([vec3(&axis_a), vec3(&axis_b)])
             .with_origins([vec3(&ha), vec3(&hb)])
             .with_colors([Color::from_rgb(0, 120, 110), Color::from_rgb(120, 60, 170)])
             .with_labels(["hip axis A", "hip axis B"])
             .with_show_labels(false),
-    )
-    .map_err(rerun_err)?;
+    )?;
     Ok(())
 }
 
@@ -489,6 +506,18 @@ pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -
     };
     if let Some(last) = traj.steps.len().checked_sub(1) {
         rec.set_time_sequence("step", last as i64);
+        let step = &traj.steps[last];
+        if let (false, Some(q), Some(a)) = (step.feasible, &step.posture, &step.assessment) {
+            // The blocked posture stays visible on every step, its colliding boxes red.
+            log_robot_as(
+                rec,
+                "world/trajectory/blocked",
+                robot,
+                q,
+                &a.interference.intersecting,
+                true,
+            )?;
+        }
     }
     rec.log("events", &TextLog::new(text).with_level(level))
         .map_err(rerun_err)?;
@@ -575,6 +604,9 @@ pub fn send_blueprint(rec: &RecordingStream) -> Result<()> {
     ])
     .with_column_shares([3.0, 2.0]);
     Blueprint::new(layout)
+        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
+        .with_time_panel(TimePanel::new().with_timeline("step"))
         .send(rec, BlueprintActivation::default())
         .map_err(rerun_err)
 }

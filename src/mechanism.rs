@@ -24,7 +24,10 @@ impl Interval {
 
     /// True when no number lies in the interval.
     pub fn is_empty(&self) -> bool {
-        !(self.lo <= self.hi)
+        // NaN ends make the interval empty too.
+        self.lo
+            .partial_cmp(&self.hi)
+            .is_none_or(|o| o == std::cmp::Ordering::Greater)
     }
 
     /// True when `x` lies in the interval (ends included).

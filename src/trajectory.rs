@@ -306,12 +306,12 @@ pub fn attempt(
                 let (dv, solved) = match limits_only {
                     Some((dv, q)) => (dv, Ok(q)),
                     None => {
-                        if let Ok(q) = ik.solve(&prev_n) {
-                            if let Some(r) = assess(robot, &q).limit_reason() {
-                                notes.push(format!(
-                                    "within the continuity bounds no posture keeps the limits ({r})"
-                                ));
-                            }
+                        if let Ok(q) = ik.solve(&prev_n)
+                            && let Some(r) = assess(robot, &q).limit_reason()
+                        {
+                            notes.push(format!(
+                                "within the continuity bounds no posture keeps the limits ({r})"
+                            ));
                         }
                         match nearest_anywhere(&problem, &prev_n, angle, psi, &mut rng) {
                             Some((dv, q, dist)) => {
