@@ -107,6 +107,7 @@ impl Recorder {
         drop(self.rec);
         match self.save {
             Some((tmp, path)) => {
+                crate::workspace::output::make_readable(&tmp).map_err(|e| Error::io(&path, e))?;
                 tmp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
                 Ok(Some(path))
             }

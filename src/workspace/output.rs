@@ -32,7 +32,21 @@ pub fn write_atomically(
         write(&mut out).map_err(|e| Error::io(path, e))?;
         out.flush().map_err(|e| Error::io(path, e))?;
     }
+    make_readable(tmp.path()).map_err(|e| Error::io(path, e))?;
     tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
+    Ok(())
+}
+
+/// Gives a finished output file the usual permissions (rw-r--r--): temporary
+/// files are created private (rw-------).
+pub fn make_readable(path: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o644))?;
+    }
+    #[cfg(not(unix))]
+    let _ = path;
     Ok(())
 }
 
