@@ -140,12 +140,11 @@ fn trajectory_request(
     }))
 }
 
-fn compute(args: &SliceArgs) -> Result<(Robot, Scene, Workspace)> {
+fn compute(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Workspace)> {
     let robot = args.robot.load()?;
-    let scene = args.scene()?;
-    let options = args.options(&scene)?;
+    let options = args.options(scene)?;
     let ws = workspace::compute(&robot, &scene.slice, &options)?;
-    Ok((robot, scene, ws))
+    Ok((robot, ws))
 }
 
 fn run_attempt(robot: &Robot, ws: &Workspace, req: &TrajectoryRequest, seed: u64) -> Trajectory {
@@ -187,9 +186,9 @@ fn describe(traj: &Trajectory, ws: &Workspace) -> String {
 
 /// The main job: workspace, trajectory attempt and barrier inspection, logged to Rerun.
 pub fn run_main(args: &MainArgs) -> Result<()> {
-    let scene_for_name = args.slice.scene()?;
-    let recorder = Recorder::new(&sink(&args.sink, &default_rrd(&scene_for_name)))?;
-    let (robot, scene, ws) = compute(&args.slice)?;
+    let scene = args.slice.scene()?;
+    let recorder = Recorder::new(&sink(&args.sink, &default_rrd(&scene)))?;
+    let (robot, ws) = compute(&args.slice, &scene)?;
     let seed = ws.seed;
     let req = if args.no_trajectory {
         None
@@ -242,12 +241,12 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
 
 /// `hyrecro trajectory`: compute the slice, attempt the motion, log it.
 pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
-    let scene_for_name = args.slice.scene()?;
+    let scene = args.slice.scene()?;
     let recorder = Recorder::new(&sink(
         &args.sink,
-        &format!("trajectory-{}", default_rrd(&scene_for_name)),
+        &format!("trajectory-{}", default_rrd(&scene)),
     ))?;
-    let (robot, scene, ws) = compute(&args.slice)?;
+    let (robot, ws) = compute(&args.slice, &scene)?;
     let Some(req) = trajectory_request(
         &scene,
         &ws,

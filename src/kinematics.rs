@@ -310,22 +310,13 @@ impl InverseKinematics {
         }
     }
 
-    /// The pose being solved.
-    pub fn pose(&self) -> Pose {
-        iso(
-            self.position,
-            Rotation3::from_matrix_unchecked(self.rotation),
-        )
-    }
-
     /// Specialises to a branch (σ1 is ignored in case 2).
     pub fn branch(&self, branch: Branch) -> BranchIk {
         let r = &self.rotation;
         let (delta, fixed_alpha_b) = if self.parallel {
             (if r[(2, 2)] > 0.0 { 0.0 } else { PI }, None)
         } else {
-            let s1 = f64::from(branch.sigma1.signum().max(-1));
-            let s1 = if s1 == 0.0 { 1.0 } else { s1 };
+            let s1 = if branch.sigma1 < 0 { -1.0 } else { 1.0 };
             let sin_delta = s1 * self.s;
             let delta = sin_delta.atan2(r[(2, 2)]);
             let alpha_b = (-s1 * r[(2, 1)]).atan2(-s1 * r[(2, 0)]);
@@ -370,21 +361,16 @@ impl BranchIk {
         self.fixed_alpha_b
     }
 
-    /// Δ = θA − θB on this branch (rad).
-    pub fn delta(&self) -> f64 {
-        self.delta
-    }
-
     /// αA = atan2(−u_x, u_y) with u = R d(αB): the hip axis in foot A's frame.
     fn alpha_a_of(&self, alpha_b: f64) -> f64 {
         let u = self.rotation * d(alpha_b);
         (-u.x).atan2(u.y)
     }
 
-    /// sin θA as a function of ψB at fixed φ1B: sin θA = a + b ψB. Returns (a, b).
-    pub fn sin_theta_a_affine(&self, phi1_b: f64) -> (f64, f64) {
-        let w = self.rotation * d(phi1_b);
-        (-self.position.z / self.t, -w.z / self.t)
+    /// w_z = (R d(φ1B))_z: the z component of leg B's body axis in {A}, the
+    /// rate at which ψB moves the hip height (sin θA = −(p_z + ψB w_z)/t).
+    pub fn w_z(&self, phi1_b: f64) -> f64 {
+        (self.rotation * d(phi1_b)).z
     }
 
     /// Solves the posture for decision variables `dv` (αB ignored in case 1).

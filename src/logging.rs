@@ -12,7 +12,7 @@
 //! - `plots/actuators/<u1_a…>`, `plots/separation` — scalars on `step`;
 //! - `events` — text log (start, blocked step, inspections); `summary` — static text.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
@@ -117,13 +117,8 @@ impl Recorder {
 }
 
 fn on_path(program: &str) -> bool {
-    std::env::var_os("PATH").is_some_and(|paths| {
-        std::env::split_paths(&paths).any(|dir| is_executable(&dir.join(program)))
-    })
-}
-
-fn is_executable(path: &Path) -> bool {
-    path.is_file()
+    std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join(program).is_file()))
 }
 
 /// Colour of a branch, in the order of `MODEL.md`: blue and red as in the

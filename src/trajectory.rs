@@ -11,7 +11,7 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 
 use crate::check::{Assessment, assess};
-use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
+use crate::kinematics::{Branch, Decision, InverseKinematics, Posture};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 use crate::workspace::search::{NodeProblem, node_rng};
@@ -212,10 +212,6 @@ fn nearest_accepted(
     Some((dv, q))
 }
 
-fn pose_at(ws: &Workspace, p: Vector3<f64>) -> Pose {
-    Pose::from_parts(p.into(), ws.slice.rotation)
-}
-
 /// Attempts to move foot B along `waypoints` at the slice's orientation on
 /// `branch`, starting from the witness of the grid node nearest the start.
 pub fn attempt(
@@ -257,7 +253,7 @@ pub fn attempt(
     let mut prev = witness;
     let mut last_feasible = points[0];
     for (k, &p) in points.iter().enumerate() {
-        let pose = pose_at(ws, p);
+        let pose = ws.slice.pose_at(&p);
         let problem = NodeProblem::new(robot, &pose, branch);
         // The start re-solves the witness; a larger search box is allowed there
         // (the witness belongs to the nearest node, up to half a cell away).

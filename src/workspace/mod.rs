@@ -135,7 +135,7 @@ pub struct Workspace {
 impl Workspace {
     /// The pose of foot B at node `i`.
     pub fn pose(&self, i: usize) -> Pose {
-        Pose::from_parts(self.slice.grid.position(i).into(), self.slice.rotation)
+        self.slice.node_pose(i)
     }
 
     /// The witness posture of node `i` on branch number `b`, re-solved.
@@ -253,11 +253,7 @@ pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Worksp
 }
 
 fn slice_is_parallel(robot: &Robot, slice: &Slice) -> bool {
-    InverseKinematics::new(robot, &node_pose(slice, 0)).is_parallel()
-}
-
-fn node_pose(slice: &Slice, i: usize) -> Pose {
-    Pose::from_parts(slice.grid.position(i).into(), slice.rotation)
+    InverseKinematics::new(robot, &slice.node_pose(0)).is_parallel()
 }
 
 fn monte_carlo_branch(
@@ -272,7 +268,7 @@ fn monte_carlo_branch(
     (0..slice.grid.len())
         .into_par_iter()
         .map(|i| {
-            let problem = NodeProblem::new(robot, &node_pose(slice, i), branch);
+            let problem = NodeProblem::new(robot, &slice.node_pose(i), branch);
             let mut rng = node_rng(options.seed, i, b);
             let w = monte_carlo_node(&problem, psi_range, options.samples, &mut rng);
             pb.inc(1);
@@ -354,18 +350,29 @@ fn fast_branch(
         let results: Vec<Option<Witness>> = pending
             .par_iter()
             .map(|&i| {
-                let anchors: Vec<Decision> = grid
+                // At most 26 neighbours: keep their witnesses on the stack.
+                let mut buffer = [Decision {
+                    phi1_b: 0.0,
+                    psi_b: 0.0,
+                    alpha_b: 0.0,
+                }; 26];
+                let mut count = 0;
+                for dv in grid
                     .all_neighbours(i)
                     .filter_map(|n| witness_decision(&witnesses[n]))
-                    .collect();
+                {
+                    buffer[count] = dv;
+                    count += 1;
+                }
+                let anchors = &buffer[..count];
                 let search = match (first_pass, attempts[i]) {
                     (true, _) => &seed_search,
                     (false, 0) => &local,
                     _ => &retry,
                 };
-                let problem = NodeProblem::new(robot, &node_pose(slice, i), branch);
+                let problem = NodeProblem::new(robot, &slice.node_pose(i), branch);
                 let mut rng = node_rng(options.seed, i, b + 8 * attempts[i] as usize);
-                fast_node(&problem, &anchors, search, &mut rng)
+                fast_node(&problem, anchors, search, &mut rng)
             })
             .collect();
         let mut found = Vec::new();

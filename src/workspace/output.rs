@@ -118,6 +118,10 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
     )?;
     let grid = &ws.slice.grid;
     for b in &ws.branches {
+        // αB is fixed by the orientation in case 1, the same at every node.
+        let fixed_alpha_b = InverseKinematics::new(robot, &ws.pose(0))
+            .branch(b.branch)
+            .fixed_alpha_b();
         for i in 0..grid.len() {
             let [ix, iy, iz] = grid.coords(i);
             let p = grid.position(i);
@@ -135,10 +139,7 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
             )?;
             match b.witness(i) {
                 Some(dv) => {
-                    let alpha_b = InverseKinematics::new(robot, &ws.pose(i))
-                        .branch(b.branch)
-                        .fixed_alpha_b()
-                        .unwrap_or(dv.alpha_b);
+                    let alpha_b = fixed_alpha_b.unwrap_or(dv.alpha_b);
                     writeln!(
                         out,
                         "{},{},{},{}",

@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::kinematics::{rotation_from_euler_zyx_deg, rotation_from_matrix};
+use crate::kinematics::{Pose, rotation_from_euler_zyx_deg, rotation_from_matrix};
 use crate::workspace::grid::{Axis, Grid};
 
 /// The paper's Example 1 (R = I, p_z = 0), embedded.
@@ -89,6 +89,18 @@ pub struct Slice {
     pub rotation: Rotation3<f64>,
     /// Grid of positions of foot B in {A} (cm).
     pub grid: Grid,
+}
+
+impl Slice {
+    /// The pose of foot B at position `p` (cm, in {A}) with the slice's orientation.
+    pub fn pose_at(&self, p: &Vector3<f64>) -> Pose {
+        Pose::from_parts((*p).into(), self.rotation)
+    }
+
+    /// The pose of foot B at grid node `i`.
+    pub fn node_pose(&self, i: usize) -> Pose {
+        self.pose_at(&self.grid.position(i))
+    }
 }
 
 /// A default trajectory of foot B at the slice's orientation.

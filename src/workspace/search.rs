@@ -96,7 +96,7 @@ impl<'a> NodeProblem<'a> {
         let (s2, c2) = phi2_b.sin_cos();
         let leg = leg_psi_interval_sc(self.robot, s1, c1, s2, c2);
         // sin θA = −(p_z + ψB w_z)/t with w = R d(φ1B): |p_z + ψB w_z| ≤ t.
-        let wz = self.ik.sin_theta_a_affine(phi1_b).1 * -self.t;
+        let wz = self.ik.w_z(phi1_b);
         let hip = if wz.abs() < 1e-15 {
             if self.pz.abs() <= self.t {
                 Interval::new(f64::NEG_INFINITY, f64::INFINITY)
