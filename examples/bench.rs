@@ -1,10 +1,12 @@
 //! Benchmark: the paper's Monte Carlo (n_t = 5000) against the fast method
 //! on Examples 1 and 2 at 200×200, in the same run, plus memory.
 //!
-//! `cargo run --release --example bench [-- --grid 200 --samples 5000 --seed 1 --3d N]`
+//! `cargo run --release --example bench [-- --grid 200 --samples 5000 --seed 1 --local-samples 100 --3d N]`
 //!
-//! Prints a Markdown table: wall time, nodes reachable per branch, nodes
-//! found by one method and not the other, and the speed ratio. With `--3d N`
+//! Prints a Markdown table: wall time (Monte Carlo: one run; fast: median
+//! of five runs, one before and four after Monte Carlo's, all with the same
+//! seed and results), nodes reachable per branch, nodes found by one method
+//! and not the other, and the speed ratio. With `--3d N`
 //! it also computes a 3D slice of Example 1 (N³ nodes, p_z ∈ [−40, 40]) with
 //! the fast method and prints its time, the engine's memory estimate and the
 //! process's peak resident memory.
@@ -37,16 +39,23 @@ fn run(
     samples: usize,
     seed: u64,
 ) -> (Workspace, f64) {
+    let defaults = Options::default();
     let options = Options {
         method,
         samples,
         seed,
-        ..Options::default()
+        local_samples: arg("--local-samples").map_or(defaults.local_samples, |s| {
+            s.parse().expect("--local-samples N")
+        }),
+        ..defaults
     };
     let start = Instant::now();
     let ws = workspace::compute(robot, &scene.slice, &options).expect("workspace");
     (ws, start.elapsed().as_secs_f64())
 }
+
+/// Runs of the fast method per scene; the table shows their median.
+const FAST_REPEATS: usize = 5;
 
 fn main() {
     let n: usize = arg("--grid").map_or(200, |s| s.parse().expect("--grid N"));
@@ -78,8 +87,18 @@ fn main() {
         let mut scene = Scene::example(example).expect("embedded scene");
         scene.slice.grid.axes[0].n = n;
         scene.slice.grid.axes[1].n = n;
+        // The fast method takes milliseconds: time it several times around
+        // the Monte Carlo run and keep the median, so that a slow moment of
+        // a shared machine does not decide the ratio.
+        let mut fast_times = Vec::new();
+        let (fast, t) = run(&robot, &scene, Method::Fast, samples, seed);
+        fast_times.push(t);
         let (mc, t_mc) = run(&robot, &scene, Method::MonteCarlo, samples, seed);
-        let (fast, t_fast) = run(&robot, &scene, Method::Fast, samples, seed);
+        for _ in 0..FAST_REPEATS - 1 {
+            fast_times.push(run(&robot, &scene, Method::Fast, samples, seed).1);
+        }
+        fast_times.sort_by(f64::total_cmp);
+        let t_fast = fast_times[fast_times.len() / 2];
         for (b_mc, b_fast) in mc.branches.iter().zip(&fast.branches) {
             let mc_only = b_mc.reachable.difference(&b_fast.reachable).count();
             let fast_only = b_fast.reachable.difference(&b_mc.reachable).count();

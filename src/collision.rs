@@ -3,7 +3,7 @@
 //! legs interfere when a box of leg A intersects a box of leg B. Touching
 //! counts as interference. Boxes are in frame {A}, sizes in cm.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query::details::{distance_cuboid_cuboid, intersection_test_cuboid_cuboid};
 use parry3d_f64::shape::Cuboid;
 
@@ -72,22 +72,9 @@ impl OrientedBox {
         self.half_extents.norm()
     }
 
-    /// Whether the two boxes intersect or touch (parry's full SAT test, with
-    /// a bounding-sphere rejection first). Touching is decided with a margin
-    /// of [`TOUCH_TOLERANCE`]: boxes closer than that count as touching, so a
-    /// posture exactly at contact is classified the same way whether its
-    /// boxes come from the node pose or from the forward kinematics.
+    /// Whether the two boxes intersect or touch; see [`Obb::intersects`].
     pub fn intersects(&self, other: &OrientedBox) -> bool {
-        let gap = (self.pose.translation.vector - other.pose.translation.vector).norm();
-        if gap > self.bounding_radius() + other.bounding_radius() + 2.0 * TOUCH_TOLERANCE {
-            return false;
-        }
-        let pos12 = self.pose.inv_mul(&other.pose);
-        intersection_test_cuboid_cuboid(
-            &pos12,
-            &Cuboid::new(self.half_extents.add_scalar(TOUCH_TOLERANCE)),
-            &Cuboid::new(other.half_extents),
-        )
+        Obb::from(self).intersects(&Obb::from(other))
     }
 
     /// Euclidean distance between the boxes (cm), 0 when they intersect.
@@ -99,6 +86,212 @@ impl OrientedBox {
             &Cuboid::new(other.half_extents),
         )
         .max(0.0)
+    }
+}
+
+/// Separating-axis overlaps within this (cm) of zero are left to parry's
+/// full test, so our own test only decides cases clearly away from contact.
+const QUICK_SEPARATION_MARGIN: f64 = 1e-7;
+
+/// An oriented box in matrix form, the representation of the hot loops:
+/// centre and axes (columns of `axes`) in frame {A}, half-extents along the
+/// box's own axes (cm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Obb {
+    /// Centre in {A} (cm).
+    pub centre: Vector3<f64>,
+    /// The box's axes in {A}, as the columns of a rotation matrix.
+    pub axes: Matrix3<f64>,
+    /// Half-extents along the box's axes (cm).
+    pub half_extents: Vector3<f64>,
+}
+
+impl From<&OrientedBox> for Obb {
+    fn from(b: &OrientedBox) -> Self {
+        Obb {
+            centre: b.pose.translation.vector,
+            axes: b.pose.rotation.to_rotation_matrix().into_inner(),
+            half_extents: b.half_extents,
+        }
+    }
+}
+
+impl Obb {
+    /// Whether the two boxes intersect or touch.
+    ///
+    /// Touching is decided with a margin of [`TOUCH_TOLERANCE`]: boxes closer
+    /// than that count as touching, so a posture exactly at contact is
+    /// classified the same way whether its boxes come from the node pose or
+    /// from the forward kinematics. The separating-axis test runs on the 15
+    /// axes of the pair (6 face normals, 9 edge cross products), after a
+    /// bounding-sphere rejection; boxes whose third axes are both exactly
+    /// z_A (every box of a slice whose foot B is only turned about z_A) take
+    /// its planar form, the z axis and four in-plane axes, which is exact
+    /// for them. When the test decides by more than `1e-7` cm either way its
+    /// answer is final; the rare pairs within that band of contact are
+    /// decided by parry's `intersection_test_cuboid_cuboid`.
+    pub fn intersects(&self, other: &Obb) -> bool {
+        let gap = other.centre - self.centre;
+        let ha = self.half_extents.add_scalar(TOUCH_TOLERANCE);
+        let hb = other.half_extents;
+        let planar = is_z_rotation(&self.axes) && is_z_rotation(&other.axes);
+        if !planar {
+            let reach =
+                self.half_extents.norm() + other.half_extents.norm() + 2.0 * TOUCH_TOLERANCE;
+            if gap.norm_squared() > reach * reach {
+                return false;
+            }
+        } else {
+            match sat_planar(&self.axes, &other.axes, &gap, &ha, &hb) {
+                Sat::Separated => return false,
+                Sat::Intersecting => return true,
+                Sat::Undecided => {}
+            }
+        }
+        // Other's axes and the centre gap in self's frame.
+        let c = self.axes.tr_mul(&other.axes);
+        let t = self.axes.tr_mul(&gap);
+        match if planar {
+            Sat::Undecided
+        } else {
+            sat_15(&c, &t, &ha, &hb)
+        } {
+            Sat::Separated => false,
+            Sat::Intersecting => true,
+            Sat::Undecided => {
+                let rotation =
+                    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(c));
+                let pos12 = Isometry3::from_parts(Translation3::from(t), rotation);
+                intersection_test_cuboid_cuboid(&pos12, &Cuboid::new(ha), &Cuboid::new(hb))
+            }
+        }
+    }
+}
+
+/// Outcome of [`sat_15`].
+enum Sat {
+    /// Some axis separates the boxes by more than the margin.
+    Separated,
+    /// Every axis overlaps by more than the margin.
+    Intersecting,
+    /// Some axis is within the margin of contact.
+    Undecided,
+}
+
+/// Whether a rotation matrix is exactly a rotation about z (its third row
+/// and column are exactly those of the identity).
+#[inline]
+fn is_z_rotation(m: &Matrix3<f64>) -> bool {
+    m[(2, 2)] == 1.0 && m[(0, 2)] == 0.0 && m[(1, 2)] == 0.0 && m[(2, 0)] == 0.0 && m[(2, 1)] == 0.0
+}
+
+/// Judges one axis: `overlap` of the projections on an axis of squared
+/// length `norm2` (the overlap along the unit axis is overlap/|L|).
+#[inline]
+fn judge_axis(overlap: f64, norm2: f64, undecided: &mut bool) -> bool {
+    let margin = QUICK_SEPARATION_MARGIN;
+    let clear = overlap * overlap > margin * margin * norm2;
+    *undecided |= !clear;
+    overlap < 0.0 && clear
+}
+
+/// [`sat_15`] for two boxes whose third axes are both z_A (every box of a
+/// slice with foot B's z along z_A): the z axis and the four in-plane face
+/// axes decide, all edge axes being among them or degenerate.
+fn sat_planar(
+    a: &Matrix3<f64>,
+    b: &Matrix3<f64>,
+    gap: &Vector3<f64>,
+    ha: &Vector3<f64>,
+    hb: &Vector3<f64>,
+) -> Sat {
+    let mut undecided = false;
+    if judge_axis(ha[2] + hb[2] - gap.z.abs(), 1.0, &mut undecided) {
+        return Sat::Separated;
+    }
+    // In-plane axes: a's columns 0, 1 and b's columns 0, 1 (unit, z = 0).
+    let (ax, ay) = ([a[(0, 0)], a[(1, 0)]], [a[(0, 1)], a[(1, 1)]]);
+    let (bx, by) = ([b[(0, 0)], b[(1, 0)]], [b[(0, 1)], b[(1, 1)]]);
+    let dot = |u: [f64; 2], v: [f64; 2]| u[0] * v[0] + u[1] * v[1];
+    let g = [gap.x, gap.y];
+    for l in [ax, ay, bx, by] {
+        let ra = ha[0] * dot(l, ax).abs() + ha[1] * dot(l, ay).abs();
+        let rb = hb[0] * dot(l, bx).abs() + hb[1] * dot(l, by).abs();
+        if judge_axis(ra + rb - dot(l, g).abs(), 1.0, &mut undecided) {
+            return Sat::Separated;
+        }
+    }
+    if undecided {
+        Sat::Undecided
+    } else {
+        Sat::Intersecting
+    }
+}
+
+/// The separating-axis test of two boxes, box b given in box a's frame
+/// (rotation `c`, centre `t`), with half-extents `ha`, `hb`. On each axis L
+/// (unit length) the projections overlap by ra + rb − |t·L|; the boxes are
+/// disjoint iff some axis has a negative overlap. Edge axes whose edges are
+/// parallel (|L| < 1e-6 before normalising) add nothing to the face axes and
+/// are skipped.
+fn sat_15(c: &Matrix3<f64>, t: &Vector3<f64>, ha: &Vector3<f64>, hb: &Vector3<f64>) -> Sat {
+    let abs_c = c.abs();
+    let margin = QUICK_SEPARATION_MARGIN;
+    let mut undecided = false;
+    // `overlap` on an axis of length `norm` (the overlap along the unit axis
+    // is overlap / norm), compared without a square root.
+    let mut judge = |overlap: f64, norm2: f64| -> Option<Sat> {
+        let clear = overlap * overlap > margin * margin * norm2;
+        if overlap < 0.0 && clear {
+            Some(Sat::Separated)
+        } else {
+            undecided |= !clear;
+            None
+        }
+    };
+    for i in 0..3 {
+        let rb = abs_c[(i, 0)] * hb[0] + abs_c[(i, 1)] * hb[1] + abs_c[(i, 2)] * hb[2];
+        if let Some(s) = judge(ha[i] + rb - t[i].abs(), 1.0) {
+            return s;
+        }
+    }
+    for j in 0..3 {
+        let ra = abs_c[(0, j)] * ha[0] + abs_c[(1, j)] * ha[1] + abs_c[(2, j)] * ha[2];
+        let tb = c[(0, j)] * t[0] + c[(1, j)] * t[1] + c[(2, j)] * t[2];
+        if let Some(s) = judge(ra + hb[j] - tb.abs(), 1.0) {
+            return s;
+        }
+    }
+    if c[(2, 2)] * c[(2, 2)] >= 1.0 - 1e-12 {
+        // Parallel z axes: every edge axis is a face axis again or
+        // degenerate (a_z × b_z), so the face axes decide.
+        return if undecided {
+            Sat::Undecided
+        } else {
+            Sat::Intersecting
+        };
+    }
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            // L = a_i × b_j, |L|² = 1 − c_ij².
+            let norm2 = (1.0 - c[(i, j)] * c[(i, j)]).max(0.0);
+            if norm2 < 1e-12 {
+                continue;
+            }
+            let ra = ha[i1] * abs_c[(i2, j)] + ha[i2] * abs_c[(i1, j)];
+            let rb = hb[j1] * abs_c[(i, j2)] + hb[j2] * abs_c[(i, j1)];
+            let tl = t[i2] * c[(i1, j)] - t[i1] * c[(i2, j)];
+            if let Some(s) = judge(ra + rb - tl.abs(), norm2) {
+                return s;
+            }
+        }
+    }
+    if undecided {
+        Sat::Undecided
+    } else {
+        Sat::Intersecting
     }
 }
 

@@ -8,7 +8,8 @@ use crate::collision::{InterferenceReport, RobotBoxes, to_isometry};
 use crate::kinematics::{Decision, Posture};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
-use crate::workspace::search::{NodeProblem, node_rng};
+use crate::workspace::kernel::BranchSetup;
+use crate::workspace::search::node_rng;
 
 /// The closest-to-collision feasible posture found at a barrier node.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,12 +52,13 @@ pub fn inspect_nodes(
 ) -> Vec<BarrierInspection> {
     use rayon::prelude::*;
     let branch = ws.branches[b].branch;
+    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch);
     nodes
         .par_iter()
         .filter_map(|&i| {
             let witness = ws.branches[b].witness(i)?;
             let pose = ws.pose(i);
-            let problem = NodeProblem::new(robot, &pose, branch);
+            let problem = setup.node(&pose.translation.vector);
             let foot_b = to_isometry(&pose);
             let mut rng = node_rng(seed, i, 1000 + b);
             let separation = |q: &Posture| {

@@ -83,7 +83,7 @@ impl Posture {
 
 /// Decision variables of the inverse kinematics: the coordinates whose values
 /// the redundancy leaves free (paper: φ1B, ψB, and φ2B in case 2).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Decision {
     /// φ1B (rad).
     pub phi1_b: f64,

@@ -112,8 +112,9 @@ pub fn within_limits(robot: &Robot, phi: f64, psi: f64) -> bool {
 
 /// Range of the leg length ψj (cm) over all feasible legs:
 /// [h + 2 min I_lo, h + 2 max I_hi] over |φ| ≤ φ_max ([54, 69] cm for the
-/// paper's robot). Found by a dense scan of φ (20 001 samples) refined by
-/// golden-section search around the best sample.
+/// paper's robot). I(φ) is even in φ, so φ ∈ [0, φ_max] is scanned
+/// densely (10 001 samples) and refined by golden-section search around the
+/// best sample.
 pub fn leg_length_range(robot: &Robot) -> Interval {
     let phi_max = robot.phi_max();
     let lo = extreme_over_phi(phi_max, |phi| psi_interval(robot, phi).lo, false);
@@ -123,23 +124,20 @@ pub fn leg_length_range(robot: &Robot) -> Interval {
 }
 
 fn extreme_over_phi(phi_max: f64, f: impl Fn(f64) -> f64, maximise: bool) -> f64 {
-    const SAMPLES: usize = 20_001;
+    const SAMPLES: usize = 10_001;
     let sign = if maximise { 1.0 } else { -1.0 };
     let g = |phi: f64| sign * f(phi);
-    let step = 2.0 * phi_max / (SAMPLES - 1) as f64;
+    let step = phi_max / (SAMPLES - 1) as f64;
     let (mut best_phi, mut best) = (0.0, f64::NEG_INFINITY);
     for i in 0..SAMPLES {
-        let phi = -phi_max + step * i as f64;
+        let phi = step * i as f64;
         let value = g(phi);
         if value > best {
             best = value;
             best_phi = phi;
         }
     }
-    let (mut a, mut b) = (
-        (best_phi - step).max(-phi_max),
-        (best_phi + step).min(phi_max),
-    );
+    let (mut a, mut b) = ((best_phi - step).max(0.0), (best_phi + step).min(phi_max));
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     for _ in 0..60 {
         let x1 = b - ratio * (b - a);

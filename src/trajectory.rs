@@ -14,6 +14,7 @@ use crate::check::{Assessment, assess};
 use crate::kinematics::{Branch, Decision, InverseKinematics, Posture};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
+use crate::workspace::kernel::BranchSetup;
 use crate::workspace::search::{NodeProblem, node_rng};
 
 /// Options of a trajectory attempt.
@@ -252,9 +253,10 @@ pub fn attempt(
     };
     let mut prev = witness;
     let mut last_feasible = points[0];
+    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch);
     for (k, &p) in points.iter().enumerate() {
         let pose = ws.slice.pose_at(&p);
-        let problem = NodeProblem::new(robot, &pose, branch);
+        let problem = setup.node(&p);
         // The start re-solves the witness; a larger search box is allowed there
         // (the witness belongs to the nearest node, up to half a cell away).
         let scale = if k == 0 { 4.0 } else { 1.0 };

@@ -77,6 +77,38 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 10_000, ..ProptestConfig::default() })]
+
+    /// Boxes turned about z only take the planar form of the test: it agrees
+    /// with the independent 15-axis SAT too (same 1e-6 band), including boxes
+    /// whose z extents just meet.
+    #[test]
+    fn planar_test_agrees_with_independent_sat(
+        c in (-6.0..6.0f64, -6.0..6.0f64, -3.0..3.0f64),
+        g1 in -3.2..3.2f64,
+        g2 in -3.2..3.2f64,
+        h1 in (0.2..4.0f64, 0.2..4.0f64, 0.2..2.0f64),
+        h2 in (0.2..4.0f64, 0.2..4.0f64, 0.2..2.0f64),
+        meet in proptest::bool::ANY,
+    ) {
+        let a = oriented_box((0.0, 0.0, 0.0), (0.0, 0.0, g1), h1);
+        let cz = if meet { h1.2 + h2.2 } else { c.2 };
+        let b = oriented_box((c.0, c.1, cz), (0.0, 0.0, g2), h2);
+        let ours = a.intersects(&b);
+        let independent = sat_intersects(&a, &b);
+        if ours != independent {
+            let grown = OrientedBox { half_extents: b.half_extents.add_scalar(1e-6), ..b };
+            let shrunk = OrientedBox { half_extents: b.half_extents.add_scalar(-1e-6), ..b };
+            prop_assert!(sat_intersects(&a, &grown) != sat_intersects(&a, &shrunk));
+        }
+        if meet {
+            // Faces in contact count as interference.
+            prop_assert_eq!(ours, sat_intersects(&a, &OrientedBox { pose: b.pose * Translation3::new(0.0, 0.0, -1e-6), ..b }));
+        }
+    }
+}
+
 /// A posture with given leg-A and leg-B coordinates and hips at zero.
 fn posture(
     phi1_a: f64,

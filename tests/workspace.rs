@@ -52,50 +52,31 @@ fn assert_witnesses_valid(ws: &Workspace) {
     }
 }
 
-/// Fast and Monte Carlo (seeds 1, 2, 3) on Example 1 at 41×26, every witness
-/// re-checked; `check(seed, branch, mc, fast)` gets each branch's reachable sets.
-fn compare_with_monte_carlo_41x26(check: impl Fn(u64, &str, &NodeSet, &NodeSet)) {
+/// Issue 3's check: on Example 1 at 41×26, for seeds 1 to 5, the fast method
+/// finds every node Monte Carlo (n_t = 5000, same seed) finds, on every
+/// branch, and more; every witness of both methods is re-checked.
+#[test]
+fn fast_finds_every_node_monte_carlo_finds_on_example1_41x26() {
     let s = scene(1, 41, 26);
-    let fast = compute(&s, Method::Fast, 1);
-    assert_witnesses_valid(&fast);
-    for seed in [1, 2, 3] {
+    for seed in 1..=5 {
+        let fast = compute(&s, Method::Fast, seed);
         let mc = compute(&s, Method::MonteCarlo, seed);
+        assert_witnesses_valid(&fast);
         assert_witnesses_valid(&mc);
         for (bm, bf) in mc.branches.iter().zip(&fast.branches) {
-            check(seed, &bm.branch.label(), &bm.reachable, &bf.reachable);
+            let label = bm.branch.label();
+            let missed: Vec<usize> = bm.reachable.difference(&bf.reachable).iter().collect();
+            assert!(
+                missed.is_empty(),
+                "seed {seed} {label}: fast misses {missed:?}"
+            );
+            let extra = bf.reachable.difference(&bm.reachable).count();
+            assert!(
+                bm.reachable.count() > 100 && extra > 0,
+                "seed {seed} {label}"
+            );
         }
     }
-}
-
-/// Known gap (issue 3 stays open): at 41×26 Monte Carlo's luckiest draws find
-/// a few fringe nodes next to joint limits that the fast method's bounded
-/// search misses (2 nodes per seed here). Run with `cargo test --release -- --ignored`.
-#[test]
-#[ignore = "known gap of the fast method at coarse grids, see issue 3"]
-fn fast_finds_every_node_monte_carlo_finds_on_example1_41x26() {
-    compare_with_monte_carlo_41x26(|seed, label, mc, fast| {
-        let missed: Vec<usize> = mc.difference(fast).iter().collect();
-        assert!(
-            missed.is_empty(),
-            "seed {seed} {label}: fast misses {missed:?}"
-        );
-        assert!(mc.count() > 100);
-    });
-}
-
-/// What does hold: the fast method's witnesses are all valid and it finds
-/// more nodes than Monte Carlo in total, on every branch and seed.
-#[test]
-fn fast_finds_more_nodes_than_monte_carlo_on_example1_41x26() {
-    compare_with_monte_carlo_41x26(|seed, label, mc, fast| {
-        let missed = mc.difference(fast).count();
-        let extra = fast.difference(mc).count();
-        assert!(
-            extra > missed,
-            "seed {seed} {label}: misses {missed}, extra {extra}"
-        );
-        assert!(missed * 100 <= mc.count(), "misses {missed}");
-    });
 }
 
 #[test]

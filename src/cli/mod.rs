@@ -98,10 +98,13 @@ pub struct SliceArgs {
     /// Fast method: spacing of the seed nodes, where a global search starts (cm).
     #[arg(long, value_name = "CM", default_value_t = Options::default().seed_spacing)]
     pub seed_spacing: f64,
-    /// Fast method: draws around the neighbours' witnesses at a node.
+    /// Fast method: candidate angle pairs of the local search around the
+    /// neighbours' witnesses at a node where none of them is feasible
+    /// (more finds more of the rarest nodes, and takes longer).
     #[arg(long, value_name = "N", default_value_t = Options::default().local_samples)]
     pub local_samples: usize,
-    /// Fast method: global draws at a seed node (0: n_t/4 in case 2, n_t/2 in case 1).
+    /// Fast method: the Monte Carlo budget that the stratified search at a
+    /// seed node matches (0: n_t, as at every other node it searches).
     #[arg(long, value_name = "N", default_value_t = Options::default().seed_samples)]
     pub seed_samples: usize,
     /// No progress bar.

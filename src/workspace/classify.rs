@@ -11,7 +11,11 @@ use crate::workspace::grid::Grid;
 /// outside the grid are ignored, so the box edge is not a boundary.
 pub fn boundary(grid: &Grid, reachable: &NodeSet) -> NodeSet {
     NodeSet::from_fn_par(grid.len(), |i| {
-        reachable.contains(i) && grid.face_neighbours(i).any(|n| !reachable.contains(n))
+        let mut open = false;
+        if reachable.contains(i) {
+            grid.for_each_neighbour(i, true, |n| open |= !reachable.contains(n));
+        }
+        open
     })
 }
 
@@ -20,7 +24,11 @@ pub fn boundary(grid: &Grid, reachable: &NodeSet) -> NodeSet {
 /// nodes lie on the external boundary.
 pub fn barrier(grid: &Grid, boundary: &NodeSet, union: &NodeSet) -> NodeSet {
     NodeSet::from_fn_par(grid.len(), |i| {
-        boundary.contains(i) && grid.face_neighbours(i).all(|n| union.contains(n))
+        let mut enclosed = boundary.contains(i);
+        if enclosed {
+            grid.for_each_neighbour(i, true, |n| enclosed &= union.contains(n));
+        }
+        enclosed
     })
 }
 
@@ -41,12 +49,12 @@ pub fn components(grid: &Grid, reachable: &NodeSet) -> (Vec<u32>, Vec<usize>) {
         let mut size = 0;
         while let Some(i) = queue.pop_front() {
             size += 1;
-            for n in grid.all_neighbours(i) {
+            grid.for_each_neighbour(i, false, |n| {
                 if labels[n] == 0 && reachable.contains(n) {
                     labels[n] = label;
                     queue.push_back(n);
                 }
-            }
+            });
         }
         sizes.push(size);
     }

@@ -115,43 +115,79 @@ impl Grid {
     }
 
     /// In-grid face neighbours of node `i` (4 in 2D, 6 in 3D).
-    pub fn face_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        let c = self.coords(i);
-        let dims = self.dims();
-        (0..3).flat_map(move |k| {
-            [-1i64, 1].into_iter().filter_map(move |step| {
-                let v = c[k] as i64 + step;
-                (v >= 0 && (v as usize) < dims[k]).then(|| {
-                    let mut n = c;
-                    n[k] = v as usize;
-                    self.index(n)
-                })
-            })
-        })
+    pub fn face_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + use<> {
+        self.collect_neighbours(i, true)
     }
 
     /// In-grid neighbours of node `i` sharing a face, edge or corner
     /// (8 in 2D, 26 in 3D): the connectivity of components.
-    pub fn all_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        let c = self.coords(i).map(|v| v as i64);
-        let dims = self.dims().map(|v| v as i64);
-        let range = |k: usize| {
-            let lo = if dims[k] > 1 { -1 } else { 0 };
-            let hi = if dims[k] > 1 { 1 } else { 0 };
-            lo..=hi
-        };
-        let (rx, ry, rz) = (range(0), range(1), range(2));
-        rz.flat_map(move |dz| {
-            let rx = rx.clone();
-            ry.clone()
-                .flat_map(move |dy| rx.clone().map(move |dx| [dx, dy, dz]))
-        })
-        .filter(|d| *d != [0, 0, 0])
-        .filter_map(move |d| {
-            let n = [c[0] + d[0], c[1] + d[1], c[2] + d[2]];
-            (0..3)
-                .all(|k| n[k] >= 0 && n[k] < dims[k])
-                .then(|| self.index(n.map(|v| v as usize)))
-        })
+    pub fn all_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + use<> {
+        self.collect_neighbours(i, false)
+    }
+
+    fn collect_neighbours(
+        &self,
+        i: usize,
+        faces_only: bool,
+    ) -> std::iter::Take<std::array::IntoIter<usize, 26>> {
+        let mut out = [0usize; 26];
+        let mut count = 0;
+        self.for_each_neighbour(i, faces_only, |n| {
+            out[count] = n;
+            count += 1;
+        });
+        out.into_iter().take(count)
+    }
+
+    /// Calls `f` on every in-grid neighbour of node `i`, in increasing index
+    /// order: face neighbours only, or all (the hot loops' form of
+    /// [`Grid::face_neighbours`] and [`Grid::all_neighbours`]).
+    #[inline]
+    pub fn for_each_neighbour(&self, i: usize, faces_only: bool, mut f: impl FnMut(usize)) {
+        let [nx, ny, nz] = self.dims();
+        let x = i % nx;
+        let rest = i / nx;
+        let (y, z) = (rest % ny, rest / ny);
+        let span = |v: usize, n: usize| (v.saturating_sub(1), (v + 1).min(n - 1));
+        let (x0, x1) = span(x, nx);
+        let (y0, y1) = span(y, ny);
+        let (z0, z1) = span(z, nz);
+        for cz in z0..=z1 {
+            for cy in y0..=y1 {
+                let row = nx * (cy + ny * cz);
+                let off_yz = usize::from(cy != y) + usize::from(cz != z);
+                if faces_only && off_yz > 1 {
+                    continue;
+                }
+                for cx in x0..=x1 {
+                    let offsets = off_yz + usize::from(cx != x);
+                    if offsets == 0 || (faces_only && offsets > 1) {
+                        continue;
+                    }
+                    f(row + cx);
+                }
+            }
+        }
+    }
+
+    /// Calls `f` on every in-grid node other than `i` within `radius` steps
+    /// of it along every axis (the cube of side 2·radius + 1 around it).
+    pub fn for_each_within(&self, i: usize, radius: usize, mut f: impl FnMut(usize)) {
+        let [nx, ny, nz] = self.dims();
+        let c = self.coords(i);
+        let span = |v: usize, n: usize| (v.saturating_sub(radius), (v + radius).min(n - 1));
+        let (x0, x1) = span(c[0], nx);
+        let (y0, y1) = span(c[1], ny);
+        let (z0, z1) = span(c[2], nz);
+        for cz in z0..=z1 {
+            for cy in y0..=y1 {
+                for cx in x0..=x1 {
+                    let n = cx + nx * (cy + ny * cz);
+                    if n != i {
+                        f(n);
+                    }
+                }
+            }
+        }
     }
 }

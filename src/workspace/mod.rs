@@ -5,6 +5,7 @@
 pub mod bitset;
 pub mod classify;
 pub mod grid;
+pub mod kernel;
 pub mod output;
 pub mod scene;
 pub mod search;
@@ -20,18 +21,21 @@ use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
 use bitset::NodeSet;
 use grid::Grid;
+use kernel::BranchSetup;
 use scene::Slice;
 use search::{
-    LocalSearch, NO_WITNESS, NodeProblem, Witness, fast_node, monte_carlo_node, node_rng,
-    witness_decision,
+    Lattice, LocalSearch, NO_WITNESS, Witness, equivalent_cells, exact_anchor, fast_node,
+    monte_carlo_node, node_rng, witness_decision,
 };
 
 /// How R_σ is tested for emptiness.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
-    /// Ours: witness continuation from neighbouring nodes over the grid,
-    /// seeded by a global search on a coarse lattice (see the README).
+    /// Ours: witness continuation from neighbouring nodes over the grid, a
+    /// local search around their witnesses where it fails, and a stratified
+    /// search matching Monte Carlo's budget there and at seed nodes (see
+    /// the README).
     Fast,
     /// The paper's algorithm: up to n_t uniform samples per (node, branch).
     MonteCarlo,
@@ -59,10 +63,12 @@ pub struct Options {
     /// Fast method: spacing of the seed nodes (global search) along each free
     /// axis (cm); on a coarser grid every node is a seed.
     pub seed_spacing: f64,
-    /// Fast method: global draws (reduced decision space) at a seed node;
-    /// 0 means the frontier budget, n_t/4 (case 2) or n_t/2 (case 1).
+    /// Fast method: the Monte Carlo budget (uniform draws) that the
+    /// stratified search at a seed node matches; 0 means n_t, the budget
+    /// matched at every other node the fast method searches.
     pub seed_samples: usize,
-    /// Fast method: local draws around the neighbours' witnesses at a new node.
+    /// Fast method: candidate angle pairs of the local search around the
+    /// neighbours' witnesses, at a node where none of them is feasible.
     pub local_samples: usize,
     /// Refuse grids whose estimated memory exceeds this many bytes.
     pub max_memory: u64,
@@ -78,7 +84,7 @@ impl Default for Options {
             seed: 1,
             seed_spacing: 8.0,
             seed_samples: 0,
-            local_samples: 200,
+            local_samples: 100,
             max_memory: 4 << 30,
             progress: false,
         }
@@ -151,14 +157,18 @@ impl Workspace {
     }
 }
 
-/// Bytes needed per (node, branch) by the engine: a 12-byte witness, a 4-byte
-/// component label, one attempt counter and four bits, rounded up.
-pub const BYTES_PER_NODE_BRANCH: u64 = 18;
+/// Bytes kept per (node, branch) by the engine: a 12-byte witness, a 4-byte
+/// component label and three bits (reachable, boundary, barrier), rounded up.
+pub const BYTES_PER_NODE_BRANCH: u64 = 17;
+
+/// Bytes per node used while one branch is searched (the fast method's
+/// counters and marks) plus the bit of the union of the branches, rounded up.
+pub const BYTES_PER_NODE_SEARCH: u64 = 6;
 
 /// Estimated peak memory (bytes) of a workspace over `grid` with `branches` branches.
 pub fn memory_estimate(grid: &Grid, branches: usize) -> u64 {
     let nodes = grid.len() as u64;
-    nodes * branches as u64 * BYTES_PER_NODE_BRANCH + nodes
+    nodes * (branches as u64 * BYTES_PER_NODE_BRANCH + BYTES_PER_NODE_SEARCH)
 }
 
 fn progress_bar(total: u64, enabled: bool, what: &str) -> ProgressBar {
@@ -205,12 +215,17 @@ pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Worksp
         options.progress,
         options.method.name(),
     );
+    let psi_range = leg_length_range(robot);
     let witnesses: Vec<Vec<Witness>> = branches
         .iter()
         .enumerate()
-        .map(|(b, &branch)| match options.method {
-            Method::MonteCarlo => monte_carlo_branch(robot, slice, b, branch, options, &pb),
-            Method::Fast => fast_branch(robot, slice, b, branch, options, &pb),
+        .map(|(b, &branch)| {
+            let setup =
+                BranchSetup::with_psi_range(robot, slice.rotation.matrix(), branch, psi_range);
+            match options.method {
+                Method::MonteCarlo => monte_carlo_branch(&setup, slice, b, options, &pb),
+                Method::Fast => fast_branch(&setup, slice, b, options, &pb),
+            }
         })
         .collect();
     pb.finish_and_clear();
@@ -222,7 +237,7 @@ pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Worksp
         .iter()
         .fold(NodeSet::new(grid.len()), |acc, r| acc.union(r));
     let branches = branches
-        .iter()
+        .par_iter()
         .zip(witnesses)
         .zip(reachable)
         .map(|((&branch, witnesses), reachable)| {
@@ -257,18 +272,17 @@ fn slice_is_parallel(robot: &Robot, slice: &Slice) -> bool {
 }
 
 fn monte_carlo_branch(
-    robot: &Robot,
+    setup: &BranchSetup,
     slice: &Slice,
     b: usize,
-    branch: Branch,
     options: &Options,
     pb: &ProgressBar,
 ) -> Vec<Witness> {
-    let psi_range = leg_length_range(robot);
+    let psi_range = setup.psi_range();
     (0..slice.grid.len())
         .into_par_iter()
         .map(|i| {
-            let problem = NodeProblem::new(robot, &slice.node_pose(i), branch);
+            let problem = setup.node(&slice.grid.position(i));
             let mut rng = node_rng(options.seed, i, b);
             let w = monte_carlo_node(&problem, psi_range, options.samples, &mut rng);
             pb.inc(1);
@@ -277,9 +291,25 @@ fn monte_carlo_branch(
         .collect()
 }
 
-/// Attempts at a node before the fast method gives up on it: the first with
-/// a global search, later ones (after new neighbours were found) local only.
-const MAX_ATTEMPTS: u8 = 3;
+/// The fast method's lattice has this many times fewer cells than the
+/// Monte-Carlo-equivalent count (each cell then draws more ψB candidates).
+const LATTICE_COARSENING: f64 = 9.0;
+
+/// The fast method's sampling density in the narrowed decision region, as a
+/// multiple of Monte Carlo's.
+const OVERSAMPLING: f64 = 1.0;
+
+/// Continuation rounds with fewer nodes than this run on one thread.
+const SERIAL_ROUND: usize = 128;
+
+/// Grid steps within which the fast method gathers distinct witnesses as
+/// extra anchors at a node whose neighbours' witnesses fail.
+const ANCHOR_RADIUS: usize = 3;
+
+/// Full searches at a node before the fast method gives up on it: the first
+/// with the stratified search, later ones (after new neighbours were found)
+/// local only.
+const MAX_SEARCHES: u8 = 2;
 
 fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
     let picks = |axis: &grid::Axis| -> Vec<usize> {
@@ -308,95 +338,245 @@ fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
 }
 
 fn fast_branch(
-    robot: &Robot,
+    setup: &BranchSetup,
     slice: &Slice,
     b: usize,
-    branch: Branch,
     options: &Options,
     pb: &ProgressBar,
 ) -> Vec<Witness> {
+    let robot = setup.robot();
     let grid = &slice.grid;
     let spacing = grid.axes.iter().map(|a| a.spacing()).fold(0.0, f64::max);
-    // At a node next to the found set whose local search failed, draw n_t/4
-    // (case 2) or n_t/2 (case 1) samples of the reduced decision space: their
-    // density on R_σ is at least 4× (2×) Monte Carlo's, so this search finds a
-    // witness at least as often as the paper's n_t draws (see the README).
+    // Where the local search fails (and at seed nodes) the stratified search
+    // matches Monte Carlo's budget: its expected number of feasible
+    // candidates is at least that of the paper's n_t draws (see
+    // `search::stratified_search` and the README).
     let parallel = slice_is_parallel(robot, slice);
-    let frontier_samples = options.samples.div_ceil(if parallel { 4 } else { 2 });
+    let equivalent = equivalent_cells(options.samples, robot.phi_max(), parallel);
+    let lattice = |equivalent: f64| {
+        Lattice::new(
+            equivalent / LATTICE_COARSENING,
+            equivalent,
+            OVERSAMPLING,
+            parallel,
+        )
+    };
     let local = LocalSearch {
         local_samples: options.local_samples,
-        global_samples: frontier_samples,
+        lattice: Some(lattice(equivalent)),
         angle_radius: (20.0 * spacing).min(180.0).to_radians(),
         psi_radius: 2.0 * spacing,
     };
     let seed_search = LocalSearch {
-        global_samples: if options.seed_samples == 0 {
-            frontier_samples
+        lattice: Some(if options.seed_samples == 0 {
+            lattice(equivalent)
         } else {
-            options.seed_samples
-        },
+            lattice(equivalent_cells(
+                options.seed_samples,
+                robot.phi_max(),
+                parallel,
+            ))
+        }),
         ..local
     };
+    // A node searched again because neighbours were found since.
     let retry = LocalSearch {
-        global_samples: 0,
+        lattice: None,
         local_samples: options.local_samples / 2,
         ..local
     };
-    let mut witnesses = vec![NO_WITNESS; grid.len()];
-    let mut attempts = vec![0u8; grid.len()];
-    let mut pending = seed_nodes(grid, options.seed_spacing);
-    let mut first_pass = true;
-    while !pending.is_empty() {
-        let results: Vec<Option<Witness>> = pending
+    let mut state = FastState::new(grid.len());
+    let mut to_search = seed_nodes(grid, options.seed_spacing);
+    let mut first_round = true;
+    while !to_search.is_empty() {
+        // Expensive round: the full search at nodes whose neighbours' exact
+        // witnesses failed, once per new set of found neighbours.
+        let results: Vec<Option<Witness>> = to_search
             .par_iter()
             .map(|&i| {
-                // At most 26 neighbours: keep their witnesses on the stack.
-                let mut buffer = [Decision {
-                    phi1_b: 0.0,
-                    psi_b: 0.0,
-                    alpha_b: 0.0,
-                }; 26];
-                let mut count = 0;
-                for dv in grid
-                    .all_neighbours(i)
-                    .filter_map(|n| witness_decision(&witnesses[n]))
-                {
-                    buffer[count] = dv;
-                    count += 1;
-                }
-                let anchors = &buffer[..count];
-                let search = match (first_pass, attempts[i]) {
+                let search = match (first_round, state.searches[i]) {
                     (true, _) => &seed_search,
                     (false, 0) => &local,
                     _ => &retry,
                 };
-                let problem = NodeProblem::new(robot, &slice.node_pose(i), branch);
-                let mut rng = node_rng(options.seed, i, b + 8 * attempts[i] as usize);
-                fast_node(&problem, anchors, search, &mut rng)
+                let problem = setup.node(&grid.position(i));
+                let mut rng = node_rng(options.seed, i, b + 8 * state.searches[i] as usize);
+                with_anchors(grid, &state.witnesses, i, |anchors| {
+                    let farther = || farther_anchors(grid, &state.witnesses, i, anchors);
+                    fast_node(&problem, anchors, farther, search, &mut rng)
+                })
             })
             .collect();
+        first_round = false;
+        if std::env::var_os("HYRECRO_PROF").is_some() {
+            eprintln!("b{b} expensive round: {} nodes", to_search.len());
+        }
         let mut found = Vec::new();
-        for (&i, w) in pending.iter().zip(results) {
-            if attempts[i] == 0 {
-                pb.inc(1);
-            }
-            attempts[i] = attempts[i].saturating_add(1);
+        let mut first_visits = 0;
+        for (&i, w) in to_search.iter().zip(results) {
+            state.searches[i] = state.searches[i].saturating_add(1);
+            state.anchors_at_search[i] = found_neighbours(grid, &state.witnesses, i);
+            first_visits += u64::from(state.visit(i));
             if let Some(w) = w {
-                witnesses[i] = w;
+                state.witnesses[i] = w;
                 found.push(i);
             }
         }
-        let mut next: Vec<usize> = found
-            .iter()
-            .flat_map(|&i| grid.all_neighbours(i))
-            .filter(|&n| witnesses[n][0].is_nan() && attempts[n] < MAX_ATTEMPTS)
+        pb.inc(first_visits);
+        // Cheap rounds: continuation from the nodes just found, testing only
+        // the neighbours' witnesses, until nothing new is found.
+        let mut deferred = Vec::new();
+        while !found.is_empty() {
+            let pending = state.unresolved_neighbours(grid, &found);
+            let step = |&i: &usize| {
+                let problem = setup.node(&grid.position(i));
+                with_anchors(grid, &state.witnesses, i, |anchors| {
+                    exact_anchor(&problem, anchors)
+                })
+            };
+            // Small rounds cost more to split across threads than to run.
+            let results: Vec<Option<Witness>> = if pending.len() < SERIAL_ROUND {
+                pending.iter().map(step).collect()
+            } else {
+                pending.par_iter().map(step).collect()
+            };
+            found.clear();
+            let mut first_visits = 0;
+            for (&i, w) in pending.iter().zip(results) {
+                first_visits += u64::from(state.visit(i));
+                match w {
+                    Some(w) => {
+                        state.witnesses[i] = w;
+                        found.push(i);
+                    }
+                    None if !state.deferred[i] => {
+                        state.deferred[i] = true;
+                        deferred.push(i);
+                    }
+                    None => {}
+                }
+            }
+            pb.inc(first_visits);
+        }
+        // The next expensive round: deferred nodes still unresolved, with
+        // more found neighbours than at their last search.
+        to_search = deferred
+            .into_iter()
+            .filter(|&i| {
+                state.deferred[i] = false;
+                state.witnesses[i][0].is_nan()
+                    && state.searches[i] < MAX_SEARCHES
+                    && found_neighbours(grid, &state.witnesses, i) > state.anchors_at_search[i]
+            })
             .collect();
-        next.sort_unstable();
-        next.dedup();
-        pending = next;
-        first_pass = false;
     }
-    let unvisited = attempts.iter().filter(|&&a| a == 0).count();
+    if let Ok(v) = std::env::var("HYRECRO_NODE") {
+        let i: usize = v.parse().unwrap();
+        eprintln!(
+            "b{b} node {i}: searches {}, anchors at search {}, found now {}",
+            state.searches[i],
+            state.anchors_at_search[i],
+            found_neighbours(grid, &state.witnesses, i)
+        );
+    }
+    let unvisited = state.visited.iter().filter(|&&v| !v).count();
     pb.inc(unvisited as u64);
-    witnesses
+    state.witnesses
+}
+
+/// The fast method's bookkeeping over one branch's grid.
+struct FastState {
+    witnesses: Vec<Witness>,
+    /// Full searches run at each node.
+    searches: Vec<u8>,
+    /// Found neighbours at a node's last full search.
+    anchors_at_search: Vec<u8>,
+    /// Whether the node was tested at all (for the progress bar).
+    visited: Vec<bool>,
+    /// Whether the node waits for the next expensive round.
+    deferred: Vec<bool>,
+    /// Scratch marks of [`FastState::unresolved_neighbours`].
+    queued: Vec<bool>,
+}
+
+impl FastState {
+    fn new(len: usize) -> Self {
+        FastState {
+            witnesses: vec![NO_WITNESS; len],
+            searches: vec![0; len],
+            anchors_at_search: vec![0; len],
+            visited: vec![false; len],
+            deferred: vec![false; len],
+            queued: vec![false; len],
+        }
+    }
+
+    /// Marks node `i` visited; true the first time.
+    fn visit(&mut self, i: usize) -> bool {
+        !std::mem::replace(&mut self.visited[i], true)
+    }
+
+    /// The unresolved neighbours of `nodes`, each once (the order within a
+    /// round does not change any result).
+    fn unresolved_neighbours(&mut self, grid: &Grid, nodes: &[usize]) -> Vec<usize> {
+        let mut next = Vec::new();
+        for &i in nodes {
+            grid.for_each_neighbour(i, false, |n| {
+                if self.witnesses[n][0].is_nan() && !self.queued[n] {
+                    self.queued[n] = true;
+                    next.push(n);
+                }
+            });
+        }
+        for &n in &next {
+            self.queued[n] = false;
+        }
+        next
+    }
+}
+
+/// Calls `f` with the witnesses of node `i`'s found neighbours (at most 26,
+/// kept on the stack).
+fn with_anchors<T>(
+    grid: &Grid,
+    witnesses: &[Witness],
+    i: usize,
+    f: impl FnOnce(&[Decision]) -> T,
+) -> T {
+    let mut buffer = [Decision::default(); 26];
+    let mut count = 0;
+    grid.for_each_neighbour(i, false, |n| {
+        if let Some(dv) = witness_decision(&witnesses[n]) {
+            buffer[count] = dv;
+            count += 1;
+        }
+    });
+    f(&buffer[..count])
+}
+
+/// Number of found neighbours of node `i`.
+fn found_neighbours(grid: &Grid, witnesses: &[Witness], i: usize) -> u8 {
+    let mut count = 0u8;
+    grid.for_each_neighbour(i, false, |n| count += u8::from(!witnesses[n][0].is_nan()));
+    count
+}
+
+/// The distinct witnesses within [`ANCHOR_RADIUS`] steps of node `i` that
+/// are not among its neighbours' `anchors`.
+fn farther_anchors(
+    grid: &Grid,
+    witnesses: &[Witness],
+    i: usize,
+    anchors: &[Decision],
+) -> Vec<Decision> {
+    let mut far: Vec<Decision> = Vec::new();
+    grid.for_each_within(i, ANCHOR_RADIUS, |n| {
+        if let Some(dv) = witness_decision(&witnesses[n])
+            && !far.contains(&dv)
+            && !anchors.contains(&dv)
+        {
+            far.push(dv);
+        }
+    });
+    far
 }

@@ -2,20 +2,18 @@
 //! and finding a witness posture when it is not (paper Section 3).
 //!
 //! Decision variables are (φ1B, ψB) in case 1 and (φ1B, αB, ψB) in case 2
-//! (radians, cm). Both methods evaluate candidates with the same kernel,
-//! [`NodeProblem::evaluate`], which applies the cheapest rejections first.
+//! (radians, cm). Both methods test candidates with the same kernel,
+//! [`NodeProblem::feasible`], which applies the cheapest rejections first.
 
 use std::f64::consts::PI;
 
-use nalgebra::Isometry3;
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
-use crate::collision::{RobotBoxes, to_isometry};
-use crate::kinematics::{Branch, BranchIk, Decision, Pose, Posture, wrap_angle};
-use crate::leg::leg_psi_interval_sc;
+pub use super::kernel::NodeProblem;
+use super::kernel::{Phi1, Phi2, PsiDraw};
+use crate::kinematics::{Decision, wrap_angle};
 use crate::mechanism::Interval;
-use crate::robot::Robot;
 
 /// A stored witness: decision variables (φ1B rad, ψB cm, αB rad) rounded to
 /// f32; NaN in the first entry means "no witness". The posture re-solved
@@ -34,165 +32,15 @@ pub fn witness_decision(w: &Witness) -> Option<Decision> {
     })
 }
 
+fn to_witness(dv: &Decision) -> Witness {
+    [dv.phi1_b as f32, dv.psi_b as f32, dv.alpha_b as f32]
+}
+
 fn round_decision(dv: Decision) -> Decision {
     Decision {
         phi1_b: f64::from(dv.phi1_b as f32),
         psi_b: f64::from(dv.psi_b as f32),
         alpha_b: f64::from(dv.alpha_b as f32),
-    }
-}
-
-fn to_witness(dv: &Decision) -> Witness {
-    [dv.phi1_b as f32, dv.psi_b as f32, dv.alpha_b as f32]
-}
-
-/// The IK of one pose on one branch, ready to test many decision points.
-pub struct NodeProblem<'a> {
-    robot: &'a Robot,
-    ik: BranchIk,
-    foot_b: Isometry3<f64>,
-    phi_max: f64,
-    t: f64,
-    pz: f64,
-}
-
-impl<'a> NodeProblem<'a> {
-    /// Prepares pose `pose` (foot B in {A}) on `branch`.
-    pub fn new(robot: &'a Robot, pose: &Pose, branch: Branch) -> Self {
-        let ik = crate::kinematics::InverseKinematics::new(robot, pose).branch(branch);
-        NodeProblem {
-            robot,
-            ik,
-            foot_b: to_isometry(pose),
-            phi_max: robot.phi_max(),
-            t: robot.geometry.t,
-            pz: pose.translation.vector.z,
-        }
-    }
-
-    /// αB fixed by the orientation (case 1), `None` in case 2.
-    pub fn fixed_alpha_b(&self) -> Option<f64> {
-        self.ik.fixed_alpha_b()
-    }
-
-    /// The decision with αB replaced by the fixed value in case 1.
-    pub fn normalise(&self, dv: Decision) -> Decision {
-        Decision {
-            alpha_b: self.fixed_alpha_b().unwrap_or(dv.alpha_b),
-            ..dv
-        }
-    }
-
-    /// The exact interval of ψB (cm) that leg B's limits and the hip reach
-    /// (|sin θA| ≤ 1) allow at (φ1B, αB); empty when leg B's angles are out
-    /// of limits.
-    pub fn psi_b_interval(&self, phi1_b: f64, alpha_b: f64) -> Interval {
-        let empty = Interval::new(f64::INFINITY, f64::NEG_INFINITY);
-        let phi2_b = wrap_angle(alpha_b - phi1_b);
-        if phi1_b.abs() > self.phi_max || phi2_b.abs() > self.phi_max {
-            return empty;
-        }
-        let (s1, c1) = phi1_b.sin_cos();
-        let (s2, c2) = phi2_b.sin_cos();
-        let leg = leg_psi_interval_sc(self.robot, s1, c1, s2, c2);
-        // sin θA = −(p_z + ψB w_z)/t with w = R d(φ1B): |p_z + ψB w_z| ≤ t.
-        let wz = self.ik.w_z(phi1_b);
-        let hip = if wz.abs() < 1e-15 {
-            if self.pz.abs() <= self.t {
-                Interval::new(f64::NEG_INFINITY, f64::INFINITY)
-            } else {
-                empty
-            }
-        } else {
-            let a = (-self.t - self.pz) / wz;
-            let b = (self.t - self.pz) / wz;
-            Interval::new(a.min(b), a.max(b))
-        };
-        leg.intersect(&hip)
-    }
-
-    /// The posture at `dv` when it is feasible (both legs within limits, no
-    /// interference), else `None`. Cheapest rejections first: leg B's angles
-    /// and length, the hip reach, leg A, then the box tests.
-    pub fn evaluate(&self, dv: &Decision) -> Option<Posture> {
-        self.evaluate_with(dv, true)
-    }
-
-    /// The posture at `dv` when both legs are within limits, interfering or
-    /// not: what a blocked motion would need if the legs could pass through
-    /// each other.
-    pub fn evaluate_limits(&self, dv: &Decision) -> Option<Posture> {
-        self.evaluate_with(dv, false)
-    }
-
-    fn evaluate_with(&self, dv: &Decision, check_interference: bool) -> Option<Posture> {
-        let dv = self.normalise(*dv);
-        let phi2_b = wrap_angle(dv.alpha_b - dv.phi1_b);
-        if dv.phi1_b.abs() > self.phi_max || phi2_b.abs() > self.phi_max {
-            return None;
-        }
-        let (s1, c1) = dv.phi1_b.sin_cos();
-        let (s2, c2) = phi2_b.sin_cos();
-        if !leg_psi_interval_sc(self.robot, s1, c1, s2, c2).contains(dv.psi_b) {
-            return None;
-        }
-        let q = self.ik.solve(&dv).ok()?;
-        if q.phi1_a.abs() > self.phi_max || q.phi2_a.abs() > self.phi_max {
-            return None;
-        }
-        let (sa1, ca1) = q.phi1_a.sin_cos();
-        let (sa2, ca2) = q.phi2_a.sin_cos();
-        if !leg_psi_interval_sc(self.robot, sa1, ca1, sa2, ca2).contains(q.psi_a) {
-            return None;
-        }
-        if check_interference
-            && RobotBoxes::with_foot_b(self.robot, &self.foot_b, &q).legs_interfere()
-        {
-            return None;
-        }
-        Some(q)
-    }
-
-    /// Draws (φ1B, αB) uniformly over leg B's angle limits and ψB uniformly
-    /// in its exact interval; `None` when that interval is empty.
-    pub(crate) fn draw_reduced(&self, rng: &mut SmallRng) -> Option<Decision> {
-        let phi1_b = rng.random_range(-self.phi_max..=self.phi_max);
-        let alpha_b = match self.fixed_alpha_b() {
-            Some(a) => a,
-            None => phi1_b + rng.random_range(-self.phi_max..=self.phi_max),
-        };
-        self.draw_psi(phi1_b, alpha_b, None, rng)
-    }
-
-    /// Completes (φ1B, αB) with a ψB drawn in its exact interval, within
-    /// `near = (centre, radius)` when that window meets the interval.
-    pub(crate) fn draw_psi(
-        &self,
-        phi1_b: f64,
-        alpha_b: f64,
-        near: Option<(f64, f64)>,
-        rng: &mut SmallRng,
-    ) -> Option<Decision> {
-        let mut range = self.psi_b_interval(phi1_b, alpha_b);
-        if range.is_empty() {
-            return None;
-        }
-        if let Some((centre, radius)) = near {
-            let window = range.intersect(&Interval::new(centre - radius, centre + radius));
-            if !window.is_empty() {
-                range = window;
-            }
-        }
-        let psi_b = if range.width() > 0.0 {
-            rng.random_range(range.lo..=range.hi)
-        } else {
-            range.lo
-        };
-        Some(round_decision(Decision {
-            phi1_b,
-            psi_b,
-            alpha_b: wrap_angle(alpha_b),
-        }))
     }
 }
 
@@ -229,7 +77,7 @@ pub fn monte_carlo_node(
             psi_b,
             alpha_b,
         });
-        if problem.evaluate(&dv).is_some() {
+        if problem.feasible(&dv) {
             return Some(to_witness(&problem.normalise(dv)));
         }
     }
@@ -241,58 +89,231 @@ pub fn monte_carlo_node(
 pub struct LocalSearch {
     /// Candidates drawn around the neighbours' witnesses.
     pub local_samples: usize,
-    /// Candidates drawn over the whole reduced decision space afterwards.
-    pub global_samples: usize,
+    /// The stratified search of leg B's angle box afterwards (`None`: none).
+    pub lattice: Option<Lattice>,
     /// Largest perturbation of φ1B and αB around a witness (rad).
     pub angle_radius: f64,
     /// Largest perturbation of ψB around a witness (cm).
     pub psi_radius: f64,
 }
 
-/// Radii of the local search, as fractions of [`LocalSearch::angle_radius`]
-/// and [`LocalSearch::psi_radius`], cycled through.
-const SCALES: [f64; 5] = [0.05, 0.15, 0.35, 0.7, 1.0];
+/// Radii of the local search (deg), cycled through per anchor, each capped
+/// by [`LocalSearch::angle_radius`]; ψB windows scale with them.
+const RADII_DEG: [f64; 4] = [2.0, 6.0, 18.0, 54.0];
 
-/// The fast method's test of one (node, branch): the neighbours' witnesses
-/// `anchors` first, then `local_samples` draws around them (several radii),
-/// then `global_samples` draws over the reduced decision space (leg B's
-/// angle box, ψB in its exact interval).
-pub fn fast_node(
+/// Every `NEAR_EVERY`-th local candidate draws ψB near the anchor's ψB; the
+/// others try the ends of the narrowed ψB interval, then a uniform ψB.
+const NEAR_EVERY: usize = 4;
+
+/// The local search: `local_samples` angle pairs around the anchors in
+/// turn — φ1B and φ2B perturbed uniformly within a radius cycling through
+/// [`RADII_DEG`], projected onto the faces of leg B's angle box when they
+/// leave it (R_σ often shrinks onto a face near the workspace edge) — each
+/// completed by ψB drawn near the anchor's ψB, or at both ends of every
+/// piece of the narrowed interval and once uniformly ([`PsiDraw::Ends`]):
+/// at the ends a constraint is active, and near the edge of the workspace
+/// R_σ is often a sliver along one.
+fn local_search(
     problem: &NodeProblem,
     anchors: &[Decision],
     search: &LocalSearch,
     rng: &mut SmallRng,
-) -> Option<Witness> {
-    for a in anchors {
-        let dv = round_decision(problem.normalise(*a));
-        if problem.evaluate(&dv).is_some() {
-            return Some(to_witness(&dv));
-        }
+) -> Option<Decision> {
+    if anchors.is_empty() {
+        return None;
     }
-    if !anchors.is_empty() {
-        for k in 0..search.local_samples {
-            let a = anchors[k % anchors.len()];
-            let scale = SCALES[(k / anchors.len()) % SCALES.len()];
-            let ra = search.angle_radius * scale;
-            let phi1_b = a.phi1_b + rng.random_range(-ra..=ra);
-            let alpha_b = match problem.fixed_alpha_b() {
-                Some(fixed) => fixed,
-                None => a.alpha_b + rng.random_range(-ra..=ra),
-            };
-            let near = Some((a.psi_b, search.psi_radius * scale));
-            if let Some(dv) = problem.draw_psi(phi1_b, alpha_b, near, rng)
-                && problem.evaluate(&dv).is_some()
-            {
-                return Some(to_witness(&dv));
+    let face = problem.face();
+    (0..search.local_samples).find_map(|k| {
+        let a = anchors[k % anchors.len()];
+        let level = (k / anchors.len()) % RADII_DEG.len();
+        let radius = RADII_DEG[level].to_radians().min(search.angle_radius);
+        let scale = radius / search.angle_radius;
+        let phi1_b = (a.phi1_b + rng.random_range(-radius..=radius)).clamp(-face, face);
+        let alpha_b = match problem.fixed_alpha_b() {
+            Some(fixed) => fixed,
+            None => {
+                let phi2_b = wrap_angle(a.alpha_b - a.phi1_b) + rng.random_range(-radius..=radius);
+                phi1_b + phi2_b.clamp(-face, face)
+            }
+        };
+        let draw = if k % NEAR_EVERY == 0 {
+            PsiDraw::Near {
+                centre: a.psi_b,
+                radius: search.psi_radius * scale,
+            }
+        } else {
+            PsiDraw::Ends
+        };
+        problem.try_angles(phi1_b, alpha_b, draw, rng)
+    })
+}
+
+/// The continuation step of the fast method: the first of the neighbours'
+/// witnesses `anchors` that is feasible at this node, if any.
+pub fn exact_anchor(problem: &NodeProblem, anchors: &[Decision]) -> Option<Witness> {
+    if problem.feet_interfere() {
+        return None;
+    }
+    anchors.iter().find_map(|a| {
+        let dv = round_decision(problem.normalise(*a));
+        problem.feasible(&dv).then(|| to_witness(&dv))
+    })
+}
+
+/// The fast method's test of one (node, branch): the neighbours' witnesses
+/// `anchors` first, then the distinct witnesses `farther()` returns (of
+/// nodes a few steps away), then the local search around the neighbours'
+/// witnesses ([`local_search`]), then the stratified search of
+/// [`stratified_search`].
+pub fn fast_node(
+    problem: &NodeProblem,
+    anchors: &[Decision],
+    farther: impl FnOnce() -> Vec<Decision>,
+    search: &LocalSearch,
+    rng: &mut SmallRng,
+) -> Option<Witness> {
+    if problem.feet_interfere() {
+        return None;
+    }
+    let exact = |a: &Decision| {
+        let dv = round_decision(problem.normalise(*a));
+        problem.feasible(&dv).then(|| to_witness(&dv))
+    };
+    if let Some(w) = anchors.iter().find_map(exact) {
+        return Some(w);
+    }
+    if search.local_samples > 0 {
+        if let Some(w) = farther().iter().find_map(exact) {
+            return Some(w);
+        }
+        // Witnesses are copied from node to node: search around each
+        // distinct one. (Searching around the farther ones as well, or
+        // instead, finds fewer of Monte Carlo's nodes for the same budget.)
+        let mut near: Vec<Decision> = Vec::with_capacity(anchors.len());
+        for a in anchors {
+            if !near.contains(a) {
+                near.push(*a);
             }
         }
-    }
-    for _ in 0..search.global_samples {
-        if let Some(dv) = problem.draw_reduced(rng)
-            && problem.evaluate(&dv).is_some()
-        {
+        if let Some(dv) = local_search(problem, &near, search, rng) {
             return Some(to_witness(&dv));
         }
     }
-    None
+    let lattice = search.lattice.as_ref()?;
+    stratified_search(problem, lattice, rng).map(|dv| to_witness(&dv))
+}
+
+/// The cells of a lattice over leg B's angle box that make a search with
+/// one full-length ψB draw per cell as likely as the paper's Monte Carlo
+/// with `samples` draws to hit R_σ: `samples` times the share of Monte
+/// Carlo's angle box that leg B's angle box covers, (φ_max/π)² in case 2
+/// ((φ1B, αB) ∈ [−π, π]² against (φ1B, φ2B) ∈ [−φ_max, φ_max]²) and φ_max/π
+/// in case 1.
+pub fn equivalent_cells(samples: usize, phi_max: f64, parallel: bool) -> f64 {
+    let share = (phi_max / PI).min(1.0);
+    let share = if parallel { share * share } else { share };
+    samples as f64 * share
+}
+
+/// Plan of a [`stratified_search`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lattice {
+    /// Cells per axis of leg B's angle box (φ1B, and φ2B in case 2).
+    pub per_axis: usize,
+    /// Monte Carlo's budget as [`equivalent_cells`].
+    pub equivalent_cells: f64,
+    /// Factor on Monte Carlo's sampling density in the narrowed region (≥ 1).
+    pub oversampling: f64,
+}
+
+impl Lattice {
+    /// A lattice of about `cells` cells (a square one in case 2) matching
+    /// `oversampling` times Monte Carlo's budget `equivalent_cells`.
+    pub fn new(cells: f64, equivalent_cells: f64, oversampling: f64, parallel: bool) -> Self {
+        let per_axis = if parallel { cells.sqrt() } else { cells };
+        Lattice {
+            per_axis: (per_axis.ceil() as usize).max(1),
+            equivalent_cells,
+            oversampling,
+        }
+    }
+
+    /// Expected ψB draws at a point whose narrowed interval is as long as
+    /// Monte Carlo's ψB range.
+    fn weight(&self, parallel: bool) -> f64 {
+        let cells = if parallel {
+            (self.per_axis * self.per_axis) as f64
+        } else {
+            self.per_axis as f64
+        };
+        self.oversampling * self.equivalent_cells / cells
+    }
+}
+
+/// Stratified search of leg B's angle box, (φ1B, φ2B) ∈ [−φ_max, φ_max]² in
+/// case 2 (φ1B alone in case 1), cut into a lattice of equal cells: one
+/// point per cell, uniform in it, completed by ψB draws uniform in the
+/// narrowed interval J of leg B, the hip and leg A's necessary conditions,
+/// which holds every feasible ψB and lies within Monte Carlo's ψB range W.
+/// A point gets `weight`·|J|/W draws in expectation, with `weight` =
+/// oversampling × [`equivalent_cells`] / cells: the candidates then have at
+/// least `oversampling` times Monte Carlo's density everywhere in the region
+/// where R_σ can lie, so the expected number of feasible candidates is at
+/// least `oversampling` times that of Monte Carlo's n_t draws, whatever the
+/// lattice size; the lattice only sets how evenly the candidates spread.
+///
+/// The faces of the box (a joint at its limit) get one point per cell edge
+/// and at least one draw each: near the edge of the workspace R_σ often
+/// shrinks onto a face, a sliver that sampling by area rarely hits. In case
+/// 2 the point of cell (i, j) is (φ1B_i, φ2B_j), φ1B_i uniform in column i
+/// and φ2B_j uniform in row j, so the trigonometry of a lattice costs 2m
+/// sine-cosine pairs, not 2m². The first feasible candidate is returned.
+pub fn stratified_search(
+    problem: &NodeProblem,
+    lattice: &Lattice,
+    rng: &mut SmallRng,
+) -> Option<Decision> {
+    if problem.feet_interfere() {
+        return None;
+    }
+    let phi_max = problem.phi_max();
+    let face = problem.face();
+    let m = lattice.per_axis;
+    let step = 2.0 * phi_max / m as f64;
+    let jittered = |k: usize, rng: &mut SmallRng| {
+        (-phi_max + (k as f64 + rng.random::<f64>()) * step).clamp(-face, face)
+    };
+    match problem.fixed_alpha_b() {
+        Some(alpha_b) => {
+            let weight = lattice.weight(false);
+            // φ1B at its limits, then φ2B = αB − φ1B at its limits.
+            let faces = [-face, face, alpha_b - face, alpha_b + face];
+            let points: Vec<f64> = (0..m).map(|i| jittered(i, rng)).collect();
+            faces
+                .iter()
+                .find_map(|&phi1_b| problem.try_angles(phi1_b, alpha_b, PsiDraw::Uniform, rng))
+                .or_else(|| {
+                    points
+                        .iter()
+                        .find_map(|&phi1_b| problem.try_point(phi1_b, alpha_b, weight, rng))
+                })
+        }
+        None => {
+            let weight = lattice.weight(true);
+            let columns: Vec<_> = (0..m).map(|i| problem.phi1(jittered(i, rng))).collect();
+            let rows: Vec<_> = (0..m).map(|j| problem.phi2(jittered(j, rng))).collect();
+            let face_columns = [problem.phi1(-face), problem.phi1(face)];
+            let face_rows = [problem.phi2(-face), problem.phi2(face)];
+            let sweep =
+                |ones: &[Phi1], twos: &[Phi2], weight: f64, min: u32, rng: &mut SmallRng| {
+                    ones.iter().find_map(|one| {
+                        twos.iter()
+                            .find_map(|two| problem.try_cell(one, two, weight, min, rng))
+                    })
+                };
+            sweep(&face_columns, &rows, 1.0, 1, rng)
+                .or_else(|| sweep(&columns, &face_rows, 1.0, 1, rng))
+                .or_else(|| sweep(&columns, &rows, weight, 0, rng))
+        }
+    }
 }

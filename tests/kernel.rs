@@ -1,0 +1,88 @@
+//! The workspace engine's feasibility kernel (`workspace::kernel`, trig-free,
+//! cheapest rejections first) against the reference path: the inverse
+//! kinematics of `kinematics`, the exact limits of `leg`, and the boxes of
+//! `collision::RobotBoxes`.
+
+use hyrecro::Robot;
+use hyrecro::collision::{RobotBoxes, to_isometry};
+use hyrecro::kinematics::{Decision, InverseKinematics};
+use hyrecro::workspace::kernel::BranchSetup;
+use hyrecro::workspace::scene::Scene;
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+
+/// Random decisions at random nodes of a scene (200 nodes per branch, 200
+/// decisions each), half of them near the last feasible one found there: the kernel and the reference agree on every one, and both outcomes
+/// occur often.
+fn kernel_agrees_with_reference(example: u8) {
+    let robot = Robot::default();
+    let scene = Scene::example(example).expect("embedded scene");
+    let slice = &scene.slice;
+    let mut rng = SmallRng::seed_from_u64(u64::from(example));
+    let (mut feasible, mut infeasible) = (0, 0);
+    let ik0 = InverseKinematics::new(&robot, &slice.node_pose(0));
+    for &branch in ik0.branches() {
+        let setup = BranchSetup::new(&robot, slice.rotation.matrix(), branch);
+        for _ in 0..200 {
+            let i = rng.random_range(0..slice.grid.len());
+            let pose = slice.node_pose(i);
+            let problem = setup.node(&pose.translation.vector);
+            let mut last_feasible: Option<Decision> = None;
+            for _ in 0..200 {
+                let dv = match (last_feasible, rng.random::<bool>()) {
+                    (Some(a), true) => Decision {
+                        phi1_b: a.phi1_b + rng.random_range(-0.2..0.2),
+                        alpha_b: a.alpha_b + rng.random_range(-0.2..0.2),
+                        psi_b: a.psi_b + rng.random_range(-2.0..2.0),
+                    },
+                    _ => Decision {
+                        phi1_b: rng.random_range(-3.2..3.2),
+                        alpha_b: rng.random_range(-3.2..3.2),
+                        psi_b: rng.random_range(50.0..72.0),
+                    },
+                };
+                let reference = InverseKinematics::new(&robot, &pose)
+                    .branch(branch)
+                    .solve(&dv)
+                    .ok()
+                    .filter(|q| q.check_limits(&robot).is_ok())
+                    .filter(|q| {
+                        !RobotBoxes::with_foot_b(&robot, &to_isometry(&pose), q).legs_interfere()
+                    });
+                let ours = problem.feasible(&dv);
+                assert_eq!(
+                    ours,
+                    reference.is_some(),
+                    "example {example} {} node {i}: {dv:?}",
+                    branch.label()
+                );
+                assert_eq!(problem.evaluate(&dv).is_some(), ours);
+                if ours {
+                    feasible += 1;
+                    last_feasible = Some(dv);
+                } else {
+                    infeasible += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        feasible > 2_000 && infeasible > 2_000,
+        "{feasible} feasible, {infeasible} infeasible"
+    );
+}
+
+#[test]
+fn kernel_agrees_with_reference_on_example1() {
+    kernel_agrees_with_reference(1);
+}
+
+#[test]
+fn kernel_agrees_with_reference_on_example2() {
+    kernel_agrees_with_reference(2);
+}
+
+#[test]
+fn kernel_agrees_with_reference_on_the_four_branch_scene() {
+    kernel_agrees_with_reference(3);
+}
