@@ -170,6 +170,38 @@ impl Grid {
         }
     }
 
+    /// The first `Some` that `f` returns over the neighbours of node `i`
+    /// (all of them, in increasing index order), stopping there.
+    #[inline]
+    pub fn find_map_neighbour<T>(
+        &self,
+        i: usize,
+        mut f: impl FnMut(usize) -> Option<T>,
+    ) -> Option<T> {
+        let [nx, ny, nz] = self.dims();
+        let x = i % nx;
+        let rest = i / nx;
+        let (y, z) = (rest % ny, rest / ny);
+        let span = |v: usize, n: usize| (v.saturating_sub(1), (v + 1).min(n - 1));
+        let (x0, x1) = span(x, nx);
+        let (y0, y1) = span(y, ny);
+        let (z0, z1) = span(z, nz);
+        for cz in z0..=z1 {
+            for cy in y0..=y1 {
+                let row = nx * (cy + ny * cz);
+                for cx in x0..=x1 {
+                    let n = row + cx;
+                    if n != i
+                        && let Some(t) = f(n)
+                    {
+                        return Some(t);
+                    }
+                }
+            }
+        }
+        None
+    }
+
     /// Calls `f` on every in-grid node other than `i` within `radius` steps
     /// of it along every axis (the cube of side 2·radius + 1 around it).
     pub fn for_each_within(&self, i: usize, radius: usize, mut f: impl FnMut(usize)) {

@@ -69,6 +69,14 @@ struct AngleFrame {
     leg_b: Interval,
 }
 
+/// The last leg-B angle frame computed by [`NodeProblem::feasible_cached`],
+/// with its (φ1B, αB); valid for every node of one [`BranchSetup`].
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FrameCache {
+    key: Option<(f64, f64)>,
+    frame: Option<AngleFrame>,
+}
+
 /// One value of φ1B with what the IK needs of it: its sine and cosine, leg
 /// B's body axis w = R d(φ1B) in {A}, and the mechanism interval I(φ1B).
 #[derive(Debug, Clone, Copy)]
@@ -296,8 +304,12 @@ impl<'a> NodeProblem<'a> {
                 w[0] * d_alpha_a[0] + w[1] * d_alpha_a[1],
             ));
         }
-        let range = range.intersect(&disk_chord(c, w, self.setup.psi_range.hi + NARROWING_SLACK));
-        Pieces::one(range).minus(&disk_chord(c, w, self.setup.psi_range.lo - NARROWING_SLACK))
+        let line = Line::new(c, w);
+        let range = range.intersect(&line.chord(self.setup.psi_range.hi + NARROWING_SLACK));
+        if range.is_empty() {
+            return Pieces::one(range);
+        }
+        Pieces::one(range).minus(&line.chord(self.setup.psi_range.lo - NARROWING_SLACK))
     }
 
     /// Whether `dv` is feasible: both legs within limits, no interference.
@@ -346,6 +358,26 @@ impl<'a> NodeProblem<'a> {
             Some(f) => {
                 self.leg_b_and_hip(&f).contains(dv.psi_b) && self.rest(&f, dv.psi_b, interference)
             }
+            None => false,
+        }
+    }
+
+    /// [`NodeProblem::feasible`] reusing the angle frame in `cache` when the
+    /// decision has the same (φ1B, αB) as the last one (frames do not depend
+    /// on the node): the continuation tests the same copied witness at node
+    /// after node.
+    pub(crate) fn feasible_cached(&self, dv: &Decision, cache: &mut FrameCache) -> bool {
+        if self.feet_interfere {
+            return false;
+        }
+        let alpha_b = self.fixed_alpha_b().unwrap_or(dv.alpha_b);
+        let key = (dv.phi1_b, alpha_b);
+        if cache.key != Some(key) {
+            cache.frame = self.angle_frame(dv.phi1_b, alpha_b);
+            cache.key = Some(key);
+        }
+        match &cache.frame {
+            Some(f) => self.leg_b_and_hip(f).contains(dv.psi_b) && self.rest(f, dv.psi_b, true),
             None => false,
         }
     }
@@ -780,22 +812,45 @@ fn half_line(a: f64, b: f64) -> Interval {
     }
 }
 
-/// {ψ : |c + ψ w| ≤ r}: the chord of the disk of radius r on a line.
-fn disk_chord(c: [f64; 2], w: [f64; 2], r: f64) -> Interval {
-    let a = w[0] * w[0] + w[1] * w[1];
-    if a == 0.0 {
-        return if c[0].hypot(c[1]) <= r {
-            Interval::new(f64::NEG_INFINITY, f64::INFINITY)
+/// The line ψ ↦ c + ψ w in the plane of leg A (cm), prepared for chords.
+struct Line {
+    /// |w|².
+    a: f64,
+    /// (c·w)/|w|².
+    b: f64,
+    /// |c|².
+    c2: f64,
+}
+
+impl Line {
+    fn new(c: [f64; 2], w: [f64; 2]) -> Self {
+        let a = w[0] * w[0] + w[1] * w[1];
+        let b = if a > 0.0 {
+            (c[0] * w[0] + c[1] * w[1]) / a
         } else {
-            EMPTY
+            0.0
         };
+        Line {
+            a,
+            b,
+            c2: c[0] * c[0] + c[1] * c[1],
+        }
     }
-    let b = (c[0] * w[0] + c[1] * w[1]) / a;
-    let k = (c[0] * c[0] + c[1] * c[1] - r * r) / a;
-    let disc = b * b - k;
-    if disc < 0.0 {
-        return EMPTY;
+
+    /// {ψ : |c + ψ w| ≤ r}: the chord of the disk of radius r.
+    fn chord(&self, r: f64) -> Interval {
+        if self.a == 0.0 {
+            return if self.c2 <= r * r {
+                Interval::new(f64::NEG_INFINITY, f64::INFINITY)
+            } else {
+                EMPTY
+            };
+        }
+        let disc = self.b * self.b - (self.c2 - r * r) / self.a;
+        if disc < 0.0 {
+            return EMPTY;
+        }
+        let root = disc.sqrt();
+        Interval::new(-self.b - root, -self.b + root)
     }
-    let root = disc.sqrt();
-    Interval::new(-b - root, -b + root)
 }

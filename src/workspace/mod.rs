@@ -21,10 +21,10 @@ use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
 use bitset::NodeSet;
 use grid::Grid;
-use kernel::BranchSetup;
+use kernel::{BranchSetup, FrameCache};
 use scene::Slice;
 use search::{
-    Lattice, LocalSearch, NO_WITNESS, Witness, equivalent_cells, exact_anchor, fast_node,
+    Lattice, LocalSearch, NO_WITNESS, Witness, equivalent_cells, exact_anchor_cached, fast_node,
     monte_carlo_node, node_rng, witness_decision,
 };
 
@@ -428,17 +428,25 @@ fn fast_branch(
         let mut deferred = Vec::new();
         while !found.is_empty() {
             let pending = state.unresolved_neighbours(grid, &found);
-            let step = |&i: &usize| {
+            let step = |cache: &mut FrameCache, &i: &usize| {
                 let problem = setup.node(&grid.position(i));
-                with_anchors(grid, &state.witnesses, i, |anchors| {
-                    exact_anchor(&problem, anchors)
+                if problem.feet_interfere() {
+                    return None;
+                }
+                grid.find_map_neighbour(i, |n| {
+                    witness_decision(&state.witnesses[n])
+                        .and_then(|a| exact_anchor_cached(&problem, &a, cache))
                 })
             };
             // Small rounds cost more to split across threads than to run.
             let results: Vec<Option<Witness>> = if pending.len() < SERIAL_ROUND {
-                pending.iter().map(step).collect()
+                let mut cache = FrameCache::default();
+                pending.iter().map(|i| step(&mut cache, i)).collect()
             } else {
-                pending.par_iter().map(step).collect()
+                pending
+                    .par_iter()
+                    .map_init(FrameCache::default, step)
+                    .collect()
             };
             found.clear();
             let mut first_visits = 0;

@@ -11,7 +11,7 @@ use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
 pub use super::kernel::NodeProblem;
-use super::kernel::{Phi1, Phi2, PsiDraw};
+use super::kernel::{FrameCache, Phi1, Phi2, PsiDraw};
 use crate::kinematics::{Decision, wrap_angle};
 use crate::mechanism::Interval;
 
@@ -160,6 +160,16 @@ pub fn exact_anchor(problem: &NodeProblem, anchors: &[Decision]) -> Option<Witne
     })
 }
 
+/// [`exact_anchor`] for a single anchor, reusing `cache` across nodes.
+pub(crate) fn exact_anchor_cached(
+    problem: &NodeProblem,
+    anchor: &Decision,
+    cache: &mut FrameCache,
+) -> Option<Witness> {
+    let dv = round_decision(problem.normalise(*anchor));
+    problem.feasible_cached(&dv, cache).then(|| to_witness(&dv))
+}
+
 /// The fast method's test of one (node, branch): the neighbours' witnesses
 /// `anchors` first, then the distinct witnesses `farther()` returns (of
 /// nodes a few steps away), then the local search around the neighbours'
@@ -175,15 +185,11 @@ pub fn fast_node(
     if problem.feet_interfere() {
         return None;
     }
-    let exact = |a: &Decision| {
-        let dv = round_decision(problem.normalise(*a));
-        problem.feasible(&dv).then(|| to_witness(&dv))
-    };
-    if let Some(w) = anchors.iter().find_map(exact) {
+    if let Some(w) = exact_anchor(problem, anchors) {
         return Some(w);
     }
     if search.local_samples > 0 {
-        if let Some(w) = farther().iter().find_map(exact) {
+        if let Some(w) = exact_anchor(problem, &farther()) {
             return Some(w);
         }
         // Witnesses are copied from node to node: search around each
