@@ -21,8 +21,10 @@ use crate::workspace::{self, Method, Options};
 #[derive(Debug, Parser)]
 #[command(name = "hyrecro", version, about, long_about)]
 pub struct Cli {
+    /// The job to run; none runs the main job.
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Options of the main job (used when no subcommand is given).
     #[command(flatten)]
     pub main: MainArgs,
 }
@@ -67,6 +69,7 @@ impl RobotArgs {
 /// Options of `fk` and `ik`.
 #[derive(Debug, Clone, Args)]
 pub struct ScriptArgs {
+    /// The robot description.
     #[command(flatten)]
     pub robot: RobotArgs,
 }
@@ -110,6 +113,7 @@ pub struct SliceArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// The robot description.
     #[command(flatten)]
     pub robot: RobotArgs,
 }
@@ -117,6 +121,7 @@ pub struct SliceArgs {
 /// Options of `workspace`.
 #[derive(Debug, Clone, Args)]
 pub struct WorkspaceArgs {
+    /// The slice, the method and its budgets.
     #[command(flatten)]
     pub slice: SliceArgs,
     /// Output directory (created): summary.json, nodes.csv (nodes.bin for 3D).
@@ -144,8 +149,10 @@ pub struct SinkArgs {
 /// Options of `trajectory`.
 #[derive(Debug, Clone, Args)]
 pub struct TrajectoryArgs {
+    /// The slice, the method and its budgets.
     #[command(flatten)]
     pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
     #[command(flatten)]
     pub sink: SinkArgs,
     /// Start position of foot B "x,y[,z]" in cm (default: the scene's).
@@ -168,8 +175,10 @@ pub struct TrajectoryArgs {
 /// Options of the main job (`hyrecro` or `hyrecro run`).
 #[derive(Debug, Clone, Args)]
 pub struct MainArgs {
+    /// The slice, the method and its budgets.
     #[command(flatten)]
     pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
     #[command(flatten)]
     pub sink: SinkArgs,
     /// Barrier nodes whose closest-to-collision posture is logged (0: none).
