@@ -385,9 +385,14 @@ fn fast_branch(
         local_samples: options.local_samples / 2,
         ..local
     };
+    let polish = LocalSearch {
+        lattice: None,
+        ..local
+    };
     let mut state = FastState::new(grid.len());
     let mut to_search = seed_nodes(grid, options.seed_spacing);
     let mut first_round = true;
+    let mut polished = false;
     while !to_search.is_empty() {
         // Expensive round: the full search at nodes whose neighbours' exact
         // witnesses failed, once per new set of found neighbours.
@@ -397,6 +402,7 @@ fn fast_branch(
                 let search = match (first_round, state.searches[i]) {
                     (true, _) => &seed_search,
                     (false, 0) => &local,
+                    _ if polished => &polish,
                     _ => &retry,
                 };
                 let problem = setup.node(&grid.position(i));
@@ -408,9 +414,6 @@ fn fast_branch(
             })
             .collect();
         first_round = false;
-        if std::env::var_os("HYRECRO_PROF").is_some() {
-            eprintln!("b{b} expensive round: {} nodes", to_search.len());
-        }
         let mut found = Vec::new();
         let mut first_visits = 0;
         for (&i, w) in to_search.iter().zip(results) {
@@ -477,15 +480,24 @@ fn fast_branch(
                     && found_neighbours(grid, &state.witnesses, i) > state.anchors_at_search[i]
             })
             .collect();
-    }
-    if let Ok(v) = std::env::var("HYRECRO_NODE") {
-        let i: usize = v.parse().unwrap();
-        eprintln!(
-            "b{b} node {i}: searches {}, anchors at search {}, found now {}",
-            state.searches[i],
-            state.anchors_at_search[i],
-            found_neighbours(grid, &state.witnesses, i)
-        );
+        if to_search.is_empty() && !polished {
+            // Polish: one more local search (full budget, no stratified
+            // search) at unresolved nodes with at least two found face
+            // neighbours: pockets of the found set.
+            polished = true;
+            to_search = (0..grid.len())
+                .filter(|&i| {
+                    if !state.witnesses[i][0].is_nan() || state.searches[i] >= MAX_SEARCHES {
+                        return false;
+                    }
+                    let mut faces = 0;
+                    grid.for_each_neighbour(i, true, |n| {
+                        faces += u8::from(!state.witnesses[n][0].is_nan())
+                    });
+                    faces >= 2
+                })
+                .collect();
+        }
     }
     let unvisited = state.visited.iter().filter(|&&v| !v).count();
     pb.inc(unvisited as u64);
