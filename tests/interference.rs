@@ -39,6 +39,20 @@ fn sat_intersects(a: &OrientedBox, b: &OrientedBox) -> bool {
     true
 }
 
+/// Whether growing or shrinking `b` by 1e-6 cm changes the independent
+/// SAT's answer: the band where rounding decides.
+fn at_edge_of_touching(a: &OrientedBox, b: &OrientedBox) -> bool {
+    let grown = OrientedBox {
+        half_extents: b.half_extents.add_scalar(1e-6),
+        ..*b
+    };
+    let shrunk = OrientedBox {
+        half_extents: b.half_extents.add_scalar(-1e-6),
+        ..*b
+    };
+    sat_intersects(a, &grown) != sat_intersects(a, &shrunk)
+}
+
 fn oriented_box(c: (f64, f64, f64), rot: (f64, f64, f64), h: (f64, f64, f64)) -> OrientedBox {
     OrientedBox {
         pose: Isometry3::from_parts(
@@ -65,13 +79,8 @@ proptest! {
         let a = oriented_box((0.0, 0.0, 0.0), r1, h1);
         let b = oriented_box(c, r2, h2);
         let ours = a.intersects(&b);
-        let independent = sat_intersects(&a, &b);
-        if ours != independent {
-            // Only boxes at the edge of touching may disagree.
-            let grown = OrientedBox { half_extents: b.half_extents.add_scalar(1e-6), ..b };
-            let shrunk = OrientedBox { half_extents: b.half_extents.add_scalar(-1e-6), ..b };
-            prop_assert!(sat_intersects(&a, &grown) != sat_intersects(&a, &shrunk));
-        }
+        // Only boxes at the edge of touching may disagree.
+        prop_assert!(ours == sat_intersects(&a, &b) || at_edge_of_touching(&a, &b));
         let dist = a.distance(&b);
         if ours { prop_assert!(dist <= 1e-9) } else { prop_assert!(dist > 0.0) }
     }
@@ -96,12 +105,7 @@ proptest! {
         let cz = if meet { h1.2 + h2.2 } else { c.2 };
         let b = oriented_box((c.0, c.1, cz), (0.0, 0.0, g2), h2);
         let ours = a.intersects(&b);
-        let independent = sat_intersects(&a, &b);
-        if ours != independent {
-            let grown = OrientedBox { half_extents: b.half_extents.add_scalar(1e-6), ..b };
-            let shrunk = OrientedBox { half_extents: b.half_extents.add_scalar(-1e-6), ..b };
-            prop_assert!(sat_intersects(&a, &grown) != sat_intersects(&a, &shrunk));
-        }
+        prop_assert!(ours == sat_intersects(&a, &b) || at_edge_of_touching(&a, &b));
         if meet {
             // Faces in contact count as interference.
             prop_assert_eq!(ours, sat_intersects(&a, &OrientedBox { pose: b.pose * Translation3::new(0.0, 0.0, -1e-6), ..b }));

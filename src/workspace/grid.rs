@@ -144,6 +144,28 @@ impl Grid {
     /// [`Grid::face_neighbours`] and [`Grid::all_neighbours`]).
     #[inline]
     pub fn for_each_neighbour(&self, i: usize, faces_only: bool, mut f: impl FnMut(usize)) {
+        self.scan_neighbours::<()>(i, faces_only, |n| {
+            f(n);
+            None
+        });
+    }
+
+    /// The first `Some` that `f` returns over the neighbours of node `i`
+    /// (all of them, in increasing index order), stopping there.
+    #[inline]
+    pub fn find_map_neighbour<T>(&self, i: usize, f: impl FnMut(usize) -> Option<T>) -> Option<T> {
+        self.scan_neighbours(i, false, f)
+    }
+
+    /// The neighbours of node `i` in increasing index order, until `f`
+    /// returns `Some`.
+    #[inline]
+    fn scan_neighbours<T>(
+        &self,
+        i: usize,
+        faces_only: bool,
+        mut f: impl FnMut(usize) -> Option<T>,
+    ) -> Option<T> {
         let [nx, ny, nz] = self.dims();
         let x = i % nx;
         let rest = i / nx;
@@ -164,36 +186,7 @@ impl Grid {
                     if offsets == 0 || (faces_only && offsets > 1) {
                         continue;
                     }
-                    f(row + cx);
-                }
-            }
-        }
-    }
-
-    /// The first `Some` that `f` returns over the neighbours of node `i`
-    /// (all of them, in increasing index order), stopping there.
-    #[inline]
-    pub fn find_map_neighbour<T>(
-        &self,
-        i: usize,
-        mut f: impl FnMut(usize) -> Option<T>,
-    ) -> Option<T> {
-        let [nx, ny, nz] = self.dims();
-        let x = i % nx;
-        let rest = i / nx;
-        let (y, z) = (rest % ny, rest / ny);
-        let span = |v: usize, n: usize| (v.saturating_sub(1), (v + 1).min(n - 1));
-        let (x0, x1) = span(x, nx);
-        let (y0, y1) = span(y, ny);
-        let (z0, z1) = span(z, nz);
-        for cz in z0..=z1 {
-            for cy in y0..=y1 {
-                let row = nx * (cy + ny * cz);
-                for cx in x0..=x1 {
-                    let n = row + cx;
-                    if n != i
-                        && let Some(t) = f(n)
-                    {
+                    if let Some(t) = f(row + cx) {
                         return Some(t);
                     }
                 }

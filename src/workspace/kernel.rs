@@ -392,6 +392,14 @@ impl<'a> NodeProblem<'a> {
     /// Leg B's angles within limits: the frame of (φ1B, αB), else `None`.
     #[inline]
     fn angle_frame(&self, phi1_b: f64, alpha_b: f64) -> Option<AngleFrame> {
+        let (one, two) = self.leg_b_angles(phi1_b, alpha_b)?;
+        Some(self.frame(&one, &two))
+    }
+
+    /// φ1B and φ2B = αB − φ1B (wrapped) with their trigonometry, when both
+    /// are within leg B's limits.
+    #[inline]
+    fn leg_b_angles(&self, phi1_b: f64, alpha_b: f64) -> Option<(Phi1, Phi2)> {
         let phi1_b = wrap(phi1_b);
         if phi1_b.abs() > self.setup.phi_max {
             return None;
@@ -400,7 +408,7 @@ impl<'a> NodeProblem<'a> {
         if phi2_b.abs() > self.setup.phi_max {
             return None;
         }
-        Some(self.frame(&self.phi1(phi1_b), &self.phi2(phi2_b)))
+        Some((self.phi1(phi1_b), self.phi2(phi2_b)))
     }
 
     /// φ1B (rad, already within limits) with its trigonometry and interval.
@@ -557,12 +565,16 @@ impl<'a> NodeProblem<'a> {
         draw: PsiDraw,
         rng: &mut SmallRng,
     ) -> Option<Decision> {
-        let phi1_b = wrap(phi1_b);
-        let phi2_b = wrap(alpha_b - phi1_b);
-        if phi1_b.abs() > self.setup.phi_max || phi2_b.abs() > self.setup.phi_max {
-            return None;
-        }
-        self.candidate(&self.phi1(phi1_b), &self.phi2(phi2_b), draw, rng)
+        let (one, two) = self.leg_b_angles(phi1_b, alpha_b)?;
+        self.candidate(&one, &two, draw, rng)
+    }
+
+    /// The frame of (φ1B, φ2B) and its narrowed ψB range, `None` when empty.
+    #[inline]
+    fn frame_and_range(&self, one: &Phi1, two: &Phi2) -> Option<(AngleFrame, Pieces)> {
+        let f = self.frame(one, two);
+        let range = self.narrowed_psi_b(&f);
+        (!range.is_empty()).then_some((f, range))
     }
 
     /// One candidate at (φ1B, φ2B) given with their trigonometry, ψB drawn
@@ -575,11 +587,7 @@ impl<'a> NodeProblem<'a> {
         draw: PsiDraw,
         rng: &mut SmallRng,
     ) -> Option<Decision> {
-        let f = self.frame(one, two);
-        let range = self.narrowed_psi_b(&f);
-        if range.is_empty() {
-            return None;
-        }
+        let (f, range) = self.frame_and_range(one, two)?;
         let psi_b = match draw {
             PsiDraw::Uniform => range.draw(rng),
             PsiDraw::Ends => {
@@ -641,11 +649,7 @@ impl<'a> NodeProblem<'a> {
         min_draws: u32,
         rng: &mut SmallRng,
     ) -> Option<Decision> {
-        let f = self.frame(one, two);
-        let range = self.narrowed_psi_b(&f);
-        if range.is_empty() {
-            return None;
-        }
+        let (f, range) = self.frame_and_range(one, two)?;
         let expected = weight * range.width() / self.setup.psi_range.width();
         let draws = (expected.floor() as u32 + u32::from(rng.random::<f64>() < expected.fract()))
             .max(min_draws);
@@ -667,12 +671,8 @@ impl<'a> NodeProblem<'a> {
         weight: f64,
         rng: &mut SmallRng,
     ) -> Option<Decision> {
-        let phi1_b = wrap(phi1_b);
-        let phi2_b = wrap(alpha_b - phi1_b);
-        if phi1_b.abs() > self.setup.phi_max || phi2_b.abs() > self.setup.phi_max {
-            return None;
-        }
-        self.try_cell(&self.phi1(phi1_b), &self.phi2(phi2_b), weight, 0, rng)
+        let (one, two) = self.leg_b_angles(phi1_b, alpha_b)?;
+        self.try_cell(&one, &two, weight, 0, rng)
     }
 
     /// Draws (φ1B, αB) uniformly over leg B's angle limits and ψB uniformly
