@@ -298,11 +298,17 @@ impl<'a> NodeProblem<'a> {
         let w = [f.w.x, f.w.y];
         if self.setup.phi_max <= 0.5 * PI + 1e-12 {
             range = range.intersect(&half_line(c[1], w[1]));
+            if range.is_empty() {
+                return Pieces::one(range);
+            }
             let d_alpha_a = [-f.hip[1], f.hip[0]];
             range = range.intersect(&half_line(
                 c[0] * d_alpha_a[0] + c[1] * d_alpha_a[1],
                 w[0] * d_alpha_a[0] + w[1] * d_alpha_a[1],
             ));
+            if range.is_empty() {
+                return Pieces::one(range);
+            }
         }
         let line = Line::new(c, w);
         let range = range.intersect(&line.chord(self.setup.psi_range.hi + NARROWING_SLACK));
@@ -814,8 +820,8 @@ fn half_line(a: f64, b: f64) -> Interval {
 
 /// The line ψ ↦ c + ψ w in the plane of leg A (cm), prepared for chords.
 struct Line {
-    /// |w|².
-    a: f64,
+    /// 1/|w|² (infinite when w = 0).
+    inv_a: f64,
     /// (c·w)/|w|².
     b: f64,
     /// |c|².
@@ -824,14 +830,14 @@ struct Line {
 
 impl Line {
     fn new(c: [f64; 2], w: [f64; 2]) -> Self {
-        let a = w[0] * w[0] + w[1] * w[1];
-        let b = if a > 0.0 {
-            (c[0] * w[0] + c[1] * w[1]) / a
+        let inv_a = 1.0 / (w[0] * w[0] + w[1] * w[1]);
+        let b = if inv_a.is_finite() {
+            (c[0] * w[0] + c[1] * w[1]) * inv_a
         } else {
             0.0
         };
         Line {
-            a,
+            inv_a,
             b,
             c2: c[0] * c[0] + c[1] * c[1],
         }
@@ -839,14 +845,14 @@ impl Line {
 
     /// {ψ : |c + ψ w| ≤ r}: the chord of the disk of radius r.
     fn chord(&self, r: f64) -> Interval {
-        if self.a == 0.0 {
+        if !self.inv_a.is_finite() {
             return if self.c2 <= r * r {
                 Interval::new(f64::NEG_INFINITY, f64::INFINITY)
             } else {
                 EMPTY
             };
         }
-        let disc = self.b * self.b - (self.c2 - r * r) / self.a;
+        let disc = self.b * self.b - (self.c2 - r * r) * self.inv_a;
         if disc < 0.0 {
             return EMPTY;
         }
