@@ -3,10 +3,10 @@
 //!
 //! `cargo run --release --example bench [-- --grid 200 --samples 5000 --seed 1 --local-samples 100 --3d N]`
 //!
-//! Prints a Markdown table: wall time (Monte Carlo: one run; fast: median
-//! of five runs, one before and four after Monte Carlo's, all with the same
-//! seed and results), nodes reachable per branch, nodes found by one method
-//! and not the other, and the speed ratio. With `--3d N`
+//! Prints a Markdown table: wall time (medians over three rounds of three
+//! fast runs and one Monte Carlo run, interleaved; every run of a method has
+//! the same seed and result), nodes reachable per branch, nodes found by one
+//! method and not the other, and the speed ratio. With `--3d N`
 //! it also computes a 3D slice of Example 1 (N³ nodes, p_z ∈ [−40, 40]) with
 //! the fast method and prints its time, the engine's memory estimate and the
 //! process's peak resident memory.
@@ -54,8 +54,17 @@ fn run(
     (ws, start.elapsed().as_secs_f64())
 }
 
-/// Runs of the fast method per scene; the table shows their median.
-const FAST_REPEATS: usize = 5;
+/// Rounds of the benchmark per scene: each runs the fast method
+/// [`FAST_PER_ROUND`] times, then Monte Carlo once; the table shows medians.
+const ROUNDS: usize = 3;
+
+/// Fast runs per round.
+const FAST_PER_ROUND: usize = 3;
+
+fn median(times: &mut [f64]) -> f64 {
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
 
 fn main() {
     let n: usize = arg("--grid").map_or(200, |s| s.parse().expect("--grid N"));
@@ -87,18 +96,24 @@ fn main() {
         let mut scene = Scene::example(example).expect("embedded scene");
         scene.slice.grid.axes[0].n = n;
         scene.slice.grid.axes[1].n = n;
-        // The fast method takes milliseconds: time it several times around
-        // the Monte Carlo run and keep the median, so that a slow moment of
-        // a shared machine does not decide the ratio.
+        // A shared machine has slow moments: interleave ROUNDS rounds of
+        // (FAST_PER_ROUND fast runs, one Monte Carlo run) and compare the
+        // medians. Every run of a method gives the same result (same seed).
         let mut fast_times = Vec::new();
-        let (fast, t) = run(&robot, &scene, Method::Fast, samples, seed);
-        fast_times.push(t);
-        let (mc, t_mc) = run(&robot, &scene, Method::MonteCarlo, samples, seed);
-        for _ in 0..FAST_REPEATS - 1 {
-            fast_times.push(run(&robot, &scene, Method::Fast, samples, seed).1);
+        let mut mc_times = Vec::new();
+        let (mut fast, mut mc) = (None, None);
+        for _ in 0..ROUNDS {
+            for _ in 0..FAST_PER_ROUND {
+                let (ws, t) = run(&robot, &scene, Method::Fast, samples, seed);
+                fast_times.push(t);
+                fast.get_or_insert(ws);
+            }
+            let (ws, t) = run(&robot, &scene, Method::MonteCarlo, samples, seed);
+            mc_times.push(t);
+            mc.get_or_insert(ws);
         }
-        fast_times.sort_by(f64::total_cmp);
-        let t_fast = fast_times[fast_times.len() / 2];
+        let (fast, mc) = (fast.expect("a fast run"), mc.expect("a Monte Carlo run"));
+        let (t_fast, t_mc) = (median(&mut fast_times), median(&mut mc_times));
         for (b_mc, b_fast) in mc.branches.iter().zip(&fast.branches) {
             let mc_only = b_mc.reachable.difference(&b_fast.reachable).count();
             let fast_only = b_fast.reachable.difference(&b_mc.reachable).count();

@@ -90,13 +90,31 @@ pub fn psi_interval(robot: &Robot, phi: f64) -> Interval {
 /// [`psi_interval`] from a precomputed (sin φ, cos φ), without the φ_max test.
 #[inline]
 pub fn psi_interval_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> Interval {
-    let half_p = 0.5 * robot.geometry.p;
-    let lateral = 0.5 * robot.geometry.b - half_p * cos_phi;
-    let k = lateral * lateral;
+    Interval::new(
+        psi_lower_sc(robot, sin_phi, cos_phi),
+        psi_upper_sc(robot, sin_phi, cos_phi),
+    )
+}
+
+/// The lower end of [`psi_interval_sc`]: (p/2)|sin φ| + √(L0² − K) (cm).
+#[inline]
+pub fn psi_lower_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> f64 {
     let l0 = robot.l_min();
+    0.5 * robot.geometry.p * sin_phi.abs() + (l0 * l0 - lateral_squared(robot, cos_phi)).sqrt()
+}
+
+/// The upper end of [`psi_interval_sc`]: −(p/2)|sin φ| + √(L1² − K) (cm).
+#[inline]
+pub fn psi_upper_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> f64 {
     let l1 = robot.l_max();
-    let slide = half_p * sin_phi.abs();
-    Interval::new(slide + (l0 * l0 - k).sqrt(), -slide + (l1 * l1 - k).sqrt())
+    -(0.5 * robot.geometry.p * sin_phi.abs()) + (l1 * l1 - lateral_squared(robot, cos_phi)).sqrt()
+}
+
+/// K = (b/2 − (p/2) cos φ)², the squared lateral offset of the anchors (cm²).
+#[inline]
+fn lateral_squared(robot: &Robot, cos_phi: f64) -> f64 {
+    let lateral = 0.5 * robot.geometry.b - 0.5 * robot.geometry.p * cos_phi;
+    lateral * lateral
 }
 
 /// Whether both actuators at (φ, ψ) are within [p0, p0 + Δp] and |φ| ≤ φ_max,

@@ -18,8 +18,7 @@ use rand::rngs::SmallRng;
 
 use crate::collision::Obb;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
-use crate::leg::leg_psi_interval_sc;
-use crate::mechanism::{Interval, leg_length_range, psi_interval_sc};
+use crate::mechanism::{Interval, leg_length_range, psi_interval_sc, psi_lower_sc, psi_upper_sc};
 use crate::robot::Robot;
 
 /// The empty interval.
@@ -527,7 +526,11 @@ impl<'a> NodeProblem<'a> {
             return false;
         }
         let s2a = sa * c1a - ca * s1a;
-        if !leg_psi_interval_sc(self.setup.robot, s1a, c1a, s2a, c2a).contains(psi_a) {
+        // Leg A's exact interval h + I(φ1A) ⊕ I(φ2A), one end at a time.
+        let (robot, h) = (self.setup.robot, self.setup.robot.geometry.h);
+        if psi_a > psi_upper_sc(robot, s1a, c1a) + psi_upper_sc(robot, s2a, c2a) + h
+            || psi_a < psi_lower_sc(robot, s1a, c1a) + psi_lower_sc(robot, s2a, c2a) + h
+        {
             return false;
         }
         !interference || !self.legs_interfere(f, psi_b, [s1a, c1a], psi_a)
