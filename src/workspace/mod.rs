@@ -161,14 +161,20 @@ impl Workspace {
 /// component label and three bits (reachable, boundary, barrier), rounded up.
 pub const BYTES_PER_NODE_BRANCH: u64 = 17;
 
-/// Bytes per node used while one branch is searched (the fast method's
-/// counters and marks) plus the bit of the union of the branches, rounded up.
-pub const BYTES_PER_NODE_SEARCH: u64 = 6;
+/// Bytes per node of a branch being searched (the fast method's two
+/// counters and its flags).
+pub const BYTES_PER_NODE_SEARCH: u64 = 3;
 
-/// Estimated peak memory (bytes) of a workspace over `grid` with `branches` branches.
+/// Branches searched at the same time.
+pub const BRANCHES_AT_ONCE: usize = 2;
+
+/// Estimated peak memory (bytes) of a workspace over `grid` with `branches`
+/// branches: what every branch keeps, what the branches searched at once use
+/// meanwhile, and one byte per node for the union and rounding.
 pub fn memory_estimate(grid: &Grid, branches: usize) -> u64 {
     let nodes = grid.len() as u64;
-    nodes * (branches as u64 * BYTES_PER_NODE_BRANCH + BYTES_PER_NODE_SEARCH)
+    let at_once = branches.min(BRANCHES_AT_ONCE) as u64;
+    nodes * (branches as u64 * BYTES_PER_NODE_BRANCH + at_once * BYTES_PER_NODE_SEARCH + 1)
 }
 
 fn progress_bar(total: u64, enabled: bool, what: &str) -> ProgressBar {
@@ -216,16 +222,23 @@ pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Worksp
         options.method.name(),
     );
     let psi_range = leg_length_range(robot);
-    let witnesses: Vec<Vec<Witness>> = branches
-        .iter()
-        .enumerate()
-        .map(|(b, &branch)| {
-            let setup =
-                BranchSetup::with_psi_range(robot, slice.rotation.matrix(), branch, psi_range);
-            match options.method {
-                Method::MonteCarlo => monte_carlo_branch(&setup, slice, b, options, &pb),
-                Method::Fast => fast_branch(&setup, slice, b, options, &pb),
-            }
+    // Branches are independent: search up to BRANCHES_AT_ONCE of them at
+    // once, so that the small rounds of one fill the other's idle threads.
+    let search_branch = |b: usize, branch: Branch| {
+        let setup = BranchSetup::with_psi_range(robot, slice.rotation.matrix(), branch, psi_range);
+        match options.method {
+            Method::MonteCarlo => monte_carlo_branch(&setup, slice, b, options, &pb),
+            Method::Fast => fast_branch(&setup, slice, b, options, &pb),
+        }
+    };
+    let witnesses: Vec<Vec<Witness>> = (0..branches.len())
+        .step_by(BRANCHES_AT_ONCE)
+        .flat_map(|first| {
+            let group = first..(first + BRANCHES_AT_ONCE).min(branches.len());
+            group
+                .into_par_iter()
+                .map(|b| search_branch(b, branches[b]))
+                .collect::<Vec<_>>()
         })
         .collect();
     pb.finish_and_clear();
@@ -460,10 +473,7 @@ fn fast_branch(
                         state.witnesses[i] = w;
                         found.push(i);
                     }
-                    None if !state.deferred[i] => {
-                        state.deferred[i] = true;
-                        deferred.push(i);
-                    }
+                    None if state.set(i, DEFERRED) => deferred.push(i),
                     None => {}
                 }
             }
@@ -474,7 +484,7 @@ fn fast_branch(
         to_search = deferred
             .into_iter()
             .filter(|&i| {
-                state.deferred[i] = false;
+                state.clear(i, DEFERRED);
                 state.witnesses[i][0].is_nan()
                     && state.searches[i] < MAX_SEARCHES
                     && found_neighbours(grid, &state.witnesses, i) > state.anchors_at_search[i]
@@ -499,25 +509,29 @@ fn fast_branch(
                 .collect();
         }
     }
-    let unvisited = state.visited.iter().filter(|&&v| !v).count();
+    let unvisited = state.flags.iter().filter(|&&f| f & VISITED == 0).count();
     pb.inc(unvisited as u64);
     state.witnesses
 }
 
-/// The fast method's bookkeeping over one branch's grid.
+/// The fast method's bookkeeping over one branch's grid: a witness and
+/// three bytes a node.
 struct FastState {
     witnesses: Vec<Witness>,
     /// Full searches run at each node.
     searches: Vec<u8>,
     /// Found neighbours at a node's last full search.
     anchors_at_search: Vec<u8>,
-    /// Whether the node was tested at all (for the progress bar).
-    visited: Vec<bool>,
-    /// Whether the node waits for the next expensive round.
-    deferred: Vec<bool>,
-    /// Scratch marks of [`FastState::unresolved_neighbours`].
-    queued: Vec<bool>,
+    /// [`VISITED`], [`DEFERRED`] and [`QUEUED`] bits per node.
+    flags: Vec<u8>,
 }
+
+/// The node was tested at all (for the progress bar).
+const VISITED: u8 = 1;
+/// The node waits for the next expensive round.
+const DEFERRED: u8 = 2;
+/// Scratch mark of [`FastState::unresolved_neighbours`].
+const QUEUED: u8 = 4;
 
 impl FastState {
     fn new(len: usize) -> Self {
@@ -525,15 +539,24 @@ impl FastState {
             witnesses: vec![NO_WITNESS; len],
             searches: vec![0; len],
             anchors_at_search: vec![0; len],
-            visited: vec![false; len],
-            deferred: vec![false; len],
-            queued: vec![false; len],
+            flags: vec![0; len],
         }
+    }
+
+    /// Sets `bit` of node `i`; true when it was not set.
+    fn set(&mut self, i: usize, bit: u8) -> bool {
+        let was = self.flags[i] & bit != 0;
+        self.flags[i] |= bit;
+        !was
+    }
+
+    fn clear(&mut self, i: usize, bit: u8) {
+        self.flags[i] &= !bit;
     }
 
     /// Marks node `i` visited; true the first time.
     fn visit(&mut self, i: usize) -> bool {
-        !std::mem::replace(&mut self.visited[i], true)
+        self.set(i, VISITED)
     }
 
     /// The unresolved neighbours of `nodes`, each once (the order within a
@@ -542,14 +565,14 @@ impl FastState {
         let mut next = Vec::new();
         for &i in nodes {
             grid.for_each_neighbour(i, false, |n| {
-                if self.witnesses[n][0].is_nan() && !self.queued[n] {
-                    self.queued[n] = true;
+                if self.witnesses[n][0].is_nan() && self.flags[n] & QUEUED == 0 {
+                    self.flags[n] |= QUEUED;
                     next.push(n);
                 }
             });
         }
         for &n in &next {
-            self.queued[n] = false;
+            self.clear(n, QUEUED);
         }
         next
     }
