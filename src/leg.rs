@@ -3,7 +3,7 @@
 //!
 //! Lengths in cm, angles in radians.
 
-use crate::mechanism::{Interval, actuator_lengths, psi_interval, psi_interval_sc};
+use crate::mechanism::{Interval, actuator_lengths, psi_interval};
 use crate::robot::Robot;
 
 /// Intermediate coordinates of one leg j ∈ {A, B}: the passive revolutes
@@ -67,14 +67,6 @@ impl std::fmt::Display for LegLimit {
 /// angles (φ1, φ2): h + I(φ1) ⊕ I(φ2). Empty when either angle exceeds φ_max.
 pub fn leg_psi_interval(robot: &Robot, phi1: f64, phi2: f64) -> Interval {
     let sum = psi_interval(robot, phi1).minkowski_sum(&psi_interval(robot, phi2));
-    Interval::new(sum.lo + robot.geometry.h, sum.hi + robot.geometry.h)
-}
-
-/// [`leg_psi_interval`] from precomputed sines and cosines; the caller has
-/// already checked |φ1|, |φ2| ≤ φ_max.
-#[inline]
-pub fn leg_psi_interval_sc(robot: &Robot, s1: f64, c1: f64, s2: f64, c2: f64) -> Interval {
-    let sum = psi_interval_sc(robot, s1, c1).minkowski_sum(&psi_interval_sc(robot, s2, c2));
     Interval::new(sum.lo + robot.geometry.h, sum.hi + robot.geometry.h)
 }
 

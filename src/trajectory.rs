@@ -14,7 +14,7 @@ use crate::check::{Assessment, assess};
 use crate::kinematics::{Branch, Decision, InverseKinematics, Posture};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
-use crate::workspace::kernel::BranchSetup;
+use crate::workspace::kernel::{BranchSetup, draw_in};
 use crate::workspace::search::{NodeProblem, node_rng};
 
 /// Options of a trajectory attempt.
@@ -168,11 +168,7 @@ fn nearest_accepted(
             if window.is_empty() {
                 continue;
             }
-            let psi_b = if window.width() > 0.0 {
-                rng.random_range(window.lo..=window.hi)
-            } else {
-                window.lo
-            };
+            let psi_b = draw_in(window, rng);
             let dv = Decision {
                 phi1_b,
                 psi_b,

@@ -198,6 +198,11 @@ impl<'a> BranchSetup<'a> {
         }
     }
 
+    /// True in case 2 (parallel planes of motion): αB is a decision variable.
+    pub fn is_parallel(&self) -> bool {
+        self.fixed.is_none()
+    }
+
     /// The robot.
     pub fn robot(&self) -> &'a Robot {
         self.robot
@@ -739,13 +744,13 @@ fn z_rotation(s: f64, c: f64) -> Matrix3<f64> {
 
 /// Rounds to f32, the precision of stored witnesses.
 #[inline]
-fn round(x: f64) -> f64 {
+pub(crate) fn round(x: f64) -> f64 {
     f64::from(x as f32)
 }
 
-/// A uniform draw in a non-empty interval.
+/// A uniform draw in a non-empty interval (its lower end when it is a point).
 #[inline]
-fn draw_in(range: Interval, rng: &mut SmallRng) -> f64 {
+pub(crate) fn draw_in(range: Interval, rng: &mut SmallRng) -> f64 {
     if range.width() > 0.0 {
         rng.random_range(range.lo..=range.hi)
     } else {

@@ -364,7 +364,7 @@ fn fast_branch(
     // matches Monte Carlo's budget: its expected number of feasible
     // candidates is at least that of the paper's n_t draws (see
     // `search::stratified_search` and the README).
-    let parallel = slice_is_parallel(robot, slice);
+    let parallel = setup.is_parallel();
     let equivalent = equivalent_cells(options.samples, robot.phi_max(), parallel);
     let lattice = |equivalent: f64| {
         Lattice::new(

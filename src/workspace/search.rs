@@ -11,7 +11,7 @@ use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
 pub use super::kernel::NodeProblem;
-use super::kernel::{FrameCache, Phi1, Phi2, PsiDraw};
+use super::kernel::{FrameCache, Phi1, Phi2, PsiDraw, round};
 use crate::kinematics::{Decision, wrap_angle};
 use crate::mechanism::Interval;
 
@@ -38,9 +38,9 @@ fn to_witness(dv: &Decision) -> Witness {
 
 fn round_decision(dv: Decision) -> Decision {
     Decision {
-        phi1_b: f64::from(dv.phi1_b as f32),
-        psi_b: f64::from(dv.psi_b as f32),
-        alpha_b: f64::from(dv.alpha_b as f32),
+        phi1_b: round(dv.phi1_b),
+        psi_b: round(dv.psi_b),
+        alpha_b: round(dv.alpha_b),
     }
 }
 
@@ -151,13 +151,10 @@ fn local_search(
 /// The continuation step of the fast method: the first of the neighbours'
 /// witnesses `anchors` that is feasible at this node, if any.
 pub fn exact_anchor(problem: &NodeProblem, anchors: &[Decision]) -> Option<Witness> {
-    if problem.feet_interfere() {
-        return None;
-    }
-    anchors.iter().find_map(|a| {
-        let dv = round_decision(problem.normalise(*a));
-        problem.feasible(&dv).then(|| to_witness(&dv))
-    })
+    let mut cache = FrameCache::default();
+    anchors
+        .iter()
+        .find_map(|a| exact_anchor_cached(problem, a, &mut cache))
 }
 
 /// [`exact_anchor`] for a single anchor, reusing `cache` across nodes.
