@@ -7,54 +7,52 @@
 //! finds that the fast method misses, and nodes the fast method finds that
 //! Monte Carlo misses, over all seeds and branches.
 
-use hyrecro::Robot;
-use hyrecro::workspace::scene::Scene;
-use hyrecro::workspace::{self, Method, Options};
+use clap::Parser;
+use hyrecro::{Method, Options, Robot, Scene, compute};
 
-fn arg(name: &str) -> Option<String> {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|k| args.get(k + 1).cloned())
+/// Misses of the fast method against Monte Carlo over many seeds.
+#[derive(Debug, Parser)]
+struct Args {
+    /// The paper's Example 1 or 2, or 3 (four branches).
+    #[arg(long, default_value_t = 1)]
+    example: u8,
+    /// Nodes per free axis, NXxNY.
+    #[arg(long, default_value = "41x26")]
+    grid: String,
+    /// Seeds 1..=N.
+    #[arg(long, default_value_t = 64)]
+    seeds: u64,
+    /// The fast method's local-search budget.
+    #[arg(long, default_value_t = Options::default().local_samples)]
+    local_samples: usize,
 }
 
 fn main() {
-    let example: u8 = arg("--example").map_or(1, |s| s.parse().expect("--example N"));
-    let grid = arg("--grid").unwrap_or_else(|| "41x26".into());
-    let (nx, ny) = grid
+    let args = Args::parse();
+    let (nx, ny) = args
+        .grid
         .split_once('x')
-        .map(|(a, b)| {
-            (
-                a.parse().expect("--grid NXxNY"),
-                b.parse().expect("--grid NXxNY"),
-            )
-        })
+        .and_then(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)))
         .expect("--grid NXxNY");
-    let seeds: u64 = arg("--seeds").map_or(64, |s| s.parse().expect("--seeds N"));
-    let defaults = Options::default();
-    let local_samples = arg("--local-samples").map_or(defaults.local_samples, |s| {
-        s.parse().expect("--local-samples N")
-    });
     let robot = Robot::default();
-    let mut scene = Scene::example(example).expect("embedded scene");
+    let mut scene = Scene::example(args.example).expect("embedded scene");
     scene.slice.grid.axes[0].n = nx;
     scene.slice.grid.axes[1].n = ny;
+    let defaults = scene.options();
     println!(
-        "{} at {nx}×{ny}, seeds 1..={seeds}, n_t = {}, fast --local-samples {local_samples}",
-        scene.name, defaults.samples
+        "{} at {nx}×{ny}, seeds 1..={}, n_t = {}, fast --local-samples {}",
+        scene.name, args.seeds, defaults.samples, args.local_samples
     );
     let (mut missed, mut extra, mut seeds_with_miss) = (0, 0, 0);
-    for seed in 1..=seeds {
+    for seed in 1..=args.seeds {
         let options = |method| Options {
             method,
             seed,
-            local_samples,
-            ..Options::default()
+            local_samples: args.local_samples,
+            ..defaults.clone()
         };
-        let mc = workspace::compute(&robot, &scene.slice, &options(Method::MonteCarlo))
-            .expect("workspace");
-        let fast =
-            workspace::compute(&robot, &scene.slice, &options(Method::Fast)).expect("workspace");
+        let mc = compute(&robot, &scene.slice, &options(Method::MonteCarlo)).expect("workspace");
+        let fast = compute(&robot, &scene.slice, &options(Method::Fast)).expect("workspace");
         let mut seed_missed = 0;
         for (bm, bf) in mc.branches.iter().zip(&fast.branches) {
             let m: Vec<usize> = bm.reachable.difference(&bf.reachable).iter().collect();
@@ -68,6 +66,7 @@ fn main() {
         seeds_with_miss += usize::from(seed_missed > 0);
     }
     println!(
-        "over {seeds} seeds: Monte Carlo-only nodes {missed} (in {seeds_with_miss} seeds), fast-only nodes {extra}"
+        "over {} seeds: Monte Carlo-only nodes {missed} (in {seeds_with_miss} seeds), fast-only nodes {extra}",
+        args.seeds
     );
 }

@@ -13,16 +13,29 @@
 
 use std::time::Instant;
 
-use hyrecro::Robot;
+use clap::Parser;
 use hyrecro::workspace::grid::Axis;
-use hyrecro::workspace::scene::Scene;
-use hyrecro::workspace::{self, Method, Options, Workspace, memory_estimate};
+use hyrecro::workspace::memory_estimate;
+use hyrecro::{Method, Options, Robot, Scene, Workspace, compute};
 
-fn arg(name: &str) -> Option<String> {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|k| args.get(k + 1).cloned())
+/// Monte Carlo against the fast method, in the same run.
+#[derive(Debug, Parser)]
+struct Args {
+    /// Nodes per axis of the 2D slices (N×N).
+    #[arg(long, default_value_t = 200)]
+    grid: usize,
+    /// n_t, Monte Carlo's samples per (node, branch).
+    #[arg(long, default_value_t = Options::default().samples)]
+    samples: usize,
+    /// The seed of both methods.
+    #[arg(long, default_value_t = Options::default().seed)]
+    seed: u64,
+    /// The fast method's local-search budget.
+    #[arg(long, default_value_t = Options::default().local_samples)]
+    local_samples: usize,
+    /// Also a 3D slice of Example 1 with N³ nodes (fast method, memory).
+    #[arg(long = "3d", value_name = "N")]
+    three_d: Option<usize>,
 }
 
 fn peak_rss_mib() -> Option<f64> {
@@ -32,25 +45,16 @@ fn peak_rss_mib() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-fn run(
-    robot: &Robot,
-    scene: &Scene,
-    method: Method,
-    samples: usize,
-    seed: u64,
-) -> (Workspace, f64) {
-    let defaults = Options::default();
+fn run(robot: &Robot, scene: &Scene, method: Method, args: &Args) -> (Workspace, f64) {
     let options = Options {
         method,
-        samples,
-        seed,
-        local_samples: arg("--local-samples").map_or(defaults.local_samples, |s| {
-            s.parse().expect("--local-samples N")
-        }),
-        ..defaults
+        samples: args.samples,
+        seed: args.seed,
+        local_samples: args.local_samples,
+        ..Options::default()
     };
     let start = Instant::now();
-    let ws = workspace::compute(robot, &scene.slice, &options).expect("workspace");
+    let ws = compute(robot, &scene.slice, &options).expect("workspace");
     (ws, start.elapsed().as_secs_f64())
 }
 
@@ -67,9 +71,8 @@ fn median(times: &mut [f64]) -> f64 {
 }
 
 fn main() {
-    let n: usize = arg("--grid").map_or(200, |s| s.parse().expect("--grid N"));
-    let samples: usize = arg("--samples").map_or(5000, |s| s.parse().expect("--samples N"));
-    let seed: u64 = arg("--seed").map_or(1, |s| s.parse().expect("--seed S"));
+    let args = Args::parse();
+    let (n, samples, seed) = (args.grid, args.samples, args.seed);
     let robot = Robot::default();
     println!(
         "machine: {} logical CPUs ({}), rayon threads {}",
@@ -104,11 +107,11 @@ fn main() {
         let (mut fast, mut mc) = (None, None);
         for _ in 0..ROUNDS {
             for _ in 0..FAST_PER_ROUND {
-                let (ws, t) = run(&robot, &scene, Method::Fast, samples, seed);
+                let (ws, t) = run(&robot, &scene, Method::Fast, &args);
                 fast_times.push(t);
                 fast.get_or_insert(ws);
             }
-            let (ws, t) = run(&robot, &scene, Method::MonteCarlo, samples, seed);
+            let (ws, t) = run(&robot, &scene, Method::MonteCarlo, &args);
             mc_times.push(t);
             mc.get_or_insert(ws);
         }
@@ -131,8 +134,7 @@ fn main() {
             );
         }
     }
-    if let Some(n3) = arg("--3d") {
-        let n3: usize = n3.parse().expect("--3d N");
+    if let Some(n3) = args.three_d {
         let mut scene = Scene::example(1).expect("embedded scene");
         scene.slice.grid.axes[0].n = n3;
         scene.slice.grid.axes[1].n = n3;
@@ -142,7 +144,7 @@ fn main() {
             n: n3,
         };
         let before = peak_rss_mib().unwrap_or(0.0);
-        let (ws, t) = run(&robot, &scene, Method::Fast, samples, seed);
+        let (ws, t) = run(&robot, &scene, Method::Fast, &args);
         let reach: Vec<usize> = ws.branches.iter().map(|b| b.reachable.count()).collect();
         println!(
             "\n3D slice of Example 1, {n3}³ nodes, fast: {t:.1} s, reachable per branch {reach:?}, \

@@ -2,7 +2,7 @@
 
 use crate::collision::{InterferenceReport, RobotBoxes};
 use crate::kinematics::Posture;
-use crate::leg::{LegJoints, LegLimit};
+use crate::leg::{LegJoints, LimitViolation};
 use crate::robot::Robot;
 
 /// The ten joint coordinates of the robot (paper's q): eight actuator
@@ -23,8 +23,8 @@ pub struct JointCoordinates {
 /// What [`assess`] found about a posture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assessment {
-    /// `Ok` when both legs are within limits, else the first leg ('A'/'B') and limit.
-    pub limits: Result<(), (char, LegLimit)>,
+    /// `Ok` when both legs are within limits, else the first leg and limit.
+    pub limits: Result<(), LimitViolation>,
     /// Joint coordinates, when the limits hold.
     pub joints: Option<JointCoordinates>,
     /// Interference of the legs (always computed, also outside the limits).
@@ -39,9 +39,7 @@ impl Assessment {
 
     /// Human-readable reason for the limit failure, naming the leg.
     pub fn limit_reason(&self) -> Option<String> {
-        self.limits
-            .err()
-            .map(|(leg, limit)| format!("leg {leg}: {limit}"))
+        self.limits.err().map(|v| v.to_string())
     }
 }
 

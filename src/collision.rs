@@ -40,7 +40,7 @@ impl Part {
 pub struct Pair(pub Part, pub Part);
 
 impl Pair {
-    /// The four pairs tested, in the order of `MODEL.md`.
+    /// The four pairs tested, in the order of `docs/model.md`.
     pub const ALL: [Pair; 4] = [
         Pair(Part::FootA, Part::FootB),
         Pair(Part::FootA, Part::BodyB),
@@ -57,45 +57,13 @@ impl Pair {
 /// Boxes closer than this (cm) count as touching, i.e. interfering.
 pub const TOUCH_TOLERANCE: f64 = 1e-9;
 
-/// An oriented box in frame {A}: pose of its centre and half-extents (cm).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OrientedBox {
-    /// Centre and axes of the box in {A}.
-    pub pose: Isometry3<f64>,
-    /// Half-extents along the box's own axes (cm).
-    pub half_extents: Vector3<f64>,
-}
-
-impl OrientedBox {
-    /// Radius of the sphere about the centre that encloses the box (cm).
-    pub fn bounding_radius(&self) -> f64 {
-        self.half_extents.norm()
-    }
-
-    /// Whether the two boxes intersect or touch; see [`Obb::intersects`].
-    pub fn intersects(&self, other: &OrientedBox) -> bool {
-        Obb::from(self).intersects(&Obb::from(other))
-    }
-
-    /// Euclidean distance between the boxes (cm), 0 when they intersect.
-    pub fn distance(&self, other: &OrientedBox) -> f64 {
-        let pos12 = self.pose.inv_mul(&other.pose);
-        distance_cuboid_cuboid(
-            &pos12,
-            &Cuboid::new(self.half_extents),
-            &Cuboid::new(other.half_extents),
-        )
-        .max(0.0)
-    }
-}
-
 /// Separating-axis overlaps within this (cm) of zero are left to parry's
 /// full test, so our own test only decides cases clearly away from contact.
 const QUICK_SEPARATION_MARGIN: f64 = 1e-7;
 
-/// An oriented box in matrix form, the representation of the hot loops:
-/// centre and axes (columns of `axes`) in frame {A}, half-extents along the
-/// box's own axes (cm).
+/// An oriented box (cuboid) in frame {A}: centre and axes (the columns of
+/// a rotation matrix), half-extents along the box's own axes (cm). Every
+/// collision body of the robot is one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Obb {
     /// Centre in {A} (cm).
@@ -106,17 +74,79 @@ pub struct Obb {
     pub half_extents: Vector3<f64>,
 }
 
-impl From<&OrientedBox> for Obb {
-    fn from(b: &OrientedBox) -> Self {
+impl Obb {
+    /// The box of a foot whose frame {F} has its origin (the pivot) at
+    /// `origin` and its axes as the columns of `axes`: centre (0, −h_f/2, 0)
+    /// in {F}, half-extents (p/2, h_f/2, d_f/2) with h_f, d_f the robot's
+    /// `collision.foot_height`, `collision.foot_depth`.
+    pub fn foot(robot: &Robot, origin: &Vector3<f64>, axes: &Matrix3<f64>) -> Obb {
+        let c = &robot.collision;
+        let local = Vector3::new(0.0, -0.5 * c.foot_height, 0.0);
         Obb {
-            centre: b.pose.translation.vector,
-            axes: b.pose.rotation.to_rotation_matrix().into_inner(),
-            half_extents: b.half_extents,
+            centre: origin + axes * local,
+            axes: *axes,
+            half_extents: Vector3::new(
+                0.5 * robot.geometry.p,
+                0.5 * c.foot_height,
+                0.5 * c.foot_depth,
+            ),
         }
     }
-}
 
-impl Obb {
+    /// The box of a leg's body (the central body and the actuators): axes
+    /// of the body frame (`axes`, its y column the body axis), from the foot
+    /// pivot `origin` over the leg length `psi`: centre origin + (ψ/2)·y,
+    /// half-extents (w_b/2, ψ/2, d_b/2) with w_b, d_b the robot's
+    /// `collision.body_width`, `collision.body_depth`.
+    #[inline]
+    pub fn body(robot: &Robot, origin: &Vector3<f64>, axes: &Matrix3<f64>, psi: f64) -> Obb {
+        let c = &robot.collision;
+        Obb::body_with([0.5 * c.body_width, 0.5 * c.body_depth], origin, axes, psi)
+    }
+
+    /// [`Obb::body`] with the half-extents (x, z) of the body boxes given.
+    #[inline]
+    pub(crate) fn body_with(
+        half_xz: [f64; 2],
+        origin: &Vector3<f64>,
+        axes: &Matrix3<f64>,
+        psi: f64,
+    ) -> Obb {
+        let half = 0.5 * psi;
+        let axis = axes.column(1);
+        Obb {
+            centre: Vector3::new(
+                origin.x + half * axis[0],
+                origin.y + half * axis[1],
+                origin.z + half * axis[2],
+            ),
+            axes: *axes,
+            half_extents: Vector3::new(half_xz[0], half, half_xz[1]),
+        }
+    }
+
+    /// The box's pose as a parry isometry (centre, orientation).
+    pub fn isometry(&self) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::from(self.centre), self.quaternion())
+    }
+
+    /// The box's orientation as a unit quaternion.
+    pub fn quaternion(&self) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(self.axes))
+    }
+
+    /// Euclidean distance between the boxes (cm), 0 when they intersect
+    /// (parry's `distance_cuboid_cuboid`).
+    pub fn distance(&self, other: &Obb) -> f64 {
+        let pos12 = self.isometry().inv_mul(&other.isometry());
+        distance_cuboid_cuboid(
+            &pos12,
+            &Cuboid::new(self.half_extents),
+            &Cuboid::new(other.half_extents),
+        )
+        .max(0.0)
+    }
+
     /// Whether the two boxes intersect or touch.
     ///
     /// Touching is decided with a margin of [`TOUCH_TOLERANCE`]: boxes closer
@@ -299,56 +329,37 @@ fn sat_15(c: &Matrix3<f64>, t: &Vector3<f64>, ha: &Vector3<f64>, hb: &Vector3<f6
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotBoxes {
     /// Foot A's box.
-    pub foot_a: OrientedBox,
+    pub foot_a: Obb,
     /// Leg A's body box.
-    pub body_a: OrientedBox,
+    pub body_a: Obb,
     /// Foot B's box.
-    pub foot_b: OrientedBox,
+    pub foot_b: Obb,
     /// Leg B's body box.
-    pub body_b: OrientedBox,
-}
-
-fn z_rotation(angle: f64) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle)
+    pub body_b: Obb,
 }
 
 impl RobotBoxes {
     /// Boxes of posture `q`, computing foot B's pose by forward kinematics.
     pub fn new(robot: &Robot, q: &Posture) -> Self {
-        let pose = forward(robot, q);
-        RobotBoxes::with_foot_b(robot, &to_isometry(&pose), q)
+        RobotBoxes::with_foot_b(robot, &forward(robot, q), q)
     }
 
     /// Boxes of posture `q` whose foot B pose `foot_b` is already known (the
     /// node pose in the workspace engine).
-    pub fn with_foot_b(robot: &Robot, foot_b: &Isometry3<f64>, q: &Posture) -> Self {
-        let c = &robot.collision;
-        let foot_half = Vector3::new(
-            0.5 * robot.geometry.p,
-            0.5 * c.foot_height,
-            0.5 * c.foot_depth,
-        );
-        let foot_offset = Translation3::new(0.0, -0.5 * c.foot_height, 0.0);
-        let body = |frame: Isometry3<f64>, psi: f64| OrientedBox {
-            pose: frame * Translation3::new(0.0, 0.5 * psi, 0.0),
-            half_extents: Vector3::new(0.5 * c.body_width, 0.5 * psi, 0.5 * c.body_depth),
-        };
-        let foot = |frame: Isometry3<f64>| OrientedBox {
-            pose: frame * foot_offset,
-            half_extents: foot_half,
-        };
-        let body_a_frame = Isometry3::from_parts(Translation3::identity(), z_rotation(q.phi1_a));
-        let body_b_frame = foot_b * z_rotation(q.phi1_b);
+    pub fn with_foot_b(robot: &Robot, foot_b: &Pose, q: &Posture) -> Self {
+        let origin = Vector3::zeros();
+        let b_origin = foot_b.translation.vector;
+        let b_axes = foot_b.rotation.matrix();
         RobotBoxes {
-            foot_a: foot(Isometry3::identity()),
-            body_a: body(body_a_frame, q.psi_a),
-            foot_b: foot(*foot_b),
-            body_b: body(body_b_frame, q.psi_b),
+            foot_a: Obb::foot(robot, &origin, &Matrix3::identity()),
+            body_a: Obb::body(robot, &origin, &z_rotation(q.phi1_a), q.psi_a),
+            foot_b: Obb::foot(robot, &b_origin, b_axes),
+            body_b: Obb::body(robot, &b_origin, &(b_axes * z_rotation(q.phi1_b)), q.psi_b),
         }
     }
 
     /// The box of a part.
-    pub fn part(&self, part: Part) -> &OrientedBox {
+    pub fn part(&self, part: Part) -> &Obb {
         match part {
             Part::FootA => &self.foot_a,
             Part::BodyA => &self.body_a,
@@ -392,6 +403,18 @@ impl RobotBoxes {
     }
 }
 
+/// Rz(angle) as a matrix.
+fn z_rotation(angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    z_rotation_sc(s, c)
+}
+
+/// Rz from its sine and cosine.
+#[inline]
+pub(crate) fn z_rotation_sc(s: f64, c: f64) -> Matrix3<f64> {
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
 /// Result of the interference test of one posture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InterferenceReport {
@@ -410,12 +433,4 @@ impl InterferenceReport {
     pub fn interferes(&self) -> bool {
         !self.intersecting.is_empty()
     }
-}
-
-/// Converts a rotation-matrix pose into parry's quaternion isometry.
-pub fn to_isometry(pose: &Pose) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        pose.translation,
-        UnitQuaternion::from_rotation_matrix(&pose.rotation),
-    )
 }

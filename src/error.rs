@@ -1,43 +1,72 @@
-//! Errors of the engine: every variant names what was wrong and why.
+//! Errors of the library: every variant names what was wrong and why, and
+//! keeps its cause ([`std::error::Error::source`]) instead of repeating it.
 
 use std::path::PathBuf;
 
-/// Everything that can go wrong when reading inputs or writing outputs.
+/// Everything that can go wrong when reading inputs, computing or writing
+/// outputs.
 ///
-/// Messages name the offending field (TOML key, JSON field or CLI option)
-/// and the reason, so that a user can fix the input without reading code.
+/// Messages name the offending field (TOML key, JSON field or option) and
+/// the reason, so that a user can fix the input without reading code. An
+/// underlying error (operating system, TOML parser, Rerun) is the
+/// [`source`](std::error::Error::source), not part of the message: print
+/// the chain (as the `hyrecro` binary does) to see both.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A field of a robot or scene description has an invalid value.
+    /// A field of a robot or scene description (or an option) has an
+    /// invalid value.
     #[error("invalid `{field}`: {reason}")]
     Invalid {
-        /// Dotted name of the field, e.g. `geometry.b`.
+        /// Dotted name of the field, e.g. `geometry.b`, or the option, e.g. `--sigma1`.
         field: String,
         /// Why the value is rejected.
         reason: String,
     },
-    /// A TOML document could not be parsed (syntax, unknown or missing key, wrong type).
-    #[error("{path}: {message}")]
+    /// A TOML document could not be parsed (syntax, unknown or missing key,
+    /// wrong type); the parser's message names the key and line.
+    #[error("{origin}")]
     Toml {
-        /// File the document came from (or `<embedded>`).
-        path: String,
-        /// Parser message, which names the key and line.
-        message: String,
+        /// File the document came from (or `<embedded …>`).
+        origin: String,
+        /// The parser's error.
+        #[source]
+        source: toml::de::Error,
     },
-    /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    /// A file or directory could not be read or written.
+    #[error("{}", path.display())]
     Io {
         /// File or directory involved.
         path: PathBuf,
         /// Underlying operating-system error.
+        #[source]
         source: std::io::Error,
     },
-    /// A computation would need more memory than allowed.
+    /// A computation would need more memory than allowed: refused before
+    /// any work starts.
+    #[error(
+        "the grid of {nodes} nodes × {branches} branches needs about {} MiB, more than the limit of {} MiB",
+        needed >> 20,
+        limit >> 20
+    )]
+    Memory {
+        /// Nodes of the grid.
+        nodes: usize,
+        /// IK branches computed.
+        branches: usize,
+        /// Estimated peak memory (bytes).
+        needed: u64,
+        /// The limit (bytes), [`crate::workspace::Options::max_memory`].
+        limit: u64,
+    },
+    /// The Rerun SDK could not open or write a recording.
+    #[error("rerun")]
+    Rerun(#[from] rerun::RecordingStreamError),
+    /// A recording could not be delivered to its sink (file, viewer).
+    #[error("rerun: the recording could not be delivered")]
+    Delivery(#[from] rerun::sink::SinkFlushError),
+    /// The `rerun` viewer was asked for but cannot be started.
     #[error("{0}")]
-    Memory(String),
-    /// The Rerun SDK reported an error.
-    #[error("rerun: {0}")]
-    Rerun(String),
+    Viewer(String),
 }
 
 impl Error {

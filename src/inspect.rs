@@ -4,12 +4,16 @@
 use nalgebra::Vector3;
 use rand::Rng;
 
-use crate::collision::{InterferenceReport, RobotBoxes, to_isometry};
+use crate::collision::{InterferenceReport, RobotBoxes};
 use crate::kinematics::{Decision, Posture};
+use crate::random::{Stream, rng};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 use crate::workspace::kernel::BranchSetup;
-use crate::workspace::search::node_rng;
+
+/// Candidates searched per inspected node by default (half around the
+/// current best, half over the reduced decision space).
+pub const DEFAULT_SAMPLES: usize = 4000;
 
 /// The closest-to-collision feasible posture found at a barrier node.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,8 +44,9 @@ pub fn pick_barrier_nodes(ws: &Workspace, b: usize, n: usize) -> Vec<usize> {
 }
 
 /// For each node of `nodes` reachable on branch `b`, searches `samples`
-/// candidates (half around the witness, half over the reduced decision
-/// space) for the feasible posture with the smallest leg separation.
+/// candidates (half around the best posture so far, which starts as the
+/// node's witness, half over the reduced decision space) for the feasible
+/// posture with the smallest leg separation.
 pub fn inspect_nodes(
     robot: &Robot,
     ws: &Workspace,
@@ -59,10 +64,9 @@ pub fn inspect_nodes(
             let witness = ws.branches[b].witness(i)?;
             let pose = ws.pose(i);
             let problem = setup.node(&pose.translation.vector);
-            let foot_b = to_isometry(&pose);
-            let mut rng = node_rng(seed, i, 1000 + b);
+            let mut rng = rng(seed, i, Stream::Inspection { branch: b });
             let separation = |q: &Posture| {
-                RobotBoxes::with_foot_b(robot, &foot_b, q)
+                RobotBoxes::with_foot_b(robot, &pose, q)
                     .report()
                     .min_separation
             };
@@ -91,7 +95,7 @@ pub fn inspect_nodes(
                 position: ws.slice.grid.position(i),
                 decision: best.1,
                 posture: best_q,
-                report: RobotBoxes::with_foot_b(robot, &foot_b, &best_q).report(),
+                report: RobotBoxes::with_foot_b(robot, &pose, &best_q).report(),
             })
         })
         .collect()

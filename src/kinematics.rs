@@ -1,5 +1,5 @@
 //! Forward and inverse kinematics of the whole robot (paper Section 2,
-//! `MODEL.md` "Forward kinematics" and "Inverse kinematics").
+//! `docs/model.md`, "Forward kinematics" and "Inverse kinematics").
 //!
 //! Every pose is of foot B in frame {A} of foot A: origin at foot A's pivot,
 //! y along the foot normal (away from the climbed surface), x in leg A's plane
@@ -7,18 +7,32 @@
 
 use std::f64::consts::{PI, TAU};
 
-use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
+use nalgebra::{IsometryMatrix3, Matrix3, Point3, Rotation3, Translation3, Vector3};
 
 use crate::error::{Error, Result};
-use crate::leg::{LegCoords, LegLimit};
+use crate::leg::{Leg, LegCoords, LimitViolation};
+use crate::mechanism::{Actuator, body_anchor, platform_anchor};
 use crate::robot::Robot;
 
 /// A rigid pose: rotation matrix and translation (cm), foot B in frame {A}.
 pub type Pose = IsometryMatrix3<f64>;
 
 /// Below this S = hypot(r31, r32) the legs' planes of motion are parallel
-/// (z_A ∥ z_B) and the inverse kinematics uses case 2 (`MODEL.md`).
+/// (z_A ∥ z_B) and the inverse kinematics uses case 2 (`docs/model.md`).
 pub const PARALLEL_PLANES_TOL: f64 = 1e-12;
+
+/// S = hypot(r31, r32) = |sin Δ| of an orientation ᴬR_B: 0 when the legs'
+/// planes of motion are parallel.
+pub fn planes_sine(rotation: &Matrix3<f64>) -> f64 {
+    rotation[(2, 0)].hypot(rotation[(2, 1)])
+}
+
+/// Whether the legs' planes of motion are parallel at orientation ᴬR_B
+/// (S ≤ [`PARALLEL_PLANES_TOL`]): the inverse kinematics is then in case 2,
+/// with two branches and αB free.
+pub fn planes_parallel(rotation: &Matrix3<f64>) -> bool {
+    planes_sine(rotation) <= PARALLEL_PLANES_TOL
+}
 
 /// Largest accepted ‖RᵀR − I‖ (largest entry) of an input rotation matrix.
 pub const ORTHONORMAL_TOL: f64 = 1e-6;
@@ -73,12 +87,74 @@ impl Posture {
         }
     }
 
+    /// The intermediate coordinates of one leg.
+    pub fn leg(&self, leg: Leg) -> LegCoords {
+        match leg {
+            Leg::A => self.leg_a(),
+            Leg::B => self.leg_b(),
+        }
+    }
+
     /// Both legs within their passive-joint and actuator limits; `Err` names
     /// the first leg that is not, with the limit.
-    pub fn check_limits(&self, robot: &Robot) -> std::result::Result<(), (char, LegLimit)> {
-        self.leg_a().check_limits(robot).map_err(|e| ('A', e))?;
-        self.leg_b().check_limits(robot).map_err(|e| ('B', e))
+    pub fn check_limits(&self, robot: &Robot) -> std::result::Result<(), LimitViolation> {
+        for leg in [Leg::A, Leg::B] {
+            self.leg(leg)
+                .check_limits(robot)
+                .map_err(|limit| LimitViolation { leg, limit })?;
+        }
+        Ok(())
     }
+
+    /// The eight actuator segments (anchor to anchor) in {A} (cm), in the
+    /// order of [`ACTUATOR_NAMES`], with the body of each leg at
+    /// [`LegCoords::display_psi1`]: what the viewer draws. Within the
+    /// limits their lengths are the joint coordinates of [`LegCoords::joints`].
+    pub fn actuator_segments(&self, robot: &Robot) -> [[Point3<f64>; 2]; 8] {
+        let f = LinkFrames::new(robot, self);
+        let a = leg_segments(
+            robot,
+            &Pose::identity(),
+            &f.body_a,
+            &f.distal_a,
+            &self.leg_a(),
+        );
+        let b = leg_segments(robot, &f.foot_b, &f.body_b, &f.distal_b, &self.leg_b());
+        [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]]
+    }
+}
+
+/// Names of the eight actuators, in the order of
+/// [`Posture::actuator_segments`] and of the joint coordinates' keys.
+pub const ACTUATOR_NAMES: [&str; 8] = [
+    "u1_a", "v1_a", "u2_a", "v2_a", "u1_b", "v1_b", "u2_b", "v2_b",
+];
+
+/// The four actuator segments of one leg (u1, v1, u2, v2), from the frames
+/// of its foot, body and hip-end platform.
+fn leg_segments(
+    robot: &Robot,
+    foot: &Pose,
+    body: &Pose,
+    distal: &Pose,
+    leg: &LegCoords,
+) -> [[Point3<f64>; 2]; 4] {
+    let psi1 = leg.display_psi1(robot);
+    let h = robot.geometry.h;
+    let [u, v] = Actuator::BOTH;
+    let foot_side = |a| {
+        [
+            foot * platform_anchor(robot, a),
+            body * body_anchor(robot, a, psi1),
+        ]
+    };
+    let hip_side = |a| {
+        [
+            body * body_anchor(robot, a, psi1 + h),
+            distal * platform_anchor(robot, a),
+        ]
+    };
+    [foot_side(u), foot_side(v), hip_side(u), hip_side(v)]
 }
 
 /// Decision variables of the inverse kinematics: the coordinates whose values
@@ -95,29 +171,80 @@ pub struct Decision {
 }
 
 /// An IK branch (σ1, σ2). In case 2 (parallel planes) σ1 is 0.
+///
+/// Constructed only as one of [`Branch::CASE1`] / [`Branch::CASE2`], by
+/// [`Branch::of_posture`], or validated by [`Branch::from_signs`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Branch {
-    /// σ1 = sign sin(θA − θB) ∈ {−1, 1}; 0 in case 2.
-    pub sigma1: i8,
-    /// σ2 = sign cos θA ∈ {−1, 1}.
-    pub sigma2: i8,
+    sigma1: i8,
+    sigma2: i8,
 }
 
 impl Branch {
-    /// The four branches of case 1 in the order of `MODEL.md`:
+    /// The four branches of case 1 in the order of `docs/model.md`:
     /// (1,1), (1,−1), (−1,1), (−1,−1).
     pub const CASE1: [Branch; 4] = [
-        Branch::new(1, 1),
-        Branch::new(1, -1),
-        Branch::new(-1, 1),
-        Branch::new(-1, -1),
+        Branch::raw(1, 1),
+        Branch::raw(1, -1),
+        Branch::raw(-1, 1),
+        Branch::raw(-1, -1),
     ];
     /// The two branches of case 2: σ2 = +1, then −1.
-    pub const CASE2: [Branch; 2] = [Branch::new(0, 1), Branch::new(0, -1)];
+    pub const CASE2: [Branch; 2] = [Branch::raw(0, 1), Branch::raw(0, -1)];
 
-    /// The branch (σ1, σ2).
-    pub const fn new(sigma1: i8, sigma2: i8) -> Self {
+    const fn raw(sigma1: i8, sigma2: i8) -> Self {
         Branch { sigma1, sigma2 }
+    }
+
+    /// The branches of a slice, in the order of `docs/model.md`: four in
+    /// case 1, two in case 2 (`parallel`).
+    pub fn all(parallel: bool) -> &'static [Branch] {
+        if parallel {
+            &Branch::CASE2
+        } else {
+            &Branch::CASE1
+        }
+    }
+
+    /// The branch given by its signs, validated for the slice's case: σ2
+    /// must be 1 or −1; in case 1 σ1 too (it is required); in case 2 (where
+    /// σ1 does not exist) a given σ1 is ignored. `prefix` is put before
+    /// `sigma1`/`sigma2` in the error's field name (`"--"`, `"trajectory."`).
+    pub fn from_signs(
+        sigma1: Option<i64>,
+        sigma2: i64,
+        parallel: bool,
+        prefix: &str,
+    ) -> Result<Branch> {
+        let sign = |v: i64, name: &str| match v {
+            1 => Ok(1),
+            -1 => Ok(-1),
+            _ => Err(Error::invalid(
+                format!("{prefix}{name}"),
+                format!("{v} must be 1 or -1"),
+            )),
+        };
+        let sigma2 = sign(sigma2, "sigma2")?;
+        if parallel {
+            return Ok(Branch::raw(0, sigma2));
+        }
+        match sigma1 {
+            Some(v) => Ok(Branch::raw(sign(v, "sigma1")?, sigma2)),
+            None => Err(Error::invalid(
+                format!("{prefix}sigma1"),
+                "required: the legs' planes are not parallel (case 1, four branches)",
+            )),
+        }
+    }
+
+    /// σ1 = sign sin(θA − θB) ∈ {−1, 1}; 0 in case 2.
+    pub fn sigma1(&self) -> i8 {
+        self.sigma1
+    }
+
+    /// σ2 = sign cos θA ∈ {−1, 1}.
+    pub fn sigma2(&self) -> i8 {
+        self.sigma2
     }
 
     /// The branch a posture lies on: σ1 = sign sin Δ, σ2 = sign cos θA (+1 on
@@ -129,16 +256,26 @@ impl Branch {
         } else {
             sign((posture.theta_a - posture.theta_b).sin())
         };
-        Branch::new(sigma1, sign(posture.theta_a.cos()))
+        Branch::raw(sigma1, sign(posture.theta_a.cos()))
     }
 
-    /// Short label such as `σ1=+1 σ2=−1` or `σ2=+1`.
+    /// Short label such as `sigma1=+1 sigma2=-1` or `sigma2=+1`.
     pub fn label(&self) -> String {
         let s = |x: i8| if x > 0 { "+1" } else { "-1" };
         if self.sigma1 == 0 {
             format!("sigma2={}", s(self.sigma2))
         } else {
             format!("sigma1={} sigma2={}", s(self.sigma1), s(self.sigma2))
+        }
+    }
+
+    /// Entity-path segment, e.g. `sigma2_pos` or `sigma1_neg_sigma2_pos`.
+    pub fn path(&self) -> String {
+        let s = |x: i8| if x > 0 { "pos" } else { "neg" };
+        if self.sigma1 == 0 {
+            format!("sigma2_{}", s(self.sigma2))
+        } else {
+            format!("sigma1_{}_sigma2_{}", s(self.sigma1), s(self.sigma2))
         }
     }
 }
@@ -194,7 +331,8 @@ pub fn rotation_from_matrix(m: &Matrix3<f64>, field: &str) -> Result<Rotation3<f
 /// Rotation R = Rz(z)·Ry(y)·Rx(x) from ZYX Euler angles in degrees `[z, y, x]`.
 pub fn rotation_from_euler_zyx_deg(zyx: [f64; 3]) -> Rotation3<f64> {
     let [z, y, x] = zyx.map(f64::to_radians);
-    rot_z(z) * rot_y(y) * Rotation3::from_axis_angle(&Vector3::x_axis(), x)
+    // nalgebra applies roll (x), then pitch (y), then yaw (z).
+    Rotation3::from_euler_angles(x, y, z)
 }
 
 /// Forward kinematics in closed form: the pose ᴬT_B of foot B in {A}.
@@ -212,7 +350,7 @@ pub fn forward(robot: &Robot, q: &Posture) -> Pose {
     iso(position, rotation)
 }
 
-/// Frames of every link in {A}, by composing the chain of `MODEL.md`:
+/// Frames of every link in {A}, by composing the chain of `docs/model.md`:
 /// {A} → body A → {DA} → hip → {DB} → body B → {B}.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinkFrames {
@@ -251,22 +389,23 @@ impl LinkFrames {
 }
 
 /// Why a pose has no posture on a branch for given decision variables.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum IkFailure {
     /// |sin θA| > 1: the hip cannot span the height difference (value given).
+    #[error(
+        "|sin theta_a| = {:.6} > 1: the hip cannot reach foot B with these decision variables",
+        .0.abs()
+    )]
     HipOutOfReach(f64),
 }
 
-impl std::fmt::Display for IkFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            IkFailure::HipOutOfReach(s) => write!(
-                f,
-                "|sin theta_a| = {:.6} > 1: the hip cannot reach foot B with these decision variables",
-                s.abs()
-            ),
-        }
-    }
+/// (cos αA, sin αA), the direction of hip axis A in the plane of leg A,
+/// from u = R d(αB), hip axis B seen in {A}: αA = atan2(−u_x, u_y). The one
+/// home of this formula: the IK and the workspace kernel both call it.
+#[inline]
+pub(crate) fn hip_direction(u: &Vector3<f64>) -> [f64; 2] {
+    let inv = 1.0 / (u.x * u.x + u.y * u.y).sqrt();
+    [u.y * inv, -u.x * inv]
 }
 
 /// The inverse kinematics of one pose: everything that depends on (R, p)
@@ -286,13 +425,12 @@ impl InverseKinematics {
     /// Prepares the IK of pose `pose` (R must already be a rotation).
     pub fn new(robot: &Robot, pose: &Pose) -> Self {
         let rotation = *pose.rotation.matrix();
-        let s = rotation[(2, 0)].hypot(rotation[(2, 1)]);
         InverseKinematics {
             rotation,
             position: pose.translation.vector,
             t: robot.geometry.t,
-            parallel: s <= PARALLEL_PLANES_TOL,
-            s,
+            parallel: planes_parallel(&rotation),
+            s: planes_sine(&rotation),
         }
     }
 
@@ -301,13 +439,9 @@ impl InverseKinematics {
         self.parallel
     }
 
-    /// The branches of this pose, in the order of `MODEL.md`.
+    /// The branches of this pose, in the order of `docs/model.md`.
     pub fn branches(&self) -> &'static [Branch] {
-        if self.parallel {
-            &Branch::CASE2
-        } else {
-            &Branch::CASE1
-        }
+        Branch::all(self.parallel)
     }
 
     /// Specialises to a branch (σ1 is ignored in case 2).
@@ -333,8 +467,7 @@ impl InverseKinematics {
             hip_dir: [1.0, 0.0],
         };
         if let Some(alpha_b) = fixed_alpha_b {
-            ik.alpha_a = ik.alpha_a_of(alpha_b);
-            ik.hip_dir = [ik.alpha_a.cos(), ik.alpha_a.sin()];
+            (ik.alpha_a, ik.hip_dir) = ik.hip_of(alpha_b);
         }
         ik
     }
@@ -361,16 +494,10 @@ impl BranchIk {
         self.fixed_alpha_b
     }
 
-    /// αA = atan2(−u_x, u_y) with u = R d(αB): the hip axis in foot A's frame.
-    fn alpha_a_of(&self, alpha_b: f64) -> f64 {
-        let u = self.rotation * d(alpha_b);
-        (-u.x).atan2(u.y)
-    }
-
-    /// w_z = (R d(φ1B))_z: the z component of leg B's body axis in {A}, the
-    /// rate at which ψB moves the hip height (sin θA = −(p_z + ψB w_z)/t).
-    pub fn w_z(&self, phi1_b: f64) -> f64 {
-        (self.rotation * d(phi1_b)).z
+    /// αA and (cos αA, sin αA) for a given αB: the hip axis in foot A's frame.
+    fn hip_of(&self, alpha_b: f64) -> (f64, [f64; 2]) {
+        let hip = hip_direction(&(self.rotation * d(alpha_b)));
+        (hip[1].atan2(hip[0]), hip)
     }
 
     /// Solves the posture for decision variables `dv` (αB ignored in case 1).
@@ -378,9 +505,8 @@ impl BranchIk {
         let (alpha_b, alpha_a, hip_dir) = match self.fixed_alpha_b {
             Some(alpha_b) => (alpha_b, self.alpha_a, self.hip_dir),
             None => {
-                let alpha_a = self.alpha_a_of(dv.alpha_b);
-                let (s, c) = alpha_a.sin_cos();
-                (dv.alpha_b, alpha_a, [c, s])
+                let (alpha_a, hip_dir) = self.hip_of(dv.alpha_b);
+                (dv.alpha_b, alpha_a, hip_dir)
             }
         };
         let w = self.rotation * d(dv.phi1_b);

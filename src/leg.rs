@@ -1,10 +1,30 @@
 //! A leg: two parallel mechanisms in series, R(φ1)–P–P–R(φ2), with the
-//! internal motion (sliding of the central body) eliminated exactly.
+//! internal motion (sliding of the central body) eliminated exactly
+//! (`docs/model.md`, "Exact elimination of the internal motion").
 //!
 //! Lengths in cm, angles in radians.
 
-use crate::mechanism::{Interval, actuator_lengths, psi_interval};
+use crate::interval::Interval;
+use crate::mechanism::{actuator_lengths, psi_interval, psi_lower_sc, psi_upper_sc};
 use crate::robot::Robot;
+
+/// Which leg: A stands on the fixed foot, B carries the moving foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Leg {
+    /// The leg of foot A, which holds on to the structure.
+    A,
+    /// The leg of foot B, the foot whose workspace is computed.
+    B,
+}
+
+impl std::fmt::Display for Leg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Leg::A => "A",
+            Leg::B => "B",
+        })
+    }
+}
 
 /// Intermediate coordinates of one leg j ∈ {A, B}: the passive revolutes
 /// φ1j, φ2j (rad) and the pivot-to-pivot length ψj = ψ1j + h + ψ2j (cm).
@@ -36,38 +56,64 @@ pub struct LegJoints {
     pub psi2: f64,
 }
 
-/// Which actuator limit a leg violates, for messages.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Which limit a leg violates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 pub enum LegLimit {
     /// |φ1j| > φ_max.
+    #[error("|phi1| exceeds phi_max")]
     Phi1,
     /// |φ2j| > φ_max.
+    #[error("|phi2| exceeds phi_max")]
     Phi2,
     /// No ψ1j puts all four actuators within [p0, p0 + Δp]: the leg is too short.
+    #[error("psi is too short for the actuator limits")]
     TooShort,
     /// Same, the leg is too long.
+    #[error("psi is too long for the actuator limits")]
     TooLong,
     /// The actuator intervals of a mechanism are empty at this angle.
+    #[error("no actuator lengths within limits at this angle")]
     Mechanism,
 }
 
-impl std::fmt::Display for LegLimit {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            LegLimit::Phi1 => "|phi1| exceeds phi_max",
-            LegLimit::Phi2 => "|phi2| exceeds phi_max",
-            LegLimit::TooShort => "psi is too short for the actuator limits",
-            LegLimit::TooLong => "psi is too long for the actuator limits",
-            LegLimit::Mechanism => "no actuator lengths within limits at this angle",
-        })
-    }
+/// A leg outside its limits: which leg and which limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("leg {leg}: {limit}")]
+pub struct LimitViolation {
+    /// The leg.
+    pub leg: Leg,
+    /// The first limit it violates.
+    pub limit: LegLimit,
 }
 
 /// The interval of leg lengths ψj (cm) that the actuator limits allow at
 /// angles (φ1, φ2): h + I(φ1) ⊕ I(φ2). Empty when either angle exceeds φ_max.
 pub fn leg_psi_interval(robot: &Robot, phi1: f64, phi2: f64) -> Interval {
-    let sum = psi_interval(robot, phi1).minkowski_sum(&psi_interval(robot, phi2));
-    Interval::new(sum.lo + robot.geometry.h, sum.hi + robot.geometry.h)
+    length_interval(
+        robot,
+        &psi_interval(robot, phi1),
+        &psi_interval(robot, phi2),
+    )
+}
+
+/// h + I1 ⊕ I2 (cm): the leg lengths that mechanisms with prismatic
+/// intervals `i1` and `i2` allow (the Minkowski rule).
+pub fn length_interval(robot: &Robot, i1: &Interval, i2: &Interval) -> Interval {
+    i1.minkowski_sum(i2).shifted(robot.geometry.h)
+}
+
+/// The upper end of [`leg_psi_interval`] from the sines and cosines of φ1,
+/// φ2 (without the φ_max test): h + I_hi(φ1) + I_hi(φ2) (cm).
+#[inline]
+pub(crate) fn length_upper_sc(robot: &Robot, sc1: [f64; 2], sc2: [f64; 2]) -> f64 {
+    psi_upper_sc(robot, sc1[0], sc1[1]) + psi_upper_sc(robot, sc2[0], sc2[1]) + robot.geometry.h
+}
+
+/// The lower end of [`leg_psi_interval`] from the sines and cosines of φ1,
+/// φ2 (without the φ_max test): h + I_lo(φ1) + I_lo(φ2) (cm).
+#[inline]
+pub(crate) fn length_lower_sc(robot: &Robot, sc1: [f64; 2], sc2: [f64; 2]) -> f64 {
+    psi_lower_sc(robot, sc1[0], sc1[1]) + psi_lower_sc(robot, sc2[0], sc2[1]) + robot.geometry.h
 }
 
 impl LegCoords {

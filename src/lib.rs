@@ -5,36 +5,81 @@
 //! node of a Cartesian grid with the inverse kinematics, branch by branch,
 //! and shown in the Rerun viewer.
 //!
-//! The modules mirror the model of `MODEL.md`:
+//! Foot A holds on to the structure; the workspace is the set of poses of
+//! foot B in frame {A} of foot A (origin at foot A's pivot, **y up** along
+//! the foot normal, x in leg A's plane of motion). Lengths are in cm;
+//! angles in radians in the API, degrees in files. The model, in this
+//! crate's words, is `docs/model.md`.
+//!
+//! ## Start here
+//!
+//! A [`Robot`] (the paper's design by default, or a TOML file), a
+//! [`Scene`] (a [`Slice`] of the workspace: foot B's orientation and a grid
+//! of positions), [`compute`] with [`Options`], and a [`Workspace`] with
+//! one [`BranchWorkspace`] per IK [`Branch`]:
+//!
+//! ```
+//! use hyrecro::{Robot, Scene, compute};
+//!
+//! let robot = Robot::default();
+//! let mut scene = Scene::example(1)?; // the paper's Example 1: R = I, p_z = 0
+//! scene.slice.grid.axes[0].n = 41; // a coarse grid for the example
+//! scene.slice.grid.axes[1].n = 26;
+//! let ws = compute(&robot, &scene.slice, &scene.options())?;
+//! let up = &ws.branches[0]; // σ2 = +1
+//! assert_eq!(up.branch.label(), "sigma2=+1");
+//! println!(
+//!     "{} of {} nodes reachable, {} on internal barriers",
+//!     up.reachable.count(),
+//!     ws.slice.grid.len(),
+//!     up.barrier.count()
+//! );
+//! assert!(up.reachable.count() > 400 && up.barrier.count() > 0);
+//! # Ok::<(), hyrecro::Error>(())
+//! ```
+//!
+//! Then follow a motion with [`trajectory::attempt`] (a
+//! [`TrajectoryRequest`]), solve single poses with [`InverseKinematics`] and
+//! [`forward`], check a posture with [`assess`], and log everything to Rerun
+//! with a [`Recorder`] and [`logging::log_run`].
+//!
+//! ## Modules
+//!
+//! They mirror the model:
 //! - [`robot`]: design parameters and our reconstruction choices;
 //! - [`mechanism`]: one 2RPR-PR parallel mechanism, the exact interval I(φ);
 //! - [`leg`]: two mechanisms in series, the Minkowski-sum feasibility rule;
 //! - [`kinematics`]: forward and inverse kinematics, branches;
-//! - [`collision`]: the cuboids of the legs and their interference;
+//! - [`collision`]: the boxes of the robot and their interference;
 //! - [`check`]: limits + joints + interference of one posture;
 //! - [`workspace`]: grids, scenes, the emptiness tests, classification, outputs;
 //! - [`trajectory`]: motions at constant orientation and where they block;
 //! - [`inspect`]: closest-to-collision postures at barrier nodes;
 //! - [`logging`]: everything above, to the Rerun viewer or an `.rrd` file;
-//! - [`cli`]: the `hyrecro` command line.
-//!
-//! Conventions: frame {A} of foot A (y up, along the foot normal), lengths
-//! in cm, angles in radians in the API and degrees in files and at the CLI.
+//! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
+//! - [`interval`]: the real intervals the model is written with.
 
-pub mod app;
 pub mod check;
-pub mod cli;
 pub mod collision;
 pub mod error;
 pub mod inspect;
+pub mod interval;
 pub mod kinematics;
 pub mod leg;
 pub mod logging;
 pub mod mechanism;
-pub mod recording;
+mod random;
 pub mod robot;
+pub mod script;
 pub mod trajectory;
 pub mod workspace;
 
+pub use check::{Assessment, assess};
 pub use error::{Error, Result};
+pub use interval::Interval;
+pub use kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, forward};
+pub use logging::{Recorder, Sink};
 pub use robot::Robot;
+pub use trajectory::{Trajectory, TrajectoryOptions, TrajectoryRequest};
+pub use workspace::scene::{Scene, Slice};
+pub use workspace::{BranchWorkspace, Method, Options, Workspace, compute};

@@ -5,55 +5,45 @@
 //! (joining the +x anchors). Anchors sit at ±p/2 on the foot or hip-end
 //! platform and at ±b/2 on the central body. Lengths in cm, angles in radians.
 
+use nalgebra::Point3;
+
+use crate::interval::Interval;
 use crate::robot::Robot;
 
-/// A closed interval [lo, hi] of real numbers (cm or rad); empty when lo > hi.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Interval {
-    /// Lower end.
-    pub lo: f64,
-    /// Upper end.
-    pub hi: f64,
+/// One of the two actuators of a mechanism: u joins the −x anchors, v the
+/// +x anchors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Actuator {
+    /// The actuator joining the anchors at x = −p/2 (platform) and −b/2 (body).
+    U,
+    /// The actuator joining the anchors at x = +p/2 (platform) and +b/2 (body).
+    V,
 }
 
-impl Interval {
-    /// The interval [lo, hi] (may be empty).
-    pub const fn new(lo: f64, hi: f64) -> Self {
-        Interval { lo, hi }
-    }
+impl Actuator {
+    /// Both actuators, u first.
+    pub const BOTH: [Actuator; 2] = [Actuator::U, Actuator::V];
 
-    /// True when no number lies in the interval.
-    pub fn is_empty(&self) -> bool {
-        // NaN ends make the interval empty too.
-        self.lo
-            .partial_cmp(&self.hi)
-            .is_none_or(|o| o == std::cmp::Ordering::Greater)
+    /// −1 for u, +1 for v: the side of the anchors along x.
+    pub fn side(self) -> f64 {
+        match self {
+            Actuator::U => -1.0,
+            Actuator::V => 1.0,
+        }
     }
+}
 
-    /// True when `x` lies in the interval (ends included).
-    pub fn contains(&self, x: f64) -> bool {
-        self.lo <= x && x <= self.hi
-    }
+/// The anchor of `actuator` on a platform (foot or hip-end), in the
+/// platform's frame: (∓p/2, 0, 0) (cm).
+pub fn platform_anchor(robot: &Robot, actuator: Actuator) -> Point3<f64> {
+    Point3::new(actuator.side() * 0.5 * robot.geometry.p, 0.0, 0.0)
+}
 
-    /// Intersection of two intervals.
-    pub fn intersect(&self, other: &Interval) -> Interval {
-        Interval::new(self.lo.max(other.lo), self.hi.min(other.hi))
-    }
-
-    /// Minkowski sum {a + b : a ∈ self, b ∈ other}.
-    pub fn minkowski_sum(&self, other: &Interval) -> Interval {
-        Interval::new(self.lo + other.lo, self.hi + other.hi)
-    }
-
-    /// Midpoint (lo + hi)/2.
-    pub fn mid(&self) -> f64 {
-        0.5 * (self.lo + self.hi)
-    }
-
-    /// Length hi − lo (negative when empty).
-    pub fn width(&self) -> f64 {
-        self.hi - self.lo
-    }
+/// The anchor of `actuator` on the central body at height `y` along the
+/// body axis, in the body frame: (∓b/2, y, 0) (cm). The foot-side
+/// mechanism's anchors sit at y = ψ1j, the hip-side one's at ψ1j + h.
+pub fn body_anchor(robot: &Robot, actuator: Actuator, y: f64) -> Point3<f64> {
+    Point3::new(actuator.side() * 0.5 * robot.geometry.b, y, 0.0)
 }
 
 /// Actuator lengths (u, v) in cm of a mechanism at revolute angle `phi` (rad)
@@ -81,7 +71,7 @@ pub fn actuator_lengths(robot: &Robot, phi: f64, psi: f64) -> (f64, f64) {
 /// because the robot guarantees p0 ≥ (b + p)/2 (so L0² ≥ K + (p/2)² sin² φ).
 pub fn psi_interval(robot: &Robot, phi: f64) -> Interval {
     if phi.abs() > robot.phi_max() {
-        return Interval::new(f64::INFINITY, f64::NEG_INFINITY);
+        return Interval::EMPTY;
     }
     let (s, c) = phi.sin_cos();
     psi_interval_sc(robot, s, c)

@@ -61,7 +61,7 @@ pub struct CollisionSizes {
 ///
 /// Construct it with [`Robot::from_toml_str`], [`Robot::from_file`] or
 /// [`Robot::default`] (the paper's design); the constructors validate every
-/// field, so the kinematics can rely on the invariants of `MODEL.md`
+/// field, so the kinematics can rely on the invariants of `docs/model.md`
 /// (positive lengths, `p0 ≥ (b + p)/2`, `0 < φ_max ≤ 180°`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -90,9 +90,9 @@ impl Default for Robot {
 impl Robot {
     /// Parses and validates a robot description; `origin` names the source in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
-        let robot: Robot = toml::from_str(text).map_err(|e| Error::Toml {
-            path: origin.to_string(),
-            message: e.to_string(),
+        let robot: Robot = toml::from_str(text).map_err(|source| Error::Toml {
+            origin: origin.to_string(),
+            source,
         })?;
         robot.validate()?;
         Ok(robot)
@@ -104,7 +104,7 @@ impl Robot {
         Robot::from_toml_str(&text, &path.display().to_string())
     }
 
-    /// Checks the invariants of `MODEL.md`; the error names the first bad field.
+    /// Checks the invariants of `docs/model.md`; the error names the first bad field.
     pub fn validate(&self) -> Result<()> {
         let g = &self.geometry;
         let c = &self.collision;

@@ -1,9 +1,9 @@
-//! Trajectory attempts at constant orientation (`MODEL.md`, "Trajectories
+//! Trajectory attempts at constant orientation (`docs/model.md`, "Trajectories
 //! at constant orientation"; paper Fig. 5).
 //!
 //! Foot B moves along a polyline in {A} in steps of at most `step` cm. At
 //! every step the branch is kept and the feasible posture nearest to the
-//! previous one in the max-norm over (φ1B [deg], αB [deg], ψB [cm]) is taken;
+//! previous one in the max-norm over (φ1B and αB in degrees, ψB in cm) is taken;
 //! the motion is blocked when none lies within 20·step degrees and 2·step cm.
 
 use nalgebra::Vector3;
@@ -11,17 +11,72 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 
 use crate::check::{Assessment, assess};
-use crate::kinematics::{Branch, Decision, InverseKinematics, Posture};
+use crate::error::{Error, Result};
+use crate::interval::Interval;
+use crate::kinematics::{Branch, Decision, InverseKinematics, Posture, wrap_angle};
+use crate::random::{Stream, rng};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
-use crate::workspace::kernel::{BranchSetup, draw_in};
-use crate::workspace::search::{NodeProblem, node_rng};
+use crate::workspace::kernel::{BranchSetup, NodeProblem};
 
-/// Options of a trajectory attempt.
+/// What to attempt: foot B along a polyline at the slice's orientation, on
+/// one branch, in steps of at most `step`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryRequest {
+    /// Polyline of foot B positions in {A} (cm), start first.
+    pub waypoints: Vec<Vector3<f64>>,
+    /// The branch kept along the way.
+    pub branch: Branch,
+    /// Largest step along the path (cm); the continuity bounds scale with it.
+    pub step: f64,
+}
+
+impl TrajectoryRequest {
+    /// The default step s (cm): `docs/model.md`, "Trajectories at constant
+    /// orientation".
+    pub const DEFAULT_STEP: f64 = 0.5;
+
+    /// A validated request: at least two waypoints, all finite, and a
+    /// positive finite step. `prefix` goes before `waypoints`/`step` in the
+    /// error's field name (`"trajectory."` for a scene, `"--"` for options).
+    pub fn new(
+        waypoints: Vec<Vector3<f64>>,
+        branch: Branch,
+        step: f64,
+        prefix: &str,
+    ) -> Result<Self> {
+        if waypoints.len() < 2 {
+            return Err(Error::invalid(
+                format!("{prefix}waypoints"),
+                "needs at least a start and a goal",
+            ));
+        }
+        for (i, w) in waypoints.iter().enumerate() {
+            if w.iter().any(|v| !v.is_finite()) {
+                return Err(Error::invalid(
+                    format!("{prefix}waypoints[{i}]"),
+                    format!("({}, {}, {}) is not a finite position", w.x, w.y, w.z),
+                ));
+            }
+        }
+        if !(step.is_finite() && step > 0.0) {
+            return Err(Error::invalid(
+                format!("{prefix}step"),
+                format!("{step} cm must be a positive length"),
+            ));
+        }
+        Ok(TrajectoryRequest {
+            waypoints,
+            branch,
+            step,
+        })
+    }
+}
+
+/// How the follower searches: continuity bounds per cm of path, budgets and
+/// the seed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrajectoryOptions {
-    /// Largest step along the path (cm).
-    pub step: f64,
     /// Largest change of φ1B and αB per cm of path (degrees per cm).
     pub angle_per_cm: f64,
     /// Largest change of ψB per cm of path (cm per cm).
@@ -33,9 +88,10 @@ pub struct TrajectoryOptions {
 }
 
 impl Default for TrajectoryOptions {
+    /// The bounds of `docs/model.md` (20° and 2 cm per cm of path), 400
+    /// candidates per shell, seed 1.
     fn default() -> Self {
         TrajectoryOptions {
-            step: 0.5,
             angle_per_cm: 20.0,
             psi_per_cm: 2.0,
             samples_per_shell: 400,
@@ -118,8 +174,8 @@ pub fn discretise(waypoints: &[Vector3<f64>], step: f64) -> Vec<Vector3<f64>> {
 
 /// Max-norm distance between decisions, each coordinate divided by its bound.
 fn scaled_distance(a: &Decision, b: &Decision, angle: f64, psi: f64) -> f64 {
-    let da = crate::kinematics::wrap_angle(a.phi1_b - b.phi1_b).abs() / angle;
-    let dal = crate::kinematics::wrap_angle(a.alpha_b - b.alpha_b).abs() / angle;
+    let da = wrap_angle(a.phi1_b - b.phi1_b).abs() / angle;
+    let dal = wrap_angle(a.alpha_b - b.alpha_b).abs() / angle;
     let dp = (a.psi_b - b.psi_b).abs() / psi;
     da.max(dal).max(dp)
 }
@@ -127,7 +183,7 @@ fn scaled_distance(a: &Decision, b: &Decision, angle: f64, psi: f64) -> f64 {
 /// The feasible decision nearest to `prev` within the bounds (angle rad, psi
 /// cm) at the problem's pose: `prev` itself when feasible, else shells of
 /// growing radius (1/64 … 1 of the bounds), then bisection towards `prev`.
-pub fn nearest_feasible(
+pub(crate) fn nearest_feasible(
     problem: &NodeProblem,
     prev: &Decision,
     angle: f64,
@@ -162,13 +218,12 @@ fn nearest_accepted(
             let alpha_b = problem
                 .fixed_alpha_b()
                 .unwrap_or_else(|| prev.alpha_b + rng.random_range(-r..=r) * angle);
-            let window =
-                crate::mechanism::Interval::new(prev.psi_b - r * psi, prev.psi_b + r * psi)
-                    .intersect(&problem.psi_b_interval(phi1_b, alpha_b));
+            let window = Interval::new(prev.psi_b - r * psi, prev.psi_b + r * psi)
+                .intersect(&problem.psi_b_interval(phi1_b, alpha_b));
             if window.is_empty() {
                 continue;
             }
-            let psi_b = draw_in(window, rng);
+            let psi_b = window.draw(rng);
             let dv = Decision {
                 phi1_b,
                 psi_b,
@@ -209,19 +264,19 @@ fn nearest_accepted(
     Some((dv, q))
 }
 
-/// Attempts to move foot B along `waypoints` at the slice's orientation on
-/// `branch`, starting from the witness of the grid node nearest the start.
+/// Attempts the request's motion of foot B at the slice's orientation,
+/// starting from the witness of the grid node nearest the start.
 pub fn attempt(
     robot: &Robot,
     ws: &Workspace,
-    branch: Branch,
-    waypoints: &[Vector3<f64>],
+    request: &TrajectoryRequest,
     options: &TrajectoryOptions,
 ) -> Trajectory {
-    let points = discretise(waypoints, options.step);
-    let angle = (options.angle_per_cm * options.step).to_radians();
-    let psi = options.psi_per_cm * options.step;
-    let mut rng = node_rng(options.seed, 0, 99);
+    let (branch, waypoints) = (request.branch, &request.waypoints);
+    let points = discretise(waypoints, request.step);
+    let angle = (options.angle_per_cm * request.step).to_radians();
+    let psi = options.psi_per_cm * request.step;
+    let mut rng = rng(options.seed, 0, Stream::Trajectory);
     let mut traj = Trajectory {
         branch,
         waypoints: waypoints.to_vec(),
@@ -368,9 +423,13 @@ fn blocked_reason(a: &Assessment, notes: &[String]) -> String {
     format!("blocked: {}", parts.join("; "))
 }
 
+/// Draws over the whole reduced decision space when the follower explains
+/// a block by the nearest posture within limits.
+const EXPLAIN_SAMPLES: usize = 20_000;
+
 /// The posture within limits (interfering or not) nearest to `prev` over the
-/// whole reduced decision space at this pose (20 000 draws, then the local
-/// search around the best), with its scaled distance.
+/// whole reduced decision space at this pose ([`EXPLAIN_SAMPLES`] draws),
+/// with its scaled distance.
 fn nearest_anywhere(
     problem: &NodeProblem,
     prev: &Decision,
@@ -379,7 +438,7 @@ fn nearest_anywhere(
     rng: &mut SmallRng,
 ) -> Option<(Decision, Posture, f64)> {
     let mut best: Option<(f64, Decision)> = None;
-    for _ in 0..20_000 {
+    for _ in 0..EXPLAIN_SAMPLES {
         if let Some(dv) = problem.draw_reduced(rng)
             && problem.evaluate_limits(&dv).is_some()
         {
@@ -411,4 +470,32 @@ pub fn blocked_at_barrier(ws: &Workspace, traj: &Trajectory) -> bool {
         let n = grid.coords(i);
         (0..3).all(|k| n[k].abs_diff(c[k]) <= 2)
     })
+}
+
+impl Trajectory {
+    /// One or two lines for a terminal: reached, blocked (where, why, and
+    /// whether next to a boundary or barrier of the workspace `ws`), or no
+    /// start.
+    pub fn describe(&self, ws: &Workspace) -> String {
+        match &self.outcome {
+            Outcome::Reached => format!("trajectory: goal reached in {} steps", self.steps.len()),
+            Outcome::Blocked {
+                step,
+                reason,
+                last_feasible,
+            } => format!(
+                "trajectory: {reason}\n  at step {step} of {}, last feasible position ({:.2}, {:.2}, {:.2}) cm{}",
+                self.steps.len(),
+                last_feasible.x,
+                last_feasible.y,
+                last_feasible.z,
+                if blocked_at_barrier(ws, self) {
+                    ", next to a boundary/barrier of the start branch"
+                } else {
+                    ""
+                }
+            ),
+            Outcome::NoStart { reason } => format!("trajectory: no start: {reason}"),
+        }
+    }
 }

@@ -168,6 +168,16 @@ fn bad_robot_file_is_a_clear_error() {
     assert!(!err.contains("panicked"), "{err}");
 }
 
+/// The names in a directory.
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    names
+}
+
 #[test]
 fn unwritable_output_is_a_clear_error_and_leaves_nothing() {
     let dir = tempfile::tempdir().unwrap();
@@ -188,14 +198,81 @@ fn unwritable_output_is_a_clear_error_and_leaves_nothing() {
         "",
     );
     assert!(!ok);
-    assert!(err.contains("error") && err.contains("file"), "{err}");
+    // Names the path and the operating system's reason, once.
+    assert!(
+        err.starts_with("error: ") && err.contains(out.to_str().unwrap()),
+        "{err}"
+    );
+    assert_eq!(err.matches("Not a directory").count(), 1, "{err}");
     let rrd = blocker.join("x.rrd");
     let (_, err, ok) = run(
         &["--grid", "5x4", "--quiet", "--save", rrd.to_str().unwrap()],
         "",
     );
     assert!(!ok, "{err}");
+    assert!(err.contains(blocker.to_str().unwrap()), "{err}");
+    assert_eq!(err.matches("Not a directory").count(), 1, "{err}");
     assert!(!err.contains("panicked"), "{err}");
+    // Nothing was written anywhere: the directory holds the blocker only,
+    // and the blocker is unchanged.
+    assert_eq!(listing(dir.path()), vec!["file".to_string()]);
+    assert_eq!(std::fs::read_to_string(&blocker).unwrap(), "x");
+}
+
+#[test]
+fn a_failed_save_leaves_no_temporary_file() {
+    // The recording's directory is writable, the computation fails (bad
+    // option after the sink opened): no `.hyrecro-*.tmp` stays behind.
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("x.rrd");
+    let (_, err, ok) = run(
+        &[
+            "--grid",
+            "5x4",
+            "--quiet",
+            "--samples",
+            "0",
+            "--save",
+            rrd.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(!ok);
+    assert!(err.contains("--samples"), "{err}");
+    assert!(listing(dir.path()).is_empty(), "{:?}", listing(dir.path()));
+}
+
+#[test]
+fn sigma1_zero_on_a_case_1_slice_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("t.rrd");
+    let (_, err, ok) = run(
+        &[
+            "trajectory",
+            "--example",
+            "3",
+            "--grid",
+            "9x9",
+            "--quiet",
+            "--from",
+            "0,40",
+            "--to",
+            "10,40",
+            "--sigma1",
+            "0",
+            "--sigma2",
+            "1",
+            "--save",
+            rrd.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(!ok);
+    assert!(
+        err.contains("`--sigma1`") && err.contains("1 or -1"),
+        "{err}"
+    );
+    assert!(listing(dir.path()).is_empty());
 }
 
 #[test]
@@ -220,4 +297,94 @@ fn too_large_grid_is_refused_before_work() {
         std::fs::read_dir(dir.path()).unwrap().next().is_none(),
         "no file written"
     );
+}
+
+/// Runs the binary with `args` and an optional PATH, killing it after
+/// `limit` seconds: `None` when it had to be killed (it hung).
+fn run_bounded(
+    args: &[&str],
+    path: Option<&std::ffi::OsStr>,
+    limit: u64,
+) -> Option<std::process::Output> {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_hyrecro"));
+    cmd.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
+    if let Some(p) = path {
+        cmd.env("PATH", p);
+    }
+    let mut child = cmd.spawn().unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(limit);
+    while std::time::Instant::now() < deadline {
+        if child.try_wait().unwrap().is_some() {
+            return Some(child.wait_with_output().unwrap());
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    child.kill().ok();
+    child.wait().ok();
+    None
+}
+
+const SMALL_RUN: [&str; 7] = [
+    "run",
+    "--grid",
+    "9x9",
+    "--quiet",
+    "--no-trajectory",
+    "--inspect-barriers",
+    "0",
+];
+
+#[test]
+fn connecting_to_no_viewer_fails_instead_of_hanging() {
+    let mut args = SMALL_RUN.to_vec();
+    args.extend(["--connect", "rerun+http://127.0.0.1:9/proxy"]);
+    // The sink waits at most 10 s (DELIVERY_TIMEOUT); 60 s means it hung.
+    let out = run_bounded(&args, None, 60).expect("hyrecro exits when no viewer listens");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("could not deliver the recording to rerun+http://127.0.0.1:9/proxy"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_spawned_viewer_listens_on_this_machine_only_unless_told() {
+    // A stand-in `rerun` that records its arguments and exits: no viewer
+    // takes the stream, so the run fails, after spawning it.
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("args.txt");
+    let fake = dir.path().join("rerun");
+    std::fs::write(
+        &fake,
+        format!("#!/bin/sh\necho \"$@\" >> {}\n", log.display()),
+    )
+    .unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let path = std::env::join_paths(
+        std::iter::once(dir.path().to_path_buf())
+            .chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
+    )
+    .unwrap();
+    for (extra, want) in [
+        (vec![], "--bind=127.0.0.1"),
+        (vec!["--bind", "0.0.0.0"], "--bind=0.0.0.0"),
+    ] {
+        std::fs::write(&log, "").unwrap();
+        let mut args = SMALL_RUN.to_vec();
+        args.push("--spawn");
+        args.extend(extra);
+        let out = run_bounded(&args, Some(&path), 60).expect("exits");
+        assert!(!out.status.success());
+        let seen = std::fs::read_to_string(&log).unwrap();
+        let viewer = seen
+            .lines()
+            .find(|l| l.contains("--port"))
+            .unwrap_or_else(|| panic!("the viewer was started: {seen:?}"));
+        assert!(viewer.contains(want), "{viewer}");
+    }
 }

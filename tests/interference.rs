@@ -1,19 +1,18 @@
-//! Interference of the leg boxes: hand-built cases and an independent SAT.
+//! Interference of the robot's boxes: hand-built cases, and the crate's box
+//! test and parry's against an independent separating-axis test.
 
 use hyrecro::Robot;
-use hyrecro::collision::{OrientedBox, Pair, Part, RobotBoxes};
+use hyrecro::collision::{Obb, Pair, Part, RobotBoxes};
 use hyrecro::kinematics::Posture;
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use parry3d_f64::query::details::intersection_test_cuboid_cuboid;
+use parry3d_f64::shape::Cuboid;
 use proptest::prelude::*;
 
 /// Independent separating-axis test of two boxes (15 axes), touching = intersecting.
-fn sat_intersects(a: &OrientedBox, b: &OrientedBox) -> bool {
-    let axes_a: Vec<Vector3<f64>> = (0..3)
-        .map(|k| a.pose.rotation * Vector3::ith(k, 1.0))
-        .collect();
-    let axes_b: Vec<Vector3<f64>> = (0..3)
-        .map(|k| b.pose.rotation * Vector3::ith(k, 1.0))
-        .collect();
+fn sat_intersects(a: &Obb, b: &Obb) -> bool {
+    let axes_a: Vec<Vector3<f64>> = (0..3).map(|k| a.axes.column(k).into_owned()).collect();
+    let axes_b: Vec<Vector3<f64>> = (0..3).map(|k| b.axes.column(k).into_owned()).collect();
     let mut axes = axes_a.clone();
     axes.extend(axes_b.iter().cloned());
     for u in &axes_a {
@@ -24,7 +23,7 @@ fn sat_intersects(a: &OrientedBox, b: &OrientedBox) -> bool {
             }
         }
     }
-    let d = b.pose.translation.vector - a.pose.translation.vector;
+    let d = b.centre - a.centre;
     for n in axes {
         let ra: f64 = (0..3)
             .map(|k| a.half_extents[k] * axes_a[k].dot(&n).abs())
@@ -41,33 +40,43 @@ fn sat_intersects(a: &OrientedBox, b: &OrientedBox) -> bool {
 
 /// Whether growing or shrinking `b` by 1e-6 cm changes the independent
 /// SAT's answer: the band where rounding decides.
-fn at_edge_of_touching(a: &OrientedBox, b: &OrientedBox) -> bool {
-    let grown = OrientedBox {
+fn at_edge_of_touching(a: &Obb, b: &Obb) -> bool {
+    let grown = Obb {
         half_extents: b.half_extents.add_scalar(1e-6),
         ..*b
     };
-    let shrunk = OrientedBox {
+    let shrunk = Obb {
         half_extents: b.half_extents.add_scalar(-1e-6),
         ..*b
     };
     sat_intersects(a, &grown) != sat_intersects(a, &shrunk)
 }
 
-fn oriented_box(c: (f64, f64, f64), rot: (f64, f64, f64), h: (f64, f64, f64)) -> OrientedBox {
-    OrientedBox {
-        pose: Isometry3::from_parts(
-            Translation3::new(c.0, c.1, c.2),
-            UnitQuaternion::from_euler_angles(rot.0, rot.1, rot.2),
-        ),
+fn oriented_box(c: (f64, f64, f64), rot: (f64, f64, f64), h: (f64, f64, f64)) -> Obb {
+    let q = UnitQuaternion::from_euler_angles(rot.0, rot.1, rot.2);
+    Obb {
+        centre: Vector3::new(c.0, c.1, c.2),
+        axes: q.to_rotation_matrix().into_inner(),
         half_extents: Vector3::new(h.0, h.1, h.2),
     }
+}
+
+/// parry's own cuboid test on the pair (no margin).
+fn parry_intersects(a: &Obb, b: &Obb) -> bool {
+    let pos12 = a.isometry().inv_mul(&b.isometry());
+    intersection_test_cuboid_cuboid(
+        &pos12,
+        &Cuboid::new(a.half_extents),
+        &Cuboid::new(b.half_extents),
+    )
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 10_000, ..ProptestConfig::default() })]
 
-    /// parry's test agrees with an independent SAT, except in a 1e-6 band
-    /// around touching where rounding decides; distance is 0 iff intersecting.
+    /// parry's `intersection_test_cuboid_cuboid` (the test the crate falls
+    /// back on near contact) agrees with an independent SAT, except in a
+    /// 1e-6 band around touching where rounding decides.
     #[test]
     fn parry_agrees_with_independent_sat(
         c in (-6.0..6.0f64, -6.0..6.0f64, -6.0..6.0f64),
@@ -78,8 +87,23 @@ proptest! {
     ) {
         let a = oriented_box((0.0, 0.0, 0.0), r1, h1);
         let b = oriented_box(c, r2, h2);
+        prop_assert!(parry_intersects(&a, &b) == sat_intersects(&a, &b) || at_edge_of_touching(&a, &b));
+    }
+
+    /// The crate's box test (its own 15-axis SAT, parry within 1e-7 cm of
+    /// contact) agrees with the independent SAT (same 1e-6 band); the
+    /// distance is 0 iff the boxes intersect.
+    #[test]
+    fn box_test_agrees_with_independent_sat(
+        c in (-6.0..6.0f64, -6.0..6.0f64, -6.0..6.0f64),
+        r1 in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
+        r2 in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
+        h1 in (0.2..4.0f64, 0.2..4.0f64, 0.2..4.0f64),
+        h2 in (0.2..4.0f64, 0.2..4.0f64, 0.2..4.0f64),
+    ) {
+        let a = oriented_box((0.0, 0.0, 0.0), r1, h1);
+        let b = oriented_box(c, r2, h2);
         let ours = a.intersects(&b);
-        // Only boxes at the edge of touching may disagree.
         prop_assert!(ours == sat_intersects(&a, &b) || at_edge_of_touching(&a, &b));
         let dist = a.distance(&b);
         if ours { prop_assert!(dist <= 1e-9) } else { prop_assert!(dist > 0.0) }
@@ -108,9 +132,22 @@ proptest! {
         prop_assert!(ours == sat_intersects(&a, &b) || at_edge_of_touching(&a, &b));
         if meet {
             // Faces in contact count as interference.
-            prop_assert_eq!(ours, sat_intersects(&a, &OrientedBox { pose: b.pose * Translation3::new(0.0, 0.0, -1e-6), ..b }));
+            let below = Obb { centre: b.centre - Vector3::new(0.0, 0.0, 1e-6), ..b };
+            prop_assert_eq!(ours, sat_intersects(&a, &below));
         }
     }
+}
+
+#[test]
+fn box_constructors_follow_the_model() {
+    let robot = Robot::default();
+    let axes = Matrix3::identity();
+    let foot = Obb::foot(&robot, &Vector3::new(1.0, 2.0, 3.0), &axes);
+    assert_eq!(foot.centre, Vector3::new(1.0, 1.0, 3.0));
+    assert_eq!(foot.half_extents, Vector3::new(2.0, 1.0, 2.0));
+    let body = Obb::body(&robot, &Vector3::zeros(), &axes, 60.0);
+    assert_eq!(body.centre, Vector3::new(0.0, 30.0, 0.0));
+    assert_eq!(body.half_extents, Vector3::new(2.0, 30.0, 2.0));
 }
 
 /// A posture with given leg-A and leg-B coordinates and hips at zero.
@@ -204,7 +241,7 @@ fn crossing_legs_interfere_body_to_body() {
         nalgebra::Rotation3::identity(),
     );
     let q = hyrecro::kinematics::InverseKinematics::new(&robot, &pose)
-        .branch(hyrecro::kinematics::Branch::new(0, 1))
+        .branch(hyrecro::kinematics::Branch::CASE2[0])
         .solve(&hyrecro::kinematics::Decision {
             phi1_b: 0.0,
             psi_b: 60.0,
@@ -248,10 +285,10 @@ fn boxes_have_the_documented_geometry() {
     let q = posture(30.0, 0.0, 60.0, 0.0, 0.0, 60.0, 0.0);
     let boxes = RobotBoxes::new(&robot, &q);
     // foot A: centre (0, -1, 0), half-extents (2, 1, 2)
-    assert!((boxes.foot_a.pose.translation.vector - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-12);
+    assert!((boxes.foot_a.centre - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-12);
     assert_eq!(boxes.foot_a.half_extents, Vector3::new(2.0, 1.0, 2.0));
     // body A: centre (ψA/2) d(φ1A)
     let d = Vector3::new(-(30f64.to_radians()).sin(), 30f64.to_radians().cos(), 0.0);
-    assert!((boxes.body_a.pose.translation.vector - 30.0 * d).norm() < 1e-12);
+    assert!((boxes.body_a.centre - 30.0 * d).norm() < 1e-12);
     assert_eq!(boxes.body_a.half_extents, Vector3::new(2.0, 30.0, 2.0));
 }

@@ -43,12 +43,12 @@ fn poses_close(a: &Pose, b: &Pose, tol: f64) -> bool {
 /// A posture on branch (σ1, σ2) of case 1: θA with sign cos θA = σ2,
 /// Δ = θA − θB with sign sin Δ = σ1, kept away from the case-2 planes.
 fn case1_posture(branch: Branch, legs: [f64; 6], theta: f64, delta: f64) -> Posture {
-    let theta_a = if (theta.cos() >= 0.0) == (branch.sigma2 > 0) {
+    let theta_a = if (theta.cos() >= 0.0) == (branch.sigma2() > 0) {
         theta
     } else {
         PI - theta
     };
-    let delta = if (delta.sin() >= 0.0) == (branch.sigma1 > 0) {
+    let delta = if (delta.sin() >= 0.0) == (branch.sigma1() > 0) {
         delta
     } else {
         -delta
@@ -116,18 +116,20 @@ proptest! {
         let ik = InverseKinematics::new(&robot, &pose);
         prop_assert!(ik.is_parallel());
         let branch = Branch::of_posture(&q, true);
-        prop_assert_eq!(branch, Branch::new(0, sigma2));
+        prop_assert_eq!(branch, Branch::from_signs(None, i64::from(sigma2), true, "").unwrap());
         let dv = q.decision();
         let back = ik.branch(branch).solve(&dv).unwrap();
         prop_assert!(postures_close(&q, &back, 1e-9), "{:?}\n{:?}", q, back);
     }
 
     /// FK∘IK reproduces the pose to 1e-9 on every branch, whatever the
-    /// decision variables, whenever the IK has a solution.
+    /// decision variables. The height p_z is drawn through sin θA ∈
+    /// (−0.99, 0.99), so the IK has a solution; a rejected case would count
+    /// against the test (too many rejects fail it).
     #[test]
     fn fk_of_ik_reproduces_pose(
         axis in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), angle in -PI..PI,
-        p in (-60.0..60.0f64, -60.0..60.0f64, -20.0..20.0f64),
+        p in (-60.0..60.0f64, -60.0..60.0f64), sin_ta in -0.99..0.99f64,
         k in 0..4usize, phi1_b in -PI..PI, psi_b in 30.0..80.0f64, alpha_b in -PI..PI,
         parallel in any::<bool>(),
     ) {
@@ -140,19 +142,23 @@ proptest! {
         } else {
             Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(v), angle)
         };
-        let pose = Pose::from_parts(Vector3::new(p.0, p.1, if parallel { p.2.clamp(-10.0, 10.0) } else { p.2 }).into(), rotation);
+        // sin θA = −(p_z + ψB w_z)/t with w = R d(φ1B).
+        let w_z = (rotation * hyrecro::kinematics::d(phi1_b)).z;
+        let p_z = -robot.geometry.t * sin_ta - psi_b * w_z;
+        let pose = Pose::from_parts(Vector3::new(p.0, p.1, p_z).into(), rotation);
         let ik = InverseKinematics::new(&robot, &pose);
         let branch = ik.branches()[k % ik.branches().len()];
-        if let Ok(q) = ik.branch(branch).solve(&Decision { phi1_b, psi_b, alpha_b }) {
-            let again = forward(&robot, &q);
-            prop_assert!(poses_close(&again, &pose, 1e-9), "{:?}\n{:?}", again, pose);
-            // The chain of link frames agrees with the closed form.
-            let frames = LinkFrames::new(&robot, &q);
-            prop_assert!(poses_close(&frames.foot_b, &pose, 1e-9));
-            let s = pose.rotation.matrix()[(2, 0)].hypot(pose.rotation.matrix()[(2, 1)]);
-            if s > 1e-6 || ik.is_parallel() {
-                prop_assert_eq!(Branch::of_posture(&q, ik.is_parallel()), branch);
-            }
+        let solved = ik.branch(branch).solve(&Decision { phi1_b, psi_b, alpha_b });
+        prop_assume!(solved.is_ok());
+        let q = solved.unwrap();
+        let again = forward(&robot, &q);
+        prop_assert!(poses_close(&again, &pose, 1e-9), "{:?}\n{:?}", again, pose);
+        // The chain of link frames agrees with the closed form.
+        let frames = LinkFrames::new(&robot, &q);
+        prop_assert!(poses_close(&frames.foot_b, &pose, 1e-9));
+        let s = pose.rotation.matrix()[(2, 0)].hypot(pose.rotation.matrix()[(2, 1)]);
+        if s > 1e-6 || ik.is_parallel() {
+            prop_assert_eq!(Branch::of_posture(&q, ik.is_parallel()), branch);
         }
     }
 
@@ -185,6 +191,31 @@ proptest! {
             prop_assert!((ok[ok.len() - 1] - interval.hi).abs() <= step, "hi {} vs {}", ok[ok.len()-1], interval.hi);
             // contiguous: the scan finds no gap inside the interval
             prop_assert_eq!(ok.len() as f64, ((ok[ok.len()-1] - ok[0]) / step).round() + 1.0);
+        }
+    }
+
+    /// The actuator segments drawn for a posture join the anchors of the leg
+    /// model: within the limits their lengths are the joint coordinates.
+    #[test]
+    fn actuator_segments_have_the_joint_lengths(
+        angles in (-1.5..1.5f64, -1.5..1.5f64, -1.5..1.5f64, -1.5..1.5f64),
+        fracs in (0.0..1.0f64, 0.0..1.0f64), theta_a in -PI..PI, theta_b in -PI..PI,
+    ) {
+        let robot = Robot::default();
+        let leg = |phi1: f64, phi2: f64, frac: f64| {
+            let range = hyrecro::leg::leg_psi_interval(&robot, phi1, phi2);
+            (phi1, phi2, range.lo + frac * range.width())
+        };
+        let (phi1_a, phi2_a, psi_a) = leg(angles.0, angles.1, fracs.0);
+        let (phi1_b, phi2_b, psi_b) = leg(angles.2, angles.3, fracs.1);
+        let q = Posture { phi1_a, phi2_a, psi_a, theta_a, phi1_b, phi2_b, psi_b, theta_b };
+        let joints = q.leg_a().joints(&robot).zip(q.leg_b().joints(&robot));
+        prop_assume!(joints.is_some());
+        let (a, b) = joints.unwrap();
+        let want = [a.u1, a.v1, a.u2, a.v2, b.u1, b.v1, b.u2, b.v2];
+        for (k, s) in q.actuator_segments(&robot).iter().enumerate() {
+            let len = (s[1] - s[0]).norm();
+            prop_assert!((len - want[k]).abs() < 1e-9, "{}: {} vs {}", hyrecro::kinematics::ACTUATOR_NAMES[k], len, want[k]);
         }
     }
 
@@ -229,12 +260,44 @@ fn interval_empty_beyond_phi_max() {
 }
 
 #[test]
+fn branches_are_validated_once_for_their_case() {
+    assert_eq!(
+        Branch::from_signs(Some(-1), 1, false, "").unwrap(),
+        Branch::CASE1[2]
+    );
+    assert_eq!(
+        Branch::from_signs(None, -1, true, "").unwrap(),
+        Branch::CASE2[1]
+    );
+    // In case 2 a given σ1 does not exist and is ignored.
+    assert_eq!(
+        Branch::from_signs(Some(1), 1, true, "").unwrap(),
+        Branch::CASE2[0]
+    );
+    let e = Branch::from_signs(Some(0), 1, false, "--")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`--sigma1`") && e.contains("must be 1 or -1"),
+        "{e}"
+    );
+    let e = Branch::from_signs(None, 1, false, "")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`sigma1`") && e.contains("required"), "{e}");
+    let e = Branch::from_signs(None, 2, true, "trajectory.")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`trajectory.sigma2`"), "{e}");
+}
+
+#[test]
 fn hip_out_of_reach_is_reported() {
     let robot = Robot::default();
     let pose = Pose::from_parts(Vector3::new(0.0, 0.0, 40.0).into(), Rotation3::identity());
     let ik = InverseKinematics::new(&robot, &pose);
     let err = ik
-        .branch(Branch::new(0, 1))
+        .branch(Branch::CASE2[0])
         .solve(&Decision {
             phi1_b: 0.0,
             psi_b: 60.0,

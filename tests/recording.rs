@@ -1,14 +1,12 @@
 //! The main job's .rrd, read back with the SDK's own decoder.
 
+mod common;
+
 use std::process::Command;
 
-use hyrecro::Robot;
-use hyrecro::kinematics::Branch;
-use hyrecro::logging::branch_path;
-use hyrecro::recording::read_recording;
+use common::read_recording;
 use hyrecro::trajectory::{self, TrajectoryOptions};
-use hyrecro::workspace::scene::Scene;
-use hyrecro::workspace::{self, Options};
+use hyrecro::{Robot, Scene, compute};
 
 #[test]
 fn main_job_recording_holds_the_engines_results() {
@@ -40,22 +38,14 @@ fn main_job_recording_holds_the_engines_results() {
     let mut scene = Scene::example(1).unwrap();
     scene.slice.grid.axes[0].n = 120;
     scene.slice.grid.axes[1].n = 100;
-    let ws = workspace::compute(&robot, &scene.slice, &Options::default()).unwrap();
-    let spec = scene.trajectory.as_ref().unwrap();
-    let traj = trajectory::attempt(
-        &robot,
-        &ws,
-        Branch::new(0, spec.sigma2),
-        &spec.waypoints,
-        &TrajectoryOptions {
-            step: spec.step,
-            ..TrajectoryOptions::default()
-        },
-    );
+    let ws = compute(&robot, &scene.slice, &scene.options()).unwrap();
+    let request = scene.trajectory.as_ref().unwrap();
+    let traj = trajectory::attempt(&robot, &ws, request, &TrajectoryOptions::default());
     assert!(traj.is_blocked());
 
-    let rec = read_recording(&path).unwrap();
-    assert!(rec.blueprint_messages > 0, "a default layout is shipped");
+    let read = read_recording(&path);
+    let rec = &read.store;
+    assert!(read.blueprint_messages > 0, "a default layout is shipped");
     let world = &rec.entities["world"];
     assert!(
         world.instances.contains_key("ViewCoordinates:xyz"),
@@ -63,7 +53,7 @@ fn main_job_recording_holds_the_engines_results() {
         world.instances
     );
     for bw in &ws.branches {
-        let base = format!("world/workspace/{}", branch_path(bw.branch));
+        let base = format!("world/workspace/{}", bw.branch.path());
         let count = |leaf: &str| {
             let e = &rec.entities[&format!("{base}/{leaf}")];
             assert!(

@@ -1,15 +1,26 @@
 //! Trajectory attempts at constant orientation (paper Fig. 5).
 
-use hyrecro::Robot;
-use hyrecro::kinematics::{Branch, forward};
 use hyrecro::trajectory::{self, Outcome, TrajectoryOptions, blocked_at_barrier};
-use hyrecro::workspace::scene::Scene;
-use hyrecro::workspace::{self, Options, Workspace};
+use hyrecro::{Branch, Robot, Scene, TrajectoryRequest, Workspace, compute, forward};
 use nalgebra::Vector3;
 
 fn example1() -> Workspace {
     let s = Scene::example(1).unwrap();
-    workspace::compute(&Robot::default(), &s.slice, &Options::default()).unwrap()
+    compute(&Robot::default(), &s.slice, &s.options()).unwrap()
+}
+
+/// Foot B from `from` to `to` on σ2 = +1 of Example 1, default step.
+fn request(from: (f64, f64), to: (f64, f64)) -> TrajectoryRequest {
+    TrajectoryRequest::new(
+        vec![
+            Vector3::new(from.0, from.1, 0.0),
+            Vector3::new(to.0, to.1, 0.0),
+        ],
+        Branch::CASE2[0],
+        TrajectoryRequest::DEFAULT_STEP,
+        "",
+    )
+    .unwrap()
 }
 
 fn check_continuous_and_valid(traj: &trajectory::Trajectory, ws: &Workspace) {
@@ -39,11 +50,7 @@ fn figure5_segment_is_blocked_at_the_barrier() {
     let traj = trajectory::attempt(
         &Robot::default(),
         &ws,
-        Branch::new(0, 1),
-        &[
-            Vector3::new(40.0, 20.0, 0.0),
-            Vector3::new(-40.0, 20.0, 0.0),
-        ],
+        &request((40.0, 20.0), (-40.0, 20.0)),
         &TrajectoryOptions::default(),
     );
     check_continuous_and_valid(&traj, &ws);
@@ -60,7 +67,24 @@ fn figure5_segment_is_blocked_at_the_barrier() {
         last_feasible.x < 0.0 && last_feasible.x > -35.0,
         "{last_feasible}"
     );
+    // The model's explanation (docs/model.md, "What the paper's examples
+    // look like"): body A against body B.
     assert!(reason.starts_with("blocked: "), "{reason}");
+    assert!(
+        reason.contains("legs interfere: body_a/body_b"),
+        "the block is explained by body A against body B: {reason}"
+    );
+    let blocked = traj.steps.last().unwrap();
+    let pairs = &blocked
+        .assessment
+        .as_ref()
+        .unwrap()
+        .interference
+        .intersecting;
+    assert!(
+        pairs.iter().any(|p| p.name() == "body_a/body_b"),
+        "the logged blocked posture has body A against body B: {pairs:?}"
+    );
     assert!(
         blocked_at_barrier(&ws, &traj),
         "last feasible {last_feasible}"
@@ -73,8 +97,7 @@ fn segment_inside_one_component_is_not_blocked() {
     let traj = trajectory::attempt(
         &Robot::default(),
         &ws,
-        Branch::new(0, 1),
-        &[Vector3::new(40.0, 20.0, 0.0), Vector3::new(10.0, 20.0, 0.0)],
+        &request((40.0, 20.0), (10.0, 20.0)),
         &TrajectoryOptions::default(),
     );
     assert_eq!(traj.outcome, Outcome::Reached);

@@ -1,15 +1,16 @@
 //! Every validation error of the robot and scene files names the field and the reason.
 
-use hyrecro::Robot;
+mod common;
+
+use common::chain;
 use hyrecro::robot::DEFAULT_ROBOT_TOML;
-use hyrecro::workspace::scene::{EXAMPLE1_TOML, Scene};
+use hyrecro::workspace::scene::EXAMPLE1_TOML;
+use hyrecro::{Robot, Scene};
 
 fn robot_err(from: &str, to: &str) -> String {
     assert!(DEFAULT_ROBOT_TOML.contains(from), "{from}");
     let text = DEFAULT_ROBOT_TOML.replacen(from, to, 1);
-    Robot::from_toml_str(&text, "test.toml")
-        .unwrap_err()
-        .to_string()
+    chain(&Robot::from_toml_str(&text, "test.toml").unwrap_err())
 }
 
 #[test]
@@ -95,17 +96,13 @@ fn unknown_and_missing_keys_are_errors() {
     assert!(e.contains("missing field") && e.contains("`t`"), "{e}");
     let e = robot_err("[limits]", "[limitz]");
     assert!(e.contains("limitz"), "{e}");
-    let e = Robot::from_toml_str("name = [", "bad.toml")
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("bad.toml"), "{e}");
+    let e = chain(&Robot::from_toml_str("name = [", "bad.toml").unwrap_err());
+    assert!(e.contains("bad.toml") && e.contains("line 1"), "{e}");
 }
 
 fn scene_err(from: &str, to: &str) -> String {
     assert!(EXAMPLE1_TOML.contains(from), "{from}");
-    Scene::from_toml_str(&EXAMPLE1_TOML.replacen(from, to, 1), "scene.toml")
-        .unwrap_err()
-        .to_string()
+    chain(&Scene::from_toml_str(&EXAMPLE1_TOML.replacen(from, to, 1), "scene.toml").unwrap_err())
 }
 
 #[test]
@@ -139,6 +136,13 @@ fn scene_errors_name_the_field() {
     assert!(e.contains("beam[0].size"), "{e}");
     let e = scene_err("[search]", "[serch]");
     assert!(e.contains("serch"), "{e}");
+    // The method is read as the engine's type: a library user gets the
+    // error for a misspelt method too.
+    let e = scene_err("method = \"fast\"", "method = \"fsat\"");
+    assert!(
+        e.contains("scene.toml") && e.contains("fsat") && e.contains("monte-carlo"),
+        "{e}"
+    );
 }
 
 #[test]

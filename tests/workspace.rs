@@ -1,12 +1,11 @@
 //! The workspace engine: witnesses, fast ⊇ Monte Carlo, the paper's findings.
 
-use hyrecro::Robot;
-use hyrecro::check::assess;
-use hyrecro::kinematics::{Branch, forward};
 use hyrecro::workspace::bitset::NodeSet;
+use hyrecro::workspace::classify;
 use hyrecro::workspace::grid::{Axis, Grid};
-use hyrecro::workspace::scene::Scene;
-use hyrecro::workspace::{self, Method, Options, Workspace, classify, memory_estimate};
+use hyrecro::{
+    Branch, Method, Options, Robot, Scene, Workspace, assess, compute as engine, forward,
+};
 
 fn scene(example: u8, nx: usize, ny: usize) -> Scene {
     let mut s = Scene::example(example).unwrap();
@@ -21,7 +20,7 @@ fn compute(scene: &Scene, method: Method, seed: u64) -> Workspace {
         seed,
         ..Options::default()
     };
-    workspace::compute(&Robot::default(), &scene.slice, &options).unwrap()
+    engine(&Robot::default(), &scene.slice, &options).unwrap()
 }
 
 /// Every witness re-solves to a posture whose FK is the node's pose, within
@@ -91,16 +90,9 @@ fn results_do_not_depend_on_the_thread_count() {
         let b = compute(&s, method, 7);
         for (x, y) in a.branches.iter().zip(&b.branches) {
             assert_eq!(x.reachable, y.reachable);
-            assert_eq!(
-                x.witnesses
-                    .iter()
-                    .map(|w| w.map(f32::to_bits))
-                    .collect::<Vec<_>>(),
-                y.witnesses
-                    .iter()
-                    .map(|w| w.map(f32::to_bits))
-                    .collect::<Vec<_>>()
-            );
+            // Bit for bit, and the comparison is able to fail.
+            assert_eq!(x.witnesses, y.witnesses);
+            assert!(x.reachable.count() > 0);
         }
     }
 }
@@ -111,7 +103,7 @@ fn example1_matches_the_paper() {
     assert_witnesses_valid(&ws);
     let grid = &ws.slice.grid;
     let [plus, minus] = [&ws.branches[0], &ws.branches[1]];
-    assert_eq!(plus.branch, Branch::new(0, 1));
+    assert_eq!(plus.branch, Branch::CASE2[0]);
     // Each branch covers one half of the plane: σ2 = +1 the right, σ2 = −1 the left.
     let frac = |set: &NodeSet, pred: &dyn Fn(f64) -> bool| {
         let nodes: Vec<usize> = (0..grid.len())
@@ -229,29 +221,31 @@ fn classification_on_a_hand_made_set() {
 }
 
 #[test]
-fn a_200_cubed_slice_fits_in_a_few_hundred_mb() {
-    let grid = Grid {
+fn a_grid_over_the_memory_limit_is_refused_before_work() {
+    let mut s = Scene::example(1).unwrap();
+    s.slice.grid = Grid {
         axes: [Axis {
             min: -80.0,
             max: 80.0,
-            n: 200,
+            n: 2000,
         }; 3],
     };
-    let four_branches = memory_estimate(&grid, 4);
-    assert!(four_branches < 600 << 20, "{} MiB", four_branches >> 20);
-    let s = {
-        let mut s = Scene::example(1).unwrap();
-        s.slice.grid = Grid {
-            axes: [Axis {
-                min: -80.0,
-                max: 80.0,
-                n: 2000,
-            }; 3],
-        };
-        s
+    let options = Options {
+        max_memory: 1 << 30,
+        ..Options::default()
     };
-    let err = workspace::compute(&Robot::default(), &s.slice, &Options::default()).unwrap_err();
-    assert!(err.to_string().contains("--max-memory"), "{err}");
+    let err = engine(&Robot::default(), &s.slice, &options).unwrap_err();
+    let hyrecro::Error::Memory {
+        nodes,
+        branches,
+        needed,
+        limit,
+    } = err
+    else {
+        panic!("not a memory refusal: {err}");
+    };
+    assert_eq!((nodes, branches, limit), (8_000_000_000, 2, 1 << 30));
+    assert!(needed > limit);
 }
 
 #[test]
@@ -260,7 +254,8 @@ fn outputs_are_complete_and_atomic() {
     let ws = compute(&s, Method::Fast, 1);
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let files = workspace::output::write_all(&out, &ws, &Robot::default(), &s.name, true).unwrap();
+    let files =
+        hyrecro::workspace::output::write_all(&out, &ws, &Robot::default(), &s.name, true).unwrap();
     assert_eq!(files.len(), 2);
     let names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()

@@ -1,16 +1,14 @@
-//! The `hyrecro` command line: a thin layer over the library.
+//! The command line's arguments and how they become the library's jobs.
 
-pub mod script;
+mod jobs;
+mod progress;
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, Parser, Subcommand};
-
-use crate::robot::Robot;
-use crate::workspace::scene::Scene;
-use crate::workspace::{self, Method, Options};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use hyrecro::logging::{DEFAULT_SPAWN_BIND, Sink};
+use hyrecro::{Method, Options, Robot, Scene};
 
 /// Workspace, boundaries and internal barriers of the HyReCRo biped climbing
 /// robot, by inverse kinematics on a grid, shown in the Rerun viewer.
@@ -74,6 +72,25 @@ pub struct ScriptArgs {
     pub robot: RobotArgs,
 }
 
+/// The emptiness test, as named at the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Ours: continuation from neighbours' witnesses, local and stratified
+    /// searches (docs/fast-method.md).
+    Fast,
+    /// The paper's: up to n_t uniform samples per (node, branch).
+    MonteCarlo,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Fast => Method::Fast,
+            MethodArg::MonteCarlo => Method::MonteCarlo,
+        }
+    }
+}
+
 /// Which slice to compute and how.
 #[derive(Debug, Clone, Args)]
 pub struct SliceArgs {
@@ -86,17 +103,17 @@ pub struct SliceArgs {
     /// Override the grid resolution: NXxNY (2D) or NXxNYxNZ (3D), nodes per free axis.
     #[arg(long, value_name = "NXxNY")]
     pub grid: Option<String>,
-    /// Emptiness test of R_σ: `fast` (ours) or `monte-carlo` (the paper's).
+    /// Emptiness test of R_σ [default: the scene's, else fast].
     #[arg(long, value_enum)]
-    pub method: Option<Method>,
-    /// n_t: Monte-Carlo samples per (node, branch) (the paper: 5000).
+    pub method: Option<MethodArg>,
+    /// n_t: Monte-Carlo samples per (node, branch) [default: the scene's, else 5000, the paper's].
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
-    /// Seed of every random draw.
+    /// Seed of every random draw [default: the scene's, else 1].
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
     /// Refuse grids whose estimated memory exceeds this (MiB).
-    #[arg(long, value_name = "MIB", default_value_t = 4096)]
+    #[arg(long, value_name = "MIB", default_value_t = Options::default().max_memory >> 20)]
     pub max_memory: u64,
     /// Fast method: spacing of the seed nodes, where a global search starts (cm).
     #[arg(long, value_name = "CM", default_value_t = Options::default().seed_spacing)]
@@ -110,7 +127,7 @@ pub struct SliceArgs {
     /// seed node matches (0: n_t, as at every other node it searches).
     #[arg(long, value_name = "N", default_value_t = Options::default().seed_samples)]
     pub seed_samples: usize,
-    /// No progress bar.
+    /// No progress bar and no report on the terminal.
     #[arg(long, short)]
     pub quiet: bool,
     /// The robot description.
@@ -135,15 +152,38 @@ pub struct WorkspaceArgs {
 /// Where the Rerun recording goes.
 #[derive(Debug, Clone, Args)]
 pub struct SinkArgs {
-    /// Save the recording to an .rrd file (written to a temporary file, renamed at the end).
+    /// Save the recording to an .rrd file (written to a temporary file,
+    /// renamed at the end) [default: named after the scene].
     #[arg(long, value_name = "FILE.rrd", conflicts_with_all = ["spawn", "connect"])]
     pub save: Option<PathBuf>,
-    /// Start the `rerun` viewer (must be on PATH: pip install rerun-sdk==0.36.3) and stream to it.
+    /// Start the `rerun` viewer (must be on PATH: pip install rerun-sdk==0.36.3)
+    /// and stream to it. The viewer accepts further streams on --bind only.
     #[arg(long, conflicts_with = "connect")]
     pub spawn: bool,
-    /// Stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy.
+    /// With --spawn: the address the viewer listens on for streams (the
+    /// default keeps it to this machine; 0.0.0.0 opens it to the network).
+    #[arg(long, value_name = "ADDR", default_value = DEFAULT_SPAWN_BIND, requires = "spawn")]
+    pub bind: String,
+    /// Stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy;
+    /// fails after 10 s if no viewer takes the recording.
     #[arg(long, value_name = "URL")]
     pub connect: Option<String>,
+}
+
+impl SinkArgs {
+    /// The library's sink: `--spawn`, `--connect`, else `--save` (default
+    /// `default_save`).
+    pub fn sink(&self, default_save: &str) -> Sink {
+        if self.spawn {
+            Sink::Spawn {
+                bind: self.bind.clone(),
+            }
+        } else if let Some(url) = &self.connect {
+            Sink::Connect(url.clone())
+        } else {
+            Sink::Save(self.save.clone().unwrap_or_else(|| default_save.into()))
+        }
+    }
 }
 
 /// Options of `trajectory`.
@@ -161,13 +201,13 @@ pub struct TrajectoryArgs {
     /// Goal position of foot B "x,y[,z]" in cm (default: the scene's).
     #[arg(long, value_name = "X,Y[,Z]")]
     pub to: Option<String>,
-    /// Branch σ1 (case 1 only).
+    /// Branch σ1 (case 1 only; required there unless the scene gives it).
     #[arg(long, allow_negative_numbers = true)]
-    pub sigma1: Option<i8>,
-    /// Branch σ2.
+    pub sigma1: Option<i64>,
+    /// Branch σ2 [default: the scene's, else 1].
     #[arg(long, allow_negative_numbers = true)]
-    pub sigma2: Option<i8>,
-    /// Largest step along the path (cm).
+    pub sigma2: Option<i64>,
+    /// Largest step along the path (cm) [default: the scene's, else 0.5].
     #[arg(long, value_name = "CM")]
     pub step: Option<f64>,
 }
@@ -251,78 +291,43 @@ impl SliceArgs {
         Ok(scene)
     }
 
-    /// Engine options from the flags and the scene's defaults.
+    /// Engine options: the flags over the scene's defaults.
     pub fn options(&self, scene: &Scene) -> Result<Options> {
-        let method = match (self.method, scene.search.method.as_deref()) {
-            (Some(m), _) => m,
-            (None, None | Some("fast")) => Method::Fast,
-            (None, Some("monte-carlo")) => Method::MonteCarlo,
-            (None, Some(other)) => {
-                bail!("invalid `search.method` = `{other}`: expected `fast` or `monte-carlo`")
-            }
-        };
-        let samples = self.samples.or(scene.search.samples).unwrap_or(5000);
-        if samples == 0 {
-            bail!("invalid --samples 0: at least one sample is needed");
-        }
-        if !(self.seed_spacing.is_finite() && self.seed_spacing > 0.0) {
-            bail!(
-                "invalid --seed-spacing {}: must be a positive length in cm",
-                self.seed_spacing
-            );
-        }
-        Ok(Options {
-            method,
-            samples,
-            seed: self.seed.or(scene.search.seed).unwrap_or(1),
+        let defaults = scene.options();
+        let options = Options {
+            method: self.method.map_or(defaults.method, Method::from),
+            samples: self.samples.unwrap_or(defaults.samples),
+            seed: self.seed.unwrap_or(defaults.seed),
             max_memory: self.max_memory.saturating_mul(1 << 20),
-            progress: !self.quiet && std::io::stderr().is_terminal(),
             seed_spacing: self.seed_spacing,
             local_samples: self.local_samples,
             seed_samples: self.seed_samples,
-        })
+        };
+        options.validate().map_err(as_flag)?;
+        Ok(options)
+    }
+}
+
+/// A library error about an option's field (`seed_spacing`), renamed after
+/// the flag that sets it (`--seed-spacing`).
+fn as_flag(e: hyrecro::Error) -> hyrecro::Error {
+    match e {
+        hyrecro::Error::Invalid { field, reason } => hyrecro::Error::Invalid {
+            field: format!("--{}", field.replace('_', "-")),
+            reason,
+        },
+        other => other,
     }
 }
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Some(Command::Fk(args)) => {
-            let robot = args.robot.load()?;
-            let stdin = std::io::stdin().lock();
-            script::run_lines(stdin, std::io::stdout().lock(), |l| {
-                script::fk_line(&robot, l)
-            })?;
-            Ok(())
-        }
-        Some(Command::Ik(args)) => {
-            let robot = args.robot.load()?;
-            let stdin = std::io::stdin().lock();
-            script::run_lines(stdin, std::io::stdout().lock(), |l| {
-                script::ik_line(&robot, l)
-            })?;
-            Ok(())
-        }
-        Some(Command::Workspace(args)) => run_workspace(&args),
-        Some(Command::Trajectory(args)) => crate::app::run_trajectory(&args),
-        Some(Command::Run(args)) => crate::app::run_main(&args),
-        None => crate::app::run_main(&cli.main),
+        Some(Command::Fk(args)) => jobs::run_script(&args, hyrecro::script::fk_line),
+        Some(Command::Ik(args)) => jobs::run_script(&args, hyrecro::script::ik_line),
+        Some(Command::Workspace(args)) => jobs::run_workspace(&args),
+        Some(Command::Trajectory(args)) => jobs::run_trajectory(&args),
+        Some(Command::Run(args)) => jobs::run_main(&args),
+        None => jobs::run_main(&cli.main),
     }
-}
-
-fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
-    let robot = args.slice.robot.load()?;
-    let scene = args.slice.scene()?;
-    let options = args.slice.options(&scene)?;
-    workspace::output::create_dir(&args.out)?;
-    let ws = workspace::compute(&robot, &scene.slice, &options)?;
-    let csv = args.csv || ws.slice.grid.dimension() < 3;
-    let files = workspace::output::write_all(&args.out, &ws, &robot, &scene.name, csv)?;
-    if !args.slice.quiet {
-        eprintln!("{}", crate::app::workspace_report(&ws, &scene.name));
-        for f in files {
-            eprintln!("wrote {}", f.display());
-        }
-    }
-    Ok(())
 }

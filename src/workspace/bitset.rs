@@ -32,21 +32,10 @@ impl NodeSet {
         NodeSet { words, len }
     }
 
-    /// Number of nodes the set ranges over.
-    pub fn capacity(&self) -> usize {
-        self.len
-    }
-
     /// Whether node `i` is in the set.
     #[inline]
     pub fn contains(&self, i: usize) -> bool {
         self.words[i / 64] >> (i % 64) & 1 == 1
-    }
-
-    /// Adds node `i`.
-    #[inline]
-    pub fn insert(&mut self, i: usize) {
-        self.words[i / 64] |= 1 << (i % 64);
     }
 
     /// Number of nodes in the set.
@@ -92,10 +81,5 @@ impl NodeSet {
                 .collect(),
             len: self.len,
         }
-    }
-
-    /// Bytes of memory used by a set over `len` nodes.
-    pub fn bytes_for(len: usize) -> usize {
-        len.div_ceil(64) * 8
     }
 }

@@ -1,5 +1,5 @@
 //! Per-branch boundaries, internal barriers and connected components
-//! (`MODEL.md`, "Workspace by inverse kinematics").
+//! (`docs/model.md`, "Workspace by inverse kinematics").
 
 use std::collections::VecDeque;
 

@@ -114,34 +114,10 @@ impl Grid {
         self.index([0, 1, 2].map(|k| self.axes[k].nearest(p[k])))
     }
 
-    /// In-grid face neighbours of node `i` (4 in 2D, 6 in 3D).
-    pub fn face_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + use<> {
-        self.collect_neighbours(i, true)
-    }
-
-    /// In-grid neighbours of node `i` sharing a face, edge or corner
-    /// (8 in 2D, 26 in 3D): the connectivity of components.
-    pub fn all_neighbours(&self, i: usize) -> impl Iterator<Item = usize> + use<> {
-        self.collect_neighbours(i, false)
-    }
-
-    fn collect_neighbours(
-        &self,
-        i: usize,
-        faces_only: bool,
-    ) -> std::iter::Take<std::array::IntoIter<usize, 26>> {
-        let mut out = [0usize; 26];
-        let mut count = 0;
-        self.for_each_neighbour(i, faces_only, |n| {
-            out[count] = n;
-            count += 1;
-        });
-        out.into_iter().take(count)
-    }
-
     /// Calls `f` on every in-grid neighbour of node `i`, in increasing index
-    /// order: face neighbours only, or all (the hot loops' form of
-    /// [`Grid::face_neighbours`] and [`Grid::all_neighbours`]).
+    /// order: the face neighbours only (4 in 2D, 6 in 3D: the neighbours of
+    /// boundaries), or all that share a face, edge or corner (8 in 2D, 26 in
+    /// 3D: the connectivity of components).
     #[inline]
     pub fn for_each_neighbour(&self, i: usize, faces_only: bool, mut f: impl FnMut(usize)) {
         self.scan_neighbours::<()>(i, faces_only, |n| {

@@ -1,41 +1,45 @@
 //! The workspace engine (paper Section 3): for every node of a slice's grid
 //! and every IK branch, decide whether R_σ is empty, keep a witness posture,
 //! then derive boundaries, internal barriers and connected components.
+//!
+//! [`compute`] is the entry point; [`Workspace`] holds the result.
 
 pub mod bitset;
 pub mod classify;
+mod fast;
 pub mod grid;
-pub mod kernel;
+pub(crate) mod kernel;
+#[cfg(test)]
+mod kernel_tests;
+mod monte_carlo;
 pub mod output;
+pub(crate) mod sampling;
 pub mod scene;
-pub mod search;
+pub(crate) mod search;
+pub mod witness;
 
 use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, planes_parallel};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
 use bitset::NodeSet;
 use grid::Grid;
-use kernel::{BranchSetup, FrameCache};
-use scene::Slice;
-use search::{
-    Lattice, LocalSearch, NO_WITNESS, Witness, equivalent_cells, exact_anchor_cached, fast_node,
-    monte_carlo_node, node_rng, witness_decision,
-};
+use kernel::BranchSetup;
+pub use scene::Slice;
+use witness::Witnesses;
 
 /// How R_σ is tested for emptiness.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// Ours: witness continuation from neighbouring nodes over the grid, a
     /// local search around their witnesses where it fails, and a stratified
     /// search matching Monte Carlo's budget there and at seed nodes (see
-    /// the README).
+    /// `docs/fast-method.md`).
     Fast,
     /// The paper's algorithm: up to n_t uniform samples per (node, branch).
     MonteCarlo,
@@ -72,11 +76,11 @@ pub struct Options {
     pub local_samples: usize,
     /// Refuse grids whose estimated memory exceeds this many bytes.
     pub max_memory: u64,
-    /// Draw a progress bar on stderr.
-    pub progress: bool,
 }
 
 impl Default for Options {
+    /// The paper's budget (n_t = 5000) with the fast method, seed 1, and a
+    /// 4 GiB memory limit: the defaults of scenes and of the command line.
     fn default() -> Self {
         Options {
             method: Method::Fast,
@@ -86,18 +90,55 @@ impl Default for Options {
             seed_samples: 0,
             local_samples: 100,
             max_memory: 4 << 30,
-            progress: false,
         }
     }
 }
+
+impl Options {
+    /// Checks the budgets: n_t ≥ 1 and a positive, finite seed spacing; the
+    /// error names the option.
+    pub fn validate(&self) -> Result<()> {
+        if self.samples == 0 {
+            return Err(Error::invalid(
+                "samples",
+                "0: at least one sample per (node, branch) is needed",
+            ));
+        }
+        if !(self.seed_spacing.is_finite() && self.seed_spacing > 0.0) {
+            return Err(Error::invalid(
+                "seed_spacing",
+                format!("{} must be a positive length in cm", self.seed_spacing),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// An observer of a long computation (e.g. a progress bar). The engine
+/// calls it from its worker threads.
+pub trait Progress: Sync {
+    /// Work of `total` units begins (for the workspace: (node, branch)
+    /// pairs); `what` names it (the method).
+    fn start(&self, _what: &str, _total: u64) {}
+    /// `done` more units are finished.
+    fn advance(&self, _done: u64) {}
+    /// The work ended.
+    fn finish(&self) {}
+}
+
+/// No progress reporting.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl Progress for Silent {}
 
 /// The workspace of one branch over the grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BranchWorkspace {
     /// The IK branch (σ1, σ2); σ1 = 0 in case 2.
     pub branch: Branch,
-    /// Witness decision variables per node ([`NO_WITNESS`] when unreachable).
-    pub witnesses: Vec<Witness>,
+    /// Witness decision variables per node (none where unreachable).
+    pub witnesses: Witnesses,
     /// Nodes the branch reaches (R_σ non-empty).
     pub reachable: NodeSet,
     /// Reachable nodes with an unreachable face neighbour in this branch.
@@ -113,7 +154,7 @@ pub struct BranchWorkspace {
 impl BranchWorkspace {
     /// The witness decision variables at node `i`, if reachable.
     pub fn witness(&self, i: usize) -> Option<Decision> {
-        witness_decision(&self.witnesses[i])
+        self.witnesses.get(i).map(|w| w.decision())
     }
 }
 
@@ -132,7 +173,7 @@ pub struct Workspace {
     pub elapsed: Duration,
     /// True in case 2 (parallel planes: two branches).
     pub parallel: bool,
-    /// One entry per branch, in the order of `MODEL.md`.
+    /// One entry per branch, in the order of `docs/model.md`.
     pub branches: Vec<BranchWorkspace>,
     /// Nodes reached by at least one branch.
     pub union: NodeSet,
@@ -154,6 +195,44 @@ impl Workspace {
     /// Index of a branch in [`Workspace::branches`].
     pub fn branch_index(&self, branch: Branch) -> Option<usize> {
         self.branches.iter().position(|b| b.branch == branch)
+    }
+
+    /// The IK case of the slice: 1 (four branches) or 2 (parallel planes,
+    /// two branches).
+    pub fn case(&self) -> u8 {
+        if self.parallel { 2 } else { 1 }
+    }
+
+    /// A few lines for a terminal: grid, case, method, time, and per branch
+    /// the reachable, boundary and barrier node counts and the largest
+    /// component sizes.
+    pub fn report(&self, scene_name: &str) -> String {
+        let dims: Vec<String> = self
+            .slice
+            .grid
+            .dims()
+            .iter()
+            .filter(|&&n| n > 1)
+            .map(|n| n.to_string())
+            .collect();
+        let mut s = format!(
+            "{scene_name}: {} grid, case {}, method {}, {:.2} s\n",
+            dims.join("×"),
+            self.case(),
+            self.method.name(),
+            self.elapsed.as_secs_f64()
+        );
+        for b in &self.branches {
+            s += &format!(
+                "  {:<22} reachable {:>6}  boundary {:>5}  barrier {:>5}  components {:?}\n",
+                b.branch.label(),
+                b.reachable.count(),
+                b.boundary.count(),
+                b.barrier.count(),
+                &b.component_sizes[..b.component_sizes.len().min(6)]
+            );
+        }
+        s.trim_end().to_string()
     }
 }
 
@@ -177,61 +256,50 @@ pub fn memory_estimate(grid: &Grid, branches: usize) -> u64 {
     nodes * (branches as u64 * BYTES_PER_NODE_BRANCH + at_once * BYTES_PER_NODE_SEARCH + 1)
 }
 
-fn progress_bar(total: u64, enabled: bool, what: &str) -> ProgressBar {
-    if !enabled {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(total);
-    pb.set_style(
-        ProgressStyle::with_template(
-            "{msg:>24} [{bar:40.cyan/blue}] {pos}/{len} (node, branch) pairs  {elapsed_precise} eta {eta}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    pb.set_message(what.to_string());
-    pb
+/// Computes the workspace of `slice` for `robot`: every (node, branch)
+/// tested with `options.method`, then boundaries, barriers and components.
+///
+/// Errors before any work when the options are invalid or the grid would
+/// need more than `options.max_memory` bytes ([`Error::Memory`]).
+pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Workspace> {
+    compute_with_progress(robot, slice, options, &Silent)
 }
 
-/// Computes the workspace of `slice` for `robot`.
-///
-/// Errors before any work when the grid would need more than
-/// `options.max_memory` bytes.
-pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Workspace> {
+/// [`compute`], reporting the (node, branch) pairs decided to `progress`.
+pub fn compute_with_progress(
+    robot: &Robot,
+    slice: &Slice,
+    options: &Options,
+    progress: &dyn Progress,
+) -> Result<Workspace> {
+    options.validate()?;
     let grid = slice.grid;
-    let parallel = slice_is_parallel(robot, slice);
-    let branches: &[Branch] = if parallel {
-        &Branch::CASE2
-    } else {
-        &Branch::CASE1
-    };
-    let estimate = memory_estimate(&grid, branches.len());
-    if estimate > options.max_memory {
-        return Err(Error::Memory(format!(
-            "the grid of {} nodes × {} branches needs about {} MiB, more than --max-memory = {} MiB; use a coarser --grid or raise --max-memory",
-            grid.len(),
-            branches.len(),
-            estimate >> 20,
-            options.max_memory >> 20
-        )));
+    let parallel = planes_parallel(slice.rotation.matrix());
+    let branches = Branch::all(parallel);
+    let needed = memory_estimate(&grid, branches.len());
+    if needed > options.max_memory {
+        return Err(Error::Memory {
+            nodes: grid.len(),
+            branches: branches.len(),
+            needed,
+            limit: options.max_memory,
+        });
     }
     let start = Instant::now();
-    let pb = progress_bar(
-        (grid.len() * branches.len()) as u64,
-        options.progress,
-        options.method.name(),
-    );
+    progress.start(options.method.name(), (grid.len() * branches.len()) as u64);
     let psi_range = leg_length_range(robot);
     // Branches are independent: search up to BRANCHES_AT_ONCE of them at
     // once, so that the small rounds of one fill the other's idle threads.
     let search_branch = |b: usize, branch: Branch| {
         let setup = BranchSetup::with_psi_range(robot, slice.rotation.matrix(), branch, psi_range);
         match options.method {
-            Method::MonteCarlo => monte_carlo_branch(&setup, slice, b, options, &pb),
-            Method::Fast => fast_branch(&setup, slice, b, options, &pb),
+            Method::MonteCarlo => {
+                monte_carlo::monte_carlo_branch(&setup, slice, b, options, progress)
+            }
+            Method::Fast => fast::fast_branch(&setup, slice, b, options, progress),
         }
     };
-    let witnesses: Vec<Vec<Witness>> = (0..branches.len())
+    let witnesses: Vec<Witnesses> = (0..branches.len())
         .step_by(BRANCHES_AT_ONCE)
         .flat_map(|first| {
             let group = first..(first + BRANCHES_AT_ONCE).min(branches.len());
@@ -241,10 +309,10 @@ pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Worksp
                 .collect::<Vec<_>>()
         })
         .collect();
-    pb.finish_and_clear();
+    progress.finish();
     let reachable: Vec<NodeSet> = witnesses
         .iter()
-        .map(|w| NodeSet::from_fn_par(grid.len(), |i| !w[i][0].is_nan()))
+        .map(|w| NodeSet::from_fn_par(grid.len(), |i| w.contains(i)))
         .collect();
     let union = reachable
         .iter()
@@ -278,348 +346,4 @@ pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Worksp
         branches,
         union,
     })
-}
-
-fn slice_is_parallel(robot: &Robot, slice: &Slice) -> bool {
-    InverseKinematics::new(robot, &slice.node_pose(0)).is_parallel()
-}
-
-fn monte_carlo_branch(
-    setup: &BranchSetup,
-    slice: &Slice,
-    b: usize,
-    options: &Options,
-    pb: &ProgressBar,
-) -> Vec<Witness> {
-    let psi_range = setup.psi_range();
-    (0..slice.grid.len())
-        .into_par_iter()
-        .map(|i| {
-            let problem = setup.node(&slice.grid.position(i));
-            let mut rng = node_rng(options.seed, i, b);
-            let w = monte_carlo_node(&problem, psi_range, options.samples, &mut rng);
-            pb.inc(1);
-            w.unwrap_or(NO_WITNESS)
-        })
-        .collect()
-}
-
-/// The fast method's lattice has this many times fewer cells than the
-/// Monte-Carlo-equivalent count (each cell then draws more ψB candidates).
-const LATTICE_COARSENING: f64 = 9.0;
-
-/// The fast method's sampling density in the narrowed decision region, as a
-/// multiple of Monte Carlo's.
-const OVERSAMPLING: f64 = 1.0;
-
-/// Continuation rounds with fewer nodes than this run on one thread.
-const SERIAL_ROUND: usize = 128;
-
-/// Grid steps within which the fast method gathers distinct witnesses as
-/// extra anchors at a node whose neighbours' witnesses fail.
-const ANCHOR_RADIUS: usize = 3;
-
-/// Full searches at a node before the fast method gives up on it: the first
-/// with the stratified search, later ones (after new neighbours were found)
-/// local only.
-const MAX_SEARCHES: u8 = 2;
-
-fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
-    let picks = |axis: &grid::Axis| -> Vec<usize> {
-        let n = axis.n;
-        let stride = if axis.spacing() > 0.0 {
-            ((spacing / axis.spacing()).round() as usize).max(1)
-        } else {
-            1
-        };
-        let mut v: Vec<usize> = (0..n).step_by(stride).collect();
-        if v.last() != Some(&(n - 1)) {
-            v.push(n - 1);
-        }
-        v
-    };
-    let [px, py, pz] = grid.axes.each_ref().map(picks);
-    let mut nodes = Vec::with_capacity(px.len() * py.len() * pz.len());
-    for &iz in &pz {
-        for &iy in &py {
-            for &ix in &px {
-                nodes.push(grid.index([ix, iy, iz]));
-            }
-        }
-    }
-    nodes
-}
-
-fn fast_branch(
-    setup: &BranchSetup,
-    slice: &Slice,
-    b: usize,
-    options: &Options,
-    pb: &ProgressBar,
-) -> Vec<Witness> {
-    let robot = setup.robot();
-    let grid = &slice.grid;
-    let spacing = grid.axes.iter().map(|a| a.spacing()).fold(0.0, f64::max);
-    // Where the local search fails (and at seed nodes) the stratified search
-    // matches Monte Carlo's budget: its expected number of feasible
-    // candidates is at least that of the paper's n_t draws (see
-    // `search::stratified_search` and the README).
-    let parallel = setup.is_parallel();
-    let equivalent = equivalent_cells(options.samples, robot.phi_max(), parallel);
-    let lattice = |equivalent: f64| {
-        Lattice::new(
-            equivalent / LATTICE_COARSENING,
-            equivalent,
-            OVERSAMPLING,
-            parallel,
-        )
-    };
-    let local = LocalSearch {
-        local_samples: options.local_samples,
-        lattice: Some(lattice(equivalent)),
-        angle_radius: (20.0 * spacing).min(180.0).to_radians(),
-        psi_radius: 2.0 * spacing,
-    };
-    let seed_search = LocalSearch {
-        lattice: Some(if options.seed_samples == 0 {
-            lattice(equivalent)
-        } else {
-            lattice(equivalent_cells(
-                options.seed_samples,
-                robot.phi_max(),
-                parallel,
-            ))
-        }),
-        ..local
-    };
-    // A node searched again because neighbours were found since.
-    let retry = LocalSearch {
-        lattice: None,
-        local_samples: options.local_samples / 2,
-        ..local
-    };
-    let polish = LocalSearch {
-        lattice: None,
-        ..local
-    };
-    let mut state = FastState::new(grid.len());
-    let mut to_search = seed_nodes(grid, options.seed_spacing);
-    let mut first_round = true;
-    let mut polished = false;
-    while !to_search.is_empty() {
-        // Expensive round: the full search at nodes whose neighbours' exact
-        // witnesses failed, once per new set of found neighbours.
-        let results: Vec<Option<Witness>> = to_search
-            .par_iter()
-            .map(|&i| {
-                let search = match (first_round, state.searches[i]) {
-                    (true, _) => &seed_search,
-                    (false, 0) => &local,
-                    _ if polished => &polish,
-                    _ => &retry,
-                };
-                let problem = setup.node(&grid.position(i));
-                let mut rng = node_rng(options.seed, i, b + 8 * state.searches[i] as usize);
-                with_anchors(grid, &state.witnesses, i, |anchors| {
-                    let farther = || farther_anchors(grid, &state.witnesses, i, anchors);
-                    fast_node(&problem, anchors, farther, search, &mut rng)
-                })
-            })
-            .collect();
-        first_round = false;
-        let mut found = Vec::new();
-        let mut first_visits = 0;
-        for (&i, w) in to_search.iter().zip(results) {
-            state.searches[i] = state.searches[i].saturating_add(1);
-            state.anchors_at_search[i] = found_neighbours(grid, &state.witnesses, i);
-            first_visits += u64::from(state.visit(i));
-            if let Some(w) = w {
-                state.witnesses[i] = w;
-                found.push(i);
-            }
-        }
-        pb.inc(first_visits);
-        // Cheap rounds: continuation from the nodes just found, testing only
-        // the neighbours' witnesses, until nothing new is found.
-        let mut deferred = Vec::new();
-        while !found.is_empty() {
-            let pending = state.unresolved_neighbours(grid, &found);
-            let step = |cache: &mut FrameCache, &i: &usize| {
-                let problem = setup.node(&grid.position(i));
-                if problem.feet_interfere() {
-                    return None;
-                }
-                grid.find_map_neighbour(i, |n| {
-                    witness_decision(&state.witnesses[n])
-                        .and_then(|a| exact_anchor_cached(&problem, &a, cache))
-                })
-            };
-            // Small rounds cost more to split across threads than to run.
-            let results: Vec<Option<Witness>> = if pending.len() < SERIAL_ROUND {
-                let mut cache = FrameCache::default();
-                pending.iter().map(|i| step(&mut cache, i)).collect()
-            } else {
-                pending
-                    .par_iter()
-                    .map_init(FrameCache::default, step)
-                    .collect()
-            };
-            found.clear();
-            let mut first_visits = 0;
-            for (&i, w) in pending.iter().zip(results) {
-                first_visits += u64::from(state.visit(i));
-                match w {
-                    Some(w) => {
-                        state.witnesses[i] = w;
-                        found.push(i);
-                    }
-                    None if state.set(i, DEFERRED) => deferred.push(i),
-                    None => {}
-                }
-            }
-            pb.inc(first_visits);
-        }
-        // The next expensive round: deferred nodes still unresolved, with
-        // more found neighbours than at their last search.
-        to_search = deferred
-            .into_iter()
-            .filter(|&i| {
-                state.clear(i, DEFERRED);
-                state.witnesses[i][0].is_nan()
-                    && state.searches[i] < MAX_SEARCHES
-                    && found_neighbours(grid, &state.witnesses, i) > state.anchors_at_search[i]
-            })
-            .collect();
-        if to_search.is_empty() && !polished {
-            // Polish: one more local search (full budget, no stratified
-            // search) at unresolved nodes with at least two found face
-            // neighbours: pockets of the found set.
-            polished = true;
-            to_search = (0..grid.len())
-                .filter(|&i| {
-                    if !state.witnesses[i][0].is_nan() || state.searches[i] >= MAX_SEARCHES {
-                        return false;
-                    }
-                    let mut faces = 0;
-                    grid.for_each_neighbour(i, true, |n| {
-                        faces += u8::from(!state.witnesses[n][0].is_nan())
-                    });
-                    faces >= 2
-                })
-                .collect();
-        }
-    }
-    let unvisited = state.flags.iter().filter(|&&f| f & VISITED == 0).count();
-    pb.inc(unvisited as u64);
-    state.witnesses
-}
-
-/// The fast method's bookkeeping over one branch's grid: a witness and
-/// three bytes a node.
-struct FastState {
-    witnesses: Vec<Witness>,
-    /// Full searches run at each node.
-    searches: Vec<u8>,
-    /// Found neighbours at a node's last full search.
-    anchors_at_search: Vec<u8>,
-    /// [`VISITED`], [`DEFERRED`] and [`QUEUED`] bits per node.
-    flags: Vec<u8>,
-}
-
-/// The node was tested at all (for the progress bar).
-const VISITED: u8 = 1;
-/// The node waits for the next expensive round.
-const DEFERRED: u8 = 2;
-/// Scratch mark of [`FastState::unresolved_neighbours`].
-const QUEUED: u8 = 4;
-
-impl FastState {
-    fn new(len: usize) -> Self {
-        FastState {
-            witnesses: vec![NO_WITNESS; len],
-            searches: vec![0; len],
-            anchors_at_search: vec![0; len],
-            flags: vec![0; len],
-        }
-    }
-
-    /// Sets `bit` of node `i`; true when it was not set.
-    fn set(&mut self, i: usize, bit: u8) -> bool {
-        let was = self.flags[i] & bit != 0;
-        self.flags[i] |= bit;
-        !was
-    }
-
-    fn clear(&mut self, i: usize, bit: u8) {
-        self.flags[i] &= !bit;
-    }
-
-    /// Marks node `i` visited; true the first time.
-    fn visit(&mut self, i: usize) -> bool {
-        self.set(i, VISITED)
-    }
-
-    /// The unresolved neighbours of `nodes`, each once (the order within a
-    /// round does not change any result).
-    fn unresolved_neighbours(&mut self, grid: &Grid, nodes: &[usize]) -> Vec<usize> {
-        let mut next = Vec::new();
-        for &i in nodes {
-            grid.for_each_neighbour(i, false, |n| {
-                if self.witnesses[n][0].is_nan() && self.flags[n] & QUEUED == 0 {
-                    self.flags[n] |= QUEUED;
-                    next.push(n);
-                }
-            });
-        }
-        for &n in &next {
-            self.clear(n, QUEUED);
-        }
-        next
-    }
-}
-
-/// Calls `f` with the witnesses of node `i`'s found neighbours (at most 26,
-/// kept on the stack).
-fn with_anchors<T>(
-    grid: &Grid,
-    witnesses: &[Witness],
-    i: usize,
-    f: impl FnOnce(&[Decision]) -> T,
-) -> T {
-    let mut buffer = [Decision::default(); 26];
-    let mut count = 0;
-    grid.for_each_neighbour(i, false, |n| {
-        if let Some(dv) = witness_decision(&witnesses[n]) {
-            buffer[count] = dv;
-            count += 1;
-        }
-    });
-    f(&buffer[..count])
-}
-
-/// Number of found neighbours of node `i`.
-fn found_neighbours(grid: &Grid, witnesses: &[Witness], i: usize) -> u8 {
-    let mut count = 0u8;
-    grid.for_each_neighbour(i, false, |n| count += u8::from(!witnesses[n][0].is_nan()));
-    count
-}
-
-/// The distinct witnesses within [`ANCHOR_RADIUS`] steps of node `i` that
-/// are not among its neighbours' `anchors`.
-fn farther_anchors(
-    grid: &Grid,
-    witnesses: &[Witness],
-    i: usize,
-    anchors: &[Decision],
-) -> Vec<Decision> {
-    let mut far: Vec<Decision> = Vec::new();
-    grid.for_each_within(i, ANCHOR_RADIUS, |n| {
-        if let Some(dv) = witness_decision(&witnesses[n])
-            && !far.contains(&dv)
-            && !anchors.contains(&dv)
-        {
-            far.push(dv);
-        }
-    });
-    far
 }

@@ -79,8 +79,8 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
             let boundary = b.boundary.count();
             let barrier = b.barrier.count();
             json!({
-                "sigma1": b.branch.sigma1,
-                "sigma2": b.branch.sigma2,
+                "sigma1": b.branch.sigma1(),
+                "sigma2": b.branch.sigma2(),
                 "reachable": b.reachable.count(),
                 "boundary": boundary,
                 "barrier": barrier,
@@ -94,7 +94,8 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
         "scene": scene_name,
         "robot": robot.name,
         "slice": {
-            "rotation": (0..3).map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]).collect::<Vec<_>>(),
+            // `+ 0.0` writes a negative zero as 0.0.
+            "rotation": (0..3).map(|i| [0, 1, 2].map(|j| r[(i, j)] + 0.0)).collect::<Vec<_>>(),
             "case": if ws.parallel { 2 } else { 1 },
             "grid": axes,
         },
@@ -131,8 +132,8 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
                 p.x,
                 p.y,
                 p.z,
-                b.branch.sigma1,
-                b.branch.sigma2,
+                b.branch.sigma1(),
+                b.branch.sigma2(),
                 u8::from(b.reachable.contains(i)),
                 u8::from(b.boundary.contains(i)),
                 u8::from(b.barrier.contains(i)),
@@ -159,7 +160,7 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
 /// Writes `nodes.bin`, the compact form for 3D slices: the magic `HYRECRO1`,
 /// then u32 little-endian nx, ny, nz, branch count, then per branch σ1, σ2
 /// (i8) and per node one flags byte (bit 0 reachable, 1 boundary, 2 barrier)
-/// followed, for reachable nodes, by the witness φ1B [deg], ψB [cm], αB [deg]
+/// followed, for reachable nodes, by the witness φ1B (deg), ψB (cm), αB (deg)
 /// as f32.
 pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<()> {
     out.write_all(b"HYRECRO1")?;
@@ -168,7 +169,7 @@ pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<(
     }
     out.write_all(&(ws.branches.len() as u32).to_le_bytes())?;
     for b in &ws.branches {
-        out.write_all(&[b.branch.sigma1 as u8, b.branch.sigma2 as u8])?;
+        out.write_all(&[b.branch.sigma1() as u8, b.branch.sigma2() as u8])?;
         for i in 0..ws.slice.grid.len() {
             let flags = u8::from(b.reachable.contains(i))
                 | u8::from(b.boundary.contains(i)) << 1

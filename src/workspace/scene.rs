@@ -6,8 +6,12 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::kinematics::{Pose, rotation_from_euler_zyx_deg, rotation_from_matrix};
+use crate::kinematics::{
+    Branch, Pose, planes_parallel, rotation_from_euler_zyx_deg, rotation_from_matrix,
+};
+use crate::trajectory::TrajectoryRequest;
 use crate::workspace::grid::{Axis, Grid};
+use crate::workspace::{Method, Options};
 
 /// The paper's Example 1 (R = I, p_z = 0), embedded.
 pub const EXAMPLE1_TOML: &str = include_str!("../../assets/scenes/example1.toml");
@@ -58,7 +62,7 @@ struct AxisFile {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SearchFile {
-    method: Option<String>,
+    method: Option<Method>,
     samples: Option<i64>,
     seed: Option<u64>,
 }
@@ -103,19 +107,6 @@ impl Slice {
     }
 }
 
-/// A default trajectory of foot B at the slice's orientation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TrajectorySpec {
-    /// Polyline of foot B positions in {A} (cm), start first.
-    pub waypoints: Vec<Vector3<f64>>,
-    /// Branch σ1 (0 in case 2).
-    pub sigma1: i8,
-    /// Branch σ2.
-    pub sigma2: i8,
-    /// Largest step length along the path (cm).
-    pub step: f64,
-}
-
 /// A beam of the climbed structure, drawn as a grey box (not collided with yet).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Beam {
@@ -129,11 +120,12 @@ pub struct Beam {
     pub rotation: Rotation3<f64>,
 }
 
-/// Search options of a scene (overridable at the CLI).
+/// Search options of a scene (overridable at the CLI); `None` keeps
+/// [`crate::workspace::Options::default`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SearchDefaults {
-    /// `fast` or `monte-carlo`.
-    pub method: Option<String>,
+    /// The emptiness test.
+    pub method: Option<Method>,
     /// Monte-Carlo sample budget n_t per (node, branch).
     pub samples: Option<usize>,
     /// Seed of every random draw.
@@ -152,7 +144,7 @@ pub struct Scene {
     /// Search options.
     pub search: SearchDefaults,
     /// Default trajectory, if any.
-    pub trajectory: Option<TrajectorySpec>,
+    pub trajectory: Option<TrajectoryRequest>,
     /// Beams for the viewer.
     pub beams: Vec<Beam>,
 }
@@ -162,14 +154,6 @@ fn finite(field: &str, v: f64) -> Result<f64> {
         Ok(v)
     } else {
         Err(Error::invalid(field, format!("{v} is not a finite number")))
-    }
-}
-
-fn sigma(field: &str, v: i64) -> Result<i8> {
-    match v {
-        1 => Ok(1),
-        -1 => Ok(-1),
-        _ => Err(Error::invalid(field, format!("{v} must be 1 or -1"))),
     }
 }
 
@@ -210,9 +194,9 @@ impl AxisFile {
 impl Scene {
     /// Parses and validates a scene; `origin` names the source in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
-        let file: SceneFile = toml::from_str(text).map_err(|e| Error::Toml {
-            path: origin.to_string(),
-            message: e.to_string(),
+        let file: SceneFile = toml::from_str(text).map_err(|source| Error::Toml {
+            origin: origin.to_string(),
+            source,
         })?;
         file.validate()
     }
@@ -275,7 +259,8 @@ impl SceneFile {
             }
             n => n.map(|n| n as usize),
         };
-        let trajectory = self.trajectory.map(|t| t.validate()).transpose()?;
+        let parallel = planes_parallel(rotation.matrix());
+        let trajectory = self.trajectory.map(|t| t.validate(parallel)).transpose()?;
         let beams = self
             .beams
             .into_iter()
@@ -298,34 +283,15 @@ impl SceneFile {
 }
 
 impl TrajectoryFile {
-    fn validate(self) -> Result<TrajectorySpec> {
-        if self.waypoints.len() < 2 {
-            return Err(Error::invalid(
-                "trajectory.waypoints",
-                "needs at least a start and a goal",
-            ));
-        }
-        for (i, w) in self.waypoints.iter().enumerate() {
-            for v in w {
-                finite(&format!("trajectory.waypoints[{i}]"), *v)?;
-            }
-        }
-        let step = finite("trajectory.step", self.step.unwrap_or(0.5))?;
-        if step <= 0.0 {
-            return Err(Error::invalid(
-                "trajectory.step",
-                format!("{step} cm must be > 0"),
-            ));
-        }
-        Ok(TrajectorySpec {
-            waypoints: self.waypoints.iter().map(|w| Vector3::from(*w)).collect(),
-            sigma1: match self.sigma1 {
-                None | Some(0) => 0,
-                Some(s) => sigma("trajectory.sigma1", s)?,
-            },
-            sigma2: sigma("trajectory.sigma2", self.sigma2)?,
-            step,
-        })
+    /// The request, its branch validated for the slice's case (`parallel`).
+    fn validate(self, parallel: bool) -> Result<TrajectoryRequest> {
+        let branch = Branch::from_signs(self.sigma1, self.sigma2, parallel, "trajectory.")?;
+        TrajectoryRequest::new(
+            self.waypoints.iter().map(|w| Vector3::from(*w)).collect(),
+            branch,
+            self.step.unwrap_or(TrajectoryRequest::DEFAULT_STEP),
+            "trajectory.",
+        )
     }
 }
 
@@ -346,5 +312,25 @@ impl BeamFile {
             size: Vector3::from(self.size),
             rotation: rotation_from_euler_zyx_deg(self.euler_zyx_deg),
         })
+    }
+}
+
+impl Scene {
+    /// The engine's options with this scene's `[search]` defaults applied
+    /// over [`Options::default`].
+    pub fn options(&self) -> Options {
+        let defaults = Options::default();
+        Options {
+            method: self.search.method.unwrap_or(defaults.method),
+            samples: self.search.samples.unwrap_or(defaults.samples),
+            seed: self.search.seed.unwrap_or(defaults.seed),
+            ..defaults
+        }
+    }
+
+    /// Whether the slice is in case 2 (the legs' planes parallel: two
+    /// branches, αB free) rather than case 1 (four branches).
+    pub fn is_parallel(&self) -> bool {
+        planes_parallel(self.slice.rotation.matrix())
     }
 }

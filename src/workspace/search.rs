@@ -1,92 +1,24 @@
-//! Deciding whether the feasible region R_σ of a (node, branch) is empty,
-//! and finding a witness posture when it is not (paper Section 3).
+//! The fast method's search at one (node, branch): the neighbours'
+//! witnesses, a local search around them, and a stratified search of leg
+//! B's angle box matched to Monte Carlo's budget (`docs/fast-method.md`).
 //!
 //! Decision variables are (φ1B, ψB) in case 1 and (φ1B, αB, ψB) in case 2
-//! (radians, cm). Both methods test candidates with the same kernel,
+//! (radians, cm). Every candidate is tested with the kernel,
 //! [`NodeProblem::feasible`], which applies the cheapest rejections first.
 
 use std::f64::consts::PI;
 
+use rand::Rng;
 use rand::rngs::SmallRng;
-use rand::{Rng, SeedableRng};
 
-pub use super::kernel::NodeProblem;
-use super::kernel::{FrameCache, Phi1, Phi2, PsiDraw, round};
+use super::kernel::{FrameCache, NodeProblem, Phi1, Phi2};
+use super::sampling::{PsiDraw, round_decision};
+use super::witness::Witness;
 use crate::kinematics::{Decision, wrap_angle};
-use crate::mechanism::Interval;
-
-/// A stored witness: decision variables (φ1B rad, ψB cm, αB rad) rounded to
-/// f32; NaN in the first entry means "no witness". The posture re-solved
-/// from the stored values is exactly the one that was checked.
-pub type Witness = [f32; 3];
-
-/// The "no witness" value.
-pub const NO_WITNESS: Witness = [f32::NAN; 3];
-
-/// Decision variables of a stored witness, `None` for [`NO_WITNESS`].
-pub fn witness_decision(w: &Witness) -> Option<Decision> {
-    (!w[0].is_nan()).then(|| Decision {
-        phi1_b: f64::from(w[0]),
-        psi_b: f64::from(w[1]),
-        alpha_b: f64::from(w[2]),
-    })
-}
-
-fn to_witness(dv: &Decision) -> Witness {
-    [dv.phi1_b as f32, dv.psi_b as f32, dv.alpha_b as f32]
-}
-
-fn round_decision(dv: Decision) -> Decision {
-    Decision {
-        phi1_b: round(dv.phi1_b),
-        psi_b: round(dv.psi_b),
-        alpha_b: round(dv.alpha_b),
-    }
-}
-
-/// A generator for one (node, branch), seeded by (seed, node, branch) only,
-/// so results do not depend on the thread count or the visiting order.
-pub fn node_rng(seed: u64, node: usize, branch: usize) -> SmallRng {
-    let mut z = seed
-        ^ (node as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ (branch as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
-    // splitmix64 finaliser
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    SmallRng::seed_from_u64(z ^ (z >> 31))
-}
-
-/// The paper's Monte Carlo test of one (node, branch): up to `samples`
-/// independent draws, φ1B and αB uniform in [−180°, 180°], ψB uniform in
-/// `psi_range`; the first feasible draw is the witness.
-pub fn monte_carlo_node(
-    problem: &NodeProblem,
-    psi_range: Interval,
-    samples: usize,
-    rng: &mut SmallRng,
-) -> Option<Witness> {
-    for _ in 0..samples {
-        let phi1_b = rng.random_range(-PI..=PI);
-        let alpha_b = match problem.fixed_alpha_b() {
-            Some(a) => a,
-            None => rng.random_range(-PI..=PI),
-        };
-        let psi_b = rng.random_range(psi_range.lo..=psi_range.hi);
-        let dv = round_decision(Decision {
-            phi1_b,
-            psi_b,
-            alpha_b,
-        });
-        if problem.feasible(&dv) {
-            return Some(to_witness(&problem.normalise(dv)));
-        }
-    }
-    None
-}
 
 /// Budgets and radii of the fast method's search at one node.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LocalSearch {
+pub(crate) struct LocalSearch {
     /// Candidates drawn around the neighbours' witnesses.
     pub local_samples: usize,
     /// The stratified search of leg B's angle box afterwards (`None`: none).
@@ -150,7 +82,7 @@ fn local_search(
 
 /// The continuation step of the fast method: the first of the neighbours'
 /// witnesses `anchors` that is feasible at this node, if any.
-pub fn exact_anchor(problem: &NodeProblem, anchors: &[Decision]) -> Option<Witness> {
+pub(crate) fn exact_anchor(problem: &NodeProblem, anchors: &[Decision]) -> Option<Witness> {
     let mut cache = FrameCache::default();
     anchors
         .iter()
@@ -164,7 +96,9 @@ pub(crate) fn exact_anchor_cached(
     cache: &mut FrameCache,
 ) -> Option<Witness> {
     let dv = round_decision(problem.normalise(*anchor));
-    problem.feasible_cached(&dv, cache).then(|| to_witness(&dv))
+    problem
+        .feasible_cached(&dv, cache)
+        .then(|| Witness::new(&dv))
 }
 
 /// The fast method's test of one (node, branch): the neighbours' witnesses
@@ -172,7 +106,7 @@ pub(crate) fn exact_anchor_cached(
 /// nodes a few steps away), then the local search around the neighbours'
 /// witnesses ([`local_search`]), then the stratified search of
 /// [`stratified_search`].
-pub fn fast_node(
+pub(crate) fn fast_node(
     problem: &NodeProblem,
     anchors: &[Decision],
     farther: impl FnOnce() -> Vec<Decision>,
@@ -199,11 +133,11 @@ pub fn fast_node(
             }
         }
         if let Some(dv) = local_search(problem, &near, search, rng) {
-            return Some(to_witness(&dv));
+            return Some(Witness::new(&dv));
         }
     }
     let lattice = search.lattice.as_ref()?;
-    stratified_search(problem, lattice, rng).map(|dv| to_witness(&dv))
+    stratified_search(problem, lattice, rng).map(|dv| Witness::new(&dv))
 }
 
 /// The cells of a lattice over leg B's angle box that make a search with
@@ -212,7 +146,7 @@ pub fn fast_node(
 /// Carlo's angle box that leg B's angle box covers, (φ_max/π)² in case 2
 /// ((φ1B, αB) ∈ [−π, π]² against (φ1B, φ2B) ∈ [−φ_max, φ_max]²) and φ_max/π
 /// in case 1.
-pub fn equivalent_cells(samples: usize, phi_max: f64, parallel: bool) -> f64 {
+pub(crate) fn equivalent_cells(samples: usize, phi_max: f64, parallel: bool) -> f64 {
     let share = (phi_max / PI).min(1.0);
     let share = if parallel { share * share } else { share };
     samples as f64 * share
@@ -220,24 +154,21 @@ pub fn equivalent_cells(samples: usize, phi_max: f64, parallel: bool) -> f64 {
 
 /// Plan of a [`stratified_search`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Lattice {
+pub(crate) struct Lattice {
     /// Cells per axis of leg B's angle box (φ1B, and φ2B in case 2).
     pub per_axis: usize,
     /// Monte Carlo's budget as [`equivalent_cells`].
     pub equivalent_cells: f64,
-    /// Factor on Monte Carlo's sampling density in the narrowed region (≥ 1).
-    pub oversampling: f64,
 }
 
 impl Lattice {
     /// A lattice of about `cells` cells (a square one in case 2) matching
-    /// `oversampling` times Monte Carlo's budget `equivalent_cells`.
-    pub fn new(cells: f64, equivalent_cells: f64, oversampling: f64, parallel: bool) -> Self {
+    /// Monte Carlo's budget `equivalent_cells`.
+    pub fn new(cells: f64, equivalent_cells: f64, parallel: bool) -> Self {
         let per_axis = if parallel { cells.sqrt() } else { cells };
         Lattice {
             per_axis: (per_axis.ceil() as usize).max(1),
             equivalent_cells,
-            oversampling,
         }
     }
 
@@ -249,7 +180,7 @@ impl Lattice {
         } else {
             self.per_axis as f64
         };
-        self.oversampling * self.equivalent_cells / cells
+        self.equivalent_cells / cells
     }
 }
 
@@ -259,11 +190,11 @@ impl Lattice {
 /// narrowed interval J of leg B, the hip and leg A's necessary conditions,
 /// which holds every feasible ψB and lies within Monte Carlo's ψB range W.
 /// A point gets `weight`·|J|/W draws in expectation, with `weight` =
-/// oversampling × [`equivalent_cells`] / cells: the candidates then have at
-/// least `oversampling` times Monte Carlo's density everywhere in the region
-/// where R_σ can lie, so the expected number of feasible candidates is at
-/// least `oversampling` times that of Monte Carlo's n_t draws, whatever the
-/// lattice size; the lattice only sets how evenly the candidates spread.
+/// [`equivalent_cells`] / cells: the candidates then have at least Monte
+/// Carlo's density everywhere in the region where R_σ can lie, so the
+/// expected number of feasible candidates is at least that of Monte Carlo's
+/// n_t draws, whatever the lattice size; the lattice only sets how evenly
+/// the candidates spread.
 ///
 /// The faces of the box (a joint at its limit) get one point per cell edge
 /// and at least one draw each: near the edge of the workspace R_σ often
@@ -271,7 +202,7 @@ impl Lattice {
 /// 2 the point of cell (i, j) is (φ1B_i, φ2B_j), φ1B_i uniform in column i
 /// and φ2B_j uniform in row j, so the trigonometry of a lattice costs 2m
 /// sine-cosine pairs, not 2m². The first feasible candidate is returned.
-pub fn stratified_search(
+pub(crate) fn stratified_search(
     problem: &NodeProblem,
     lattice: &Lattice,
     rng: &mut SmallRng,

@@ -1,15 +1,15 @@
-//! The workspace engine's feasibility kernel (`workspace::kernel`, trig-free,
-//! cheapest rejections first) against the reference path: the inverse
-//! kinematics of `kinematics`, the exact limits of `leg`, and the boxes of
+//! The workspace engine's feasibility kernel (`kernel`, trig-free, cheapest
+//! rejections first) against the reference path: the inverse kinematics of
+//! `kinematics`, the exact limits of `leg`, and the boxes of
 //! `collision::RobotBoxes`.
 
-use hyrecro::Robot;
-use hyrecro::collision::{RobotBoxes, to_isometry};
-use hyrecro::kinematics::{Decision, InverseKinematics};
-use hyrecro::workspace::kernel::BranchSetup;
-use hyrecro::workspace::scene::Scene;
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
+
+use super::kernel::{BranchSetup, wrap};
+use crate::collision::RobotBoxes;
+use crate::kinematics::{Decision, InverseKinematics, wrap_angle};
+use crate::{Robot, Scene};
 
 /// Random decisions at random nodes of a scene (200 nodes per branch, 200
 /// decisions each), half of them near the last feasible one found there: the kernel and the reference agree on every one, and both outcomes
@@ -46,9 +46,7 @@ fn kernel_agrees_with_reference(example: u8) {
                     .solve(&dv)
                     .ok()
                     .filter(|q| q.check_limits(&robot).is_ok())
-                    .filter(|q| {
-                        !RobotBoxes::with_foot_b(&robot, &to_isometry(&pose), q).legs_interfere()
-                    });
+                    .filter(|q| !RobotBoxes::with_foot_b(&robot, &pose, q).legs_interfere());
                 let ours = problem.feasible(&dv);
                 assert_eq!(
                     ours,
@@ -85,4 +83,14 @@ fn kernel_agrees_with_reference_on_example2() {
 #[test]
 fn kernel_agrees_with_reference_on_the_four_branch_scene() {
     kernel_agrees_with_reference(3);
+}
+
+#[test]
+fn the_fast_wrap_is_wrap_angle() {
+    let mut rng = SmallRng::seed_from_u64(5);
+    for _ in 0..100_000 {
+        let a = rng.random_range(-40.0..40.0);
+        assert!((wrap(a) - wrap_angle(a)).abs() < 1e-12, "{a}");
+        assert!(wrap(a) > -std::f64::consts::PI && wrap(a) <= std::f64::consts::PI);
+    }
 }

@@ -1,7 +1,8 @@
-//! `hyrecro fk` and `hyrecro ik`: the model as JSON lines, for scripting.
+//! The model as JSON lines, for scripting (`hyrecro fk`, `hyrecro ik`).
 //!
 //! One JSON object per input line, one per output line; degrees and cm. A
-//! malformed line yields `{"error": "..."}` for that line and the stream goes on.
+//! line that cannot be answered yields `{"error": "..."}` for that line and
+//! the stream goes on.
 
 use std::io::{BufRead, Write};
 
@@ -11,10 +12,47 @@ use serde_json::{Map, Value, json};
 
 use crate::check::assess;
 use crate::kinematics::{
-    Branch, Decision, InverseKinematics, PARALLEL_PLANES_TOL, Pose, Posture, forward,
+    Branch, Decision, IkFailure, InverseKinematics, Pose, Posture, forward, planes_parallel,
     rotation_from_matrix,
 };
 use crate::robot::Robot;
+
+/// Why a line of `fk` or `ik` input has no answer.
+#[derive(Debug, thiserror::Error)]
+pub enum ScriptError {
+    /// The line is not the expected JSON object.
+    #[error("malformed {kind} line")]
+    Malformed {
+        /// `fk` or `ik`.
+        kind: &'static str,
+        /// The JSON parser's error.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A field has an invalid value (non-orthonormal rotation, a sign that
+    /// is not ±1, a missing decision variable, …).
+    #[error(transparent)]
+    Invalid(#[from] crate::Error),
+    /// The pose has no posture for these decision variables.
+    #[error(transparent)]
+    Ik(#[from] IkFailure),
+}
+
+impl ScriptError {
+    /// The message of the `{"error": …}` object: the error and its causes.
+    pub fn message(&self) -> String {
+        let mut text = self.to_string();
+        let mut source = std::error::Error::source(self);
+        while let Some(s) = source {
+            text += &format!(": {s}");
+            source = s.source();
+        }
+        text
+    }
+}
+
+/// The answer to one line: an output object, or why there is none.
+pub type Answer = Result<Map<String, Value>, ScriptError>;
 
 /// A posture in the `fk` input format (degrees, cm).
 #[derive(Debug, Deserialize)]
@@ -75,8 +113,7 @@ pub fn posture_json(q: &Posture) -> Map<String, Value> {
 pub fn fk_json(robot: &Robot, q: &Posture) -> Map<String, Value> {
     let pose = forward(robot, q);
     let r = pose.rotation.matrix();
-    let s = r[(2, 0)].hypot(r[(2, 1)]);
-    let branch = Branch::of_posture(q, s <= PARALLEL_PLANES_TOL);
+    let branch = Branch::of_posture(q, planes_parallel(r));
     let a = assess(robot, q);
     let mut m = Map::new();
     let rows: Vec<Value> = (0..3)
@@ -113,89 +150,83 @@ pub fn fk_json(robot: &Robot, q: &Posture) -> Map<String, Value> {
         "nearest_pair".into(),
         json!(a.interference.nearest_pair.name()),
     );
-    m.insert("sigma1".into(), json!(branch.sigma1));
-    m.insert("sigma2".into(), json!(branch.sigma2));
+    m.insert("sigma1".into(), json!(branch.sigma1()));
+    m.insert("sigma2".into(), json!(branch.sigma2()));
     m
 }
 
-/// Answers one `fk` line.
-pub fn fk_line(robot: &Robot, line: &str) -> Value {
-    match serde_json::from_str::<PostureDeg>(line) {
-        Ok(q) => Value::Object(fk_json(robot, &q.to_posture())),
-        Err(e) => json!({ "error": format!("malformed fk line: {e}") }),
+/// Answers one `fk` line: the [`fk_json`] of the posture it gives.
+pub fn fk_line(robot: &Robot, line: &str) -> Answer {
+    let q = serde_json::from_str::<PostureDeg>(line)
+        .map_err(|source| ScriptError::Malformed { kind: "fk", source })?;
+    Ok(fk_json(robot, &q.to_posture()))
+}
+
+fn finite(field: &str, value: f64) -> Result<f64, crate::Error> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(crate::Error::invalid(
+            field,
+            format!("{value} is not a finite number"),
+        ))
     }
 }
 
-fn sigma(value: i64, field: &str) -> Result<i8, String> {
-    match value {
-        1 => Ok(1),
-        -1 => Ok(-1),
-        other => Err(format!("`{field}` must be 1 or -1, got {other}")),
-    }
-}
-
-/// Solves one `ik` request; `Err` is the message of the error object.
-fn ik_request(robot: &Robot, req: &IkRequest) -> Result<Map<String, Value>, String> {
+/// Answers one `ik` line: the posture (in the `fk` input format) and its
+/// [`fk_json`], plus `alpha_b` (degrees).
+pub fn ik_line(robot: &Robot, line: &str) -> Answer {
+    let req = serde_json::from_str::<IkRequest>(line)
+        .map_err(|source| ScriptError::Malformed { kind: "ik", source })?;
     let m = Matrix3::from_fn(|i, j| req.rotation[i][j]);
-    let rotation = rotation_from_matrix(&m, "rotation").map_err(|e| e.to_string())?;
+    let rotation = rotation_from_matrix(&m, "rotation")?;
     let position = Vector3::from(req.position);
     if position.iter().any(|x| !x.is_finite()) {
-        return Err("invalid `position`: entries must be finite numbers".into());
-    }
-    for (field, value) in [("phi1_b", req.phi1_b), ("psi_b", req.psi_b)] {
-        if !value.is_finite() {
-            return Err(format!("invalid `{field}`: {value} is not a finite number"));
-        }
+        return Err(crate::Error::invalid("position", "entries must be finite numbers").into());
     }
     let pose = Pose::from_parts(position.into(), rotation);
     let ik = InverseKinematics::new(robot, &pose);
-    let sigma2 = sigma(req.sigma2, "sigma2")?;
-    let (branch, alpha_b) = if ik.is_parallel() {
-        let alpha_b = req.alpha_b.ok_or(
-            "`alpha_b` is required: the legs' planes are parallel (r33² = 1, case 2), so alpha_b is a decision variable",
-        )?;
-        (Branch::new(0, sigma2), alpha_b.to_radians())
+    let branch = Branch::from_signs(req.sigma1, req.sigma2, ik.is_parallel(), "")?;
+    let alpha_b = if ik.is_parallel() {
+        let alpha_b = req.alpha_b.ok_or_else(|| {
+            crate::Error::invalid(
+                "alpha_b",
+                "required: the legs' planes are parallel (r33² = 1, case 2), so alpha_b is a decision variable",
+            )
+        })?;
+        finite("alpha_b", alpha_b)?.to_radians()
     } else {
-        let sigma1 = req
-            .sigma1
-            .ok_or("`sigma1` is required: the legs' planes are not parallel (r33² ≠ 1, case 1)")?;
-        (Branch::new(sigma(sigma1, "sigma1")?, sigma2), 0.0)
+        0.0
     };
     let dv = Decision {
-        phi1_b: req.phi1_b.to_radians(),
-        psi_b: req.psi_b,
+        phi1_b: finite("phi1_b", req.phi1_b)?.to_radians(),
+        psi_b: finite("psi_b", req.psi_b)?,
         alpha_b,
     };
-    let q = ik.branch(branch).solve(&dv).map_err(|e| e.to_string())?;
+    let q = ik.branch(branch).solve(&dv)?;
     let mut out = posture_json(&q);
     out.extend(fk_json(robot, &q));
     out.insert("alpha_b".into(), json!(q.decision().alpha_b.to_degrees()));
     Ok(out)
 }
 
-/// Answers one `ik` line.
-pub fn ik_line(robot: &Robot, line: &str) -> Value {
-    match serde_json::from_str::<IkRequest>(line) {
-        Ok(req) => match ik_request(robot, &req) {
-            Ok(m) => Value::Object(m),
-            Err(e) => json!({ "error": e }),
-        },
-        Err(e) => json!({ "error": format!("malformed ik line: {e}") }),
-    }
-}
-
-/// Streams `input` to `output`, answering every non-blank line with `answer`.
+/// Streams `input` to `output`, answering every non-blank line with
+/// `answer`: its object, or `{"error": message}` when it has none.
 pub fn run_lines(
     input: impl BufRead,
     mut output: impl Write,
-    answer: impl Fn(&str) -> Value,
+    answer: impl Fn(&str) -> Answer,
 ) -> std::io::Result<()> {
     for line in input.lines() {
         let line = line?;
         if line.trim().is_empty() {
             continue;
         }
-        writeln!(output, "{}", answer(&line))?;
+        let value = match answer(&line) {
+            Ok(m) => Value::Object(m),
+            Err(e) => json!({ "error": e.message() }),
+        };
+        writeln!(output, "{value}")?;
     }
     output.flush()
 }

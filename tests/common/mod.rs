@@ -1,14 +1,14 @@
-//! Reading an `.rrd` recording back: which entities it holds, on which
-//! timelines, with how many instances and which texts. Used by the tests and
-//! by `hyrecro rrd-summary` to check what a recording contains without the viewer.
+//! Code shared by the integration tests: reading an `.rrd` recording back
+//! (which entities it holds, on which timelines, with how many instances
+//! and which texts) with the SDK's own decoder, and an error's full message.
+
+#![allow(dead_code)] // each test binary uses its own part
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use rerun::external::arrow::array::{Array, StringArray};
 use rerun::log::{Chunk, LogMsg};
-
-use crate::error::{Error, Result};
 
 /// What a recording holds for one entity path.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -23,40 +23,64 @@ pub struct EntitySummary {
     pub instances: BTreeMap<String, usize>,
     /// Every text of `TextLog:text` / `TextDocument:text`, in file order.
     pub texts: Vec<String>,
+    /// Every string value of every component, by component, in file order.
+    pub strings: BTreeMap<String, Vec<String>>,
 }
 
-/// What a recording holds (recording store only; the blueprint is counted apart).
+/// What a recording holds: its recording store and its blueprint.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RecordingSummary {
+    /// The recording store.
+    pub store: Store,
+    /// Messages in the blueprint store (the default layout).
+    pub blueprint_messages: usize,
+    /// The blueprint store's entities (views, containers, panels).
+    pub blueprint: Store,
+}
+
+/// The entities and timelines of one store.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Store {
     /// Entities by path (without the leading `/`).
     pub entities: BTreeMap<String, EntitySummary>,
     /// Distinct time values per timeline.
     pub timelines: BTreeMap<String, BTreeSet<i64>>,
-    /// Messages in the blueprint store (the default layout).
-    pub blueprint_messages: usize,
 }
 
-/// Decodes an `.rrd` file with the SDK's own decoder.
-pub fn read_recording(path: &Path) -> Result<RecordingSummary> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+/// An error and its causes, as the `hyrecro` binary prints them.
+pub fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text += &format!(": {s}");
+        source = s.source();
+    }
+    text
+}
+
+/// Decodes an `.rrd` file with the SDK's own decoder; panics (failing the
+/// test) on a file that does not decode.
+pub fn read_recording(path: &Path) -> RecordingSummary {
+    let file = std::fs::File::open(path).expect("the recording opens");
     let reader = std::io::BufReader::new(file);
     let mut summary = RecordingSummary::default();
     for msg in re_log_encoding::DecoderApp::decode_lazy(reader) {
-        let msg = msg.map_err(|e| Error::Rerun(format!("{}: {e}", path.display())))?;
+        let msg = msg.expect("the recording decodes");
         let LogMsg::ArrowMsg(store, arrow) = msg else {
             continue;
         };
+        let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
         if store.is_blueprint() {
             summary.blueprint_messages += 1;
+            add_chunk(&mut summary.blueprint, &chunk);
             continue;
         }
-        let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| Error::Rerun(e.to_string()))?;
-        add_chunk(&mut summary, &chunk);
+        add_chunk(&mut summary.store, &chunk);
     }
-    Ok(summary)
+    summary
 }
 
-fn add_chunk(summary: &mut RecordingSummary, chunk: &Chunk) {
+fn add_chunk(summary: &mut Store, chunk: &Chunk) {
     let path = chunk.entity_path().to_string();
     let entity = summary
         .entities
@@ -84,12 +108,16 @@ fn add_chunk(summary: &mut RecordingSummary, chunk: &Chunk) {
         entity
             .instances
             .insert(name.clone(), list.value_length(list.len() - 1) as usize);
-        if name.ends_with(":text")
-            && let Some(strings) = list.values().as_any().downcast_ref::<StringArray>()
-        {
+        if let Some(strings) = list.values().as_any().downcast_ref::<StringArray>() {
+            let values = (0..strings.len()).map(|k| strings.value(k).to_string());
+            if name.ends_with(":text") {
+                entity.texts.extend(values.clone());
+            }
             entity
-                .texts
-                .extend((0..strings.len()).map(|k| strings.value(k).to_string()));
+                .strings
+                .entry(name.clone())
+                .or_default()
+                .extend(values);
         }
     }
 }

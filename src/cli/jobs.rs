@@ -1,0 +1,218 @@
+//! The jobs behind the subcommands: each turns its arguments into the
+//! library's structs, calls the library and reports on the terminal.
+
+use anyhow::{Result, bail};
+use hyrecro::inspect::{self, inspect_nodes, pick_barrier_nodes};
+use hyrecro::logging::{self, Recorder, Run};
+use hyrecro::script::Answer;
+use hyrecro::trajectory::{self, Trajectory, TrajectoryOptions, TrajectoryRequest};
+use hyrecro::workspace::{self, output};
+use hyrecro::{Branch, Options, Robot, Scene, Workspace};
+
+use super::progress::Bar;
+use super::{MainArgs, ScriptArgs, SliceArgs, TrajectoryArgs, WorkspaceArgs, parse_point};
+
+/// `hyrecro fk` / `hyrecro ik`: answers stdin's lines on stdout.
+pub fn run_script(args: &ScriptArgs, answer: fn(&Robot, &str) -> Answer) -> Result<()> {
+    let robot = args.robot.load()?;
+    let stdin = std::io::stdin().lock();
+    hyrecro::script::run_lines(stdin, std::io::stdout().lock(), |line| answer(&robot, line))?;
+    Ok(())
+}
+
+/// The default recording's file name: the scene's name in lower case,
+/// letters and digits only (`example1.rrd`).
+fn default_rrd(scene: &Scene) -> String {
+    format!(
+        "{}.rrd",
+        scene
+            .name
+            .to_lowercase()
+            .replace(|c: char| !c.is_ascii_alphanumeric(), "")
+    )
+}
+
+/// The robot and the engine's options of a slice's arguments (validated).
+fn prepare(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Options)> {
+    Ok((args.robot.load()?, args.options(scene)?))
+}
+
+/// The workspace of the scene's slice, with a progress bar unless `--quiet`.
+fn compute_ws(
+    args: &SliceArgs,
+    scene: &Scene,
+    robot: &Robot,
+    options: &Options,
+) -> Result<Workspace> {
+    let bar = Bar::new(!args.quiet);
+    workspace::compute_with_progress(robot, &scene.slice, options, &bar).map_err(memory_hint)
+}
+
+/// [`prepare`] then [`compute_ws`].
+fn compute(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Workspace)> {
+    let (robot, options) = prepare(args, scene)?;
+    let ws = compute_ws(args, scene, &robot, &options)?;
+    Ok((robot, ws))
+}
+
+/// Adds what to do about a memory refusal, in the command line's terms.
+fn memory_hint(e: hyrecro::Error) -> anyhow::Error {
+    match e {
+        e @ hyrecro::Error::Memory { .. } => {
+            anyhow::Error::new(e).context("use a coarser --grid or raise --max-memory")
+        }
+        e => e.into(),
+    }
+}
+
+/// The trajectory to attempt: `--from`/`--to`/`--sigma1`/`--sigma2`/`--step`
+/// over the scene's `[trajectory]`; `None` when neither gives a path.
+fn trajectory_request(
+    scene: &Scene,
+    ws: &Workspace,
+    args: Option<&TrajectoryArgs>,
+) -> Result<Option<TrajectoryRequest>> {
+    let spec = scene.trajectory.as_ref();
+    let flag = |f: fn(&TrajectoryArgs) -> Option<&String>| args.and_then(f);
+    let z = ws.slice.grid.axes[2].min;
+    let waypoints = match (flag(|a| a.from.as_ref()), flag(|a| a.to.as_ref())) {
+        (Some(f), Some(t)) => vec![parse_point(f, "--from", z)?, parse_point(t, "--to", z)?],
+        (None, None) => match spec {
+            Some(s) => s.waypoints.clone(),
+            None => return Ok(None),
+        },
+        _ => bail!("give both --from and --to (or neither, for the scene's trajectory)"),
+    };
+    let sigma1 = args.and_then(|a| a.sigma1);
+    let sigma2 = args.and_then(|a| a.sigma2);
+    let branch = match (sigma1, sigma2, spec) {
+        (None, None, Some(s)) => s.branch,
+        _ => {
+            let from_scene = |f: fn(Branch) -> i8| spec.map(|s| i64::from(f(s.branch)));
+            Branch::from_signs(
+                sigma1.or(from_scene(|b| b.sigma1()).filter(|&s| s != 0)),
+                sigma2.or(from_scene(|b| b.sigma2())).unwrap_or(1),
+                ws.parallel,
+                "--",
+            )?
+        }
+    };
+    let step = args
+        .and_then(|a| a.step)
+        .or(spec.map(|s| s.step))
+        .unwrap_or(TrajectoryRequest::DEFAULT_STEP);
+    Ok(Some(TrajectoryRequest::new(waypoints, branch, step, "--")?))
+}
+
+fn attempt(robot: &Robot, ws: &Workspace, request: &TrajectoryRequest) -> Trajectory {
+    let options = TrajectoryOptions {
+        seed: ws.seed,
+        ..TrajectoryOptions::default()
+    };
+    trajectory::attempt(robot, ws, request, &options)
+}
+
+/// The main job: workspace, trajectory attempt and barrier inspection, logged to Rerun.
+pub fn run_main(args: &MainArgs) -> Result<()> {
+    let scene = args.slice.scene()?;
+    let recorder = Recorder::new(&args.sink.sink(&default_rrd(&scene)))?;
+    let (robot, ws) = compute(&args.slice, &scene)?;
+    let request = if args.no_trajectory {
+        None
+    } else {
+        trajectory_request(&scene, &ws, None)?
+    };
+    let traj = request.as_ref().map(|r| attempt(&robot, &ws, r));
+    let inspect_branch = traj
+        .as_ref()
+        .and_then(|t| ws.branch_index(t.branch))
+        .unwrap_or(0);
+    let nodes = pick_barrier_nodes(&ws, inspect_branch, args.inspect_barriers);
+    let inspections = inspect_nodes(
+        &robot,
+        &ws,
+        inspect_branch,
+        &nodes,
+        inspect::DEFAULT_SAMPLES,
+        ws.seed,
+    );
+    let run = Run {
+        scene: &scene,
+        robot: &robot,
+        workspace: &ws,
+        trajectory: traj.as_ref(),
+        inspections: &inspections,
+    };
+    logging::log_run(&recorder.rec, &run)?;
+    let saved = recorder.finish()?;
+    if !args.slice.quiet {
+        println!("{}", ws.report(&scene.name));
+        if let Some(t) = &traj {
+            println!("{}", t.describe(&ws));
+        }
+        println!(
+            "barrier inspection: {} postures on {} (timeline `barrier`)",
+            inspections.len(),
+            ws.branches[inspect_branch].branch.label()
+        );
+        match saved {
+            Some(path) => {
+                println!("wrote {}", path.display());
+                println!(
+                    "open it with: pip install rerun-sdk==0.36.3 && rerun {}",
+                    path.display()
+                );
+            }
+            None => println!("streamed to the viewer"),
+        }
+    }
+    Ok(())
+}
+
+/// `hyrecro trajectory`: compute the slice, attempt the motion, log it.
+pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
+    let scene = args.slice.scene()?;
+    let recorder = Recorder::new(
+        &args
+            .sink
+            .sink(&format!("trajectory-{}", default_rrd(&scene))),
+    )?;
+    let (robot, ws) = compute(&args.slice, &scene)?;
+    let Some(request) = trajectory_request(&scene, &ws, Some(args))? else {
+        bail!("the scene has no [trajectory]: give --from X,Y and --to X,Y");
+    };
+    let traj = attempt(&robot, &ws, &request);
+    let run = Run {
+        scene: &scene,
+        robot: &robot,
+        workspace: &ws,
+        trajectory: Some(&traj),
+        inspections: &[],
+    };
+    logging::log_run(&recorder.rec, &run)?;
+    let saved = recorder.finish()?;
+    if !args.slice.quiet {
+        println!("{}", traj.describe(&ws));
+        if let Some(path) = saved {
+            println!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// `hyrecro workspace`: compute the slice and write its files.
+pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
+    let scene = args.slice.scene()?;
+    let (robot, options) = prepare(&args.slice, &scene)?;
+    output::create_dir(&args.out)?;
+    let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
+    let csv = args.csv || ws.slice.grid.dimension() < 3;
+    let files = output::write_all(&args.out, &ws, &robot, &scene.name, csv)?;
+    if !args.slice.quiet {
+        eprintln!("{}", ws.report(&scene.name));
+        for f in files {
+            eprintln!("wrote {}", f.display());
+        }
+    }
+    Ok(())
+}

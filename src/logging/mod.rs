@@ -1,0 +1,263 @@
+//! The Rerun logging layer: the robot, the workspace, trajectory attempts
+//! and barrier inspections, streamed live or saved to an `.rrd` file.
+//!
+//! Entity tree (frame {A}, cm, y up):
+//! - `world` — view coordinates (right-handed, y up);
+//! - `world/scene/beams` — beams of the scene (grey boxes, static);
+//! - `world/workspace/<branch>/{reachable,boundary,barrier}` (branch:
+//!   [`Branch::path`], e.g. `sigma2_pos`, `sigma1_neg_sigma2_pos`) — static
+//!   point clouds per IK branch; `reachable` carries component class ids;
+//! - `world/trajectory/robot/*`, `world/trajectory/trace` — on timeline `step`;
+//!   `world/trajectory/blocked/*` — the blocked posture, static;
+//! - `world/inspection/robot/*`, `world/inspection/node` — on timeline `barrier`;
+//! - `plots/actuators/<u1_a…>`, `plots/separation` — scalars on `step`;
+//! - `events` — text log (start, blocked step, inspections); `summary` — static text.
+
+mod blueprint;
+mod robot;
+mod trajectory;
+mod workspace;
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use rerun::{Color, Quaternion, RecordingStream};
+
+pub use self::blueprint::send_blueprint;
+pub use self::robot::{log_robot, log_robot_as};
+pub use self::trajectory::{log_inspections, log_trajectory};
+pub use self::workspace::{log_scene, log_workspace};
+use crate::error::{Error, Result};
+use crate::inspect::BarrierInspection;
+use crate::kinematics::Branch;
+use crate::robot::Robot;
+use crate::trajectory::{Outcome, Trajectory};
+use crate::workspace::Workspace;
+use crate::workspace::scene::Scene;
+
+/// Where a recording goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Sink {
+    /// Save to an `.rrd` file (written to a temporary file, renamed by [`Recorder::finish`]).
+    Save(PathBuf),
+    /// Start the `rerun` viewer (must be on PATH) and stream to it; the
+    /// viewer listens for further streams on `bind` only (e.g. 127.0.0.1).
+    Spawn {
+        /// The address the spawned viewer's gRPC server binds to.
+        bind: String,
+    },
+    /// Stream to a running viewer at this gRPC URL.
+    Connect(String),
+}
+
+/// The address a spawned viewer binds to unless told otherwise: this
+/// machine only (the `rerun` CLI's own default, 0.0.0.0, would let anyone on
+/// the network stream to it).
+pub const DEFAULT_SPAWN_BIND: &str = "127.0.0.1";
+
+/// How long [`Recorder::finish`] waits for a viewer to take the recording.
+pub const DELIVERY_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// An open recording and, when saving, its temporary and final paths.
+pub struct Recorder {
+    /// The Rerun recording stream.
+    pub rec: RecordingStream,
+    save: Option<(tempfile::TempPath, PathBuf)>,
+    /// Where a streamed recording goes, for messages.
+    target: String,
+}
+
+/// Application id of every recording (the viewer groups recordings by it).
+pub const APP_ID: &str = "hyrecro";
+
+impl Recorder {
+    /// Opens a recording on `sink`. For [`Sink::Save`] the output directory is
+    /// checked (a temporary file is created in it) before anything is computed.
+    pub fn new(sink: &Sink) -> Result<Self> {
+        let builder = rerun::RecordingStreamBuilder::new(APP_ID);
+        match sink {
+            Sink::Save(path) => {
+                let dir = match path.parent() {
+                    Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                    _ => PathBuf::from("."),
+                };
+                let tmp = tempfile::Builder::new()
+                    .prefix(".hyrecro-")
+                    .suffix(".rrd.tmp")
+                    .tempfile_in(&dir)
+                    .map_err(|e| Error::io(&dir, e))?
+                    .into_temp_path();
+                let rec = builder.save(&tmp)?;
+                Ok(Recorder {
+                    rec,
+                    save: Some((tmp, path.clone())),
+                    target: path.display().to_string(),
+                })
+            }
+            Sink::Spawn { bind } => {
+                if !on_path("rerun") {
+                    return Err(Error::Viewer(
+                        "--spawn needs the `rerun` viewer on PATH: pip install rerun-sdk==0.36.3"
+                            .into(),
+                    ));
+                }
+                let options = rerun::SpawnOptions {
+                    extra_args: vec![format!("--bind={bind}")],
+                    ..Default::default()
+                };
+                Ok(Recorder {
+                    rec: builder.spawn_opts(&options)?,
+                    save: None,
+                    target: "the spawned viewer".into(),
+                })
+            }
+            Sink::Connect(url) => Ok(Recorder {
+                rec: builder.connect_grpc_opts(url.clone())?,
+                save: None,
+                target: url.clone(),
+            }),
+        }
+    }
+
+    /// Flushes the recording and, when saving, renames the temporary file to
+    /// its final path. Returns the saved path. A viewer that does not take
+    /// the recording within [`DELIVERY_TIMEOUT`] is an error.
+    pub fn finish(self) -> Result<Option<PathBuf>> {
+        let Recorder { rec, save, target } = self;
+        match save {
+            Some((tmp, path)) => {
+                rec.flush_blocking()?;
+                drop(rec);
+                crate::workspace::output::make_readable(&tmp).map_err(|e| Error::io(&path, e))?;
+                tmp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
+                Ok(Some(path))
+            }
+            None => {
+                if let Err(e) = rec.flush_with_timeout(DELIVERY_TIMEOUT) {
+                    // The stream cannot be shut down cleanly without a
+                    // viewer (its sink would keep retrying): leave it to
+                    // the end of the process.
+                    std::mem::forget(rec);
+                    return Err(Error::Viewer(format!(
+                        "could not deliver the recording to {target} ({e}; waited at most {} s): is a viewer running there?",
+                        DELIVERY_TIMEOUT.as_secs()
+                    )));
+                }
+                drop(rec);
+                Ok(None)
+            }
+        }
+    }
+}
+
+fn on_path(program: &str) -> bool {
+    std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join(program).is_file()))
+}
+
+/// Colour of a branch, in the order of `docs/model.md`: blue and red as in
+/// the paper's figures for σ2 = +1 / −1, then green and orange.
+pub fn branch_color(branch: Branch) -> [u8; 3] {
+    match (branch.sigma1(), branch.sigma2()) {
+        (0 | 1, 1) => [40, 110, 230],
+        (0 | 1, _) => [220, 50, 50],
+        (_, 1) => [40, 170, 80],
+        _ => [240, 150, 30],
+    }
+}
+
+/// Colours of everything else the viewer draws (RGBA).
+pub mod colors {
+    /// Internal barrier nodes: bright yellow, unlike every branch.
+    pub const BARRIER: [u8; 3] = [255, 225, 0];
+    /// Leg A's boxes (teal).
+    pub const LEG_A: [u8; 4] = [0, 150, 136, 255];
+    /// Leg B's boxes (purple).
+    pub const LEG_B: [u8; 4] = [150, 90, 200, 255];
+    /// Leg A's actuators (dark teal).
+    pub const ACTUATOR_A: [u8; 3] = [20, 90, 80];
+    /// Leg B's actuators (dark purple).
+    pub const ACTUATOR_B: [u8; 3] = [90, 40, 130];
+    /// Colliding boxes, actuators outside their limits, a blocked target.
+    pub const COLLISION: [u8; 4] = [255, 0, 0, 255];
+    /// The hip segment.
+    pub const HIP: [u8; 3] = [60, 60, 60];
+    /// Hip axis A, hip axis B.
+    pub const HIP_AXES: [[u8; 3]; 2] = [[0, 120, 110], [120, 60, 170]];
+    /// Beams of the structure (drawn translucent).
+    pub const BEAM: [u8; 4] = [150, 150, 150, 90];
+    /// Foot B's trace and target.
+    pub const TRACE: [u8; 3] = [20, 20, 20];
+}
+
+/// Opacity of the body boxes (they enclose the actuators drawn inside).
+const BODY_ALPHA: u8 = 70;
+/// Opacity of the feet boxes.
+const FOOT_ALPHA: u8 = 220;
+
+pub(crate) fn shade(c: [u8; 3], f: f32) -> Color {
+    let s = |x: u8| (f32::from(x) * f).min(255.0) as u8;
+    Color::from_rgb(s(c[0]), s(c[1]), s(c[2]))
+}
+
+pub(crate) fn vec3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+pub(crate) fn quat(q: &nalgebra::UnitQuaternion<f64>) -> Quaternion {
+    Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32])
+}
+
+/// Everything one run logs: the scene, the computed workspace and, when
+/// attempted, the trajectory and the barrier inspections.
+#[derive(Debug, Clone, Copy)]
+pub struct Run<'a> {
+    /// The scene (beams, name, description).
+    pub scene: &'a Scene,
+    /// The robot.
+    pub robot: &'a Robot,
+    /// The computed workspace of the scene's slice.
+    pub workspace: &'a Workspace,
+    /// The trajectory attempt, if any.
+    pub trajectory: Option<&'a Trajectory>,
+    /// Barrier inspections (may be empty).
+    pub inspections: &'a [BarrierInspection],
+}
+
+/// Logs a whole run with the default layout: blueprint, scene and summary,
+/// workspace, trajectory (timeline `step`), inspections (timeline `barrier`).
+pub fn log_run(rec: &RecordingStream, run: &Run) -> Result<()> {
+    send_blueprint(rec)?;
+    log_scene(rec, &run.scene.beams, &summary_markdown(run))?;
+    log_workspace(rec, run.workspace)?;
+    if let Some(t) = run.trajectory {
+        log_trajectory(rec, run.robot, t)?;
+    }
+    log_inspections(rec, run.robot, run.inspections)
+}
+
+/// The recording's summary document (Markdown): the scene, the robot, the
+/// workspace's report, the colour legend and the trajectory's outcome.
+pub fn summary_markdown(run: &Run) -> String {
+    let (scene, ws) = (run.scene, run.workspace);
+    let mut s = format!(
+        "# {}\n\n{}\n\nRobot: {}\n\n",
+        scene.name, scene.description, run.robot.name
+    );
+    s += &format!("```\n{}\n```\n\n", ws.report(&scene.name));
+    s += "Colours: blue σ2=+1 (case 2) or (σ1,σ2)=(1,1); red σ2=−1 or (1,−1); green (−1,1); orange (−1,−1). \
+          Darker: boundary. **Yellow: internal barrier.** Robot: leg A teal, leg B purple, colliding boxes red.\n\n";
+    if let Some(t) = run.trajectory {
+        s += &format!(
+            "Trajectory on {}: {} steps, ",
+            t.branch.label(),
+            t.steps.len()
+        );
+        s += &match &t.outcome {
+            Outcome::Reached => "goal reached.".to_string(),
+            Outcome::Blocked { step, reason, .. } => format!("blocked at step {step}: {reason}."),
+            Outcome::NoStart { reason } => format!("no start: {reason}."),
+        };
+    }
+    s
+}

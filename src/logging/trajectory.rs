@@ -1,0 +1,153 @@
+//! Trajectory attempts (timeline `step`) and barrier inspections
+//! (timeline `barrier`).
+
+use rerun::{Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel};
+
+use super::{colors, log_robot, log_robot_as, shade, vec3};
+use crate::collision::Pair;
+use crate::error::Result;
+use crate::inspect::BarrierInspection;
+use crate::kinematics::ACTUATOR_NAMES;
+use crate::robot::Robot;
+use crate::trajectory::{Outcome, Trajectory};
+
+fn trace_color() -> Color {
+    let [r, g, b] = colors::TRACE;
+    Color::from_rgb(r, g, b)
+}
+
+/// Logs a trajectory attempt on timeline `step`: robot, foot B's trace,
+/// actuator lengths and smallest leg separation, and the blocked event.
+pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -> Result<()> {
+    let mut trace: Vec<[f32; 3]> = Vec::new();
+    for (k, step) in traj.steps.iter().enumerate() {
+        rec.set_time_sequence("step", k as i64);
+        let highlight: Vec<Pair> = if step.feasible {
+            Vec::new()
+        } else {
+            step.assessment
+                .as_ref()
+                .map(|a| a.interference.intersecting.clone())
+                .unwrap_or_default()
+        };
+        if let Some(q) = &step.posture {
+            log_robot(rec, "world/trajectory/robot", robot, q, &highlight)?;
+            for (name, seg) in ACTUATOR_NAMES.iter().zip(q.actuator_segments(robot)) {
+                rec.log(
+                    format!("plots/actuators/{name}"),
+                    &Scalars::single((seg[1] - seg[0]).norm()),
+                )?;
+            }
+        }
+        if let Some(a) = &step.assessment {
+            rec.log(
+                "plots/separation",
+                &Scalars::single(a.interference.min_separation),
+            )?;
+        }
+        if step.feasible {
+            trace.push(vec3(&step.position));
+        }
+        rec.log(
+            "world/trajectory/trace",
+            &LineStrips3D::new([trace.clone()])
+                .with_colors([trace_color()])
+                .with_radii([0.3]),
+        )?;
+        rec.log(
+            "world/trajectory/target",
+            &Points3D::new([vec3(&step.position)])
+                .with_colors([if step.feasible {
+                    trace_color()
+                } else {
+                    let [r, g, b, _] = colors::COLLISION;
+                    Color::from_rgb(r, g, b)
+                }])
+                .with_radii([0.8]),
+        )?;
+        if k == 0 {
+            let text = format!(
+                "start at ({:.1}, {:.1}, {:.1}) cm on {}",
+                step.position.x,
+                step.position.y,
+                step.position.z,
+                traj.branch.label()
+            );
+            rec.log("events", &TextLog::new(text).with_level(TextLogLevel::INFO))?;
+        }
+    }
+    let (level, text) = match &traj.outcome {
+        Outcome::Reached => (TextLogLevel::INFO, "goal reached".to_string()),
+        Outcome::Blocked {
+            step,
+            reason,
+            last_feasible,
+        } => (
+            TextLogLevel::WARN,
+            format!(
+                "step {step}: {reason}; last feasible position ({:.2}, {:.2}, {:.2}) cm",
+                last_feasible.x, last_feasible.y, last_feasible.z
+            ),
+        ),
+        Outcome::NoStart { reason } => (TextLogLevel::ERROR, format!("no start: {reason}")),
+    };
+    if let Some(last) = traj.steps.len().checked_sub(1) {
+        rec.set_time_sequence("step", last as i64);
+        let step = &traj.steps[last];
+        if let (false, Some(q), Some(a)) = (step.feasible, &step.posture, &step.assessment) {
+            // The blocked posture stays visible on every step, its colliding boxes red.
+            log_robot_as(
+                rec,
+                "world/trajectory/blocked",
+                robot,
+                q,
+                &a.interference.intersecting,
+                true,
+            )?;
+        }
+    }
+    rec.log("events", &TextLog::new(text).with_level(level))?;
+    rec.reset_time();
+    Ok(())
+}
+
+/// Logs barrier inspections on timeline `barrier`, one per step: the
+/// closest-to-collision posture with its nearest pair highlighted.
+pub fn log_inspections(
+    rec: &RecordingStream,
+    robot: &Robot,
+    inspections: &[BarrierInspection],
+) -> Result<()> {
+    for (k, ins) in inspections.iter().enumerate() {
+        rec.set_time_sequence("barrier", k as i64);
+        log_robot(
+            rec,
+            "world/inspection/robot",
+            robot,
+            &ins.posture,
+            &[ins.report.nearest_pair],
+        )?;
+        rec.log(
+            "world/inspection/node",
+            &Points3D::new([vec3(&ins.position)])
+                .with_colors([shade(colors::BARRIER, 1.0)])
+                .with_radii([1.0]),
+        )?;
+        rec.log(
+            "plots/inspection_separation",
+            &Scalars::single(ins.report.min_separation),
+        )?;
+        let text = format!(
+            "barrier node {} at ({:.2}, {:.2}, {:.2}) cm: nearest pair {} at {:.3} cm",
+            ins.node,
+            ins.position.x,
+            ins.position.y,
+            ins.position.z,
+            ins.report.nearest_pair.name(),
+            ins.report.min_separation
+        );
+        rec.log("events", &TextLog::new(text).with_level(TextLogLevel::INFO))?;
+    }
+    rec.reset_time();
+    Ok(())
+}

@@ -1,0 +1,56 @@
+//! Seeded random streams: every random draw of the crate comes from a
+//! generator seeded by (the user's seed, a node, a stream), so results do
+//! not depend on the thread count or the visiting order.
+
+use rand::SeedableRng;
+use rand::rngs::SmallRng;
+
+/// Who draws: each consumer has its own stream ids, so that no two draw
+/// the same numbers for the same node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Stream {
+    /// Monte Carlo, and the fast method's first search at a node, on the
+    /// branch of this index.
+    Search {
+        /// Index of the branch in the slice's branch order.
+        branch: usize,
+        /// How many full searches the node had before (0 for the first).
+        attempt: u8,
+    },
+    /// The trajectory follower's local search.
+    Trajectory,
+    /// Barrier inspection on the branch of this index.
+    Inspection {
+        /// Index of the branch in the slice's branch order.
+        branch: usize,
+    },
+}
+
+/// Stream ids per search attempt: attempt k of branch b uses id b + 8k.
+const ATTEMPT_STRIDE: usize = 8;
+/// The trajectory follower's stream id (node 0).
+const TRAJECTORY_ID: usize = 99;
+/// Barrier inspection uses ids from here on (plus the branch index).
+const INSPECTION_BASE: usize = 1000;
+
+impl Stream {
+    fn id(self) -> usize {
+        match self {
+            Stream::Search { branch, attempt } => branch + ATTEMPT_STRIDE * attempt as usize,
+            Stream::Trajectory => TRAJECTORY_ID,
+            Stream::Inspection { branch } => INSPECTION_BASE + branch,
+        }
+    }
+}
+
+/// The generator of `stream` at `node`, seeded by (seed, node, stream)
+/// only (splitmix64 of the three).
+pub(crate) fn rng(seed: u64, node: usize, stream: Stream) -> SmallRng {
+    let mut z = seed
+        ^ (node as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (stream.id() as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+    // splitmix64 finaliser
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    SmallRng::seed_from_u64(z ^ (z >> 31))
+}

@@ -1,0 +1,332 @@
+//! The fast method (`docs/fast-method.md`): witness continuation over the
+//! grid, a local search around the neighbours' witnesses where it fails,
+//! and a stratified search matching Monte Carlo's budget there and at seed
+//! nodes. Every round depends only on the previous one, so the result does
+//! not depend on the thread count.
+
+use rayon::prelude::*;
+
+use super::grid::{Axis, Grid};
+use super::kernel::{BranchSetup, FrameCache};
+use super::search::{Lattice, LocalSearch, equivalent_cells, exact_anchor_cached, fast_node};
+use super::witness::{Witness, Witnesses};
+use super::{Options, Progress, Slice};
+use crate::kinematics::Decision;
+use crate::random::{Stream, rng};
+
+/// The fast method's lattice has this many times fewer cells than the
+/// Monte-Carlo-equivalent count (each cell then draws more ψB candidates).
+const LATTICE_COARSENING: f64 = 9.0;
+
+/// Continuation rounds with fewer nodes than this run on one thread.
+const SERIAL_ROUND: usize = 128;
+
+/// Grid steps within which the fast method gathers distinct witnesses as
+/// extra anchors at a node whose neighbours' witnesses fail.
+const ANCHOR_RADIUS: usize = 3;
+
+/// Full searches at a node before the fast method gives up on it: the first
+/// with the stratified search, later ones (after new neighbours were found)
+/// local only.
+const MAX_SEARCHES: u8 = 2;
+
+fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
+    let picks = |axis: &Axis| -> Vec<usize> {
+        let n = axis.n;
+        let stride = if axis.spacing() > 0.0 {
+            ((spacing / axis.spacing()).round() as usize).max(1)
+        } else {
+            1
+        };
+        let mut v: Vec<usize> = (0..n).step_by(stride).collect();
+        if v.last() != Some(&(n - 1)) {
+            v.push(n - 1);
+        }
+        v
+    };
+    let [px, py, pz] = grid.axes.each_ref().map(picks);
+    let mut nodes = Vec::with_capacity(px.len() * py.len() * pz.len());
+    for &iz in &pz {
+        for &iy in &py {
+            for &ix in &px {
+                nodes.push(grid.index([ix, iy, iz]));
+            }
+        }
+    }
+    nodes
+}
+
+/// The fast method over every node of the slice for the branch of index
+/// `b` (see `docs/fast-method.md`): seeds, continuation rounds and
+/// expensive rounds until nothing new is found.
+pub(crate) fn fast_branch(
+    setup: &BranchSetup,
+    slice: &Slice,
+    b: usize,
+    options: &Options,
+    progress: &dyn Progress,
+) -> Witnesses {
+    let robot = setup.robot();
+    let grid = &slice.grid;
+    let spacing = grid.axes.iter().map(|a| a.spacing()).fold(0.0, f64::max);
+    // Where the local search fails (and at seed nodes) the stratified search
+    // matches Monte Carlo's budget: its expected number of feasible
+    // candidates is at least that of the paper's n_t draws (see
+    // `search::stratified_search` and the README).
+    let parallel = setup.is_parallel();
+    let equivalent = equivalent_cells(options.samples, robot.phi_max(), parallel);
+    let lattice =
+        |equivalent: f64| Lattice::new(equivalent / LATTICE_COARSENING, equivalent, parallel);
+    let local = LocalSearch {
+        local_samples: options.local_samples,
+        lattice: Some(lattice(equivalent)),
+        angle_radius: (20.0 * spacing).min(180.0).to_radians(),
+        psi_radius: 2.0 * spacing,
+    };
+    let seed_search = LocalSearch {
+        lattice: Some(if options.seed_samples == 0 {
+            lattice(equivalent)
+        } else {
+            lattice(equivalent_cells(
+                options.seed_samples,
+                robot.phi_max(),
+                parallel,
+            ))
+        }),
+        ..local
+    };
+    // A node searched again because neighbours were found since.
+    let retry = LocalSearch {
+        lattice: None,
+        local_samples: options.local_samples / 2,
+        ..local
+    };
+    let polish = LocalSearch {
+        lattice: None,
+        ..local
+    };
+    let mut state = FastState::new(grid.len());
+    let mut to_search = seed_nodes(grid, options.seed_spacing);
+    let mut first_round = true;
+    let mut polished = false;
+    while !to_search.is_empty() {
+        // Expensive round: the full search at nodes whose neighbours' exact
+        // witnesses failed, once per new set of found neighbours.
+        let results: Vec<Option<Witness>> = to_search
+            .par_iter()
+            .map(|&i| {
+                let search = match (first_round, state.searches[i]) {
+                    (true, _) => &seed_search,
+                    (false, 0) => &local,
+                    _ if polished => &polish,
+                    _ => &retry,
+                };
+                let problem = setup.node(&grid.position(i));
+                let stream = Stream::Search {
+                    branch: b,
+                    attempt: state.searches[i],
+                };
+                let mut rng = rng(options.seed, i, stream);
+                with_anchors(grid, &state.witnesses, i, |anchors| {
+                    let farther = || farther_anchors(grid, &state.witnesses, i, anchors);
+                    fast_node(&problem, anchors, farther, search, &mut rng)
+                })
+            })
+            .collect();
+        first_round = false;
+        let mut found = Vec::new();
+        let mut first_visits = 0;
+        for (&i, w) in to_search.iter().zip(results) {
+            state.searches[i] = state.searches[i].saturating_add(1);
+            state.anchors_at_search[i] = found_neighbours(grid, &state.witnesses, i);
+            first_visits += u64::from(state.visit(i));
+            if let Some(w) = w {
+                state.witnesses.set(i, w);
+                found.push(i);
+            }
+        }
+        progress.advance(first_visits);
+        // Cheap rounds: continuation from the nodes just found, testing only
+        // the neighbours' witnesses, until nothing new is found.
+        let mut deferred = Vec::new();
+        while !found.is_empty() {
+            let pending = state.unresolved_neighbours(grid, &found);
+            let step = |cache: &mut FrameCache, &i: &usize| {
+                let problem = setup.node(&grid.position(i));
+                if problem.feet_interfere() {
+                    return None;
+                }
+                grid.find_map_neighbour(i, |n| {
+                    let anchor = state.witnesses.get(n)?.decision();
+                    exact_anchor_cached(&problem, &anchor, cache)
+                })
+            };
+            // Small rounds cost more to split across threads than to run.
+            let results: Vec<Option<Witness>> = if pending.len() < SERIAL_ROUND {
+                let mut cache = FrameCache::default();
+                pending.iter().map(|i| step(&mut cache, i)).collect()
+            } else {
+                pending
+                    .par_iter()
+                    .map_init(FrameCache::default, step)
+                    .collect()
+            };
+            found.clear();
+            let mut first_visits = 0;
+            for (&i, w) in pending.iter().zip(results) {
+                first_visits += u64::from(state.visit(i));
+                match w {
+                    Some(w) => {
+                        state.witnesses.set(i, w);
+                        found.push(i);
+                    }
+                    None if state.set(i, DEFERRED) => deferred.push(i),
+                    None => {}
+                }
+            }
+            progress.advance(first_visits);
+        }
+        // The next expensive round: deferred nodes still unresolved, with
+        // more found neighbours than at their last search.
+        to_search = deferred
+            .into_iter()
+            .filter(|&i| {
+                state.clear(i, DEFERRED);
+                !state.witnesses.contains(i)
+                    && state.searches[i] < MAX_SEARCHES
+                    && found_neighbours(grid, &state.witnesses, i) > state.anchors_at_search[i]
+            })
+            .collect();
+        if to_search.is_empty() && !polished {
+            // Polish: one more local search (full budget, no stratified
+            // search) at unresolved nodes with at least two found face
+            // neighbours: pockets of the found set.
+            polished = true;
+            to_search = (0..grid.len())
+                .filter(|&i| {
+                    if state.witnesses.contains(i) || state.searches[i] >= MAX_SEARCHES {
+                        return false;
+                    }
+                    let mut faces = 0;
+                    grid.for_each_neighbour(i, true, |n| {
+                        faces += u8::from(state.witnesses.contains(n))
+                    });
+                    faces >= 2
+                })
+                .collect();
+        }
+    }
+    let unvisited = state.flags.iter().filter(|&&f| f & VISITED == 0).count();
+    progress.advance(unvisited as u64);
+    state.witnesses
+}
+
+/// The fast method's bookkeeping over one branch's grid: a witness and
+/// three bytes a node.
+struct FastState {
+    witnesses: Witnesses,
+    /// Full searches run at each node.
+    searches: Vec<u8>,
+    /// Found neighbours at a node's last full search.
+    anchors_at_search: Vec<u8>,
+    /// [`VISITED`], [`DEFERRED`] and [`QUEUED`] bits per node.
+    flags: Vec<u8>,
+}
+
+/// The node was tested at all (for the progress bar).
+const VISITED: u8 = 1;
+/// The node waits for the next expensive round.
+const DEFERRED: u8 = 2;
+/// Scratch mark of [`FastState::unresolved_neighbours`].
+const QUEUED: u8 = 4;
+
+impl FastState {
+    fn new(len: usize) -> Self {
+        FastState {
+            witnesses: Witnesses::new(len),
+            searches: vec![0; len],
+            anchors_at_search: vec![0; len],
+            flags: vec![0; len],
+        }
+    }
+
+    /// Sets `bit` of node `i`; true when it was not set.
+    fn set(&mut self, i: usize, bit: u8) -> bool {
+        let was = self.flags[i] & bit != 0;
+        self.flags[i] |= bit;
+        !was
+    }
+
+    fn clear(&mut self, i: usize, bit: u8) {
+        self.flags[i] &= !bit;
+    }
+
+    /// Marks node `i` visited; true the first time.
+    fn visit(&mut self, i: usize) -> bool {
+        self.set(i, VISITED)
+    }
+
+    /// The unresolved neighbours of `nodes`, each once (the order within a
+    /// round does not change any result).
+    fn unresolved_neighbours(&mut self, grid: &Grid, nodes: &[usize]) -> Vec<usize> {
+        let mut next = Vec::new();
+        for &i in nodes {
+            grid.for_each_neighbour(i, false, |n| {
+                if !self.witnesses.contains(n) && self.flags[n] & QUEUED == 0 {
+                    self.flags[n] |= QUEUED;
+                    next.push(n);
+                }
+            });
+        }
+        for &n in &next {
+            self.clear(n, QUEUED);
+        }
+        next
+    }
+}
+
+/// Calls `f` with the witnesses of node `i`'s found neighbours (at most 26,
+/// kept on the stack).
+fn with_anchors<T>(
+    grid: &Grid,
+    witnesses: &Witnesses,
+    i: usize,
+    f: impl FnOnce(&[Decision]) -> T,
+) -> T {
+    let mut buffer = [Decision::default(); 26];
+    let mut count = 0;
+    grid.for_each_neighbour(i, false, |n| {
+        if let Some(w) = witnesses.get(n) {
+            buffer[count] = w.decision();
+            count += 1;
+        }
+    });
+    f(&buffer[..count])
+}
+
+/// Number of found neighbours of node `i`.
+fn found_neighbours(grid: &Grid, witnesses: &Witnesses, i: usize) -> u8 {
+    let mut count = 0u8;
+    grid.for_each_neighbour(i, false, |n| count += u8::from(witnesses.contains(n)));
+    count
+}
+
+/// The distinct witnesses within [`ANCHOR_RADIUS`] steps of node `i` that
+/// are not among its neighbours' `anchors`.
+fn farther_anchors(
+    grid: &Grid,
+    witnesses: &Witnesses,
+    i: usize,
+    anchors: &[Decision],
+) -> Vec<Decision> {
+    let mut far: Vec<Decision> = Vec::new();
+    grid.for_each_within(i, ANCHOR_RADIUS, |n| {
+        if let Some(dv) = witnesses.get(n).map(|w| w.decision())
+            && !far.contains(&dv)
+            && !anchors.contains(&dv)
+        {
+            far.push(dv);
+        }
+    });
+    far
+}

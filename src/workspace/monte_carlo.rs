@@ -1,0 +1,69 @@
+//! The paper's emptiness test (Section 3): up to n_t independent uniform
+//! samples of the decision variables per (node, branch).
+
+use std::f64::consts::PI;
+
+use rand::Rng;
+use rand::rngs::SmallRng;
+
+use super::kernel::{BranchSetup, NodeProblem};
+use super::sampling::round_decision;
+use super::witness::{Witness, Witnesses};
+use super::{Options, Progress, Slice};
+use crate::interval::Interval;
+use crate::kinematics::Decision;
+use crate::random::{Stream, rng};
+
+/// The Monte Carlo test of one (node, branch): up to `samples` independent
+/// draws, φ1B and αB uniform in [−180°, 180°], ψB uniform in `psi_range`;
+/// the first feasible draw (rounded to f32) is the witness.
+pub(crate) fn monte_carlo_node(
+    problem: &NodeProblem,
+    psi_range: Interval,
+    samples: usize,
+    rng: &mut SmallRng,
+) -> Option<Witness> {
+    for _ in 0..samples {
+        let phi1_b = rng.random_range(-PI..=PI);
+        let alpha_b = match problem.fixed_alpha_b() {
+            Some(a) => a,
+            None => rng.random_range(-PI..=PI),
+        };
+        let psi_b = rng.random_range(psi_range.lo..=psi_range.hi);
+        let dv = round_decision(Decision {
+            phi1_b,
+            psi_b,
+            alpha_b,
+        });
+        if problem.feasible(&dv) {
+            return Some(Witness::new(&problem.normalise(dv)));
+        }
+    }
+    None
+}
+
+/// Monte Carlo over every node of the slice for the branch of index `b`,
+/// rayon over nodes, each node with its own generator.
+pub(crate) fn monte_carlo_branch(
+    setup: &BranchSetup,
+    slice: &Slice,
+    b: usize,
+    options: &Options,
+    progress: &dyn Progress,
+) -> Witnesses {
+    let psi_range = setup.psi_range();
+    Witnesses::from_par_fn(slice.grid.len(), |i| {
+        let problem = setup.node(&slice.grid.position(i));
+        let mut rng = rng(
+            options.seed,
+            i,
+            Stream::Search {
+                branch: b,
+                attempt: 0,
+            },
+        );
+        let w = monte_carlo_node(&problem, psi_range, options.samples, &mut rng);
+        progress.advance(1);
+        w
+    })
+}
