@@ -65,6 +65,55 @@ const ROUNDS: usize = 3;
 /// Fast runs per round.
 const FAST_PER_ROUND: usize = 3;
 
+/// The structure's cost: the fast method on Examples 1 and 2 with the
+/// scene's beams as obstacles (the robot alone first, then the structure:
+/// what `hyrecro workspace` runs) against the robot alone, interleaved.
+fn structure_cost(robot: &Robot, args: &Args) {
+    println!(
+        "\n| scene | fast, robot alone (s) | fast, with the structure (s) | ratio | reachable alone | reachable with the structure | closed by the structure |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for example in [1u8, 2] {
+        let mut scene = Scene::example(example).expect("embedded scene");
+        scene.slice.grid.axes[0].n = args.grid;
+        scene.slice.grid.axes[1].n = args.grid;
+        let alone = Scene {
+            slice: scene.slice.without_structure(),
+            ..scene.clone()
+        };
+        let (mut t_alone, mut t_with) = (Vec::new(), Vec::new());
+        let (mut ws_alone, mut ws_with) = (None, None);
+        for _ in 0..ROUNDS * FAST_PER_ROUND {
+            let (ws, t) = run(robot, &alone, Method::Fast, args);
+            t_alone.push(t);
+            ws_alone.get_or_insert(ws);
+            let (ws, t) = run(robot, &scene, Method::Fast, args);
+            t_with.push(t);
+            ws_with.get_or_insert(ws);
+        }
+        let (a, w) = (ws_alone.expect("a run"), ws_with.expect("a run"));
+        let count = |ws: &Workspace| {
+            ws.branches
+                .iter()
+                .map(|b| b.reachable.count())
+                .sum::<usize>()
+        };
+        let closed: usize = w
+            .branches
+            .iter()
+            .map(|b| b.closed_by_structure.count())
+            .sum();
+        let (ta, tw) = (median(&mut t_alone), median(&mut t_with));
+        println!(
+            "| {} | {ta:.4} | {tw:.4} | {:.2}× | {} | {} | {closed} |",
+            scene.name,
+            tw / ta,
+            count(&a),
+            count(&w)
+        );
+    }
+}
+
 fn median(times: &mut [f64]) -> f64 {
     times.sort_by(f64::total_cmp);
     times[times.len() / 2]
@@ -96,7 +145,9 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|---|");
     for example in [1u8, 2] {
+        // The paper's setting: the robot alone (the beams are drawn only).
         let mut scene = Scene::example(example).expect("embedded scene");
+        scene.slice = scene.slice.without_structure();
         scene.slice.grid.axes[0].n = n;
         scene.slice.grid.axes[1].n = n;
         // A shared machine has slow moments: interleave ROUNDS rounds of
@@ -134,6 +185,7 @@ fn main() {
             );
         }
     }
+    structure_cost(&robot, &args);
     if let Some(n3) = args.three_d {
         let mut scene = Scene::example(1).expect("embedded scene");
         scene.slice.grid.axes[0].n = n3;
@@ -149,7 +201,7 @@ fn main() {
         println!(
             "\n3D slice of Example 1, {n3}³ nodes, fast: {t:.1} s, reachable per branch {reach:?}, \
              engine estimate {} MiB, peak RSS {:.0} MiB (before: {before:.0} MiB)",
-            memory_estimate(&ws.slice.grid, ws.branches.len()) >> 20,
+            memory_estimate(&ws.slice.grid, ws.branches.len(), !ws.structure.is_empty()) >> 20,
             peak_rss_mib().unwrap_or(f64::NAN)
         );
     }

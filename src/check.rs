@@ -1,9 +1,11 @@
-//! Full assessment of a posture: limits, joint coordinates, interference.
+//! Full assessment of a posture: limits, joint coordinates, interference
+//! with itself and with the structure.
 
-use crate::collision::{InterferenceReport, RobotBoxes};
+use crate::collision::{InterferenceReport, Part, RobotBoxes};
 use crate::kinematics::Posture;
 use crate::leg::{LegJoints, LimitViolation};
 use crate::robot::Robot;
+use crate::structure::{BeamHit, Structure};
 
 /// The ten joint coordinates of the robot (paper's q): eight actuator
 /// lengths (cm) and the two hip angles (rad), with each body at the middle
@@ -27,14 +29,43 @@ pub struct Assessment {
     pub limits: Result<(), LimitViolation>,
     /// Joint coordinates, when the limits hold.
     pub joints: Option<JointCoordinates>,
-    /// Interference of the legs (always computed, also outside the limits).
+    /// Interference of the robot with itself (always computed, also
+    /// outside the limits).
     pub interference: InterferenceReport,
+    /// The robot's boxes that penetrate a beam of the structure.
+    pub structure: Vec<BeamHit>,
 }
 
 impl Assessment {
-    /// True when the posture is feasible: limits hold and the legs do not interfere.
+    /// True when the posture is feasible: limits hold, the robot does not
+    /// interfere with itself nor penetrate the structure.
     pub fn is_feasible(&self) -> bool {
-        self.limits.is_ok() && !self.interference.interferes()
+        self.limits.is_ok() && !self.interference.interferes() && self.structure.is_empty()
+    }
+
+    /// The robot's boxes in a colliding pair or in a beam, each once.
+    pub fn colliding_parts(&self) -> Vec<Part> {
+        let pairs = self
+            .interference
+            .intersecting
+            .iter()
+            .flat_map(|p| [p.0, p.1]);
+        let mut parts: Vec<Part> = Vec::new();
+        for p in pairs.chain(self.structure.iter().map(|h| h.part)) {
+            if !parts.contains(&p) {
+                parts.push(p);
+            }
+        }
+        parts
+    }
+
+    /// The colliding boxes' names, self pairs first (`body_a/body_b`), then
+    /// boxes in beams (`hip/beam 2`).
+    pub fn collisions(&self) -> Vec<String> {
+        let pairs = self.interference.intersecting.iter().map(|p| p.name());
+        pairs
+            .chain(self.structure.iter().map(BeamHit::label))
+            .collect()
     }
 
     /// Human-readable reason for the limit failure, naming the leg.
@@ -43,8 +74,13 @@ impl Assessment {
     }
 }
 
-/// Assesses posture `q` of `robot`.
+/// Assesses posture `q` of `robot` alone.
 pub fn assess(robot: &Robot, q: &Posture) -> Assessment {
+    assess_in(robot, q, &Structure::none())
+}
+
+/// Assesses posture `q` of `robot` on `structure`.
+pub fn assess_in(robot: &Robot, q: &Posture, structure: &Structure) -> Assessment {
     let limits = q.check_limits(robot);
     let joints = match (q.leg_a().joints(robot), q.leg_b().joints(robot)) {
         (Some(leg_a), Some(leg_b)) if limits.is_ok() => Some(JointCoordinates {
@@ -55,9 +91,11 @@ pub fn assess(robot: &Robot, q: &Posture) -> Assessment {
         }),
         _ => None,
     };
+    let boxes = RobotBoxes::new(robot, q);
     Assessment {
         limits,
         joints,
-        interference: RobotBoxes::new(robot, q).report(),
+        interference: boxes.report(),
+        structure: structure.hits(&boxes),
     }
 }

@@ -1,13 +1,15 @@
-//! Collision inspection near internal barriers: at a barrier node, the
-//! feasible posture that comes closest to leg interference.
+//! Collision inspection: at a barrier node, the feasible posture that comes
+//! closest to leg interference; at a node the structure closes, the posture
+//! of the robot alone that the structure forbids.
 
 use nalgebra::Vector3;
 use rand::Rng;
 
-use crate::collision::{InterferenceReport, RobotBoxes};
-use crate::kinematics::{Decision, Posture};
+use crate::collision::{InterferenceReport, Part, RobotBoxes};
+use crate::kinematics::{Decision, InverseKinematics, Posture};
 use crate::random::{Stream, rng};
 use crate::robot::Robot;
+use crate::structure::BeamHit;
 use crate::workspace::Workspace;
 use crate::workspace::kernel::BranchSetup;
 
@@ -57,7 +59,7 @@ pub fn inspect_nodes(
 ) -> Vec<BarrierInspection> {
     use rayon::prelude::*;
     let branch = ws.branches[b].branch;
-    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch);
+    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch, &ws.structure);
     nodes
         .par_iter()
         .filter_map(|&i| {
@@ -98,5 +100,84 @@ pub fn inspect_nodes(
                 report: RobotBoxes::with_foot_b(robot, &pose, &best_q).report(),
             })
         })
+        .collect()
+}
+
+/// A posture of the robot alone that the structure forbids: the witness,
+/// without the structure, of a node that the structure closes (paper Fig. 7).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedPosture {
+    /// Index of the branch in [`Workspace::branches`].
+    pub branch: usize,
+    /// Grid node index.
+    pub node: usize,
+    /// Position of foot B at the node, in {A} (cm).
+    pub position: Vector3<f64>,
+    /// The posture.
+    pub posture: Posture,
+    /// Its boxes in the structure's beams.
+    pub hits: Vec<BeamHit>,
+}
+
+/// Up to `n` postures per branch that the structure forbids, spread evenly
+/// through the closed nodes (node order), preferring those where only the
+/// hip is in a beam (the paper's Fig. 7), then the hip among others, then
+/// another box than foot B (foot B inside a beam is the plain case).
+pub fn closed_postures(robot: &Robot, ws: &Workspace, n: usize) -> Vec<ClosedPosture> {
+    let mut out = Vec::new();
+    for (b, bw) in ws.branches.iter().enumerate() {
+        let all: Vec<ClosedPosture> = bw
+            .closed_by_structure
+            .iter()
+            .filter_map(|i| {
+                let dv = bw.closed_witness(i)?;
+                let pose = ws.pose(i);
+                let q = InverseKinematics::new(robot, &pose)
+                    .branch(bw.branch)
+                    .solve(&dv)
+                    .ok()?;
+                let hits = ws
+                    .structure
+                    .hits(&RobotBoxes::with_foot_b(robot, &pose, &q));
+                Some(ClosedPosture {
+                    branch: b,
+                    node: i,
+                    position: ws.slice.grid.position(i),
+                    posture: q,
+                    hits,
+                })
+            })
+            .collect();
+        let rank = |c: &ClosedPosture| {
+            let hip = c.hits.iter().any(|h| h.part == Part::Hip);
+            if hip && c.hits.iter().all(|h| h.part == Part::Hip) {
+                0
+            } else if hip {
+                1
+            } else if c.hits.iter().any(|h| h.part != Part::FootB) {
+                2
+            } else {
+                3
+            }
+        };
+        let best = all.iter().map(rank).min().unwrap_or(3);
+        let pool: Vec<ClosedPosture> = all.into_iter().filter(|c| rank(c) == best).collect();
+        out.extend(spread(pool, n));
+    }
+    out
+}
+
+/// `n` items spread evenly through `items` (all when there are fewer).
+fn spread<T>(items: Vec<T>, n: usize) -> Vec<T> {
+    let len = items.len();
+    if len <= n {
+        return items;
+    }
+    let picks: Vec<usize> = (0..n).map(|k| k * len / n).collect();
+    items
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| picks.contains(i))
+        .map(|(_, x)| x)
         .collect()
 }

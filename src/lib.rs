@@ -29,12 +29,15 @@
 //! let up = &ws.branches[0]; // σ2 = +1
 //! assert_eq!(up.branch.label(), "sigma2=+1");
 //! println!(
-//!     "{} of {} nodes reachable, {} on internal barriers",
+//!     "{} of {} nodes reachable, {} on internal barriers, {} closed by the beam",
 //!     up.reachable.count(),
 //!     ws.slice.grid.len(),
-//!     up.barrier.count()
+//!     up.barrier.count(),
+//!     up.closed_by_structure.count()
 //! );
-//! assert!(up.reachable.count() > 400 && up.barrier.count() > 0);
+//! assert!(up.reachable.count() > 200 && up.barrier.count() > 0);
+//! // Foot A stands on the scene's beam; foot B cannot go below its top face.
+//! assert!(up.closed_by_structure.count() > 200);
 //! # Ok::<(), hyrecro::Error>(())
 //! ```
 //!
@@ -62,6 +65,7 @@
 pub mod check;
 pub mod collision;
 pub mod error;
+pub mod forward;
 pub mod inspect;
 pub mod interval;
 pub mod kinematics;
@@ -71,6 +75,7 @@ pub mod mechanism;
 mod random;
 pub mod robot;
 pub mod script;
+pub mod structure;
 pub mod trajectory;
 pub mod workspace;
 

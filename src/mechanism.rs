@@ -60,6 +60,85 @@ pub fn actuator_lengths(robot: &Robot, phi: f64, psi: f64) -> (f64, f64) {
     (u, v)
 }
 
+/// Steps of the scan for the direct kinematics' roots over cos φ.
+const ASSEMBLY_SCAN: usize = 128;
+
+/// Bisection steps refining a root or an extremum of the direct kinematics.
+const ASSEMBLY_BISECTIONS: usize = 60;
+
+/// The direct kinematics of one mechanism: every (φ, ψ) (rad, cm) with
+/// |φ| ≤ φ_max and ψ > 0 whose actuator lengths ([`actuator_lengths`]) are
+/// (u, v) — the mechanism's assembly modes (zero, one, two or more).
+///
+/// From the two formulas, ψ sin φ = (v² − u²)/(2p) =: k, so sign φ = sign k
+/// and ψ = |k| / |sin φ|; with c = cos φ, w = 1 − c² = sin²φ and
+/// q = b/2 − (p/2) c, multiplying the sum of the squares by w leaves the
+/// quartic P(c) = k² + w·((p/2)² w + q² − (u² + v²)/2) = 0. Its roots in
+/// [cos φ_max, 1) are bracketed on a scan of [`ASSEMBLY_SCAN`] steps — a
+/// step where P keeps its sign but P′ changes sign is split at the
+/// extremum, so a pair of close roots is not missed — and refined by
+/// bisection. When u = v, φ = 0 (and φ = π if φ_max allows it).
+pub fn assemblies(robot: &Robot, u: f64, v: f64) -> Vec<(f64, f64)> {
+    let (a, c0) = (0.5 * robot.geometry.p, 0.5 * robot.geometry.b);
+    let k = (v * v - u * u) / (2.0 * robot.geometry.p);
+    let m = 0.5 * (u * u + v * v);
+    let phi_max = robot.phi_max();
+    let mut out = Vec::new();
+    if k == 0.0 {
+        for (phi, lateral) in [(0.0, c0 - a), (std::f64::consts::PI, c0 + a)] {
+            let psi2 = m - lateral * lateral;
+            if phi <= phi_max && psi2 > 0.0 {
+                out.push((phi, psi2.sqrt()));
+            }
+        }
+        return out;
+    }
+    let p = |c: f64| {
+        let (w, q) = (1.0 - c * c, c0 - a * c);
+        k * k + w * (a * a * w + q * q - m)
+    };
+    let dp = |c: f64| {
+        let (w, q) = (1.0 - c * c, c0 - a * c);
+        -2.0 * c * (a * a * w + q * q - m) - 2.0 * w * (a * a * c + a * q)
+    };
+    let bisect = |f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
+        let sign_lo = f(lo).signum();
+        for _ in 0..ASSEMBLY_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if f(mid).signum() == sign_lo {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let c_min = phi_max.min(std::f64::consts::PI).cos();
+    let step = (1.0 - c_min) / ASSEMBLY_SCAN as f64;
+    let mut roots = Vec::new();
+    for i in 0..ASSEMBLY_SCAN {
+        let (lo, hi) = (c_min + i as f64 * step, c_min + (i + 1) as f64 * step);
+        let (p_lo, p_hi) = (p(lo), p(hi));
+        if p_lo.signum() != p_hi.signum() {
+            roots.push(bisect(&p, lo, hi));
+        } else if dp(lo).signum() != dp(hi).signum() {
+            let turn = bisect(&dp, lo, hi);
+            if p(turn).signum() != p_lo.signum() {
+                roots.push(bisect(&p, lo, turn));
+                roots.push(bisect(&p, turn, hi));
+            }
+        }
+    }
+    for c in roots {
+        let sin = (1.0 - c * c).sqrt();
+        let phi = c.clamp(-1.0, 1.0).acos();
+        if sin > 0.0 && phi <= phi_max {
+            out.push((k.signum() * phi, k.abs() / sin));
+        }
+    }
+    out
+}
+
 /// The exact interval I(φ) of prismatic lengths ψ (cm) for which both
 /// actuators of a mechanism at angle `phi` (rad) lie in [p0, p0 + Δp] and
 /// |φ| ≤ φ_max:

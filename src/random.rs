@@ -24,6 +24,8 @@ pub(crate) enum Stream {
         /// Index of the branch in the slice's branch order.
         branch: usize,
     },
+    /// Forward-kinematics sampling (the "node" is the chunk of samples).
+    Forward,
 }
 
 /// Stream ids per search attempt: attempt k of branch b uses id b + 8k.
@@ -32,6 +34,8 @@ const ATTEMPT_STRIDE: usize = 8;
 const TRAJECTORY_ID: usize = 99;
 /// Barrier inspection uses ids from here on (plus the branch index).
 const INSPECTION_BASE: usize = 1000;
+/// Forward-kinematics sampling's stream id.
+const FORWARD_ID: usize = 2000;
 
 impl Stream {
     fn id(self) -> usize {
@@ -39,6 +43,7 @@ impl Stream {
             Stream::Search { branch, attempt } => branch + ATTEMPT_STRIDE * attempt as usize,
             Stream::Trajectory => TRAJECTORY_ID,
             Stream::Inspection { branch } => INSPECTION_BASE + branch,
+            Stream::Forward => FORWARD_ID,
         }
     }
 }

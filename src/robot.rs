@@ -55,6 +55,18 @@ pub struct CollisionSizes {
     pub body_width: f64,
     /// Leg box depth, along z of the body frame (cm).
     pub body_depth: f64,
+    /// Hip box height, along hip axis A (y of the hip frame {H}) (cm);
+    /// default 4.
+    #[serde(default = "default_hip_size")]
+    pub hip_height: f64,
+    /// Hip box depth, along z of the hip frame {H} (cm); default 4.
+    #[serde(default = "default_hip_size")]
+    pub hip_depth: f64,
+}
+
+/// The hip box's default height and depth (cm): as wide as the bodies.
+fn default_hip_size() -> f64 {
+    4.0
 }
 
 /// A complete, validated robot description.
@@ -119,6 +131,8 @@ impl Robot {
             ("collision.foot_depth", c.foot_depth),
             ("collision.body_width", c.body_width),
             ("collision.body_depth", c.body_depth),
+            ("collision.hip_height", c.hip_height),
+            ("collision.hip_depth", c.hip_depth),
         ];
         for (field, value) in lengths {
             if !value.is_finite() {

@@ -10,12 +10,13 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use serde_json::{Map, Value, json};
 
-use crate::check::assess;
+use crate::check::assess_in;
 use crate::kinematics::{
     Branch, Decision, IkFailure, InverseKinematics, Pose, Posture, forward, planes_parallel,
     rotation_from_matrix,
 };
 use crate::robot::Robot;
+use crate::structure::Structure;
 
 /// Why a line of `fk` or `ik` input has no answer.
 #[derive(Debug, thiserror::Error)]
@@ -109,12 +110,14 @@ pub fn posture_json(q: &Posture) -> Map<String, Value> {
     m
 }
 
-/// The `fk` output object of a posture: pose, joints, limits, interference, branch.
-pub fn fk_json(robot: &Robot, q: &Posture) -> Map<String, Value> {
+/// The `fk` output object of a posture: pose, joints, limits, interference
+/// (`pairs`: the robot's own boxes; `beams`: boxes in a beam of
+/// `structure`, as `part/beam`), branch.
+pub fn fk_json(robot: &Robot, structure: &Structure, q: &Posture) -> Map<String, Value> {
     let pose = forward(robot, q);
     let r = pose.rotation.matrix();
     let branch = Branch::of_posture(q, planes_parallel(r));
-    let a = assess(robot, q);
+    let a = assess_in(robot, q, structure);
     let mut m = Map::new();
     let rows: Vec<Value> = (0..3)
         .map(|i| json!([r[(i, 0)], r[(i, 1)], r[(i, 2)]]))
@@ -142,6 +145,8 @@ pub fn fk_json(robot: &Robot, q: &Posture) -> Map<String, Value> {
         .map(|p| p.name())
         .collect();
     m.insert("pairs".into(), json!(pairs));
+    let beams: Vec<String> = a.structure.iter().map(|h| h.label()).collect();
+    m.insert("beams".into(), json!(beams));
     m.insert(
         "min_separation".into(),
         json!(a.interference.min_separation),
@@ -156,10 +161,10 @@ pub fn fk_json(robot: &Robot, q: &Posture) -> Map<String, Value> {
 }
 
 /// Answers one `fk` line: the [`fk_json`] of the posture it gives.
-pub fn fk_line(robot: &Robot, line: &str) -> Answer {
+pub fn fk_line(robot: &Robot, structure: &Structure, line: &str) -> Answer {
     let q = serde_json::from_str::<PostureDeg>(line)
         .map_err(|source| ScriptError::Malformed { kind: "fk", source })?;
-    Ok(fk_json(robot, &q.to_posture()))
+    Ok(fk_json(robot, structure, &q.to_posture()))
 }
 
 fn finite(field: &str, value: f64) -> Result<f64, crate::Error> {
@@ -175,7 +180,7 @@ fn finite(field: &str, value: f64) -> Result<f64, crate::Error> {
 
 /// Answers one `ik` line: the posture (in the `fk` input format) and its
 /// [`fk_json`], plus `alpha_b` (degrees).
-pub fn ik_line(robot: &Robot, line: &str) -> Answer {
+pub fn ik_line(robot: &Robot, structure: &Structure, line: &str) -> Answer {
     let req = serde_json::from_str::<IkRequest>(line)
         .map_err(|source| ScriptError::Malformed { kind: "ik", source })?;
     let m = Matrix3::from_fn(|i, j| req.rotation[i][j]);
@@ -205,7 +210,7 @@ pub fn ik_line(robot: &Robot, line: &str) -> Answer {
     };
     let q = ik.branch(branch).solve(&dv)?;
     let mut out = posture_json(&q);
-    out.extend(fk_json(robot, &q));
+    out.extend(fk_json(robot, structure, &q));
     out.insert("alpha_b".into(), json!(q.decision().alpha_b.to_degrees()));
     Ok(out)
 }

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use rand::Rng;
 use rand::rngs::SmallRng;
 
-use crate::check::{Assessment, assess};
+use crate::check::{Assessment, assess_in};
 use crate::error::{Error, Result};
 use crate::interval::Interval;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Posture, wrap_angle};
@@ -304,7 +304,7 @@ pub fn attempt(
     };
     let mut prev = witness;
     let mut last_feasible = points[0];
-    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch);
+    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch, &ws.structure);
     for (k, &p) in points.iter().enumerate() {
         let pose = ws.slice.pose_at(&p);
         let problem = setup.node(&p);
@@ -330,7 +330,7 @@ pub fn attempt(
                     posture: Some(q),
                     decision: dv,
                     jump,
-                    assessment: Some(assess(robot, &q)),
+                    assessment: Some(assess_in(robot, &q, &ws.structure)),
                     feasible: true,
                 });
                 prev = dv;
@@ -356,7 +356,7 @@ pub fn attempt(
                     Some((dv, q)) => (dv, Ok(q)),
                     None => {
                         if let Ok(q) = ik.solve(&prev_n)
-                            && let Some(r) = assess(robot, &q).limit_reason()
+                            && let Some(r) = assess_in(robot, &q, &ws.structure).limit_reason()
                         {
                             notes.push(format!(
                                 "within the continuity bounds no posture keeps the limits ({r})"
@@ -375,7 +375,7 @@ pub fn attempt(
                 };
                 let (posture, assessment, reason) = match solved {
                     Ok(q) => {
-                        let a = assess(robot, &q);
+                        let a = assess_in(robot, &q, &ws.structure);
                         let reason = blocked_reason(&a, &notes);
                         (Some(q), Some(a), reason)
                     }
@@ -407,18 +407,24 @@ pub fn attempt(
 
 fn blocked_reason(a: &Assessment, notes: &[String]) -> String {
     let mut parts: Vec<String> = notes.to_vec();
-    if !a.interference.intersecting.is_empty() {
-        let names: Vec<String> = a
-            .interference
-            .intersecting
-            .iter()
-            .map(|p| p.name())
-            .collect();
-        parts.push(format!("legs interfere: {}", names.join(", ")));
-    } else if let Some(r) = a.limit_reason() {
-        parts.push(r);
-    } else {
-        parts.push("no feasible posture within the continuity bounds".to_string());
+    let pairs: Vec<String> = a
+        .interference
+        .intersecting
+        .iter()
+        .map(|p| p.name())
+        .collect();
+    let beams: Vec<String> = a.structure.iter().map(|h| h.label()).collect();
+    if !pairs.is_empty() {
+        parts.push(format!("legs interfere: {}", pairs.join(", ")));
+    }
+    if !beams.is_empty() {
+        parts.push(format!("the structure is in the way: {}", beams.join(", ")));
+    }
+    if pairs.is_empty() && beams.is_empty() {
+        parts.push(
+            a.limit_reason()
+                .unwrap_or_else(|| "no feasible posture within the continuity bounds".into()),
+        );
     }
     format!("blocked: {}", parts.join("; "))
 }

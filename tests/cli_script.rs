@@ -388,3 +388,30 @@ fn a_spawned_viewer_listens_on_this_machine_only_unless_told() {
         assert!(viewer.contains(want), "{viewer}");
     }
 }
+
+#[test]
+fn fk_with_a_scene_names_the_boxes_in_its_beams() {
+    // Leg A upright, the hip to +x, leg B straight down: foot B at (15.6, 0, 0)
+    // stands beside foot A on Example 1's beam; then the same with leg B
+    // 5 cm longer: foot B sinks into the beam.
+    let line = |psi_b: f64| {
+        format!(
+            r#"{{"phi1_a":0,"phi2_a":0,"psi_a":60,"theta_a":0,"phi1_b":0,"phi2_b":0,"psi_b":{psi_b},"theta_b":0}}"#
+        )
+    };
+    let input = format!("{}\n{}\n", line(60.0), line(65.0));
+    let (out, err, ok) = run(&["fk", "--example", "1"], &input);
+    assert!(ok, "{err}");
+    assert_eq!(out[0]["beams"], serde_json::json!([]), "{}", out[0]);
+    let beams: Vec<&str> = out[1]["beams"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert!(beams.contains(&"foot_b/beam"), "{}", out[1]);
+    // Without a scene there is no structure.
+    let (out, _, ok) = run(&["fk"], &input);
+    assert!(ok);
+    assert_eq!(out[1]["beams"], serde_json::json!([]));
+}

@@ -2,7 +2,9 @@
 //! was written (before the library/binary split): nodes.csv, projected on
 //! its original 15 columns, hashes to the same SHA-256, and summary.json
 //! holds every recorded field with the same value (its timing aside).
-//! Later columns and fields may be added; none of these may change.
+//! Later columns and fields may be added; none of these may change. The
+//! robot alone (`--no-structure`) is what the outputs were then: the beams
+//! of the scenes were drawn only.
 //!
 //! A deliberate change of results updates the hashes and the files in
 //! `tests/golden/` in the same commit, saying why.
@@ -34,12 +36,12 @@ const COLUMNS: [&str; 15] = [
 const CASES: [(&str, &[&str], &str); 5] = [
     (
         "ex1",
-        &["--example", "1"],
+        &["--example", "1", "--no-structure"],
         "2f05730769103d32400a58e02c2b5bee0e94bfe71fe1c8064617db8d28dac224",
     ),
     (
         "ex2",
-        &["--example", "2"],
+        &["--example", "2", "--no-structure"],
         "c404282242b30aa5e222299b2d922177139b5da38c5e01d231e07cc0702e651e",
     ),
     (
@@ -52,6 +54,7 @@ const CASES: [(&str, &[&str], &str); 5] = [
         &[
             "--example",
             "1",
+            "--no-structure",
             "--method",
             "monte-carlo",
             "--grid",
@@ -64,6 +67,7 @@ const CASES: [(&str, &[&str], &str); 5] = [
         &[
             "--example",
             "2",
+            "--no-structure",
             "--method",
             "monte-carlo",
             "--grid",
@@ -100,6 +104,15 @@ fn contains(actual: &serde_json::Value, golden: &serde_json::Value, path: &str) 
                     .get(k)
                     .unwrap_or_else(|| panic!("{path}.{k} missing in {actual}"));
                 contains(a, v, &format!("{path}.{k}"));
+            }
+        }
+        serde_json::Value::Array(items) => {
+            let a = actual
+                .as_array()
+                .unwrap_or_else(|| panic!("{path}: not an array"));
+            assert_eq!(a.len(), items.len(), "{path}: length");
+            for (k, (x, g)) in a.iter().zip(items).enumerate() {
+                contains(x, g, &format!("{path}[{k}]"));
             }
         }
         _ => assert_eq!(actual, golden, "{path}"),

@@ -211,7 +211,7 @@ fn feet_overlapping_interfere() {
         .vector;
     assert!((pos - Vector3::new(-15.6, 0.0, 0.0)).norm() < 1e-9, "{pos}");
     // Leg B parallel to leg A at −t: bodies are 15.6 − 4 apart, no interference.
-    assert!(!boxes.legs_interfere());
+    assert!(!boxes.interferes());
     // Now make the hip short enough to overlap (a robot with t = 2).
     let mut short = robot.clone();
     short.geometry.t = 2.0;

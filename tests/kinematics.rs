@@ -306,3 +306,61 @@ fn hip_out_of_reach_is_reported() {
         .unwrap_err();
     assert!(err.to_string().contains("sin theta_a"), "{err}");
 }
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// The direct kinematics of a mechanism finds the (φ, ψ) that gave the
+    /// actuator lengths, and each assembly it returns gives those lengths.
+    #[test]
+    fn assemblies_invert_the_actuator_lengths(frac_phi in -0.999..0.999f64, frac_psi in 0.0..1.0f64) {
+        let robot = Robot::default();
+        let phi = frac_phi * robot.phi_max();
+        let range = psi_interval(&robot, phi);
+        prop_assume!(!range.is_empty());
+        let psi = range.lo + frac_psi * range.width();
+        let (u, v) = hyrecro::mechanism::actuator_lengths(&robot, phi, psi);
+        let modes = hyrecro::mechanism::assemblies(&robot, u, v);
+        prop_assert!(
+            modes.iter().any(|&(p, s)| (p - phi).abs() < 1e-7 && (s - psi).abs() < 1e-6),
+            "({phi}, {psi}) not among {modes:?}"
+        );
+        for (p, s) in modes {
+            let (u2, v2) = hyrecro::mechanism::actuator_lengths(&robot, p, s);
+            prop_assert!((u2 - u).abs() < 1e-7 && (v2 - v).abs() < 1e-7);
+            prop_assert!(p.abs() <= robot.phi_max() && s > 0.0);
+        }
+    }
+}
+
+#[test]
+fn forward_samples_are_postures_within_the_limits() {
+    use rand::SeedableRng;
+    let robot = Robot::default();
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(3);
+    let mut assembled = 0;
+    for _ in 0..20_000 {
+        if let Some(q) = hyrecro::forward::sample_posture(&robot, &mut rng) {
+            assert!(q.check_limits(&robot).is_ok(), "{q:?}");
+            let joints = q.leg_a().joints(&robot).unwrap();
+            for l in [joints.u1, joints.v1, joints.u2, joints.v2] {
+                assert!(l >= robot.l_min() - 1e-6 && l <= robot.l_max() + 1e-6);
+            }
+            assembled += 1;
+        }
+    }
+    assert!(assembled > 2_000, "{assembled}");
+    let structure = hyrecro::structure::Structure::none();
+    let a = hyrecro::forward::sample(&robot, &structure, 30_000, 9);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let b = one.install(|| hyrecro::forward::sample(&robot, &structure, 30_000, 9));
+    assert_eq!(a, b, "seeded, independent of the thread count");
+    assert_eq!(
+        a.kept() + a.unassembled + a.interfering + a.in_structure,
+        30_000
+    );
+    assert!(a.kept() > 3_000);
+}

@@ -54,24 +54,28 @@ fn the_estimate_bounds_the_engines_peak_and_is_not_far_above_it() {
         max: 40.0,
         n: 100,
     };
-    for method in [Method::Fast, Method::MonteCarlo] {
+    let alone = scene.slice.without_structure();
+    for (method, slice) in [
+        (Method::Fast, &alone),
+        (Method::MonteCarlo, &alone),
+        (Method::Fast, &scene.slice),
+    ] {
         let options = Options {
             method,
             samples: 20,
             ..scene.options()
         };
         // Warm up rayon's pool, so its threads are not counted.
-        let _ = compute(
-            &robot,
-            &scene.slice,
-            &Options {
-                samples: 1,
-                ..options.clone()
-            },
-        );
-        let (ws, peak) = peak_during(|| compute(&robot, &scene.slice, &options).unwrap());
-        let estimate = memory_estimate(&ws.slice.grid, ws.branches.len()) as usize;
-        eprintln!("{method:?}: peak {peak} B, estimate {estimate} B");
+        let warm_up = Options {
+            samples: 1,
+            ..options.clone()
+        };
+        let _ = compute(&robot, slice, &warm_up);
+        let (ws, peak) = peak_during(|| compute(&robot, slice, &options).unwrap());
+        let structure = !ws.structure.is_empty();
+        assert_eq!(structure, slice.has_structure());
+        let estimate = memory_estimate(&ws.slice.grid, ws.branches.len(), structure) as usize;
+        eprintln!("{method:?}, structure {structure}: peak {peak} B, estimate {estimate} B");
         assert!(
             peak <= estimate,
             "{method:?}: peak {} MiB above the estimate {} MiB",

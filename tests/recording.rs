@@ -69,6 +69,9 @@ fn main_job_recording_holds_the_engines_results() {
             rec.entities[&format!("{base}/reachable")].instances["Points3D:class_ids"],
             bw.reachable.count()
         );
+        // Foot A stands on Example 1's beam: the nodes it closes, as their own cloud.
+        assert!(bw.closed_by_structure.count() > 1000);
+        assert_eq!(count("closed_by_structure"), bw.closed_by_structure.count());
     }
     for part in [
         "foot_a",
@@ -88,6 +91,17 @@ fn main_job_recording_holds_the_engines_results() {
         rec.entities["world/trajectory/robot/actuators"].instances["LineStrips3D:strips"],
         8
     );
+    // The hip is a box now, and the postures the beam forbids are on their own timeline.
+    assert!(
+        rec.entities["world/trajectory/robot/hip"]
+            .instances
+            .contains_key("Boxes3D:half_sizes")
+    );
+    for part in ["hip", "foot_b", "body_b"] {
+        let e = &rec.entities[&format!("world/structure/robot/{part}")];
+        assert!(e.timelines.contains("structure"), "{part}");
+    }
+    assert!(!rec.timelines["structure"].is_empty());
     assert_eq!(rec.timelines["step"].len(), traj.steps.len());
     assert_eq!(rec.timelines["barrier"].len(), 5);
     for name in ["u1_a", "v2_b"] {

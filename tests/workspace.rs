@@ -7,8 +7,11 @@ use hyrecro::{
     Branch, Method, Options, Robot, Scene, Workspace, assess, compute as engine, forward,
 };
 
+/// An example at a coarser grid, for the robot alone (the paper's figures
+/// have no obstacles; `tests/structure.rs` adds the beams).
 fn scene(example: u8, nx: usize, ny: usize) -> Scene {
     let mut s = Scene::example(example).unwrap();
+    s.slice = s.slice.without_structure();
     s.slice.grid.axes[0].n = nx;
     s.slice.grid.axes[1].n = ny;
     s
@@ -266,7 +269,7 @@ fn outputs_are_complete_and_atomic() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b"
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 21 * 11 * 2);
@@ -279,7 +282,8 @@ fn outputs_are_complete_and_atomic() {
             .sum::<usize>()
     );
     for r in &rows {
-        assert_eq!(r.len(), 15);
+        assert_eq!(r.len(), 16);
+        assert_eq!(r[15], "0", "the robot alone: nothing is closed");
         assert_eq!(r[12].is_empty(), r[8] == "0");
     }
     let summary: serde_json::Value =

@@ -5,18 +5,23 @@ use anyhow::{Result, bail};
 use hyrecro::inspect::{self, inspect_nodes, pick_barrier_nodes};
 use hyrecro::logging::{self, Recorder, Run};
 use hyrecro::script::Answer;
+use hyrecro::structure::Structure;
 use hyrecro::trajectory::{self, Trajectory, TrajectoryOptions, TrajectoryRequest};
 use hyrecro::workspace::{self, output};
 use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 
 use super::progress::Bar;
-use super::{MainArgs, ScriptArgs, SliceArgs, TrajectoryArgs, WorkspaceArgs, parse_point};
+use super::{
+    ForwardArgs, MainArgs, ScriptArgs, SliceArgs, TrajectoryArgs, WorkspaceArgs, parse_point,
+};
 
 /// `hyrecro fk` / `hyrecro ik`: answers stdin's lines on stdout.
-pub fn run_script(args: &ScriptArgs, answer: fn(&Robot, &str) -> Answer) -> Result<()> {
-    let robot = args.robot.load()?;
+pub fn run_script(args: &ScriptArgs, answer: fn(&Robot, &Structure, &str) -> Answer) -> Result<()> {
+    let (robot, structure) = args.load()?;
     let stdin = std::io::stdin().lock();
-    hyrecro::script::run_lines(stdin, std::io::stdout().lock(), |line| answer(&robot, line))?;
+    hyrecro::script::run_lines(stdin, std::io::stdout().lock(), |line| {
+        answer(&robot, &structure, line)
+    })?;
     Ok(())
 }
 
@@ -34,7 +39,7 @@ fn default_rrd(scene: &Scene) -> String {
 
 /// The robot and the engine's options of a slice's arguments (validated).
 fn prepare(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Options)> {
-    Ok((args.robot.load()?, args.options(scene)?))
+    Ok((args.scene.robot.load()?, args.engine.options(scene)?))
 }
 
 /// The workspace of the scene's slice, with a progress bar unless `--quiet`.
@@ -44,7 +49,7 @@ fn compute_ws(
     robot: &Robot,
     options: &Options,
 ) -> Result<Workspace> {
-    let bar = Bar::new(!args.quiet);
+    let bar = Bar::new(!args.scene.quiet);
     workspace::compute_with_progress(robot, &scene.slice, options, &bar).map_err(memory_hint)
 }
 
@@ -114,7 +119,7 @@ fn attempt(robot: &Robot, ws: &Workspace, request: &TrajectoryRequest) -> Trajec
 
 /// The main job: workspace, trajectory attempt and barrier inspection, logged to Rerun.
 pub fn run_main(args: &MainArgs) -> Result<()> {
-    let scene = args.slice.scene()?;
+    let scene = args.slice.scene.load()?;
     let recorder = Recorder::new(&args.sink.sink(&default_rrd(&scene)))?;
     let (robot, ws) = compute(&args.slice, &scene)?;
     let request = if args.no_trajectory {
@@ -136,16 +141,19 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
         inspect::DEFAULT_SAMPLES,
         ws.seed,
     );
+    let closed = inspect::closed_postures(&robot, &ws, args.closed_postures);
     let run = Run {
         scene: &scene,
         robot: &robot,
         workspace: &ws,
         trajectory: traj.as_ref(),
         inspections: &inspections,
+        closed: &closed,
+        forward: None,
     };
     logging::log_run(&recorder.rec, &run)?;
     let saved = recorder.finish()?;
-    if !args.slice.quiet {
+    if !args.slice.scene.quiet {
         println!("{}", ws.report(&scene.name));
         if let Some(t) = &traj {
             println!("{}", t.describe(&ws));
@@ -155,6 +163,18 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
             inspections.len(),
             ws.branches[inspect_branch].branch.label()
         );
+        if !ws.structure.is_empty() {
+            let closed_nodes: usize = ws
+                .branches
+                .iter()
+                .map(|b| b.closed_by_structure.count())
+                .sum();
+            println!(
+                "structure: {} colliding beams close {closed_nodes} (node, branch) pairs the robot alone reaches; {} of their postures on timeline `structure`",
+                ws.structure.len(),
+                closed.len()
+            );
+        }
         match saved {
             Some(path) => {
                 println!("wrote {}", path.display());
@@ -171,7 +191,7 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
 
 /// `hyrecro trajectory`: compute the slice, attempt the motion, log it.
 pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
-    let scene = args.slice.scene()?;
+    let scene = args.slice.scene.load()?;
     let recorder = Recorder::new(
         &args
             .sink
@@ -188,11 +208,56 @@ pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
         workspace: &ws,
         trajectory: Some(&traj),
         inspections: &[],
+        closed: &[],
+        forward: None,
     };
     logging::log_run(&recorder.rec, &run)?;
     let saved = recorder.finish()?;
-    if !args.slice.quiet {
+    if !args.slice.scene.quiet {
         println!("{}", traj.describe(&ws));
+        if let Some(path) = saved {
+            println!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// `hyrecro forward`: foot B's positions by forward kinematics (paper Fig.
+/// 1a) beside the IK workspace of the scene, logged to Rerun.
+pub fn run_forward(args: &ForwardArgs) -> Result<()> {
+    let scene = args.scene.load()?;
+    let recorder = Recorder::new(&args.sink.sink(&format!("forward-{}", default_rrd(&scene))))?;
+    let robot = args.scene.robot.load()?;
+    let defaults = scene.options();
+    let options = Options {
+        seed: args.seed.unwrap_or(defaults.seed),
+        ..defaults
+    };
+    let bar = Bar::new(!args.scene.quiet);
+    let ws = workspace::compute_with_progress(&robot, &scene.slice, &options, &bar)
+        .map_err(memory_hint)?;
+    let cloud = hyrecro::forward::sample(&robot, &ws.structure, args.samples, options.seed);
+    let run = Run {
+        scene: &scene,
+        robot: &robot,
+        workspace: &ws,
+        trajectory: None,
+        inspections: &[],
+        closed: &[],
+        forward: Some(&cloud),
+    };
+    logging::log_run(&recorder.rec, &run)?;
+    let saved = recorder.finish()?;
+    if !args.scene.quiet {
+        println!("{}", ws.report(&scene.name));
+        println!(
+            "forward kinematics: {} samples, {} postures kept ({} do not assemble, {} interfere, {} meet the structure)",
+            cloud.samples,
+            cloud.kept(),
+            cloud.unassembled,
+            cloud.interfering,
+            cloud.in_structure
+        );
         if let Some(path) = saved {
             println!("wrote {}", path.display());
         }
@@ -202,13 +267,13 @@ pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
 
 /// `hyrecro workspace`: compute the slice and write its files.
 pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
-    let scene = args.slice.scene()?;
+    let scene = args.slice.scene.load()?;
     let (robot, options) = prepare(&args.slice, &scene)?;
     output::create_dir(&args.out)?;
     let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
     let csv = args.csv || ws.slice.grid.dimension() < 3;
     let files = output::write_all(&args.out, &ws, &robot, &scene.name, csv)?;
-    if !args.slice.quiet {
+    if !args.slice.scene.quiet {
         eprintln!("{}", ws.report(&scene.name));
         for f in files {
             eprintln!("wrote {}", f.display());

@@ -7,8 +7,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use hyrecro::collision::Obb;
 use hyrecro::logging::{DEFAULT_SPAWN_BIND, Sink};
+use hyrecro::structure::Structure;
 use hyrecro::{Method, Options, Robot, Scene};
+use nalgebra::{Matrix3, Vector3};
 
 /// Workspace, boundaries and internal barriers of the HyReCRo biped climbing
 /// robot, by inverse kinematics on a grid, shown in the Rerun viewer.
@@ -44,6 +47,11 @@ pub enum Command {
     /// Compute a workspace and log it (with a trajectory and barrier
     /// inspection) to Rerun: the main job, for any scene.
     Run(MainArgs),
+    /// Sample the joint space (paper Fig. 1a): foot B's positions of
+    /// postures within the limits that do not interfere, beside the IK
+    /// workspace of the scene, logged to Rerun. The cloud has no
+    /// orientation filter: it fills the space and hides the barriers.
+    Forward(ForwardArgs),
 }
 
 /// Options shared by every command that uses the robot.
@@ -70,6 +78,33 @@ pub struct ScriptArgs {
     /// The robot description.
     #[command(flatten)]
     pub robot: RobotArgs,
+    /// Test the robot's boxes against this scene's beams too (field
+    /// `beams`: the boxes in a beam, as `part/beam`).
+    #[arg(long, value_name = "FILE", conflicts_with = "example")]
+    pub scene: Option<PathBuf>,
+    /// Test against the beams of the paper's Example 1 or 2, or 3.
+    #[arg(long, value_name = "N")]
+    pub example: Option<u8>,
+}
+
+impl ScriptArgs {
+    /// The robot and the structure of `--scene`/`--example` (none without).
+    pub fn load(&self) -> Result<(Robot, Structure)> {
+        let robot = self.robot.load()?;
+        let scene = match (&self.scene, self.example) {
+            (Some(path), _) => Some(Scene::from_file(path)?),
+            (None, Some(n)) => Some(Scene::example(n)?),
+            (None, None) => None,
+        };
+        let structure = match scene {
+            Some(s) => Structure::new(
+                &s.slice.beams,
+                &Obb::foot(&robot, &Vector3::zeros(), &Matrix3::identity()),
+            )?,
+            None => Structure::none(),
+        };
+        Ok((robot, structure))
+    }
 }
 
 /// The emptiness test, as named at the command line.
@@ -91,18 +126,33 @@ impl From<MethodArg> for Method {
     }
 }
 
-/// Which slice to compute and how.
+/// Which slice: the scene, its grid, its structure, and the robot.
 #[derive(Debug, Clone, Args)]
-pub struct SliceArgs {
+pub struct SceneArgs {
     /// The paper's Example 1 or 2, or 3 (our four-branch case-1 slice).
     #[arg(long, value_name = "N", conflicts_with = "scene")]
     pub example: Option<u8>,
     /// A scene file (TOML, see assets/scenes/).
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
+    /// The robot alone, as in the paper's figures: the scene's beams are
+    /// drawn but none is an obstacle.
+    #[arg(long)]
+    pub no_structure: bool,
     /// Override the grid resolution: NXxNY (2D) or NXxNYxNZ (3D), nodes per free axis.
     #[arg(long, value_name = "NXxNY")]
     pub grid: Option<String>,
+    /// No progress bar and no report on the terminal.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// The robot description.
+    #[command(flatten)]
+    pub robot: RobotArgs,
+}
+
+/// How the workspace is computed: the method and its budgets.
+#[derive(Debug, Clone, Args)]
+pub struct EngineArgs {
     /// Emptiness test of R_σ [default: the scene's, else fast].
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
@@ -127,12 +177,17 @@ pub struct SliceArgs {
     /// seed node matches (0: n_t, as at every other node it searches).
     #[arg(long, value_name = "N", default_value_t = Options::default().seed_samples)]
     pub seed_samples: usize,
-    /// No progress bar and no report on the terminal.
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// The robot description.
+}
+
+/// Which slice to compute and how.
+#[derive(Debug, Clone, Args)]
+pub struct SliceArgs {
+    /// The scene, its grid, its structure, and the robot.
     #[command(flatten)]
-    pub robot: RobotArgs,
+    pub scene: SceneArgs,
+    /// The method and its budgets.
+    #[command(flatten)]
+    pub engine: EngineArgs,
 }
 
 /// Options of `workspace`.
@@ -212,6 +267,25 @@ pub struct TrajectoryArgs {
     pub step: Option<f64>,
 }
 
+/// Options of `forward`.
+#[derive(Debug, Clone, Args)]
+pub struct ForwardArgs {
+    /// The scene whose IK workspace (fast method, the scene's budget) is
+    /// shown beside the cloud, and whose structure the postures must miss.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Seed of the joint-space samples and of the IK workspace [default:
+    /// the scene's, else 1].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Joint-space samples (the seed is --seed).
+    #[arg(long, value_name = "N", default_value_t = 200_000)]
+    pub samples: usize,
+}
+
 /// Options of the main job (`hyrecro` or `hyrecro run`).
 #[derive(Debug, Clone, Args)]
 pub struct MainArgs {
@@ -227,6 +301,10 @@ pub struct MainArgs {
     /// Skip the trajectory attempt.
     #[arg(long)]
     pub no_trajectory: bool,
+    /// Per branch, postures of the robot alone that the structure forbids
+    /// (timeline `structure`; those where the hip hits a beam first).
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub closed_postures: usize,
 }
 
 /// Parses "NXxNY" or "NXxNYxNZ".
@@ -264,14 +342,17 @@ pub fn parse_point(text: &str, field: &str, default_z: f64) -> Result<nalgebra::
     }
 }
 
-impl SliceArgs {
-    /// The scene, with the `--grid` override applied.
-    pub fn scene(&self) -> Result<Scene> {
+impl SceneArgs {
+    /// The scene, with the `--no-structure` and `--grid` overrides applied.
+    pub fn load(&self) -> Result<Scene> {
         let mut scene = match (&self.scene, self.example) {
             (Some(path), _) => Scene::from_file(path)?,
             (None, Some(n)) => Scene::example(n)?,
             (None, None) => Scene::example(1)?,
         };
+        if self.no_structure {
+            scene.slice = scene.slice.without_structure();
+        }
         if let Some(text) = &self.grid {
             let counts = parse_grid(text)?;
             let free: Vec<usize> = (0..3)
@@ -290,7 +371,9 @@ impl SliceArgs {
         }
         Ok(scene)
     }
+}
 
+impl EngineArgs {
     /// Engine options: the flags over the scene's defaults.
     pub fn options(&self, scene: &Scene) -> Result<Options> {
         let defaults = scene.options();
@@ -328,6 +411,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Workspace(args)) => jobs::run_workspace(&args),
         Some(Command::Trajectory(args)) => jobs::run_trajectory(&args),
         Some(Command::Run(args)) => jobs::run_main(&args),
+        Some(Command::Forward(args)) => jobs::run_forward(&args),
         None => jobs::run_main(&cli.main),
     }
 }

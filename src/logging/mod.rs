@@ -4,13 +4,17 @@
 //! Entity tree (frame {A}, cm, y up):
 //! - `world` — view coordinates (right-handed, y up);
 //! - `world/scene/beams` — beams of the scene (grey boxes, static);
-//! - `world/workspace/<branch>/{reachable,boundary,barrier}` (branch:
+//! - `world/workspace/<branch>/{reachable,boundary,barrier,closed_by_structure}` (branch:
 //!   [`Branch::path`], e.g. `sigma2_pos`, `sigma1_neg_sigma2_pos`) — static
 //!   point clouds per IK branch; `reachable` carries component class ids;
 //! - `world/trajectory/robot/*`, `world/trajectory/trace` — on timeline `step`;
 //!   `world/trajectory/blocked/*` — the blocked posture, static;
 //! - `world/inspection/robot/*`, `world/inspection/node` — on timeline `barrier`;
+//! - `world/structure/robot/*`, `world/structure/node` — on timeline
+//!   `structure`: postures of the robot alone that the structure forbids;
 //! - `plots/actuators/<u1_a…>`, `plots/separation` — scalars on `step`;
+//! - `world/forward/points` — foot B's positions sampled by forward
+//!   kinematics (`hyrecro forward`), static;
 //! - `events` — text log (start, blocked step, inspections); `summary` — static text.
 
 mod blueprint;
@@ -25,10 +29,11 @@ use rerun::{Color, Quaternion, RecordingStream};
 
 pub use self::blueprint::send_blueprint;
 pub use self::robot::{log_robot, log_robot_as};
-pub use self::trajectory::{log_inspections, log_trajectory};
-pub use self::workspace::{log_scene, log_workspace};
+pub use self::trajectory::{log_closed, log_inspections, log_trajectory};
+pub use self::workspace::{log_forward, log_scene, log_workspace};
 use crate::error::{Error, Result};
-use crate::inspect::BarrierInspection;
+use crate::forward::ForwardCloud;
+use crate::inspect::{BarrierInspection, ClosedPosture};
 use crate::kinematics::Branch;
 use crate::robot::Robot;
 use crate::trajectory::{Outcome, Trajectory};
@@ -180,12 +185,18 @@ pub mod colors {
     pub const ACTUATOR_B: [u8; 3] = [90, 40, 130];
     /// Colliding boxes, actuators outside their limits, a blocked target.
     pub const COLLISION: [u8; 4] = [255, 0, 0, 255];
-    /// The hip segment.
-    pub const HIP: [u8; 3] = [60, 60, 60];
+    /// The hip box.
+    pub const HIP_BOX: [u8; 4] = [60, 60, 60, 255];
     /// Hip axis A, hip axis B.
     pub const HIP_AXES: [[u8; 3]; 2] = [[0, 120, 110], [120, 60, 170]];
-    /// Beams of the structure (drawn translucent).
-    pub const BEAM: [u8; 4] = [150, 150, 150, 90];
+    /// Beams of the structure that are obstacles (drawn translucent).
+    pub const BEAM: [u8; 4] = [150, 150, 150, 110];
+    /// Beams that are drawn only (`collide = false`, `--no-structure`).
+    pub const BEAM_DRAWN_ONLY: [u8; 4] = [200, 200, 200, 50];
+    /// Nodes the robot alone reaches and the structure closes.
+    pub const CLOSED: [u8; 3] = [110, 110, 110];
+    /// Foot B's positions sampled by forward kinematics.
+    pub const FORWARD: [u8; 3] = [120, 200, 120];
     /// Foot B's trace and target.
     pub const TRACE: [u8; 3] = [20, 20, 20];
 }
@@ -222,18 +233,36 @@ pub struct Run<'a> {
     pub trajectory: Option<&'a Trajectory>,
     /// Barrier inspections (may be empty).
     pub inspections: &'a [BarrierInspection],
+    /// Postures the structure forbids (may be empty).
+    pub closed: &'a [ClosedPosture],
+    /// Foot B's positions sampled by forward kinematics (paper Fig. 1a).
+    pub forward: Option<&'a ForwardCloud>,
 }
 
 /// Logs a whole run with the default layout: blueprint, scene and summary,
-/// workspace, trajectory (timeline `step`), inspections (timeline `barrier`).
+/// workspace, trajectory (timeline `step`), inspections (timeline
+/// `barrier`), postures the structure forbids (timeline `structure`). The
+/// time panel opens on the first of these timelines that has data.
 pub fn log_run(rec: &RecordingStream, run: &Run) -> Result<()> {
-    send_blueprint(rec)?;
-    log_scene(rec, &run.scene.beams, &summary_markdown(run))?;
+    let timeline = if run.trajectory.is_some() {
+        "step"
+    } else if !run.closed.is_empty() {
+        "structure"
+    } else {
+        "barrier"
+    };
+    send_blueprint(rec, run.workspace, timeline)?;
+    log_scene(rec, &run.scene.slice.beams, &summary_markdown(run))?;
     log_workspace(rec, run.workspace)?;
     if let Some(t) = run.trajectory {
         log_trajectory(rec, run.robot, t)?;
     }
-    log_inspections(rec, run.robot, run.inspections)
+    log_inspections(rec, run.robot, run.inspections)?;
+    log_closed(rec, run.robot, run.workspace, run.closed)?;
+    if let Some(cloud) = run.forward {
+        log_forward(rec, cloud)?;
+    }
+    Ok(())
 }
 
 /// The recording's summary document (Markdown): the scene, the robot, the
@@ -247,6 +276,19 @@ pub fn summary_markdown(run: &Run) -> String {
     s += &format!("```\n{}\n```\n\n", ws.report(&scene.name));
     s += "Colours: blue σ2=+1 (case 2) or (σ1,σ2)=(1,1); red σ2=−1 or (1,−1); green (−1,1); orange (−1,−1). \
           Darker: boundary. **Yellow: internal barrier.** Robot: leg A teal, leg B purple, colliding boxes red.\n\n";
+    if let Some(c) = run.forward {
+        s += &format!(
+            "**Forward kinematics (paper Fig. 1a)**, `world/forward/points`: {} samples of the ten joint \
+             coordinates, uniform within their limits; {} kept ({} do not assemble within φ_max, {} interfere, \
+             {} meet the structure). Foot B's orientation is not filtered: the cloud fills the space around \
+             the slice and hides its barriers, which only the inverse kinematics on a grid reveals.\n\n",
+            c.samples,
+            c.kept(),
+            c.unassembled,
+            c.interfering,
+            c.in_structure
+        );
+    }
     if let Some(t) = run.trajectory {
         s += &format!(
             "Trajectory on {}: {} steps, ",

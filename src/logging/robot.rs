@@ -3,7 +3,7 @@
 use rerun::{Arrows3D, Boxes3D, Color, FillMode, LineStrips3D, RecordingStream};
 
 use super::{BODY_ALPHA, FOOT_ALPHA, colors, quat, vec3};
-use crate::collision::{Pair, Part, RobotBoxes};
+use crate::collision::{Part, RobotBoxes};
 use crate::error::Result;
 use crate::kinematics::{ACTUATOR_NAMES, LinkFrames, Posture};
 use crate::robot::Robot;
@@ -12,21 +12,18 @@ use crate::robot::Robot;
 const HIP_AXIS_LENGTH: f64 = 5.0;
 /// Radius of the actuator lines (cm).
 const ACTUATOR_RADIUS: f32 = 0.25;
-/// Radius of the hip segment (cm).
-const HIP_RADIUS: f32 = 0.6;
 /// Actuators within this of their limits (cm) are drawn as within them.
 const LIMIT_SLACK: f64 = 1e-9;
 
-/// Logs a posture under `base` (e.g. `world/trajectory/robot`): the four
-/// collision boxes (leg colours, red when in a colliding pair of `highlight`),
-/// the central bodies, the eight actuators (red when outside their limits),
-/// the hip segment and both hip axes.
+/// Logs a posture under `base` (e.g. `world/trajectory/robot`): the five
+/// collision boxes (leg colours, the hip grey; red when in `highlight`),
+/// the eight actuators (red when outside their limits) and both hip axes.
 pub fn log_robot(
     rec: &RecordingStream,
     base: &str,
     robot: &Robot,
     q: &Posture,
-    highlight: &[Pair],
+    highlight: &[Part],
 ) -> Result<()> {
     log_robot_as(rec, base, robot, q, highlight, false)
 }
@@ -37,7 +34,7 @@ pub fn log_robot_as(
     base: &str,
     robot: &Robot,
     q: &Posture,
-    highlight: &[Pair],
+    highlight: &[Part],
     as_static: bool,
 ) -> Result<()> {
     let log = |path: String, what: &dyn rerun::AsComponents| -> Result<()> {
@@ -49,20 +46,19 @@ pub fn log_robot_as(
         Ok(())
     };
     let boxes = RobotBoxes::new(robot, q);
-    let red = |p: Part| highlight.iter().any(|pair| pair.0 == p || pair.1 == p);
-    for part in [Part::FootA, Part::BodyA, Part::FootB, Part::BodyB] {
+    for part in Part::ALL {
         let b = boxes.part(part);
-        let leg_color = if matches!(part, Part::FootA | Part::BodyA) {
-            colors::LEG_A
-        } else {
-            colors::LEG_B
+        let leg_color = match part {
+            Part::FootA | Part::BodyA => colors::LEG_A,
+            Part::FootB | Part::BodyB => colors::LEG_B,
+            Part::Hip => colors::HIP_BOX,
         };
-        let c = if red(part) {
+        let c = if highlight.contains(&part) {
             colors::COLLISION
         } else {
             leg_color
         };
-        let alpha = if matches!(part, Part::BodyA | Part::BodyB) {
+        let alpha = if matches!(part, Part::BodyA | Part::BodyB | Part::Hip) {
             BODY_ALPHA
         } else {
             FOOT_ALPHA
@@ -105,14 +101,6 @@ pub fn log_robot_as(
     let f = LinkFrames::new(robot, q);
     let ha = f.distal_a.translation.vector;
     let hb = f.distal_b.translation.vector;
-    log(
-        format!("{base}/hip"),
-        &LineStrips3D::new([[vec3(&ha), vec3(&hb)]])
-            .with_colors([rgb(colors::HIP)])
-            .with_radii([HIP_RADIUS])
-            .with_labels(["hip"])
-            .with_show_labels(false),
-    )?;
     let axis_a = f.distal_a.rotation * nalgebra::Vector3::y() * HIP_AXIS_LENGTH;
     let axis_b = f.distal_b.rotation * nalgebra::Vector3::y() * HIP_AXIS_LENGTH;
     log(

@@ -4,12 +4,13 @@
 use rerun::{Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel};
 
 use super::{colors, log_robot, log_robot_as, shade, vec3};
-use crate::collision::Pair;
+use crate::collision::Part;
 use crate::error::Result;
-use crate::inspect::BarrierInspection;
+use crate::inspect::{BarrierInspection, ClosedPosture};
 use crate::kinematics::ACTUATOR_NAMES;
 use crate::robot::Robot;
 use crate::trajectory::{Outcome, Trajectory};
+use crate::workspace::Workspace;
 
 fn trace_color() -> Color {
     let [r, g, b] = colors::TRACE;
@@ -22,12 +23,12 @@ pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -
     let mut trace: Vec<[f32; 3]> = Vec::new();
     for (k, step) in traj.steps.iter().enumerate() {
         rec.set_time_sequence("step", k as i64);
-        let highlight: Vec<Pair> = if step.feasible {
+        let highlight: Vec<Part> = if step.feasible {
             Vec::new()
         } else {
             step.assessment
                 .as_ref()
-                .map(|a| a.interference.intersecting.clone())
+                .map(|a| a.colliding_parts())
                 .unwrap_or_default()
         };
         if let Some(q) = &step.posture {
@@ -101,7 +102,7 @@ pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -
                 "world/trajectory/blocked",
                 robot,
                 q,
-                &a.interference.intersecting,
+                &a.colliding_parts(),
                 true,
             )?;
         }
@@ -125,7 +126,7 @@ pub fn log_inspections(
             "world/inspection/robot",
             robot,
             &ins.posture,
-            &[ins.report.nearest_pair],
+            &[ins.report.nearest_pair.0, ins.report.nearest_pair.1],
         )?;
         rec.log(
             "world/inspection/node",
@@ -145,6 +146,41 @@ pub fn log_inspections(
             ins.position.z,
             ins.report.nearest_pair.name(),
             ins.report.min_separation
+        );
+        rec.log("events", &TextLog::new(text).with_level(TextLogLevel::INFO))?;
+    }
+    rec.reset_time();
+    Ok(())
+}
+
+/// Logs postures that the structure forbids on timeline `structure`, one
+/// per step: the robot alone's posture at a node the structure closes, its
+/// boxes inside beams red (paper Fig. 7).
+pub fn log_closed(
+    rec: &RecordingStream,
+    robot: &Robot,
+    ws: &Workspace,
+    closed: &[ClosedPosture],
+) -> Result<()> {
+    for (k, c) in closed.iter().enumerate() {
+        rec.set_time_sequence("structure", k as i64);
+        let parts: Vec<Part> = c.hits.iter().map(|h| h.part).collect();
+        log_robot(rec, "world/structure/robot", robot, &c.posture, &parts)?;
+        rec.log(
+            "world/structure/node",
+            &Points3D::new([vec3(&c.position)])
+                .with_colors([shade(colors::CLOSED, 1.0)])
+                .with_radii([1.0]),
+        )?;
+        let hits: Vec<String> = c.hits.iter().map(|h| h.label()).collect();
+        let text = format!(
+            "closed by the structure: node {} at ({:.2}, {:.2}, {:.2}) cm on {}: without the beams it is reachable, but {}",
+            c.node,
+            c.position.x,
+            c.position.y,
+            c.position.z,
+            ws.branches[c.branch].branch.label(),
+            hits.join(", ")
         );
         rec.log("events", &TextLog::new(text).with_level(TextLogLevel::INFO))?;
     }

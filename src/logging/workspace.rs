@@ -7,8 +7,9 @@ use rerun::{
 
 use super::{branch_color, colors, quat, shade, vec3};
 use crate::error::Result;
+use crate::forward::ForwardCloud;
+use crate::structure::Beam;
 use crate::workspace::Workspace;
-use crate::workspace::scene::Beam;
 
 /// Logs the static parts: view coordinates, the beams and the summary text.
 pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result<()> {
@@ -22,12 +23,24 @@ pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result
             let q = nalgebra::UnitQuaternion::from_rotation_matrix(&b.rotation);
             quat(&q)
         }))
-        .with_colors(beams.iter().map(|_| {
-            let [r, g, b, a] = colors::BEAM;
+        .with_colors(beams.iter().map(|b| {
+            let [r, g, b, a] = if b.collide {
+                colors::BEAM
+            } else {
+                colors::BEAM_DRAWN_ONLY
+            };
             Color::from_unmultiplied_rgba(r, g, b, a)
         }))
         .with_fill_mode(FillMode::Solid)
-        .with_labels(beams.iter().map(|b| b.name.clone()));
+        .with_labels(beams.iter().map(|b| {
+            let role = match (b.support, b.collide) {
+                (true, true) => " (foot A stands on it)",
+                (true, false) => " (foot A stands on it; not an obstacle)",
+                (false, false) => " (not an obstacle)",
+                (false, true) => "",
+            };
+            format!("{}{role}", b.name)
+        }));
         rec.log_static("world/scene/beams", &boxes)?;
     }
     rec.log_static(
@@ -38,7 +51,9 @@ pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result
 }
 
 /// Logs the workspace as static point clouds, one entity per branch, with a
-/// legend (annotation context: one class per component) and colours per branch.
+/// legend (annotation context: one class per component) and colours per
+/// branch; with a structure, the nodes it closes as their own cloud
+/// (`closed_by_structure`).
 pub fn log_workspace(rec: &RecordingStream, ws: &Workspace) -> Result<()> {
     let grid = &ws.slice.grid;
     let spacing = grid
@@ -102,6 +117,32 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace) -> Result<()> {
                 .with_labels(["internal barrier"])
                 .with_show_labels(false),
         )?;
+        if !ws.structure.is_empty() {
+            let closed: Vec<usize> = bw.closed_by_structure.iter().collect();
+            rec.log_static(
+                format!("{base}/closed_by_structure"),
+                &Points3D::new(closed.iter().map(|&i| vec3(&grid.position(i))))
+                    .with_colors([shade(colors::CLOSED, 1.0)])
+                    .with_radii([radius * 0.8])
+                    .with_labels(["closed by the structure"])
+                    .with_show_labels(false),
+            )?;
+        }
     }
     Ok(())
 }
+
+/// Logs foot B's positions sampled by forward kinematics as one static
+/// cloud, `world/forward/points`.
+pub fn log_forward(rec: &RecordingStream, cloud: &ForwardCloud) -> Result<()> {
+    rec.log_static(
+        "world/forward/points",
+        &Points3D::new(cloud.positions.iter().map(vec3))
+            .with_colors([shade(colors::FORWARD, 1.0)])
+            .with_radii([FORWARD_RADIUS]),
+    )?;
+    Ok(())
+}
+
+/// Radius of the forward-kinematics points (cm).
+const FORWARD_RADIUS: f32 = 0.25;

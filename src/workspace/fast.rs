@@ -6,6 +6,7 @@
 
 use rayon::prelude::*;
 
+use super::bitset::NodeSet;
 use super::grid::{Axis, Grid};
 use super::kernel::{BranchSetup, FrameCache};
 use super::search::{Lattice, LocalSearch, equivalent_cells, exact_anchor_cached, fast_node};
@@ -58,12 +59,15 @@ fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
 
 /// The fast method over every node of the slice for the branch of index
 /// `b` (see `docs/fast-method.md`): seeds, continuation rounds and
-/// expensive rounds until nothing new is found.
+/// expensive rounds until nothing new is found. `initial` witnesses that
+/// are feasible here are found from the start, and the continuation
+/// begins from them.
 pub(crate) fn fast_branch(
     setup: &BranchSetup,
     slice: &Slice,
     b: usize,
     options: &Options,
+    initial: Option<&Witnesses>,
     progress: &dyn Progress,
 ) -> Witnesses {
     let robot = setup.robot();
@@ -106,10 +110,17 @@ pub(crate) fn fast_branch(
         ..local
     };
     let mut state = FastState::new(grid.len());
-    let mut to_search = seed_nodes(grid, options.seed_spacing);
+    let mut adopted = match initial {
+        Some(w) => state.adopt(setup, grid, w, progress),
+        None => Vec::new(),
+    };
+    let mut to_search: Vec<usize> = seed_nodes(grid, options.seed_spacing)
+        .into_iter()
+        .filter(|&i| !state.witnesses.contains(i))
+        .collect();
     let mut first_round = true;
     let mut polished = false;
-    while !to_search.is_empty() {
+    while !to_search.is_empty() || !adopted.is_empty() {
         // Expensive round: the full search at nodes whose neighbours' exact
         // witnesses failed, once per new set of found neighbours.
         let results: Vec<Option<Witness>> = to_search
@@ -134,7 +145,7 @@ pub(crate) fn fast_branch(
             })
             .collect();
         first_round = false;
-        let mut found = Vec::new();
+        let mut found = std::mem::take(&mut adopted);
         let mut first_visits = 0;
         for (&i, w) in to_search.iter().zip(results) {
             state.searches[i] = state.searches[i].saturating_add(1);
@@ -153,7 +164,7 @@ pub(crate) fn fast_branch(
             let pending = state.unresolved_neighbours(grid, &found);
             let step = |cache: &mut FrameCache, &i: &usize| {
                 let problem = setup.node(&grid.position(i));
-                if problem.feet_interfere() {
+                if problem.blocked() {
                     return None;
                 }
                 grid.find_map_neighbour(i, |n| {
@@ -248,6 +259,35 @@ impl FastState {
             anchors_at_search: vec![0; len],
             flags: vec![0; len],
         }
+    }
+
+    /// Takes the `initial` witnesses that are feasible at their nodes here
+    /// (checked in parallel); returns those of the taken nodes that have a
+    /// neighbour not taken: where the continuation goes on from.
+    fn adopt(
+        &mut self,
+        setup: &BranchSetup,
+        grid: &Grid,
+        initial: &Witnesses,
+        progress: &dyn Progress,
+    ) -> Vec<usize> {
+        let kept = NodeSet::from_fn_par(grid.len(), |i| {
+            initial
+                .get(i)
+                .is_some_and(|w| setup.node(&grid.position(i)).feasible(&w.decision()))
+        });
+        for i in kept.iter() {
+            self.witnesses.set(i, initial.get(i).expect("kept"));
+            self.visit(i);
+        }
+        progress.advance(kept.count() as u64);
+        kept.iter()
+            .filter(|&i| {
+                let mut open = false;
+                grid.for_each_neighbour(i, false, |n| open |= !kept.contains(n));
+                open
+            })
+            .collect()
     }
 
     /// Sets `bit` of node `i`; true when it was not set.

@@ -14,12 +14,14 @@ use std::f64::consts::{PI, TAU};
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
+use super::obstacles::{NodePieces, SlicePieces, hip_axes};
 use crate::collision::{Obb, z_rotation_sc};
 use crate::interval::Interval;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, hip_direction};
 use crate::leg::{length_interval, length_lower_sc, length_upper_sc};
 use crate::mechanism::{leg_length_range, psi_interval_sc};
 use crate::robot::Robot;
+use crate::structure::Structure;
 
 /// Slack (cm) by which the necessary conditions of the narrowed ψB range
 /// and of leg A's length range are loosened, so rounding never removes a
@@ -114,13 +116,20 @@ pub(crate) struct BranchSetup<'a> {
     foot_a: Obb,
     /// Half-extents (x, z) of the body boxes (cm); y is ψ/2.
     body_half_xz: [f64; 2],
+    /// The structure's beams and the bounds of the hip.
+    pieces: SlicePieces<'a>,
 }
 
 impl<'a> BranchSetup<'a> {
     /// Prepares orientation `rotation` (foot B in {A}, a rotation matrix) on
-    /// `branch`.
-    pub fn new(robot: &'a Robot, rotation: &Matrix3<f64>, branch: Branch) -> Self {
-        BranchSetup::with_psi_range(robot, rotation, branch, leg_length_range(robot))
+    /// `branch`, with the obstacles of `structure`.
+    pub fn new(
+        robot: &'a Robot,
+        rotation: &Matrix3<f64>,
+        branch: Branch,
+        structure: &'a Structure,
+    ) -> Self {
+        BranchSetup::with_psi_range(robot, rotation, branch, structure, leg_length_range(robot))
     }
 
     /// [`BranchSetup::new`] with `psi_range` = [`leg_length_range`] of the
@@ -129,6 +138,7 @@ impl<'a> BranchSetup<'a> {
         robot: &'a Robot,
         rotation: &Matrix3<f64>,
         branch: Branch,
+        structure: &'a Structure,
         psi_range: Interval,
     ) -> Self {
         let pose = Pose::from_parts(
@@ -160,6 +170,12 @@ impl<'a> BranchSetup<'a> {
             ],
             foot_a: Obb::foot(robot, &Vector3::zeros(), &Matrix3::identity()),
             body_half_xz: [0.5 * c.body_width, 0.5 * c.body_depth],
+            pieces: SlicePieces::new(
+                robot,
+                structure,
+                psi_range.lo - NARROWING_SLACK,
+                psi_range.hi + NARROWING_SLACK,
+            ),
         }
     }
 
@@ -183,11 +199,14 @@ impl<'a> BranchSetup<'a> {
     pub fn node(&'a self, position: &Vector3<f64>) -> NodeProblem<'a> {
         let foot_b = Obb::foot(self.robot, position, &self.rotation);
         let sin_ta = -position.z / self.t;
+        let pieces = self.pieces.node(position, &foot_b);
         NodeProblem {
             setup: self,
             position: *position,
-            feet_interfere: self.foot_a.intersects(&foot_b),
+            blocked: self.foot_a.intersects(&foot_b) || pieces.foot_b_blocked,
             foot_b,
+            pieces,
+            sin_ta,
             hip_offset: self.t * self.sigma2 * (1.0 - sin_ta * sin_ta).max(0.0).sqrt(),
         }
     }
@@ -198,8 +217,13 @@ pub(crate) struct NodeProblem<'a> {
     pub(super) setup: &'a BranchSetup<'a>,
     pub(super) position: Vector3<f64>,
     foot_b: Obb,
-    /// Whether the feet pair interferes (then no posture is feasible).
-    feet_interfere: bool,
+    /// Whether foot B's box alone rules out every posture: it meets foot A's
+    /// box, or it penetrates a beam.
+    blocked: bool,
+    /// The beams that foot B, body B and the hip can reach here.
+    pieces: NodePieces,
+    /// Case 2: sin θA = −p_z/t, constant along ψB.
+    sin_ta: f64,
     /// Case 2: t cos θA (cm), constant along ψB (the hip height is p_z).
     pub(super) hip_offset: f64,
 }
@@ -222,8 +246,8 @@ impl<'a> NodeProblem<'a> {
     }
 
     /// Whether the feet boxes of this node interfere: then R_σ is empty.
-    pub fn feet_interfere(&self) -> bool {
-        self.feet_interfere
+    pub fn blocked(&self) -> bool {
+        self.blocked
     }
 
     /// The decision with αB replaced by the fixed value in case 1.
@@ -282,7 +306,7 @@ impl<'a> NodeProblem<'a> {
     }
 
     fn check(&self, dv: &Decision, interference: bool) -> bool {
-        if interference && self.feet_interfere {
+        if interference && self.blocked {
             return false;
         }
         let alpha_b = self.fixed_alpha_b().unwrap_or(dv.alpha_b);
@@ -299,7 +323,7 @@ impl<'a> NodeProblem<'a> {
     /// on the node): the continuation tests the same copied witness at node
     /// after node.
     pub(crate) fn feasible_cached(&self, dv: &Decision, cache: &mut FrameCache) -> bool {
-        if self.feet_interfere {
+        if self.blocked {
             return false;
         }
         let alpha_b = self.fixed_alpha_b().unwrap_or(dv.alpha_b);
@@ -318,7 +342,7 @@ impl<'a> NodeProblem<'a> {
     /// satisfy leg B's limits and the hip reach.
     #[inline]
     pub(super) fn feasible_in(&self, f: &AngleFrame, psi_b: f64) -> bool {
-        !self.feet_interfere && self.rest(f, psi_b, true)
+        !self.blocked && self.rest(f, psi_b, true)
     }
 
     /// Leg B's angles within limits: the frame of (φ1B, αB), else `None`.
@@ -420,14 +444,17 @@ impl<'a> NodeProblem<'a> {
     fn rest(&self, f: &AngleFrame, psi_b: f64, interference: bool) -> bool {
         let p = &self.position;
         // t cos θA: constant in case 2, where the hip height is p_z.
-        let hip_offset = if self.setup.fixed.is_none() {
-            self.hip_offset
+        let (sin_ta, hip_offset) = if self.setup.fixed.is_none() {
+            (self.sin_ta, self.hip_offset)
         } else {
             let sin_ta = -(p.z + psi_b * f.w.z) / self.setup.t;
             if sin_ta.abs() > 1.0 {
                 return false;
             }
-            self.setup.t * self.setup.sigma2 * (1.0 - sin_ta * sin_ta).sqrt()
+            (
+                sin_ta,
+                self.setup.t * self.setup.sigma2 * (1.0 - sin_ta * sin_ta).sqrt(),
+            )
         };
         let qx = p.x + psi_b * f.w.x - hip_offset * f.hip[0];
         let qy = p.y + psi_b * f.w.y - hip_offset * f.hip[1];
@@ -457,7 +484,21 @@ impl<'a> NodeProblem<'a> {
         if psi_a > length_upper_sc(robot, sc1, sc2) || psi_a < length_lower_sc(robot, sc1, sc2) {
             return false;
         }
-        !interference || !self.legs_interfere(f, psi_b, [s1a, c1a], psi_a)
+        if !interference {
+            return true;
+        }
+        let (body_a, body_b) = self.bodies(f, psi_b, [s1a, c1a], psi_a);
+        if self.legs_interfere(&body_a, &body_b) {
+            return false;
+        }
+        let hip = || {
+            let theta = [hip_offset / self.setup.t, sin_ta];
+            Obb::hip(robot, &Vector3::new(qx, qy, 0.0), &hip_axes(theta, f.hip))
+        };
+        let feet = [&self.setup.foot_a, &self.foot_b];
+        !self
+            .pieces
+            .robot_hits(&self.setup.pieces, feet, &body_a, &body_b, hip)
     }
 
     /// The body boxes of legs A and B (frame {A}).
@@ -475,13 +516,13 @@ impl<'a> NodeProblem<'a> {
         (body_a, body_b)
     }
 
-    /// The box tests of the three pairs that move (the feet pair is fixed).
+    /// The box tests of the three inter-leg pairs that move (the feet pair
+    /// is decided per node).
     #[inline]
-    fn legs_interfere(&self, f: &AngleFrame, psi_b: f64, sc_a: [f64; 2], psi_a: f64) -> bool {
-        let (body_a, body_b) = self.bodies(f, psi_b, sc_a, psi_a);
+    fn legs_interfere(&self, body_a: &Obb, body_b: &Obb) -> bool {
         // The bodies first: near the workspace edge they collide most often.
-        body_a.intersects(&body_b)
+        body_a.intersects(body_b)
             || body_a.intersects(&self.foot_b)
-            || self.setup.foot_a.intersects(&body_b)
+            || self.setup.foot_a.intersects(body_b)
     }
 }

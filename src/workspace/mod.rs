@@ -12,6 +12,7 @@ pub(crate) mod kernel;
 #[cfg(test)]
 mod kernel_tests;
 mod monte_carlo;
+mod obstacles;
 pub mod output;
 pub(crate) mod sampling;
 pub mod scene;
@@ -22,10 +23,12 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
+use crate::collision::Obb;
 use crate::error::{Error, Result};
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, planes_parallel};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
+use crate::structure::Structure;
 use bitset::NodeSet;
 use grid::Grid;
 use kernel::BranchSetup;
@@ -149,6 +152,12 @@ pub struct BranchWorkspace {
     pub components: Vec<u32>,
     /// Component sizes (nodes), largest first.
     pub component_sizes: Vec<usize>,
+    /// Nodes the robot alone reaches on this branch and the structure
+    /// closes (empty without a structure).
+    pub closed_by_structure: NodeSet,
+    /// The robot alone's witness at each node of `closed_by_structure` (a
+    /// posture that the structure forbids); no nodes without a structure.
+    pub closed: Witnesses,
 }
 
 impl BranchWorkspace {
@@ -156,13 +165,23 @@ impl BranchWorkspace {
     pub fn witness(&self, i: usize) -> Option<Decision> {
         self.witnesses.get(i).map(|w| w.decision())
     }
+
+    /// The robot alone's witness at a node the structure closes.
+    pub fn closed_witness(&self, i: usize) -> Option<Decision> {
+        (i < self.closed.len())
+            .then(|| self.closed.get(i))
+            .flatten()
+            .map(|w| w.decision())
+    }
 }
 
 /// A computed workspace slice.
 #[derive(Debug, Clone)]
 pub struct Workspace {
-    /// The slice (orientation, grid).
+    /// The slice (orientation, grid, beams).
     pub slice: Slice,
+    /// The obstacles it was computed against: the slice's colliding beams.
+    pub structure: Structure,
     /// Method used.
     pub method: Method,
     /// Samples n_t.
@@ -240,6 +259,11 @@ impl Workspace {
 /// component label and three bits (reachable, boundary, barrier), rounded up.
 pub const BYTES_PER_NODE_BRANCH: u64 = 17;
 
+/// Bytes per (node, branch) kept meanwhile when the slice has a structure:
+/// the witnesses of the robot alone (12 bytes), until the nodes the
+/// structure closes are known.
+pub const BYTES_PER_NODE_BRANCH_ALONE: u64 = 12;
+
 /// Bytes per node of a branch being searched (the fast method's two
 /// counters and its flags).
 pub const BYTES_PER_NODE_SEARCH: u64 = 3;
@@ -248,19 +272,31 @@ pub const BYTES_PER_NODE_SEARCH: u64 = 3;
 pub const BRANCHES_AT_ONCE: usize = 2;
 
 /// Estimated peak memory (bytes) of a workspace over `grid` with `branches`
-/// branches: what every branch keeps, what the branches searched at once use
-/// meanwhile, and one byte per node for the union and rounding.
-pub fn memory_estimate(grid: &Grid, branches: usize) -> u64 {
+/// branches: what every branch keeps (and, with a `structure`, the robot
+/// alone's witnesses meanwhile), what the branches searched at once use,
+/// and one byte per node for the union and rounding.
+pub fn memory_estimate(grid: &Grid, branches: usize, structure: bool) -> u64 {
     let nodes = grid.len() as u64;
     let at_once = branches.min(BRANCHES_AT_ONCE) as u64;
-    nodes * (branches as u64 * BYTES_PER_NODE_BRANCH + at_once * BYTES_PER_NODE_SEARCH + 1)
+    let alone = if structure {
+        BYTES_PER_NODE_BRANCH_ALONE
+    } else {
+        0
+    };
+    nodes
+        * (branches as u64 * (BYTES_PER_NODE_BRANCH + alone) + at_once * BYTES_PER_NODE_SEARCH + 1)
 }
 
 /// Computes the workspace of `slice` for `robot`: every (node, branch)
 /// tested with `options.method`, then boundaries, barriers and components.
+/// With a structure (colliding beams) the robot alone is computed first,
+/// with the same method and seed; its witnesses that clear the structure
+/// are witnesses with it, and the nodes it reaches that the structure
+/// leaves unreachable are the branch's `closed_by_structure`.
 ///
-/// Errors before any work when the options are invalid or the grid would
-/// need more than `options.max_memory` bytes ([`Error::Memory`]).
+/// Errors before any work when the options or the structure are invalid
+/// (foot A inside a beam) or the grid would need more than
+/// `options.max_memory` bytes ([`Error::Memory`]).
 pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Workspace> {
     compute_with_progress(robot, slice, options, &Silent)
 }
@@ -273,10 +309,18 @@ pub fn compute_with_progress(
     progress: &dyn Progress,
 ) -> Result<Workspace> {
     options.validate()?;
+    let structure = Structure::new(
+        &slice.beams,
+        &Obb::foot(
+            robot,
+            &nalgebra::Vector3::zeros(),
+            &nalgebra::Matrix3::identity(),
+        ),
+    )?;
     let grid = slice.grid;
     let parallel = planes_parallel(slice.rotation.matrix());
     let branches = Branch::all(parallel);
-    let needed = memory_estimate(&grid, branches.len());
+    let needed = memory_estimate(&grid, branches.len(), !structure.is_empty());
     if needed > options.max_memory {
         return Err(Error::Memory {
             nodes: grid.len(),
@@ -286,29 +330,21 @@ pub fn compute_with_progress(
         });
     }
     let start = Instant::now();
-    progress.start(options.method.name(), (grid.len() * branches.len()) as u64);
-    let psi_range = leg_length_range(robot);
-    // Branches are independent: search up to BRANCHES_AT_ONCE of them at
-    // once, so that the small rounds of one fill the other's idle threads.
-    let search_branch = |b: usize, branch: Branch| {
-        let setup = BranchSetup::with_psi_range(robot, slice.rotation.matrix(), branch, psi_range);
-        match options.method {
-            Method::MonteCarlo => {
-                monte_carlo::monte_carlo_branch(&setup, slice, b, options, progress)
-            }
-            Method::Fast => fast::fast_branch(&setup, slice, b, options, progress),
-        }
-    };
-    let witnesses: Vec<Witnesses> = (0..branches.len())
-        .step_by(BRANCHES_AT_ONCE)
-        .flat_map(|first| {
-            let group = first..(first + BRANCHES_AT_ONCE).min(branches.len());
-            group
-                .into_par_iter()
-                .map(|b| search_branch(b, branches[b]))
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let runs = if structure.is_empty() { 1 } else { 2 };
+    progress.start(
+        options.method.name(),
+        (runs * grid.len() * branches.len()) as u64,
+    );
+    let alone = (!structure.is_empty())
+        .then(|| search(robot, slice, options, &Structure::none(), None, progress));
+    let witnesses = search(
+        robot,
+        slice,
+        options,
+        &structure,
+        alone.as_deref(),
+        progress,
+    );
     progress.finish();
     let reachable: Vec<NodeSet> = witnesses
         .iter()
@@ -317,11 +353,23 @@ pub fn compute_with_progress(
     let union = reachable
         .iter()
         .fold(NodeSet::new(grid.len()), |acc, r| acc.union(r));
+    let mut alone = alone.map(Vec::into_iter);
     let branches = branches
-        .par_iter()
+        .iter()
         .zip(witnesses)
         .zip(reachable)
         .map(|((&branch, witnesses), reachable)| {
+            // The robot alone's witnesses where the structure closes the node.
+            let mut closed = alone
+                .as_mut()
+                .and_then(Iterator::next)
+                .unwrap_or_else(|| Witnesses::new(0));
+            closed.remove_where(|i| reachable.contains(i));
+            (branch, witnesses, reachable, closed)
+        })
+        .collect::<Vec<_>>()
+        .into_par_iter()
+        .map(|(branch, witnesses, reachable, closed)| {
             let boundary = classify::boundary(&grid, &reachable);
             let barrier = classify::barrier(&grid, &boundary, &union);
             let (components, component_sizes) = classify::components(&grid, &reachable);
@@ -333,11 +381,16 @@ pub fn compute_with_progress(
                 barrier,
                 components,
                 component_sizes,
+                closed_by_structure: NodeSet::from_fn_par(grid.len(), |i| {
+                    i < closed.len() && closed.contains(i)
+                }),
+                closed,
             }
         })
         .collect();
     Ok(Workspace {
         slice: slice.clone(),
+        structure,
         method: options.method,
         samples: options.samples,
         seed: options.seed,
@@ -346,4 +399,46 @@ pub fn compute_with_progress(
         branches,
         union,
     })
+}
+
+/// The witnesses of every branch of the slice against `structure`, up to
+/// [`BRANCHES_AT_ONCE`] branches at once (the small rounds of one fill the
+/// other's idle threads). `initial` witnesses (of the robot alone) that
+/// clear the structure are kept as they are.
+fn search(
+    robot: &Robot,
+    slice: &Slice,
+    options: &Options,
+    structure: &Structure,
+    initial: Option<&[Witnesses]>,
+    progress: &dyn Progress,
+) -> Vec<Witnesses> {
+    let branches = Branch::all(planes_parallel(slice.rotation.matrix()));
+    let psi_range = leg_length_range(robot);
+    let search_branch = |b: usize, branch: Branch| {
+        let setup = BranchSetup::with_psi_range(
+            robot,
+            slice.rotation.matrix(),
+            branch,
+            structure,
+            psi_range,
+        );
+        let initial = initial.map(|w| &w[b]);
+        match options.method {
+            Method::MonteCarlo => {
+                monte_carlo::monte_carlo_branch(&setup, slice, b, options, initial, progress)
+            }
+            Method::Fast => fast::fast_branch(&setup, slice, b, options, initial, progress),
+        }
+    };
+    (0..branches.len())
+        .step_by(BRANCHES_AT_ONCE)
+        .flat_map(|first| {
+            let group = first..(first + BRANCHES_AT_ONCE).min(branches.len());
+            group
+                .into_par_iter()
+                .map(|b| search_branch(b, branches[b]))
+                .collect::<Vec<_>>()
+        })
+        .collect()
 }

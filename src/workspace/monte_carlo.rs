@@ -43,26 +43,30 @@ pub(crate) fn monte_carlo_node(
 }
 
 /// Monte Carlo over every node of the slice for the branch of index `b`,
-/// rayon over nodes, each node with its own generator.
+/// rayon over nodes, each node with its own generator. A node whose
+/// `initial` witness is feasible keeps it without sampling.
 pub(crate) fn monte_carlo_branch(
     setup: &BranchSetup,
     slice: &Slice,
     b: usize,
     options: &Options,
+    initial: Option<&Witnesses>,
     progress: &dyn Progress,
 ) -> Witnesses {
     let psi_range = setup.psi_range();
+    let stream = Stream::Search {
+        branch: b,
+        attempt: 0,
+    };
     Witnesses::from_par_fn(slice.grid.len(), |i| {
         let problem = setup.node(&slice.grid.position(i));
-        let mut rng = rng(
-            options.seed,
-            i,
-            Stream::Search {
-                branch: b,
-                attempt: 0,
-            },
-        );
-        let w = monte_carlo_node(&problem, psi_range, options.samples, &mut rng);
+        let w = initial
+            .and_then(|w| w.get(i))
+            .filter(|w| problem.feasible(&w.decision()))
+            .or_else(|| {
+                let mut rng = rng(options.seed, i, stream);
+                monte_carlo_node(&problem, psi_range, options.samples, &mut rng)
+            });
         progress.advance(1);
         w
     })

@@ -87,6 +87,7 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
                 "external_boundary": boundary - barrier,
                 "components": b.component_sizes.len(),
                 "component_sizes": b.component_sizes,
+                "closed_by_structure": b.closed_by_structure.count(),
             })
         })
         .collect();
@@ -106,6 +107,10 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
         "nodes": ws.slice.grid.len(),
         "time_s": ws.elapsed.as_secs_f64(),
         "union_reachable": ws.union.count(),
+        "structure": {
+            "colliding_beams": ws.structure.beams().iter().map(|(name, _)| name.clone()).collect::<Vec<_>>(),
+            "closed_by_structure": ws.branches.iter().map(|b| b.closed_by_structure.count()).sum::<usize>(),
+        },
         "branches": branches,
     })
 }
@@ -115,7 +120,7 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
 pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> std::io::Result<()> {
     writeln!(
         out,
-        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b"
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure"
     )?;
     let grid = &ws.slice.grid;
     for b in &ws.branches {
@@ -141,7 +146,7 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
             match b.witness(i) {
                 Some(dv) => {
                     let alpha_b = fixed_alpha_b.unwrap_or(dv.alpha_b);
-                    writeln!(
+                    write!(
                         out,
                         "{},{},{},{}",
                         b.components[i],
@@ -150,8 +155,9 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
                         alpha_b.to_degrees()
                     )?;
                 }
-                None => writeln!(out, ",,,")?,
+                None => write!(out, ",,,")?,
             }
+            writeln!(out, ",{}", u8::from(b.closed_by_structure.contains(i)))?;
         }
     }
     Ok(())
@@ -159,7 +165,8 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
 
 /// Writes `nodes.bin`, the compact form for 3D slices: the magic `HYRECRO1`,
 /// then u32 little-endian nx, ny, nz, branch count, then per branch σ1, σ2
-/// (i8) and per node one flags byte (bit 0 reachable, 1 boundary, 2 barrier)
+/// (i8) and per node one flags byte (bit 0 reachable, 1 boundary, 2 barrier,
+/// 3 closed by the structure)
 /// followed, for reachable nodes, by the witness φ1B (deg), ψB (cm), αB (deg)
 /// as f32.
 pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<()> {
@@ -173,7 +180,8 @@ pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<(
         for i in 0..ws.slice.grid.len() {
             let flags = u8::from(b.reachable.contains(i))
                 | u8::from(b.boundary.contains(i)) << 1
-                | u8::from(b.barrier.contains(i)) << 2;
+                | u8::from(b.barrier.contains(i)) << 2
+                | u8::from(b.closed_by_structure.contains(i)) << 3;
             out.write_all(&[flags])?;
             if let Some(dv) = b.witness(i) {
                 for v in [dv.phi1_b.to_degrees(), dv.psi_b, dv.alpha_b.to_degrees()] {

@@ -1,6 +1,6 @@
 //! Scene files (`assets/scenes/*.toml`): a workspace slice (fixed
-//! orientation of foot B, grid box), search options, a default trajectory
-//! and optional beams for the viewer. Lengths in cm, angles in degrees.
+//! orientation of foot B, grid box, the beams of the climbed structure),
+//! search options and a default trajectory. Lengths in cm, angles in degrees.
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::{
     Branch, Pose, planes_parallel, rotation_from_euler_zyx_deg, rotation_from_matrix,
 };
+use crate::structure::Beam;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::grid::{Axis, Grid};
 use crate::workspace::{Method, Options};
@@ -82,17 +83,28 @@ struct BeamFile {
     name: Option<String>,
     centre: [f64; 3],
     size: [f64; 3],
+    euler_zyx_deg: Option<[f64; 3]>,
+    matrix: Option<[[f64; 3]; 3]>,
+    #[serde(default = "yes")]
+    collide: bool,
     #[serde(default)]
-    euler_zyx_deg: [f64; 3],
+    support: bool,
 }
 
-/// A slice of the workspace: fixed orientation of foot B and a grid of positions.
+fn yes() -> bool {
+    true
+}
+
+/// A slice of the workspace: fixed orientation of foot B, a grid of
+/// positions, and the structure the robot climbs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Slice {
     /// Orientation ᴬR_B of foot B, the same at every node.
     pub rotation: Rotation3<f64>,
     /// Grid of positions of foot B in {A} (cm).
     pub grid: Grid,
+    /// The beams of the structure; those with `collide` are obstacles.
+    pub beams: Vec<Beam>,
 }
 
 impl Slice {
@@ -105,19 +117,21 @@ impl Slice {
     pub fn node_pose(&self, i: usize) -> Pose {
         self.pose_at(&self.grid.position(i))
     }
-}
 
-/// A beam of the climbed structure, drawn as a grey box (not collided with yet).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Beam {
-    /// Label.
-    pub name: String,
-    /// Centre in {A} (cm).
-    pub centre: Vector3<f64>,
-    /// Full size along the beam's axes (cm).
-    pub size: Vector3<f64>,
-    /// Orientation in {A}.
-    pub rotation: Rotation3<f64>,
+    /// Whether some beam is an obstacle.
+    pub fn has_structure(&self) -> bool {
+        self.beams.iter().any(|b| b.collide)
+    }
+
+    /// The same slice for the robot alone: every beam drawn, none collides
+    /// (the paper's figures; `--no-structure`).
+    pub fn without_structure(&self) -> Slice {
+        let mut alone = self.clone();
+        for b in &mut alone.beams {
+            b.collide = false;
+        }
+        alone
+    }
 }
 
 /// Search options of a scene (overridable at the CLI); `None` keeps
@@ -145,8 +159,6 @@ pub struct Scene {
     pub search: SearchDefaults,
     /// Default trajectory, if any.
     pub trajectory: Option<TrajectoryRequest>,
-    /// Beams for the viewer.
-    pub beams: Vec<Beam>,
 }
 
 fn finite(field: &str, v: f64) -> Result<f64> {
@@ -267,17 +279,26 @@ impl SceneFile {
             .enumerate()
             .map(|(i, b)| b.validate(i))
             .collect::<Result<Vec<_>>>()?;
+        if beams.iter().filter(|b| b.support).count() > 1 {
+            return Err(Error::invalid(
+                "beam",
+                "more than one beam has `support = true`: foot A stands on one",
+            ));
+        }
         Ok(Scene {
             name: self.name,
             description: self.description,
-            slice: Slice { rotation, grid },
+            slice: Slice {
+                rotation,
+                grid,
+                beams,
+            },
             search: SearchDefaults {
                 method: self.search.method,
                 samples,
                 seed: self.search.seed,
             },
             trajectory,
-            beams,
         })
     }
 }
@@ -306,11 +327,32 @@ impl BeamFile {
         for v in self.centre {
             finite(&format!("beam[{i}].centre"), v)?;
         }
+        let rotation = match (self.matrix, self.euler_zyx_deg) {
+            (None, None) => Rotation3::identity(),
+            (Some(m), None) => rotation_from_matrix(
+                &Matrix3::from_fn(|r, c| m[r][c]),
+                &format!("beam[{i}].matrix"),
+            )?,
+            (None, Some(e)) => {
+                for v in e {
+                    finite(&format!("beam[{i}].euler_zyx_deg"), v)?;
+                }
+                rotation_from_euler_zyx_deg(e)
+            }
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    format!("beam[{i}]"),
+                    "give at most one of `matrix` (rows) or `euler_zyx_deg` ([z, y, x])",
+                ));
+            }
+        };
         Ok(Beam {
             name: self.name.unwrap_or_else(|| format!("beam{i}")),
             centre: Vector3::from(self.centre),
             size: Vector3::from(self.size),
-            rotation: rotation_from_euler_zyx_deg(self.euler_zyx_deg),
+            rotation,
+            collide: self.collide,
+            support: self.support,
         })
     }
 }

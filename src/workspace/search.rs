@@ -113,7 +113,7 @@ pub(crate) fn fast_node(
     search: &LocalSearch,
     rng: &mut SmallRng,
 ) -> Option<Witness> {
-    if problem.feet_interfere() {
+    if problem.blocked() {
         return None;
     }
     if let Some(w) = exact_anchor(problem, anchors) {
@@ -207,7 +207,7 @@ pub(crate) fn stratified_search(
     lattice: &Lattice,
     rng: &mut SmallRng,
 ) -> Option<Decision> {
-    if problem.feet_interfere() {
+    if problem.blocked() {
         return None;
     }
     let phi_max = problem.phi_max();

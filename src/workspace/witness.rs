@@ -85,6 +85,15 @@ impl Witnesses {
         self.values[i] = [w.phi1_b, w.psi_b, w.alpha_b];
     }
 
+    /// Removes the witnesses of the nodes where `drop` holds.
+    pub(crate) fn remove_where(&mut self, drop: impl Fn(usize) -> bool) {
+        for (i, v) in self.values.iter_mut().enumerate() {
+            if drop(i) {
+                *v = NONE;
+            }
+        }
+    }
+
     /// The column {f(i) : i < len}, evaluated in parallel (rayon).
     pub(crate) fn from_par_fn(len: usize, f: impl Fn(usize) -> Option<Witness> + Sync) -> Self {
         use rayon::prelude::*;

@@ -1,58 +1,11 @@
-//! Leg interference (paper Section 4.1): each leg is the union of a foot box
-//! and a body box (which encloses the central body and the actuators); the
-//! legs interfere when a box of leg A intersects a box of leg B. Touching
-//! counts as interference. Boxes are in frame {A}, sizes in cm.
+//! Oriented boxes and their tests: intersection (touching counts, for the
+//! robot's own pairs), penetration depth (for obstacles), distance.
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query::details::{distance_cuboid_cuboid, intersection_test_cuboid_cuboid};
 use parry3d_f64::shape::Cuboid;
 
-use crate::kinematics::{Pose, Posture, forward};
 use crate::robot::Robot;
-
-/// The four collision boxes of the robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Part {
-    /// Foot A's box (fixed to the climbed surface).
-    FootA,
-    /// Leg A's body box, from foot A's pivot to hip pivot A.
-    BodyA,
-    /// Foot B's box (the moving foot).
-    FootB,
-    /// Leg B's body box.
-    BodyB,
-}
-
-impl Part {
-    /// Snake-case name used in outputs and entity paths (`foot_a`, …).
-    pub fn name(&self) -> &'static str {
-        match self {
-            Part::FootA => "foot_a",
-            Part::BodyA => "body_a",
-            Part::FootB => "foot_b",
-            Part::BodyB => "body_b",
-        }
-    }
-}
-
-/// An inter-leg pair of boxes: (part of leg A, part of leg B).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Pair(pub Part, pub Part);
-
-impl Pair {
-    /// The four pairs tested, in the order of `docs/model.md`.
-    pub const ALL: [Pair; 4] = [
-        Pair(Part::FootA, Part::FootB),
-        Pair(Part::FootA, Part::BodyB),
-        Pair(Part::BodyA, Part::FootB),
-        Pair(Part::BodyA, Part::BodyB),
-    ];
-
-    /// Name such as `body_a/foot_b`.
-    pub fn name(&self) -> String {
-        format!("{}/{}", self.0.name(), self.1.name())
-    }
-}
 
 /// Boxes closer than this (cm) count as touching, i.e. interfering.
 pub const TOUCH_TOLERANCE: f64 = 1e-9;
@@ -102,6 +55,41 @@ impl Obb {
     pub fn body(robot: &Robot, origin: &Vector3<f64>, axes: &Matrix3<f64>, psi: f64) -> Obb {
         let c = &robot.collision;
         Obb::body_with([0.5 * c.body_width, 0.5 * c.body_depth], origin, axes, psi)
+    }
+
+    /// The hip box: axes of the hip frame {H} (`axes`: x along the hip link
+    /// from HA to HB, y along hip axis A), from hip pivot A at `ha`: centre
+    /// ha + (t/2)·x, half-extents (t/2, h_h/2, d_h/2) with h_h, d_h the
+    /// robot's `collision.hip_height`, `collision.hip_depth`.
+    pub fn hip(robot: &Robot, ha: &Vector3<f64>, axes: &Matrix3<f64>) -> Obb {
+        let c = &robot.collision;
+        let half = 0.5 * robot.geometry.t;
+        Obb {
+            centre: ha + axes.column(0) * half,
+            axes: *axes,
+            half_extents: Vector3::new(half, 0.5 * c.hip_height, 0.5 * c.hip_depth),
+        }
+    }
+
+    /// A box of the structure: centre, full size along its axes, axes (cm).
+    pub fn cuboid(centre: &Vector3<f64>, size: &Vector3<f64>, axes: &Matrix3<f64>) -> Obb {
+        Obb {
+            centre: *centre,
+            axes: *axes,
+            half_extents: size * 0.5,
+        }
+    }
+
+    /// Radius of the sphere about the centre that encloses the box (cm).
+    pub fn bounding_radius(&self) -> f64 {
+        self.half_extents.norm()
+    }
+
+    /// Distance (cm) from a point to the box, 0 inside it.
+    pub fn distance_to_point(&self, point: &Vector3<f64>) -> f64 {
+        let local = self.axes.tr_mul(&(point - self.centre));
+        let outside = local.abs() - self.half_extents;
+        outside.map(|v| v.max(0.0)).norm()
     }
 
     /// [`Obb::body`] with the half-extents (x, z) of the body boxes given.
@@ -195,6 +183,93 @@ impl Obb {
                 intersection_test_cuboid_cuboid(&pos12, &Cuboid::new(ha), &Cuboid::new(hb))
             }
         }
+    }
+}
+
+impl Obb {
+    /// Whether the boxes overlap by more than `depth` (cm) along every
+    /// separating axis: the penetration depth — the shortest translation
+    /// that separates them — exceeds `depth`. Boxes in flush contact (a foot
+    /// standing on a beam's face) or apart do not penetrate. Exact up to
+    /// rounding, which `depth` (≫ 1e-12 cm) absorbs: no fallback is needed.
+    pub fn penetrates(&self, other: &Obb, depth: f64) -> bool {
+        self.min_overlap(other, depth) > depth
+    }
+
+    /// The penetration depth of the boxes (cm): the smallest overlap of
+    /// their projections over the separating axes (15, or the planar 5 when
+    /// both turn about z_A only); negative when some axis separates them
+    /// (then it is not their distance). The scan stops early once an axis
+    /// overlaps by `stop` or less.
+    pub fn min_overlap(&self, other: &Obb, stop: f64) -> f64 {
+        let gap = other.centre - self.centre;
+        let reach = self.bounding_radius() + other.bounding_radius();
+        let d2 = gap.norm_squared();
+        if d2 > reach * reach {
+            // Farther apart than their bounding spheres: the gap along the
+            // centre line bounds the overlap from above.
+            return reach - d2.sqrt();
+        }
+        let (ha, hb) = (&self.half_extents, &other.half_extents);
+        let mut least = f64::INFINITY;
+        let mut judge = |overlap: f64| {
+            least = least.min(overlap);
+            least <= stop
+        };
+        if is_z_rotation(&self.axes) && is_z_rotation(&other.axes) {
+            if judge(ha[2] + hb[2] - gap.z.abs()) {
+                return least;
+            }
+            for k in 0..4 {
+                let l = if k < 2 {
+                    self.axes.column(k)
+                } else {
+                    other.axes.column(k - 2)
+                };
+                let ra = ha[0] * l.dot(&self.axes.column(0)).abs()
+                    + ha[1] * l.dot(&self.axes.column(1)).abs();
+                let rb = hb[0] * l.dot(&other.axes.column(0)).abs()
+                    + hb[1] * l.dot(&other.axes.column(1)).abs();
+                if judge(ra + rb - l.dot(&gap).abs()) {
+                    return least;
+                }
+            }
+            return least;
+        }
+        let c = self.axes.tr_mul(&other.axes);
+        let t = self.axes.tr_mul(&gap);
+        let abs_c = c.abs();
+        for i in 0..3 {
+            let rb = abs_c[(i, 0)] * hb[0] + abs_c[(i, 1)] * hb[1] + abs_c[(i, 2)] * hb[2];
+            if judge(ha[i] + rb - t[i].abs()) {
+                return least;
+            }
+        }
+        for j in 0..3 {
+            let ra = abs_c[(0, j)] * ha[0] + abs_c[(1, j)] * ha[1] + abs_c[(2, j)] * ha[2];
+            let tb = c[(0, j)] * t[0] + c[(1, j)] * t[1] + c[(2, j)] * t[2];
+            if judge(ra + hb[j] - tb.abs()) {
+                return least;
+            }
+        }
+        for i in 0..3 {
+            let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+            for j in 0..3 {
+                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+                // L = a_i × b_j, |L|² = 1 − c_ij²; parallel edges add nothing.
+                let norm2 = 1.0 - c[(i, j)] * c[(i, j)];
+                if norm2 < 1e-12 {
+                    continue;
+                }
+                let ra = ha[i1] * abs_c[(i2, j)] + ha[i2] * abs_c[(i1, j)];
+                let rb = hb[j1] * abs_c[(i, j2)] + hb[j2] * abs_c[(i, j1)];
+                let tl = t[i2] * c[(i1, j)] - t[i1] * c[(i2, j)];
+                if judge((ra + rb - tl.abs()) / norm2.sqrt()) {
+                    return least;
+                }
+            }
+        }
+        least
     }
 }
 
@@ -325,86 +400,8 @@ fn sat_15(c: &Matrix3<f64>, t: &Vector3<f64>, ha: &Vector3<f64>, hb: &Vector3<f6
     }
 }
 
-/// The four collision boxes of a posture, in frame {A}.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RobotBoxes {
-    /// Foot A's box.
-    pub foot_a: Obb,
-    /// Leg A's body box.
-    pub body_a: Obb,
-    /// Foot B's box.
-    pub foot_b: Obb,
-    /// Leg B's body box.
-    pub body_b: Obb,
-}
-
-impl RobotBoxes {
-    /// Boxes of posture `q`, computing foot B's pose by forward kinematics.
-    pub fn new(robot: &Robot, q: &Posture) -> Self {
-        RobotBoxes::with_foot_b(robot, &forward(robot, q), q)
-    }
-
-    /// Boxes of posture `q` whose foot B pose `foot_b` is already known (the
-    /// node pose in the workspace engine).
-    pub fn with_foot_b(robot: &Robot, foot_b: &Pose, q: &Posture) -> Self {
-        let origin = Vector3::zeros();
-        let b_origin = foot_b.translation.vector;
-        let b_axes = foot_b.rotation.matrix();
-        RobotBoxes {
-            foot_a: Obb::foot(robot, &origin, &Matrix3::identity()),
-            body_a: Obb::body(robot, &origin, &z_rotation(q.phi1_a), q.psi_a),
-            foot_b: Obb::foot(robot, &b_origin, b_axes),
-            body_b: Obb::body(robot, &b_origin, &(b_axes * z_rotation(q.phi1_b)), q.psi_b),
-        }
-    }
-
-    /// The box of a part.
-    pub fn part(&self, part: Part) -> &Obb {
-        match part {
-            Part::FootA => &self.foot_a,
-            Part::BodyA => &self.body_a,
-            Part::FootB => &self.foot_b,
-            Part::BodyB => &self.body_b,
-        }
-    }
-
-    /// True when any inter-leg pair intersects (stops at the first).
-    pub fn legs_interfere(&self) -> bool {
-        Pair::ALL
-            .iter()
-            .any(|pair| self.part(pair.0).intersects(self.part(pair.1)))
-    }
-
-    /// Full report: intersecting pairs, separation of every pair, nearest pair.
-    pub fn report(&self) -> InterferenceReport {
-        let mut separations = [0.0; 4];
-        let mut intersecting = Vec::new();
-        for (i, pair) in Pair::ALL.iter().enumerate() {
-            let (a, b) = (self.part(pair.0), self.part(pair.1));
-            if a.intersects(b) {
-                intersecting.push(*pair);
-            } else {
-                separations[i] = a.distance(b);
-            }
-        }
-        let nearest = (0..4)
-            .min_by(|&i, &j| separations[i].total_cmp(&separations[j]))
-            .expect("four pairs");
-        InterferenceReport {
-            min_separation: if intersecting.is_empty() {
-                separations[nearest]
-            } else {
-                0.0
-            },
-            nearest_pair: intersecting.first().copied().unwrap_or(Pair::ALL[nearest]),
-            intersecting,
-            separations,
-        }
-    }
-}
-
 /// Rz(angle) as a matrix.
-fn z_rotation(angle: f64) -> Matrix3<f64> {
+pub(crate) fn z_rotation(angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
     z_rotation_sc(s, c)
 }
@@ -413,24 +410,4 @@ fn z_rotation(angle: f64) -> Matrix3<f64> {
 #[inline]
 pub(crate) fn z_rotation_sc(s: f64, c: f64) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-/// Result of the interference test of one posture.
-#[derive(Debug, Clone, PartialEq)]
-pub struct InterferenceReport {
-    /// Pairs whose boxes intersect or touch, in the order of [`Pair::ALL`].
-    pub intersecting: Vec<Pair>,
-    /// Separation distance of each pair of [`Pair::ALL`] (cm), 0 when intersecting.
-    pub separations: [f64; 4],
-    /// Smallest separation over the four pairs (cm), 0 when any intersects.
-    pub min_separation: f64,
-    /// The first intersecting pair, or the pair at the smallest separation.
-    pub nearest_pair: Pair,
-}
-
-impl InterferenceReport {
-    /// True when the legs interfere.
-    pub fn interferes(&self) -> bool {
-        !self.intersecting.is_empty()
-    }
 }

@@ -1,0 +1,142 @@
+//! The climbed structure as an obstacle (paper Fig. 7, `docs/model.md`,
+//! "The structure as an obstacle"): beams are cuboids in frame {A}; every box of
+//! the robot (both feet, both bodies, the hip) is tested against every
+//! colliding beam. A box collides with a beam when they overlap by more than
+//! [`PENETRATION_DEPTH`]: a foot whose sole lies flush on a beam's face
+//! stands on it, penetration always counts.
+
+use nalgebra::{Rotation3, Vector3};
+
+use crate::collision::{Obb, Part, RobotBoxes};
+use crate::error::{Error, Result};
+
+/// τ (cm): a robot box collides with a beam when their penetration depth
+/// exceeds this. Far above rounding (1e-12 cm), far below any real overlap.
+pub const PENETRATION_DEPTH: f64 = 1e-6;
+
+/// Most colliding beams a structure may have (the engine keeps one bit per
+/// beam and node).
+pub const MAX_COLLIDING_BEAMS: usize = 64;
+
+/// A beam of the climbed structure: a cuboid in frame {A}.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Beam {
+    /// Label (scene files: `name`, default `beam<k>`).
+    pub name: String,
+    /// Centre in {A} (cm).
+    pub centre: Vector3<f64>,
+    /// Full size along the beam's own axes (cm).
+    pub size: Vector3<f64>,
+    /// Orientation in {A}.
+    pub rotation: Rotation3<f64>,
+    /// Whether the robot collides with it (`collide = false`: drawn only).
+    pub collide: bool,
+    /// Whether foot A stands on it.
+    pub support: bool,
+}
+
+impl Beam {
+    /// The beam as a box.
+    pub fn obb(&self) -> Obb {
+        Obb::cuboid(&self.centre, &self.size, self.rotation.matrix())
+    }
+}
+
+/// A box of the robot penetrating a beam.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamHit {
+    /// The robot's box.
+    pub part: Part,
+    /// Index of the beam in [`Structure::beams`].
+    pub beam: usize,
+    /// The beam's name.
+    pub name: String,
+}
+
+impl BeamHit {
+    /// Name such as `hip/beam 2`.
+    pub fn label(&self) -> String {
+        format!("{}/{}", self.part.name(), self.name)
+    }
+}
+
+/// The obstacles a workspace is computed against: the colliding beams of a
+/// scene (none for the robot alone).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Structure {
+    beams: Vec<(String, Obb)>,
+}
+
+impl Structure {
+    /// No obstacles: the robot alone, as in the paper's figures.
+    pub fn none() -> Self {
+        Structure::default()
+    }
+
+    /// The colliding beams of `beams`. Errors when there are more than
+    /// [`MAX_COLLIDING_BEAMS`], or when foot A's box penetrates one (foot A
+    /// must stand on the structure, not in it) — `foot_a` is its box.
+    pub fn new(beams: &[Beam], foot_a: &Obb) -> Result<Self> {
+        let colliding: Vec<&Beam> = beams.iter().filter(|b| b.collide).collect();
+        if colliding.len() > MAX_COLLIDING_BEAMS {
+            return Err(Error::invalid(
+                "beam",
+                format!(
+                    "{} colliding beams, at most {MAX_COLLIDING_BEAMS} are supported (set `collide = false` on the others)",
+                    colliding.len()
+                ),
+            ));
+        }
+        for (k, b) in beams.iter().enumerate() {
+            if b.collide && foot_a.penetrates(&b.obb(), PENETRATION_DEPTH) {
+                return Err(Error::invalid(
+                    format!("beam[{k}]"),
+                    format!(
+                        "`{}` holds foot A's box inside it: foot A must stand on a beam's face (its sole is the plane y = −foot_height of frame A)",
+                        b.name
+                    ),
+                ));
+            }
+        }
+        Ok(Structure {
+            beams: colliding
+                .iter()
+                .map(|b| (b.name.clone(), b.obb()))
+                .collect(),
+        })
+    }
+
+    /// True when there is no colliding beam.
+    pub fn is_empty(&self) -> bool {
+        self.beams.is_empty()
+    }
+
+    /// Number of colliding beams.
+    pub fn len(&self) -> usize {
+        self.beams.len()
+    }
+
+    /// The colliding beams: name and box, in the scene's order.
+    pub fn beams(&self) -> &[(String, Obb)] {
+        &self.beams
+    }
+
+    /// Every (robot box, beam) that penetrates, in the order of
+    /// [`Part::ALL`] then beams: the reference test (the workspace kernel
+    /// applies the same [`Obb::penetrates`] after bounding-volume rejections).
+    pub fn hits(&self, boxes: &RobotBoxes) -> Vec<BeamHit> {
+        let mut hits = Vec::new();
+        for part in Part::ALL {
+            for (k, (name, beam)) in self.beams.iter().enumerate() {
+                if boxes.part(part).penetrates(beam, PENETRATION_DEPTH) {
+                    hits.push(BeamHit {
+                        part,
+                        beam: k,
+                        name: name.clone(),
+                    });
+                }
+            }
+        }
+        hits
+    }
+}
