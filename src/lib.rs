@@ -64,6 +64,7 @@
 
 pub mod check;
 pub mod collision;
+pub mod decision;
 pub mod error;
 pub mod forward;
 pub mod inspect;

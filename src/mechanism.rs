@@ -129,9 +129,26 @@ pub fn assemblies(robot: &Robot, u: f64, v: f64) -> Vec<(f64, f64)> {
             }
         }
     }
+    // Near φ = 0 the cosine pins φ down poorly: polish each root with
+    // Newton's method on the equation in φ itself.
+    let g = |phi: f64| {
+        let (s, c) = phi.sin_cos();
+        let lateral = c0 - a * c;
+        (k * k / (s * s) + a * a * s * s + lateral * lateral - m, {
+            -2.0 * k * k * c / (s * s * s) + 2.0 * a * a * s * c + 2.0 * lateral * a * s
+        })
+    };
     for c in roots {
-        let sin = (1.0 - c * c).sqrt();
-        let phi = c.clamp(-1.0, 1.0).acos();
+        let mut phi = c.clamp(-1.0, 1.0).acos();
+        for _ in 0..4 {
+            let (value, slope) = g(phi);
+            let next = phi - value / slope;
+            if !(next.is_finite() && next > 0.0 && g(next).0.abs() < value.abs()) {
+                break;
+            }
+            phi = next;
+        }
+        let sin = phi.sin();
         if sin > 0.0 && phi <= phi_max {
             out.push((k.signum() * phi, k.abs() / sin));
         }

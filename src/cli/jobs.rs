@@ -2,17 +2,19 @@
 //! library's structs, calls the library and reports on the terminal.
 
 use anyhow::{Result, bail};
+use hyrecro::decision::{DecisionGrid, PoseSolutions, pose_solutions};
 use hyrecro::inspect::{self, inspect_nodes, pick_barrier_nodes};
 use hyrecro::logging::{self, Recorder, Run};
 use hyrecro::script::Answer;
 use hyrecro::structure::Structure;
-use hyrecro::trajectory::{self, Trajectory, TrajectoryOptions, TrajectoryRequest};
+use hyrecro::trajectory::{self, Outcome, Trajectory, TrajectoryOptions, TrajectoryRequest};
 use hyrecro::workspace::{self, output};
 use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 
 use super::progress::Bar;
 use super::{
-    ForwardArgs, MainArgs, ScriptArgs, SliceArgs, TrajectoryArgs, WorkspaceArgs, parse_point,
+    ForwardArgs, MainArgs, NodeArgs, ScriptArgs, SliceArgs, TrajectoryArgs, WorkspaceArgs,
+    parse_point,
 };
 
 /// `hyrecro fk` / `hyrecro ik`: answers stdin's lines on stdout.
@@ -142,14 +144,18 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
         ws.seed,
     );
     let closed = inspect::closed_postures(&robot, &ws, args.closed_postures);
+    let decisions = if args.no_decision_spaces {
+        Vec::new()
+    } else {
+        main_job_decisions(&robot, &ws, traj.as_ref(), &inspections)
+    };
     let run = Run {
-        scene: &scene,
-        robot: &robot,
-        workspace: &ws,
         trajectory: traj.as_ref(),
         inspections: &inspections,
         closed: &closed,
-        forward: None,
+        decisions: &decisions,
+        interior_points: args.sink.points,
+        ..Run::new(&scene, &robot, &ws)
     };
     logging::log_run(&recorder.rec, &run)?;
     let saved = recorder.finish()?;
@@ -189,6 +195,108 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
     Ok(())
 }
 
+/// Feasible postures shown per decision space.
+const SOLUTIONS_PER_SPACE: usize = 16;
+
+/// The main job's decision spaces: R_σ where the trajectory blocks (at the
+/// first infeasible position, on its branch) and at the middle inspected
+/// barrier node (on the inspected branch), on a coarse grid.
+fn main_job_decisions(
+    robot: &Robot,
+    ws: &Workspace,
+    traj: Option<&Trajectory>,
+    inspections: &[inspect::BarrierInspection],
+) -> Vec<PoseSolutions> {
+    let mut out = Vec::new();
+    if let Some(t) = traj
+        && let Outcome::Blocked { step, .. } = &t.outcome
+    {
+        let p = t.steps[*step].position;
+        out.push(pose_solutions(
+            robot,
+            &ws.structure,
+            &ws.slice.pose_at(&p),
+            &[t.branch],
+            DecisionGrid::COARSE,
+            SOLUTIONS_PER_SPACE,
+            format!("the blocked step ({:.1}, {:.1}, {:.1})", p.x, p.y, p.z),
+        ));
+    }
+    if let Some(ins) = inspections.get(inspections.len() / 2) {
+        let branch = ws
+            .branches
+            .iter()
+            .find(|b| b.barrier.contains(ins.node))
+            .map_or(ws.branches[0].branch, |b| b.branch);
+        let p = ins.position;
+        out.push(pose_solutions(
+            robot,
+            &ws.structure,
+            &ws.pose(ins.node),
+            &[branch],
+            DecisionGrid::COARSE,
+            SOLUTIONS_PER_SPACE,
+            format!("barrier node ({:.1}, {:.1}, {:.1})", p.x, p.y, p.z),
+        ));
+    }
+    out
+}
+
+/// `hyrecro node`: every branch's decision space at one pose, and a spread
+/// of its feasible postures, logged to Rerun.
+pub fn run_node(args: &NodeArgs) -> Result<()> {
+    let scene = args.slice.scene.load()?;
+    let recorder = Recorder::new(&args.sink.sink(&format!("node-{}", default_rrd(&scene))))?;
+    let (robot, ws) = compute(&args.slice, &scene)?;
+    let p = parse_point(&args.at, "--at", ws.slice.grid.axes[2].min)?;
+    let branches: Vec<_> = ws.branches.iter().map(|b| b.branch).collect();
+    let fine = DecisionGrid::fine(ws.parallel);
+    let grid = DecisionGrid {
+        angle_step_deg: args.angle_step.unwrap_or(fine.angle_step_deg),
+        psi_levels: args.psi_levels.unwrap_or(fine.psi_levels),
+    };
+    if !(grid.angle_step_deg.is_finite()
+        && grid.angle_step_deg > 0.0
+        && grid.angle_step_deg <= 90.0)
+    {
+        bail!(
+            "invalid --angle-step {}: a step in (0°, 90°]",
+            grid.angle_step_deg
+        );
+    }
+    let title = format!("({:.1}, {:.1}, {:.1})", p.x, p.y, p.z);
+    let solutions = pose_solutions(
+        &robot,
+        &ws.structure,
+        &ws.slice.pose_at(&p),
+        &branches,
+        grid,
+        args.solutions,
+        title,
+    );
+    let decisions = [solutions];
+    let run = Run {
+        decisions: &decisions,
+        ..Run::new(&scene, &robot, &ws)
+    };
+    logging::log_run(&recorder.rec, &run)?;
+    let saved = recorder.finish()?;
+    if !args.slice.scene.quiet {
+        for space in &decisions[0].spaces {
+            println!(
+                "{}: {} of {} decision points feasible",
+                space.branch.label(),
+                space.feasible().count(),
+                space.points.len()
+            );
+        }
+        if let Some(path) = saved {
+            println!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
 /// `hyrecro trajectory`: compute the slice, attempt the motion, log it.
 pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
     let scene = args.slice.scene.load()?;
@@ -203,13 +311,9 @@ pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
     };
     let traj = attempt(&robot, &ws, &request);
     let run = Run {
-        scene: &scene,
-        robot: &robot,
-        workspace: &ws,
         trajectory: Some(&traj),
-        inspections: &[],
-        closed: &[],
-        forward: None,
+        interior_points: args.sink.points,
+        ..Run::new(&scene, &robot, &ws)
     };
     logging::log_run(&recorder.rec, &run)?;
     let saved = recorder.finish()?;
@@ -238,13 +342,9 @@ pub fn run_forward(args: &ForwardArgs) -> Result<()> {
         .map_err(memory_hint)?;
     let cloud = hyrecro::forward::sample(&robot, &ws.structure, args.samples, options.seed);
     let run = Run {
-        scene: &scene,
-        robot: &robot,
-        workspace: &ws,
-        trajectory: None,
-        inspections: &[],
-        closed: &[],
         forward: Some(&cloud),
+        interior_points: args.sink.points,
+        ..Run::new(&scene, &robot, &ws)
     };
     logging::log_run(&recorder.rec, &run)?;
     let saved = recorder.finish()?;

@@ -47,6 +47,11 @@ pub enum Command {
     /// Compute a workspace and log it (with a trajectory and barrier
     /// inspection) to Rerun: the main job, for any scene.
     Run(MainArgs),
+    /// The IK solutions of one pose: for every branch, the decision space
+    /// on a fine grid coloured by the first constraint that fails there
+    /// (the feasible region R_σ in the branch's colour), and a spread of
+    /// feasible postures on the timeline `solution`.
+    Node(NodeArgs),
     /// Sample the joint space (paper Fig. 1a): foot B's positions of
     /// postures within the limits that do not interfere, beside the IK
     /// workspace of the scene, logged to Rerun. The cloud has no
@@ -223,6 +228,10 @@ pub struct SinkArgs {
     /// fails after 10 s if no viewer takes the recording.
     #[arg(long, value_name = "URL")]
     pub connect: Option<String>,
+    /// A 3D slice: log its reachable nodes as points too (by default only
+    /// its boundary and barrier surfaces, which the points would hide).
+    #[arg(long)]
+    pub points: bool,
 }
 
 impl SinkArgs {
@@ -251,10 +260,10 @@ pub struct TrajectoryArgs {
     #[command(flatten)]
     pub sink: SinkArgs,
     /// Start position of foot B "x,y[,z]" in cm (default: the scene's).
-    #[arg(long, value_name = "X,Y[,Z]")]
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true)]
     pub from: Option<String>,
     /// Goal position of foot B "x,y[,z]" in cm (default: the scene's).
-    #[arg(long, value_name = "X,Y[,Z]")]
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true)]
     pub to: Option<String>,
     /// Branch σ1 (case 1 only; required there unless the scene gives it).
     #[arg(long, allow_negative_numbers = true)]
@@ -265,6 +274,32 @@ pub struct TrajectoryArgs {
     /// Largest step along the path (cm) [default: the scene's, else 0.5].
     #[arg(long, value_name = "CM")]
     pub step: Option<f64>,
+}
+
+/// Options of `node`.
+#[derive(Debug, Clone, Args)]
+pub struct NodeArgs {
+    /// The slice (its orientation, structure and the robot; the workspace
+    /// is computed for the 2D views).
+    #[command(flatten)]
+    pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Position of foot B "x,y[,z]" in cm (z: the slice's, when omitted).
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true)]
+    pub at: String,
+    /// Step of φ1B (and αB in case 2) over [−180°, 180°) (degrees)
+    /// [default: 1° in case 1, 4° in case 2].
+    #[arg(long, value_name = "DEG")]
+    pub angle_step: Option<f64>,
+    /// Levels of ψB over the range of any leg length [default: 61 in case
+    /// 1, 31 in case 2].
+    #[arg(long, value_name = "N")]
+    pub psi_levels: Option<usize>,
+    /// Feasible postures shown per branch (timeline `solution`).
+    #[arg(long, value_name = "N", default_value_t = 24)]
+    pub solutions: usize,
 }
 
 /// Options of `forward`.
@@ -305,6 +340,10 @@ pub struct MainArgs {
     /// (timeline `structure`; those where the hip hits a beam first).
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub closed_postures: usize,
+    /// Skip the decision spaces R_σ of the blocked step and of a barrier
+    /// node (timeline `solution`).
+    #[arg(long)]
+    pub no_decision_spaces: bool,
 }
 
 /// Parses "NXxNY" or "NXxNYxNZ".
@@ -412,6 +451,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Trajectory(args)) => jobs::run_trajectory(&args),
         Some(Command::Run(args)) => jobs::run_main(&args),
         Some(Command::Forward(args)) => jobs::run_forward(&args),
+        Some(Command::Node(args)) => jobs::run_node(&args),
         None => jobs::run_main(&cli.main),
     }
 }

@@ -15,7 +15,7 @@ use crate::kinematics::{LinkFrames, Pose, Posture, forward};
 use crate::robot::Robot;
 
 /// The five collision boxes of the robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Part {
     /// Foot A's box (fixed to the climbed surface).
     FootA,

@@ -18,7 +18,10 @@
 //! - `events` — text log (start, blocked step, inspections); `summary` — static text.
 
 mod blueprint;
+mod decision;
+mod layout;
 mod robot;
+mod slice2d;
 mod trajectory;
 mod workspace;
 
@@ -27,10 +30,10 @@ use std::time::Duration;
 
 use rerun::{Color, Quaternion, RecordingStream};
 
-pub use self::blueprint::send_blueprint;
 pub use self::robot::{log_robot, log_robot_as};
 pub use self::trajectory::{log_closed, log_inspections, log_trajectory};
 pub use self::workspace::{log_forward, log_scene, log_workspace};
+use crate::decision::PoseSolutions;
 use crate::error::{Error, Result};
 use crate::forward::ForwardCloud;
 use crate::inspect::{BarrierInspection, ClosedPosture};
@@ -237,6 +240,29 @@ pub struct Run<'a> {
     pub closed: &'a [ClosedPosture],
     /// Foot B's positions sampled by forward kinematics (paper Fig. 1a).
     pub forward: Option<&'a ForwardCloud>,
+    /// The IK solutions of single poses (`hyrecro node`; the main job's
+    /// blocked step and one barrier node).
+    pub decisions: &'a [PoseSolutions],
+    /// Log the reachable nodes of a 3D slice as points too (by default its
+    /// workspace is drawn as surfaces, the interior would hide them).
+    pub interior_points: bool,
+}
+
+impl<'a> Run<'a> {
+    /// A run of `workspace` on `scene` for `robot`, with nothing else yet.
+    pub fn new(scene: &'a Scene, robot: &'a Robot, workspace: &'a Workspace) -> Self {
+        Run {
+            scene,
+            robot,
+            workspace,
+            trajectory: None,
+            inspections: &[],
+            closed: &[],
+            forward: None,
+            decisions: &[],
+            interior_points: false,
+        }
+    }
 }
 
 /// Logs a whole run with the default layout: blueprint, scene and summary,
@@ -244,24 +270,21 @@ pub struct Run<'a> {
 /// `barrier`), postures the structure forbids (timeline `structure`). The
 /// time panel opens on the first of these timelines that has data.
 pub fn log_run(rec: &RecordingStream, run: &Run) -> Result<()> {
-    let timeline = if run.trajectory.is_some() {
-        "step"
-    } else if !run.closed.is_empty() {
-        "structure"
-    } else {
-        "barrier"
-    };
-    send_blueprint(rec, run.workspace, timeline)?;
+    let (root, time) = layout::layout(run);
+    blueprint::send(rec, &root, &time)?;
     log_scene(rec, &run.scene.slice.beams, &summary_markdown(run))?;
-    log_workspace(rec, run.workspace)?;
+    log_workspace(rec, run.workspace, run.interior_points)?;
+    slice2d::log_slices(rec, run.robot, run.workspace, &layout::timelines(run))?;
     if let Some(t) = run.trajectory {
         log_trajectory(rec, run.robot, t)?;
+        slice2d::log_trace(rec, run.workspace, t)?;
     }
     log_inspections(rec, run.robot, run.inspections)?;
     log_closed(rec, run.robot, run.workspace, run.closed)?;
     if let Some(cloud) = run.forward {
         log_forward(rec, cloud)?;
     }
+    decision::log_decisions(rec, run.robot, run.decisions)?;
     Ok(())
 }
 

@@ -1,15 +1,17 @@
 //! The scene and the workspace as static entities.
 
 use rerun::{
-    AnnotationContext, Boxes3D, Color, FillMode, Points3D, RecordingStream, TextDocument,
+    AnnotationContext, Boxes3D, Color, FillMode, Mesh3D, Points3D, RecordingStream, TextDocument,
     ViewCoordinates,
 };
 
+use super::slice2d::Plane;
 use super::{branch_color, colors, quat, shade, vec3};
 use crate::error::Result;
 use crate::forward::ForwardCloud;
 use crate::structure::Beam;
 use crate::workspace::Workspace;
+use crate::workspace::surface::surfaces;
 
 /// Logs the static parts: view coordinates, the beams and the summary text.
 pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result<()> {
@@ -50,11 +52,15 @@ pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result
     Ok(())
 }
 
-/// Logs the workspace as static point clouds, one entity per branch, with a
-/// legend (annotation context: one class per component) and colours per
-/// branch; with a structure, the nodes it closes as their own cloud
-/// (`closed_by_structure`).
-pub fn log_workspace(rec: &RecordingStream, ws: &Workspace) -> Result<()> {
+/// Logs the workspace in the 3D view, static, per branch under
+/// `world/workspace/<branch>`: the annotation context (one class per
+/// component). A 2D slice: its clouds (`reachable` with class ids,
+/// `boundary`, `barrier`, `closed_by_structure`), each branch lifted along
+/// the slice's normal by its own small offset so that the branches' colours
+/// never fight. A 3D slice: its surfaces, `boundary_surface` (translucent)
+/// and `barrier_surface` (yellow), with the clouds only if
+/// `interior_points`.
+pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: bool) -> Result<()> {
     let grid = &ws.slice.grid;
     let spacing = grid
         .axes
@@ -63,7 +69,9 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace) -> Result<()> {
         .filter(|s| *s > 0.0)
         .fold(f64::INFINITY, f64::min) as f32;
     let radius = 0.3 * spacing;
-    for bw in &ws.branches {
+    let three_d = grid.dimension() >= 3;
+    let plane = Plane::of(grid);
+    for (b, bw) in ws.branches.iter().enumerate() {
         let base = format!("world/workspace/{}", bw.branch.path());
         let color = branch_color(bw.branch);
         let classes: Vec<(u16, String, rerun::Rgba32)> = bw
@@ -88,12 +96,22 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace) -> Result<()> {
                     .map(|(id, label, c)| (*id, label.as_str(), *c)),
             ),
         )?;
+        if three_d {
+            log_surfaces(rec, &base, ws, b)?;
+            if !interior_points {
+                continue;
+            }
+        }
+        // The branches' sheets, stacked along the normal of the slice
+        // behind the plane where the robot moves, so that neither hides
+        // the other nor the robot.
+        let mut lift = nalgebra::Vector3::zeros();
+        if !three_d {
+            lift[plane.normal()] = -(SHEET_BEHIND + f64::from(BRANCH_LIFT * spacing) * b as f64);
+        }
+        let at = |i: usize| vec3(&(grid.position(i) + lift));
         let reachable: Vec<usize> = bw.reachable.iter().collect();
-        let points = Points3D::new(reachable.iter().map(|&i| vec3(&grid.position(i))))
-            .with_colors(reachable.iter().map(|&i| {
-                let k = bw.components[i].saturating_sub(1) as usize;
-                shade(color, 1.0 - 0.08 * (k.min(5) as f32))
-            }))
+        let points = Points3D::new(reachable.iter().map(|&i| at(i)))
             .with_class_ids(
                 reachable
                     .iter()
@@ -104,14 +122,14 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace) -> Result<()> {
         let boundary: Vec<usize> = bw.boundary.difference(&bw.barrier).iter().collect();
         rec.log_static(
             format!("{base}/boundary"),
-            &Points3D::new(boundary.iter().map(|&i| vec3(&grid.position(i))))
+            &Points3D::new(boundary.iter().map(|&i| at(i)))
                 .with_colors([shade(color, 0.45)])
                 .with_radii([radius * 1.2]),
         )?;
         let barrier: Vec<usize> = bw.barrier.iter().collect();
         rec.log_static(
             format!("{base}/barrier"),
-            &Points3D::new(barrier.iter().map(|&i| vec3(&grid.position(i))))
+            &Points3D::new(barrier.iter().map(|&i| at(i)))
                 .with_colors([shade(colors::BARRIER, 1.0)])
                 .with_radii([radius * 1.6])
                 .with_labels(["internal barrier"])
@@ -121,13 +139,52 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace) -> Result<()> {
             let closed: Vec<usize> = bw.closed_by_structure.iter().collect();
             rec.log_static(
                 format!("{base}/closed_by_structure"),
-                &Points3D::new(closed.iter().map(|&i| vec3(&grid.position(i))))
+                &Points3D::new(closed.iter().map(|&i| at(i)))
                     .with_colors([shade(colors::CLOSED, 1.0)])
                     .with_radii([radius * 0.8])
                     .with_labels(["closed by the structure"])
                     .with_show_labels(false),
             )?;
         }
+    }
+    Ok(())
+}
+
+/// The offset between the branches' sheets in the 3D view, in node spacings.
+const BRANCH_LIFT: f32 = 1.5;
+
+/// How far behind the slice's plane the first branch's sheet lies (cm):
+/// more than half the depth of the robot's boxes.
+const SHEET_BEHIND: f64 = 3.0;
+
+/// Opacity of the external boundary's surface.
+const BOUNDARY_ALPHA: u8 = 90;
+
+/// The surfaces of branch `b` of a 3D slice.
+fn log_surfaces(rec: &RecordingStream, base: &str, ws: &Workspace, b: usize) -> Result<()> {
+    let bw = &ws.branches[b];
+    let Some(s) = surfaces(&ws.slice.grid, &bw.reachable, &bw.barrier) else {
+        return Ok(());
+    };
+    let c = branch_color(bw.branch);
+    for (name, mesh, color) in [
+        (
+            "boundary_surface",
+            &s.boundary,
+            Color::from_unmultiplied_rgba(c[0], c[1], c[2], BOUNDARY_ALPHA),
+        ),
+        ("barrier_surface", &s.barrier, shade(colors::BARRIER, 1.0)),
+    ] {
+        if mesh.is_empty() {
+            continue;
+        }
+        rec.log_static(
+            format!("{base}/{name}"),
+            &Mesh3D::new(mesh.positions.iter().copied())
+                .with_triangle_indices(mesh.triangles.iter().copied())
+                .with_vertex_normals(mesh.normals.iter().copied())
+                .with_albedo_factor(color.0),
+        )?;
     }
     Ok(())
 }

@@ -17,6 +17,7 @@ pub mod output;
 pub(crate) mod sampling;
 pub mod scene;
 pub(crate) mod search;
+pub mod surface;
 pub mod witness;
 
 use std::time::{Duration, Instant};

@@ -1,0 +1,403 @@
+//! The IK solutions of one pose: the decision space of each branch on a
+//! fine grid, every point labelled by the first constraint it fails
+//! (`hyrecro node`). The feasible points are R_σ; a node is reachable on a
+//! branch iff R_σ is not empty (`docs/model.md`).
+
+use crate::collision::{Pair, Part, RobotBoxes};
+use crate::interval::Interval;
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, wrap_angle};
+use crate::leg::{Leg, LegLimit};
+use crate::mechanism::leg_length_range;
+use crate::robot::Robot;
+use crate::structure::{PENETRATION_DEPTH, Structure};
+
+/// The first constraint a decision point fails, checked in this order:
+/// leg B's angles, leg B's length, the hip's reach, leg A's angles and
+/// length, the robot's own pairs, the beams.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Constraint {
+    /// Every constraint holds: the point is in R_σ.
+    Feasible,
+    /// |φ1B| or |φ2B| exceeds φ_max.
+    LegBAngles,
+    /// ψB is outside h + I(φ1B) ⊕ I(φ2B).
+    LegBLength,
+    /// |sin θA| > 1: the hip cannot span the height difference.
+    HipReach,
+    /// |φ1A| or |φ2A| exceeds φ_max.
+    LegAAngles,
+    /// ψA is outside h + I(φ1A) ⊕ I(φ2A).
+    LegALength,
+    /// A pair of the robot's own boxes meets (index into [`Pair::ALL`]).
+    Collision(usize),
+    /// A box of the robot is in a beam (index into the structure's beams).
+    Beam(Part, usize),
+}
+
+impl Constraint {
+    /// A short label for legends.
+    pub fn label(&self, structure: &Structure) -> String {
+        match self {
+            Constraint::Feasible => "feasible (R_σ)".into(),
+            Constraint::LegBAngles => "leg B: a joint beyond φ_max".into(),
+            Constraint::LegBLength => "leg B: ψB outside its actuators' range".into(),
+            Constraint::HipReach => "hip: |sin θA| > 1".into(),
+            Constraint::LegAAngles => "leg A: a joint beyond φ_max".into(),
+            Constraint::LegALength => "leg A: ψA outside its actuators' range".into(),
+            Constraint::Collision(k) => format!("collision {}", Pair::ALL[*k].name()),
+            Constraint::Beam(part, k) => format!(
+                "{} in {}",
+                part.name(),
+                structure.beams().get(*k).map_or("a beam", |b| b.0.as_str())
+            ),
+        }
+    }
+
+    /// A path segment for entities (`feasible`, `leg_b_angles`, …).
+    pub fn path(&self) -> String {
+        match self {
+            Constraint::Feasible => "feasible".into(),
+            Constraint::LegBAngles => "leg_b_angles".into(),
+            Constraint::LegBLength => "leg_b_length".into(),
+            Constraint::HipReach => "hip_reach".into(),
+            Constraint::LegAAngles => "leg_a_angles".into(),
+            Constraint::LegALength => "leg_a_length".into(),
+            Constraint::Collision(k) => {
+                format!("collision_{}", Pair::ALL[*k].name().replace('/', "_"))
+            }
+            Constraint::Beam(part, k) => format!("beam{k}_{}", part.name()),
+        }
+    }
+}
+
+/// The first constraint that `dv` fails on `branch` at `pose`, with the
+/// reference path (the closed-form IK, the legs' limits, the boxes).
+pub fn first_failure(
+    robot: &Robot,
+    structure: &Structure,
+    pose: &Pose,
+    branch: Branch,
+    dv: &Decision,
+) -> Constraint {
+    let ik = InverseKinematics::new(robot, pose).branch(branch);
+    let alpha_b = ik.fixed_alpha_b().unwrap_or(dv.alpha_b);
+    let phi_max = robot.phi_max();
+    if wrap_angle(dv.phi1_b).abs() > phi_max || wrap_angle(alpha_b - dv.phi1_b).abs() > phi_max {
+        return Constraint::LegBAngles;
+    }
+    let Ok(q) = ik.solve(dv) else {
+        // Leg B's length is decided before the hip, as in the kernel.
+        return leg_b_or_hip(robot, dv, alpha_b);
+    };
+    if let Err(limit) = q.leg_b().check_limits(robot) {
+        return leg_constraint(Leg::B, limit);
+    }
+    if let Err(limit) = q.leg_a().check_limits(robot) {
+        return leg_constraint(Leg::A, limit);
+    }
+    boxes_constraint(robot, structure, pose, &q)
+}
+
+fn leg_b_or_hip(robot: &Robot, dv: &Decision, alpha_b: f64) -> Constraint {
+    let leg = crate::leg::LegCoords {
+        phi1: wrap_angle(dv.phi1_b),
+        phi2: wrap_angle(alpha_b - dv.phi1_b),
+        psi: dv.psi_b,
+    };
+    match leg.check_limits(robot) {
+        Ok(()) => Constraint::HipReach,
+        Err(limit) => leg_constraint(Leg::B, limit),
+    }
+}
+
+fn leg_constraint(leg: Leg, limit: LegLimit) -> Constraint {
+    let angles = matches!(limit, LegLimit::Phi1 | LegLimit::Phi2);
+    match (leg, angles) {
+        (Leg::B, true) => Constraint::LegBAngles,
+        (Leg::B, false) => Constraint::LegBLength,
+        (Leg::A, true) => Constraint::LegAAngles,
+        (Leg::A, false) => Constraint::LegALength,
+    }
+}
+
+fn boxes_constraint(robot: &Robot, structure: &Structure, pose: &Pose, q: &Posture) -> Constraint {
+    let boxes = RobotBoxes::with_foot_b(robot, pose, q);
+    if let Some(k) = Pair::ALL
+        .iter()
+        .position(|p| boxes.part(p.0).intersects(boxes.part(p.1)))
+    {
+        return Constraint::Collision(k);
+    }
+    for part in Part::ALL {
+        for (k, (_, beam)) in structure.beams().iter().enumerate() {
+            if boxes.part(part).penetrates(beam, PENETRATION_DEPTH) {
+                return Constraint::Beam(part, k);
+            }
+        }
+    }
+    Constraint::Feasible
+}
+
+/// How finely the decision space is sampled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DecisionGrid {
+    /// Step of φ1B and αB over [−180°, 180°) (degrees).
+    pub angle_step_deg: f64,
+    /// Levels of ψB over the range of any leg length.
+    pub psi_levels: usize,
+}
+
+impl DecisionGrid {
+    /// The grid of `hyrecro node`: in case 1 (φ1B, ψB) every 1° and at 61
+    /// levels (22 000 points); in case 2 (φ1B, αB, ψB) every 4° and at 31
+    /// levels (250 000 points).
+    pub fn fine(parallel: bool) -> DecisionGrid {
+        if parallel {
+            DecisionGrid {
+                angle_step_deg: 4.0,
+                psi_levels: 31,
+            }
+        } else {
+            DecisionGrid {
+                angle_step_deg: 1.0,
+                psi_levels: 61,
+            }
+        }
+    }
+    /// A coarser grid for the main job's recording (it stays small).
+    pub const COARSE: DecisionGrid = DecisionGrid {
+        angle_step_deg: 6.0,
+        psi_levels: 21,
+    };
+}
+
+/// One branch's decision space at one pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DecisionSpace {
+    /// The branch.
+    pub branch: Branch,
+    /// True in case 2, where αB is a decision variable (else it is fixed).
+    pub parallel: bool,
+    /// The range of ψB sampled (cm): the range of any leg length.
+    pub psi_range: Interval,
+    /// Every grid point with the first constraint it fails.
+    pub points: Vec<(Decision, Constraint)>,
+}
+
+impl DecisionSpace {
+    /// The feasible points (R_σ on the grid).
+    pub fn feasible(&self) -> impl Iterator<Item = &Decision> {
+        self.points
+            .iter()
+            .filter(|(_, c)| *c == Constraint::Feasible)
+            .map(|(d, _)| d)
+    }
+}
+
+/// The decision space of `branch` at `pose` on `grid`: φ1B (and αB in case
+/// 2) every `angle_step_deg` over [−180°, 180°), ψB at `psi_levels` levels
+/// over the range of any leg length, each point classified by
+/// [`first_failure`]. Computed in parallel.
+pub fn decision_space(
+    robot: &Robot,
+    structure: &Structure,
+    pose: &Pose,
+    branch: Branch,
+    grid: DecisionGrid,
+) -> DecisionSpace {
+    use rayon::prelude::*;
+    let ik = InverseKinematics::new(robot, pose);
+    let parallel = ik.is_parallel();
+    let fixed = ik.branch(branch).fixed_alpha_b();
+    let psi_range = leg_length_range(robot);
+    let steps = (360.0 / grid.angle_step_deg).round() as usize;
+    let angle = |k: usize| (-180.0 + k as f64 * 360.0 / steps as f64).to_radians();
+    let alphas: Vec<f64> = match fixed {
+        Some(a) => vec![a],
+        None => (0..steps).map(angle).collect(),
+    };
+    let levels = grid.psi_levels.max(2);
+    let psis: Vec<f64> = (0..levels)
+        .map(|k| psi_range.lo + psi_range.width() * k as f64 / (levels - 1) as f64)
+        .collect();
+    let points = (0..steps)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let phi1_b = angle(i);
+            let mut out = Vec::with_capacity(alphas.len() * psis.len());
+            for &alpha_b in &alphas {
+                for &psi_b in &psis {
+                    let dv = Decision {
+                        phi1_b,
+                        psi_b,
+                        alpha_b,
+                    };
+                    out.push((dv, first_failure(robot, structure, pose, branch, &dv)));
+                }
+            }
+            out
+        })
+        .collect();
+    DecisionSpace {
+        branch,
+        parallel,
+        psi_range,
+        points,
+    }
+}
+
+/// Up to `n` feasible points spread evenly through `space`'s feasible set
+/// (grid order), with their postures.
+pub fn spread_solutions(
+    robot: &Robot,
+    pose: &Pose,
+    space: &DecisionSpace,
+    n: usize,
+) -> Vec<(Decision, Posture)> {
+    let all: Vec<&Decision> = space.feasible().collect();
+    if all.is_empty() || n == 0 {
+        return Vec::new();
+    }
+    let ik = InverseKinematics::new(robot, pose).branch(space.branch);
+    let picks: Vec<usize> = if all.len() <= n {
+        (0..all.len()).collect()
+    } else {
+        (0..n).map(|k| k * all.len() / n).collect()
+    };
+    picks
+        .into_iter()
+        .filter_map(|k| ik.solve(all[k]).ok().map(|q| (*all[k], q)))
+        .collect()
+}
+
+/// A feasible posture of a pose, with what the viewer shows of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Index of its space in [`PoseSolutions::spaces`].
+    pub space: usize,
+    /// Its decision variables.
+    pub decision: Decision,
+    /// The posture.
+    pub posture: Posture,
+    /// The smallest separation of the robot's own boxes (cm).
+    pub min_separation: f64,
+}
+
+/// Every branch's decision space at one pose, and a spread of its feasible
+/// postures: "the IK solutions of one pose".
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseSolutions {
+    /// What the pose is, for titles (e.g. "the blocked step (−19.5, 20)").
+    pub title: String,
+    /// The pose of foot B in {A}.
+    pub pose: Pose,
+    /// The structure the spaces were computed against.
+    pub structure: Structure,
+    /// One space per branch asked for.
+    pub spaces: Vec<DecisionSpace>,
+    /// Up to `per_branch` feasible postures per space, spread through R_σ.
+    pub solutions: Vec<Solution>,
+}
+
+/// The decision spaces of `branches` at `pose` on `grid`, with up to
+/// `per_branch` feasible postures each.
+pub fn pose_solutions(
+    robot: &Robot,
+    structure: &Structure,
+    pose: &Pose,
+    branches: &[Branch],
+    grid: DecisionGrid,
+    per_branch: usize,
+    title: impl Into<String>,
+) -> PoseSolutions {
+    let spaces: Vec<DecisionSpace> = branches
+        .iter()
+        .map(|&b| decision_space(robot, structure, pose, b, grid))
+        .collect();
+    let solutions = spaces
+        .iter()
+        .enumerate()
+        .flat_map(|(k, space)| {
+            spread_solutions(robot, pose, space, per_branch)
+                .into_iter()
+                .map(move |(decision, posture)| (k, decision, posture))
+        })
+        .map(|(space, decision, posture)| Solution {
+            space,
+            decision,
+            min_separation: RobotBoxes::with_foot_b(robot, pose, &posture)
+                .report()
+                .min_separation,
+            posture,
+        })
+        .collect();
+    PoseSolutions {
+        title: title.into(),
+        pose: *pose,
+        structure: structure.clone(),
+        spaces,
+        solutions,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+
+    use super::*;
+    use crate::Scene;
+    use crate::workspace::kernel::BranchSetup;
+
+    /// The decision space's feasible points are exactly those the kernel
+    /// accepts, and R_σ is empty where no branch reaches.
+    #[test]
+    fn the_decision_space_agrees_with_the_kernel_point_by_point() {
+        let robot = Robot::default();
+        for example in [1, 3] {
+            let scene = Scene::example(example).unwrap();
+            let foot_a = crate::collision::Obb::foot(
+                &robot,
+                &Vector3::zeros(),
+                &nalgebra::Matrix3::identity(),
+            );
+            let structure = Structure::new(&scene.slice.beams, &foot_a).unwrap();
+            let at = if example == 1 {
+                Vector3::new(30.0, 20.0, 0.0)
+            } else {
+                Vector3::new(10.0, 40.0, -40.0)
+            };
+            let pose = scene.slice.pose_at(&at);
+            let grid = DecisionGrid {
+                angle_step_deg: 8.0,
+                psi_levels: 16,
+            };
+            let mut feasible_somewhere = false;
+            for &branch in Branch::all(scene.is_parallel()) {
+                let space = decision_space(&robot, &structure, &pose, branch, grid);
+                let setup =
+                    BranchSetup::new(&robot, scene.slice.rotation.matrix(), branch, &structure);
+                let problem = setup.node(&at);
+                for (dv, c) in &space.points {
+                    assert_eq!(
+                        *c == Constraint::Feasible,
+                        problem.feasible(dv),
+                        "example {example} {} {dv:?}: {c:?}",
+                        branch.label()
+                    );
+                }
+                feasible_somewhere |= space.feasible().next().is_some();
+            }
+            assert!(feasible_somewhere, "example {example}");
+            // Foot B on foot A: nothing is feasible on any branch.
+            let void = scene
+                .slice
+                .pose_at(&Vector3::new(0.0, 0.0, scene.slice.grid.axes[2].min));
+            if example == 1 {
+                for &branch in Branch::all(true) {
+                    let space = decision_space(&robot, &structure, &void, branch, grid);
+                    assert_eq!(space.feasible().count(), 0);
+                }
+            }
+        }
+    }
+}

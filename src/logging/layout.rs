@@ -1,0 +1,295 @@
+//! Which views a run's recording opens with, built from what the run holds:
+//! no view without content, no plot without a timeline to plot on.
+
+use super::Run;
+use super::blueprint::{Eye, Node, TimeSettings, View, ViewKind};
+use super::slice2d::{Plane, origin};
+
+/// Paths as the views' entity filters write them.
+fn filter(items: &[&str]) -> Vec<String> {
+    items.iter().map(|s| s.to_string()).collect()
+}
+
+/// The camera of the 3D views: looking at the slice's box from its normal
+/// (a 2D slice), or obliquely (a 3D slice), from far enough to see the box
+/// and the robot on it; y up, as frame {A}.
+pub(crate) fn slice_eye(run: &Run) -> Eye {
+    let grid = &run.workspace.slice.grid;
+    let plane = Plane::of(grid);
+    let centre = grid.axes.map(|a| 0.5 * (a.min + a.max));
+    let span = grid
+        .axes
+        .iter()
+        .map(|a| a.max - a.min)
+        .fold(0.0, f64::max)
+        .max(60.0);
+    let mut position = centre;
+    if plane.layer.is_some() {
+        position[0] += 0.9 * span;
+        position[1] += 0.6 * span;
+        position[2] += 1.1 * span;
+    } else {
+        let n = plane.normal();
+        position[n] += 1.0 * span;
+        // A little from above, so the boxes of the robot read as boxes.
+        position[plane.v] += 0.2 * span;
+    }
+    let up = if plane.normal() == 1 {
+        [0.0, 0.0, -1.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    Eye {
+        position: position.map(|v| v as f32),
+        target: centre.map(|v| v as f32),
+        up,
+    }
+}
+
+/// A tab of 3D content, with its timeline.
+struct Spatial {
+    node: Node,
+    timeline: Option<&'static str>,
+}
+
+/// The 3D views of the run, the first on the timeline opened first.
+fn spatial_views(run: &Run) -> Vec<Spatial> {
+    let eye = slice_eye(run);
+    let view = |name: &str, contents: &[&str]| {
+        Node::View(View::new(ViewKind::Spatial3D, name, "/world", &filter(contents)).with_eye(eye))
+    };
+    let plot = |name: &str, paths: &[&str]| {
+        Node::View(View::new(
+            ViewKind::TimeSeries,
+            name,
+            "/plots",
+            &paths.iter().map(|p| format!("+ {p}")).collect::<Vec<_>>(),
+        ))
+    };
+    let mut out = Vec::new();
+    let workspace_and = |extra: &'static str| -> Vec<&'static str> {
+        vec![
+            "+ /world/scene/**",
+            "+ /world/workspace/**",
+            "+ /world",
+            if extra.is_empty() {
+                "+ /world/scene"
+            } else {
+                extra
+            },
+        ]
+    };
+    if run.trajectory.is_some() {
+        let robot = view(
+            "Robot on the trajectory",
+            &workspace_and("+ /world/trajectory/**"),
+        );
+        let plots = Node::Column(
+            vec![
+                plot("Actuator lengths (cm)", &["/plots/actuators/**"]),
+                plot(
+                    "Smallest separation of the robot's boxes (cm)",
+                    &["/plots/separation"],
+                ),
+            ],
+            vec![1.0, 1.0],
+        );
+        out.push(Spatial {
+            node: Node::NamedRow(
+                "Trajectory (timeline: step)".into(),
+                vec![robot, plots],
+                vec![2.2, 1.0],
+            ),
+            timeline: Some("step"),
+        });
+    }
+    if !run.closed.is_empty() {
+        let mut contents = vec!["+ /world", "+ /world/scene/**", "+ /world/structure/**"];
+        let paths: Vec<String> = run
+            .workspace
+            .branches
+            .iter()
+            .map(|b| format!("+ /world/workspace/{}/closed_by_structure", b.branch.path()))
+            .collect();
+        contents.extend(paths.iter().map(String::as_str));
+        out.push(Spatial {
+            node: view("Closed by the structure (timeline: structure)", &contents),
+            timeline: Some("structure"),
+        });
+    }
+    if !run.inspections.is_empty() {
+        let robot = view(
+            "Closest-to-collision postures at barrier nodes",
+            &workspace_and("+ /world/inspection/**"),
+        );
+        out.push(Spatial {
+            node: Node::NamedRow(
+                "Barrier inspection (timeline: barrier)".into(),
+                vec![
+                    robot,
+                    plot(
+                        "Smallest separation (cm)",
+                        &["/plots/inspection_separation"],
+                    ),
+                ],
+                vec![2.2, 1.0],
+            ),
+            timeline: Some("barrier"),
+        });
+    }
+    for (k, pose) in run.decisions.iter().enumerate() {
+        for space in &pose.spaces {
+            let origin = super::decision::origin(k, space);
+            let cloud = View::new(
+                ViewKind::Spatial3D,
+                format!(
+                    "R_σ on {} (points outside leg B's angle box hidden)",
+                    space.branch.label()
+                ),
+                &origin,
+                &[
+                    "+ $origin/**".to_string(),
+                    "- $origin/leg_b_angles".to_string(),
+                ],
+            )
+            .with_eye(super::decision::eye(space.parallel));
+            let robot = View::new(
+                ViewKind::Spatial3D,
+                "Its feasible postures (timeline: solution)",
+                "/world",
+                &filter(&["+ /world", "+ /world/scene/**"])
+                    .into_iter()
+                    .chain([format!("+ /world/solution/{k}/**")])
+                    .collect::<Vec<_>>(),
+            )
+            .with_eye(eye);
+            let right = Node::Column(
+                vec![
+                    Node::View(robot),
+                    plot("Smallest separation (cm)", &["/plots/solution_separation"]),
+                ],
+                vec![2.0, 1.0],
+            );
+            out.push(Spatial {
+                node: Node::NamedRow(
+                    format!("R_σ at {} (timeline: solution)", pose.title),
+                    vec![Node::View(cloud), right],
+                    vec![1.2, 1.0],
+                ),
+                timeline: Some("solution"),
+            });
+        }
+    }
+    if run.forward.is_some() {
+        out.push(Spatial {
+            node: view(
+                "Forward kinematics (paper Fig. 1a) and the IK workspace",
+                &workspace_and("+ /world/forward/**"),
+            ),
+            timeline: None,
+        });
+    }
+    if out.is_empty()
+        || out
+            .iter()
+            .all(|s| s.timeline.is_some() && run.trajectory.is_none())
+    {
+        out.insert(
+            0,
+            Spatial {
+                node: view("Workspace", &workspace_and("")),
+                timeline: None,
+            },
+        );
+    }
+    out
+}
+
+/// The timelines of a run besides `layer`, in the order they are preferred.
+pub(crate) fn timelines(run: &Run) -> Vec<&'static str> {
+    let mut out = Vec::new();
+    if run.trajectory.is_some() {
+        out.push("step");
+    }
+    if !run.closed.is_empty() {
+        out.push("structure");
+    }
+    if !run.inspections.is_empty() {
+        out.push("barrier");
+    }
+    if !run.decisions.is_empty() {
+        out.push("solution");
+    }
+    out
+}
+
+/// The layout of a run and how its time panel opens.
+pub(crate) fn layout(run: &Run) -> (Node, TimeSettings) {
+    let ws = run.workspace;
+    let plane = Plane::of(&ws.slice.grid);
+    // One 2D view per branch, side by side: the paper's figures.
+    let slices: Vec<Node> = ws
+        .branches
+        .iter()
+        .map(|b| {
+            Node::View(
+                View::new(
+                    ViewKind::Spatial2D,
+                    format!("{} · {}", b.branch.label(), plane.caption()),
+                    &origin(b.branch),
+                    &filter(&["+ $origin/**"]),
+                )
+                .with_bounds(plane.bounds(&ws.slice.grid)),
+            )
+        })
+        .collect();
+    let spatial = spatial_views(run);
+    // A 3D slice opens on its surfaces and its layers; a 2D slice on the
+    // first timed content (a trajectory first).
+    let (active, first_timeline) = if plane.layer.is_some() && run.trajectory.is_none() {
+        (0, Some("layer"))
+    } else {
+        match spatial.iter().position(|s| s.timeline.is_some()) {
+            Some(k) => (k, spatial[k].timeline),
+            None => (0, None),
+        }
+    };
+    let tabs = Node::Tabs(spatial.into_iter().map(|s| s.node).collect(), active);
+    let mut side: Vec<(Node, f32)> = Vec::new();
+    side.push((
+        Node::View(View::new(
+            ViewKind::TextDocument,
+            "Summary",
+            "/summary",
+            &filter(&["+ $origin"]),
+        )),
+        1.6,
+    ));
+    let has_events = plane.layer.is_some()
+        || run.trajectory.is_some()
+        || !run.inspections.is_empty()
+        || !run.closed.is_empty()
+        || !run.decisions.is_empty();
+    if has_events {
+        side.push((
+            Node::View(View::new(
+                ViewKind::TextLog,
+                "Events",
+                "/events",
+                &filter(&["+ $origin"]),
+            )),
+            1.0,
+        ));
+    }
+    let (side, shares): (Vec<Node>, Vec<f32>) = side.into_iter().unzip();
+    let lower = Node::Row(vec![tabs, Node::Column(side, shares)], vec![3.0, 2.0]);
+    let n = slices.len();
+    let root = Node::Column(vec![Node::Row(slices, vec![1.0; n]), lower], vec![1.0, 1.1]);
+    (
+        root,
+        TimeSettings {
+            timeline: first_timeline.map(str::to_string),
+            follow: first_timeline == Some("step"),
+        },
+    )
+}

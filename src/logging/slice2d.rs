@@ -1,0 +1,354 @@
+//! The paper's figures: one 2D view per branch in the slice's own
+//! coordinates (e.g. p_x right, p_y up, cm). A 3D slice shows one layer of
+//! its third axis at a time, on the timeline `layer`.
+//!
+//! Entities: `slice/<branch>/plane/{reachable,boundary,barrier,
+//! closed_by_structure,foot_a,axes,trace,foot_b}`. The 2D views of Rerun
+//! 0.36 draw y downwards; `slice/<branch>/plane` carries a transform that
+//! mirrors y, so that the second axis points up and hovering shows the
+//! slice's own coordinates.
+
+use rerun::{
+    AnnotationContext, Boxes2D, Color, LineStrips2D, Points2D, RecordingStream, Transform3D,
+};
+
+use super::{branch_color, colors, shade};
+use crate::error::Result;
+use crate::kinematics::Branch;
+use crate::robot::Robot;
+use crate::trajectory::Trajectory;
+use crate::workspace::Workspace;
+use crate::workspace::grid::Grid;
+
+/// Names of the position coordinates, as the axes are labelled.
+const AXIS_NAMES: [&str; 3] = ["p_x", "p_y", "p_z"];
+
+/// The plane of the 2D views: the axes shown right (`u`) and up (`v`), and
+/// for a 3D slice the axis stepped through on the `layer` timeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Plane {
+    pub u: usize,
+    pub v: usize,
+    pub layer: Option<usize>,
+}
+
+impl Plane {
+    /// The plane of `grid`: its first two free axes (x then y, or the free
+    /// ones of a slice at fixed x or y); a third free axis is the layer.
+    pub fn of(grid: &Grid) -> Plane {
+        let free: Vec<usize> = (0..3).filter(|&k| grid.axes[k].is_free()).collect();
+        match free.as_slice() {
+            [u, v, layer] => Plane {
+                u: *u,
+                v: *v,
+                layer: Some(*layer),
+            },
+            [u, v] => Plane {
+                u: *u,
+                v: *v,
+                layer: None,
+            },
+            [u] => Plane {
+                u: *u,
+                v: (*u + 1) % 3,
+                layer: None,
+            },
+            _ => Plane {
+                u: 0,
+                v: 1,
+                layer: None,
+            },
+        }
+    }
+
+    /// The axis normal to the plane (the fixed axis of a 2D slice).
+    pub fn normal(&self) -> usize {
+        3 - self.u - self.v
+    }
+
+    fn project(&self, p: &nalgebra::Vector3<f64>) -> [f32; 2] {
+        [p[self.u] as f32, p[self.v] as f32]
+    }
+
+    /// The visible rectangle of the slice's box, with a margin for the
+    /// axis labels: [u_min, u_max, v_min, v_max] in the view's (mirrored)
+    /// coordinates.
+    pub fn bounds(&self, grid: &Grid) -> [f64; 4] {
+        let (a, b) = (grid.axes[self.u], grid.axes[self.v]);
+        let margin = 0.12 * (a.max - a.min).max(b.max - b.min);
+        [
+            a.min - margin,
+            a.max + margin,
+            -b.max - 0.6 * margin,
+            -b.min + margin,
+        ]
+    }
+
+    /// A label for the view: "p_x → right, p_y ↑ (cm)".
+    pub fn caption(&self) -> String {
+        format!("{} →, {} ↑ (cm)", AXIS_NAMES[self.u], AXIS_NAMES[self.v])
+    }
+}
+
+/// The origin of a branch's 2D view.
+pub(crate) fn origin(branch: Branch) -> String {
+    format!("slice/{}", branch.path())
+}
+
+fn plane_path(branch: Branch) -> String {
+    format!("{}/plane", origin(branch))
+}
+
+/// A tick spacing (cm) giving about six ticks over `span`: 1, 2 or 5 × 10^k.
+fn tick_step(span: f64) -> f64 {
+    let raw = span / 6.0;
+    let decade = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * decade)
+}
+
+/// The static parts of every branch's view: the mirror, the legend of
+/// components, the box with ticks, and foot A.
+fn log_frame(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plane: Plane) -> Result<()> {
+    let grid = &ws.slice.grid;
+    let (a, b) = (grid.axes[plane.u], grid.axes[plane.v]);
+    let (du, dv) = (tick_step(a.max - a.min), tick_step(b.max - b.min));
+    let label_size = 0.02 * (a.max - a.min).max(b.max - b.min);
+    for bw in &ws.branches {
+        let base = plane_path(bw.branch);
+        rec.log_static(base.as_str(), &Transform3D::from_scale([1.0, -1.0, 1.0]))?;
+        let color = branch_color(bw.branch);
+        rec.log_static(
+            base.as_str(),
+            &AnnotationContext::new(
+                bw.component_sizes
+                    .iter()
+                    .enumerate()
+                    .take(1000)
+                    .map(|(k, size)| {
+                        let c = shade(color, 1.0 - 0.08 * (k.min(5) as f32));
+                        let label =
+                            format!("{} component {} ({size} nodes)", bw.branch.label(), k + 1);
+                        (k as u16 + 1, label, c.0)
+                    })
+                    .collect::<Vec<_>>()
+                    .iter()
+                    .map(|(id, label, c)| (*id, label.as_str(), *c)),
+            ),
+        )?;
+        let corners = [
+            [a.min, b.min],
+            [a.max, b.min],
+            [a.max, b.max],
+            [a.min, b.max],
+            [a.min, b.min],
+        ]
+        .map(|[u, v]| [u as f32, v as f32]);
+        let mut ticks: Vec<[[f32; 2]; 2]> = Vec::new();
+        let mut labels: Vec<([f32; 2], String)> = Vec::new();
+        let mut u = (a.min / du).ceil() * du;
+        while u <= a.max + 1e-9 {
+            let (x, y) = (u as f32, b.min as f32);
+            ticks.push([[x, y], [x, y - label_size as f32]]);
+            labels.push(([x, y - 2.5 * label_size as f32], format!("{u:.0}")));
+            u += du;
+        }
+        let mut v = (b.min / dv).ceil() * dv;
+        while v <= b.max + 1e-9 {
+            let (x, y) = (a.min as f32, v as f32);
+            ticks.push([[x, y], [x - label_size as f32, y]]);
+            labels.push(([x - 4.0 * label_size as f32, y], format!("{v:.0}")));
+            v += dv;
+        }
+        labels.push((
+            [
+                (a.max + 3.0 * label_size) as f32,
+                (b.min - 2.5 * label_size) as f32,
+            ],
+            format!("{} (cm)", AXIS_NAMES[plane.u]),
+        ));
+        labels.push((
+            [
+                (a.min - 4.0 * label_size) as f32,
+                (b.max + 2.5 * label_size) as f32,
+            ],
+            format!("{} (cm)", AXIS_NAMES[plane.v]),
+        ));
+        let grey = Color::from_rgb(150, 150, 150);
+        rec.log_static(
+            format!("{base}/axes"),
+            &LineStrips2D::new(
+                std::iter::once(corners.to_vec()).chain(ticks.iter().map(|t| t.to_vec())),
+            )
+            .with_colors([grey])
+            .with_radii([0.0015 * (a.max - a.min) as f32]),
+        )?;
+        rec.log_static(
+            format!("{base}/axes/labels"),
+            &Points2D::new(labels.iter().map(|l| l.0))
+                .with_labels(labels.iter().map(|l| l.1.clone()))
+                .with_colors([grey])
+                .with_radii([0.0]),
+        )?;
+        // Foot A: its box seen in the plane.
+        let foot = crate::collision::Obb::foot(
+            robot,
+            &nalgebra::Vector3::zeros(),
+            &nalgebra::Matrix3::identity(),
+        );
+        let [r, g, bl, _] = colors::LEG_A;
+        rec.log_static(
+            format!("{base}/foot_a"),
+            &Boxes2D::from_centers_and_half_sizes(
+                [plane.project(&foot.centre)],
+                [[
+                    foot.half_extents[plane.u] as f32,
+                    foot.half_extents[plane.v] as f32,
+                ]],
+            )
+            .with_colors([Color::from_rgb(r, g, bl)])
+            .with_labels(["foot A"]),
+        )?;
+    }
+    Ok(())
+}
+
+/// Logs the 2D views' content: per branch the reachable nodes (class id =
+/// component), the external boundary, the barriers and the nodes closed by
+/// the structure; static for a 2D slice, one layer per step of the `layer`
+/// timeline for a 3D slice.
+///
+/// For a 3D slice the middle layer is logged once more at time 0 of each of
+/// `timelines`, so that the 2D views show it on those timelines too.
+pub(crate) fn log_slices(
+    rec: &RecordingStream,
+    robot: &Robot,
+    ws: &Workspace,
+    timelines: &[&'static str],
+) -> Result<()> {
+    let grid = &ws.slice.grid;
+    let plane = Plane::of(grid);
+    log_frame(rec, robot, ws, plane)?;
+    let spacing = (0..3)
+        .filter(|&k| k == plane.u || k == plane.v)
+        .map(|k| grid.axes[k].spacing())
+        .fold(f64::INFINITY, f64::min) as f32;
+    let radius = 0.45 * spacing;
+    let layers = plane.layer.map_or(1, |k| grid.axes[k].n);
+    let middle = layers / 2;
+    let passes = (0..layers)
+        .map(|layer| (layer, true))
+        .chain(plane.layer.map(|_| (middle, false)));
+    for (layer, on_layer_timeline) in passes {
+        if !on_layer_timeline {
+            rec.reset_time();
+            for t in timelines {
+                rec.set_time_sequence(*t, 0);
+            }
+        } else if let Some(k) = plane.layer {
+            rec.set_time_sequence("layer", layer as i64);
+            let value = grid.axes[k].value(layer);
+            rec.log(
+                "events",
+                &rerun::TextLog::new(format!("layer {layer}: {} = {value:.2} cm", AXIS_NAMES[k])),
+            )?;
+        }
+        let in_layer = |i: usize| plane.layer.is_none_or(|k| grid.coords(i)[k] == layer);
+        for bw in &ws.branches {
+            let base = plane_path(bw.branch);
+            let color = branch_color(bw.branch);
+            let nodes = |set: &crate::workspace::bitset::NodeSet| -> Vec<usize> {
+                set.iter().filter(|&i| in_layer(i)).collect()
+            };
+            let reachable = nodes(&bw.reachable);
+            let points = |ids: &[usize]| {
+                Points2D::new(ids.iter().map(|&i| plane.project(&grid.position(i))))
+            };
+            let log = |path: String, what: &dyn rerun::AsComponents| -> Result<()> {
+                if plane.layer.is_some() {
+                    rec.log(path, what)?;
+                } else {
+                    rec.log_static(path, what)?;
+                }
+                Ok(())
+            };
+            log(
+                format!("{base}/reachable"),
+                &points(&reachable)
+                    .with_class_ids(
+                        reachable
+                            .iter()
+                            .map(|&i| bw.components[i].min(u32::from(u16::MAX)) as u16),
+                    )
+                    .with_radii([radius]),
+            )?;
+            let boundary = nodes(&bw.boundary.difference(&bw.barrier));
+            log(
+                format!("{base}/boundary"),
+                &points(&boundary)
+                    .with_colors([shade(color, 0.45)])
+                    .with_radii([radius * 1.1]),
+            )?;
+            let barrier = nodes(&bw.barrier);
+            log(
+                format!("{base}/barrier"),
+                &points(&barrier)
+                    .with_colors([shade(colors::BARRIER, 1.0)])
+                    .with_radii([radius * 1.4]),
+            )?;
+            if !ws.structure.is_empty() {
+                let closed = nodes(&bw.closed_by_structure);
+                log(
+                    format!("{base}/closed_by_structure"),
+                    &points(&closed)
+                        .with_colors([shade(colors::CLOSED, 1.0)])
+                        .with_radii([radius * 0.8]),
+                )?;
+            }
+        }
+    }
+    if plane.layer.is_some() {
+        rec.reset_time();
+    }
+    Ok(())
+}
+
+/// Logs, on timeline `step` in the view of the trajectory's branch, foot
+/// B's trace so far and its current position (red when blocked).
+pub(crate) fn log_trace(rec: &RecordingStream, ws: &Workspace, traj: &Trajectory) -> Result<()> {
+    let plane = Plane::of(&ws.slice.grid);
+    let base = plane_path(traj.branch);
+    let spacing = ws.slice.grid.axes[plane.u].spacing() as f32;
+    let mut trace: Vec<[f32; 2]> = Vec::new();
+    for (k, step) in traj.steps.iter().enumerate() {
+        rec.set_time_sequence("step", k as i64);
+        if step.feasible {
+            trace.push(plane.project(&step.position));
+        }
+        let [r, g, b] = colors::TRACE;
+        rec.log(
+            format!("{base}/trace"),
+            &LineStrips2D::new([trace.clone()])
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_radii([0.5 * spacing]),
+        )?;
+        let c = if step.feasible {
+            [240, 240, 240]
+        } else {
+            let [r, g, b, _] = colors::COLLISION;
+            [r, g, b]
+        };
+        rec.log(
+            format!("{base}/foot_b"),
+            &Points2D::new([plane.project(&step.position)])
+                .with_colors([Color::from_rgb(c[0], c[1], c[2])])
+                .with_radii([2.0 * spacing])
+                .with_labels(["foot B"]),
+        )?;
+    }
+    rec.reset_time();
+    Ok(())
+}
