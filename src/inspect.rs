@@ -162,9 +162,11 @@ pub fn closed_postures(robot: &Robot, ws: &Workspace, n: usize) -> Vec<ClosedPos
         };
         let best = all.iter().map(rank).min().unwrap_or(3);
         let pool: Vec<ClosedPosture> = all.into_iter().filter(|c| rank(c) == best).collect();
-        out.extend(spread(pool, n));
+        out.extend(spread(pool, n).into_iter().map(|c| (best, c)));
     }
-    out
+    // The most telling first, whatever their branch.
+    out.sort_by_key(|(rank, _)| *rank);
+    out.into_iter().map(|(_, c)| c).collect()
 }
 
 /// `n` items spread evenly through `items` (all when there are fewer).

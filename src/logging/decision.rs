@@ -63,8 +63,10 @@ pub(crate) fn origin(k: usize, space: &DecisionSpace) -> String {
 
 /// The camera of a decision view: oblique onto the cloud's cube.
 pub(crate) fn eye(parallel: bool) -> Eye {
+    // In case 2 leg B's angle box is the slab |φ1B| ≤ φ_max, |αB − φ1B| ≤
+    // φ_max: look at it face-on (along x − z), a little from above.
     let position = if parallel {
-        [420.0, 320.0, 520.0]
+        [430.0, 260.0, -430.0]
     } else {
         [0.0, 0.0, 620.0]
     };

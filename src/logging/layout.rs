@@ -23,6 +23,11 @@ pub(crate) fn slice_eye(run: &Run) -> Eye {
         .map(|a| a.max - a.min)
         .fold(0.0, f64::max)
         .max(60.0);
+    let mut centre = centre;
+    if plane.layer.is_none() {
+        // The robot stands above foot A: look a little higher than the box.
+        centre[plane.v] += 0.15 * span;
+    }
     let mut position = centre;
     if plane.layer.is_some() {
         position[0] += 0.9 * span;
@@ -112,8 +117,30 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
             .map(|b| format!("+ /world/workspace/{}/closed_by_structure", b.branch.path()))
             .collect();
         contents.extend(paths.iter().map(String::as_str));
+        // Close on the postures: between foot A and the first one's foot B.
+        let p = run.closed[0].position;
+        let target = [0.5 * p.x, 0.5 * p.y + 15.0, 0.5 * p.z];
+        let distance = p.norm().max(80.0);
+        let eye = Eye {
+            position: [
+                target[0] + 0.3 * distance,
+                target[1] + 0.35 * distance,
+                target[2] + distance,
+            ]
+            .map(|v| v as f32),
+            target: target.map(|v| v as f32),
+            up: [0.0, 1.0, 0.0],
+        };
         out.push(Spatial {
-            node: view("Closed by the structure (timeline: structure)", &contents),
+            node: Node::View(
+                View::new(
+                    ViewKind::Spatial3D,
+                    "Closed by the structure (timeline: structure)",
+                    "/world",
+                    &filter(&contents),
+                )
+                .with_eye(eye),
+            ),
             timeline: Some("structure"),
         });
     }

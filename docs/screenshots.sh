@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Regenerates the screenshots of the README and docs/ in the real viewer:
+#   docs/screenshots.sh [OUTDIR]   (default docs/)
+# Needs the `rerun` CLI (pip install rerun-sdk==0.36.3) and ../shared/tools/rrd-screenshot,
+# or any tool with its interface in $SCREENSHOT.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-docs}
+shot=${SCREENSHOT:-../shared/tools/rrd-screenshot}
+tmp=$(mktemp -d)
+bin=target/release/hyrecro
+cargo build --release --quiet
+"$bin" --quiet --save "$tmp/example1.rrd"
+"$bin" run --example 2 --no-trajectory --inspect-barriers 0 --closed-postures 1 --no-decision-spaces --quiet --save "$tmp/fig7.rrd"
+"$bin" run --scene assets/scenes/example1_3d.toml --inspect-barriers 0 --closed-postures 0 --no-decision-spaces --quiet --save "$tmp/volume.rrd"
+"$bin" node --example 1 --at 10,20 --quiet --save "$tmp/node.rrd"
+"$bin" forward --quiet --save "$tmp/forward.rrd"
+for name in example1 fig7 volume node forward; do
+  "$shot" "$tmp/$name.rrd" "$out/$name.png"
+done
+ls -la "$tmp"
