@@ -43,7 +43,7 @@
 //!
 //! Then follow a motion with [`trajectory::attempt`] (a
 //! [`TrajectoryRequest`]), solve single poses with [`InverseKinematics`] and
-//! [`forward`], check a posture with [`assess`], and log everything to Rerun
+//! [`forward()`], check a posture with [`assess`], and log everything to Rerun
 //! with a [`Recorder`] and [`logging::log_run`].
 //!
 //! ## Modules

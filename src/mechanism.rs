@@ -74,7 +74,7 @@ const ASSEMBLY_BISECTIONS: usize = 60;
 /// and ψ = |k| / |sin φ|; with c = cos φ, w = 1 − c² = sin²φ and
 /// q = b/2 − (p/2) c, multiplying the sum of the squares by w leaves the
 /// quartic P(c) = k² + w·((p/2)² w + q² − (u² + v²)/2) = 0. Its roots in
-/// [cos φ_max, 1) are bracketed on a scan of [`ASSEMBLY_SCAN`] steps — a
+/// [cos φ_max, 1) are bracketed on a scan of 128 steps — a
 /// step where P keeps its sign but P′ changes sign is split at the
 /// extremum, so a pair of close roots is not missed — and refined by
 /// bisection. When u = v, φ = 0 (and φ = π if φ_max allows it).
