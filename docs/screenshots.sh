@@ -14,8 +14,9 @@ cargo build --release --quiet
 "$bin" run --example 2 --no-trajectory --inspect-barriers 0 --closed-postures 1 --no-decision-spaces --quiet --save "$tmp/fig7.rrd"
 "$bin" run --scene assets/scenes/example1_3d.toml --inspect-barriers 0 --closed-postures 0 --no-decision-spaces --quiet --save "$tmp/volume.rrd"
 "$bin" node --example 1 --at 10,20 --quiet --save "$tmp/node.rrd"
+"$bin" node --example 1 --at -20,20 --quiet --save "$tmp/blocked_node.rrd"
 "$bin" forward --quiet --save "$tmp/forward.rrd"
-for name in example1 fig7 volume node forward; do
+for name in example1 fig7 volume node blocked_node forward; do
   "$shot" "$tmp/$name.rrd" "$out/$name.png"
 done
 ls -la "$tmp"

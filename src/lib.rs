@@ -54,8 +54,11 @@
 //! - [`leg`]: two mechanisms in series, the Minkowski-sum feasibility rule;
 //! - [`kinematics`]: forward and inverse kinematics, branches;
 //! - [`collision`]: the boxes of the robot and their interference;
+//! - [`structure`]: the climbed structure's beams as obstacles;
 //! - [`check`]: limits + joints + interference of one posture;
 //! - [`workspace`]: grids, scenes, the emptiness tests, classification, outputs;
+//! - [`decision`]: the decision space of one pose, R_σ per branch;
+//! - [`forward`]: what sampling the joint space shows (paper Fig. 1a);
 //! - [`trajectory`]: motions at constant orientation and where they block;
 //! - [`inspect`]: closest-to-collision postures at barrier nodes;
 //! - [`logging`]: everything above, to the Rerun viewer or an `.rrd` file;

@@ -8,7 +8,7 @@
 //! [−180, 180] so that the three axes span alike; the axes carry ticks
 //! labelled in degrees and cm. Entities: `decision/<k>/<branch>/<constraint>`,
 //! `decision/<k>/<branch>/axes`, `decision/<k>/<branch>/current`, and the
-//! robot at `world/solution/<k>/robot`.
+//! robot at `world/solution/<k>/<branch>/robot`.
 
 use rerun::{
     AnnotationContext, Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog,
@@ -184,7 +184,7 @@ pub(crate) fn log_decisions(
             let space = &pose.spaces[s.space];
             log_robot(
                 rec,
-                &format!("world/solution/{k}/robot"),
+                &format!("world/solution/{k}/{}/robot", space.branch.path()),
                 robot,
                 &s.posture,
                 &[],

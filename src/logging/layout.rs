@@ -182,11 +182,11 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
             .with_eye(super::decision::eye(space.parallel));
             let robot = View::new(
                 ViewKind::Spatial3D,
-                "Its feasible postures (timeline: solution)",
+                "Its feasible postures (timeline: solution; none where R_σ is empty)",
                 "/world",
                 &filter(&["+ /world", "+ /world/scene/**"])
                     .into_iter()
-                    .chain([format!("+ /world/solution/{k}/**")])
+                    .chain([format!("+ /world/solution/{k}/{}/**", space.branch.path())])
                     .collect::<Vec<_>>(),
             )
             .with_eye(eye);
