@@ -36,6 +36,80 @@ struct Args {
     /// Also a 3D slice of Example 1 with N³ nodes (fast method, memory).
     #[arg(long = "3d", value_name = "N")]
     three_d: Option<usize>,
+    /// First (so that the peak resident memory is its own): Example 1
+    /// swept about z over a full turn in N layers at the --grid
+    /// resolution, fast method, robot alone and with the beam.
+    #[arg(long, value_name = "LAYERS")]
+    stack: Option<usize>,
+}
+
+/// The orientation stack: Example 1 swept about z over [−180°, 180°) in
+/// `layers` layers, the robot alone then with the beam, medians of three
+/// runs each, with the engine's estimate and the peak resident memory.
+fn stack_cost(robot: &Robot, args: &Args, layers: usize) {
+    use hyrecro::workspace::stack::Sweep;
+    let n = args.grid;
+    let scene = Scene::example(1).expect("embedded scene");
+    let sweep =
+        Sweep::new(nalgebra::Vector3::z(), -180.0, 180.0, layers, "--stack").expect("sweep");
+    println!("\n## Orientation stack: Example 1 swept about z, {n}×{n}×{layers}\n");
+    println!(
+        "| structure | time (s), median of 3 | of which branch changes (s) | engine estimate (MiB) | peak RSS after (MiB) | reachable per branch | branch changes |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for with_beam in [false, true] {
+        let mut slice = if with_beam {
+            scene.slice.clone()
+        } else {
+            scene.slice.without_structure()
+        };
+        slice.grid.axes[0].n = n;
+        slice.grid.axes[1].n = n;
+        let slice = slice.with_sweep(Some(sweep));
+        let mut times = Vec::new();
+        let mut without_changes = Vec::new();
+        let mut last = None;
+        for _ in 0..3 {
+            let options = Options {
+                seed: args.seed,
+                local_samples: args.local_samples,
+                ..Options::default()
+            };
+            let start = Instant::now();
+            let ws = compute(robot, &slice, &options).expect("stack");
+            times.push(start.elapsed().as_secs_f64());
+            let start = Instant::now();
+            compute(
+                robot,
+                &slice,
+                &Options {
+                    branch_change_samples: 0,
+                    ..options
+                },
+            )
+            .expect("stack");
+            without_changes.push(start.elapsed().as_secs_f64());
+            last = Some(ws);
+        }
+        let ws = last.expect("a run");
+        let (t, t0) = (median(&mut times), median(&mut without_changes));
+        println!(
+            "| {} | {t:.2} | {:.2} | {} | {:.0} | {:?} | {} |",
+            if with_beam {
+                "the beam"
+            } else {
+                "none (robot alone)"
+            },
+            (t - t0).max(0.0),
+            memory_estimate(&ws.slice.grid, ws.branches.len(), !ws.structure.is_empty()) >> 20,
+            peak_rss_mib().unwrap_or(f64::NAN),
+            ws.branches
+                .iter()
+                .map(|b| b.reachable.count())
+                .collect::<Vec<_>>(),
+            ws.branch_changes.len()
+        );
+    }
 }
 
 fn peak_rss_mib() -> Option<f64> {
@@ -139,6 +213,10 @@ fn main() {
             .unwrap_or_else(|| "unknown CPU".into()),
         rayon::current_num_threads()
     );
+    if let Some(layers) = args.stack {
+        stack_cost(&robot, &args, layers);
+        println!();
+    }
     println!("grid {n}×{n}, Monte Carlo n_t = {samples}, seed {seed}\n");
     println!(
         "| scene | branch | monte-carlo reachable | fast reachable | MC only | fast only | MC time (s) | fast time (s) | speed-up |"

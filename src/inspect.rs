@@ -59,13 +59,19 @@ pub fn inspect_nodes(
 ) -> Vec<BarrierInspection> {
     use rayon::prelude::*;
     let branch = ws.branches[b].branch;
-    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch, &ws.structure);
+    let psi_range = crate::mechanism::leg_length_range(robot);
+    let setups: Vec<BranchSetup> = ws
+        .slice
+        .rotations()
+        .iter()
+        .map(|r| BranchSetup::with_psi_range(robot, r.matrix(), branch, &ws.structure, psi_range))
+        .collect();
     nodes
         .par_iter()
         .filter_map(|&i| {
             let witness = ws.branches[b].witness(i)?;
             let pose = ws.pose(i);
-            let problem = setup.node(&pose.translation.vector);
+            let problem = setups[ws.slice.grid.layer(i)].node(&pose.translation.vector);
             let mut rng = rng(seed, i, Stream::Inspection { branch: b });
             let separation = |q: &Posture| {
                 RobotBoxes::with_foot_b(robot, &pose, q)

@@ -58,8 +58,10 @@
 //! - [`check`]: limits + joints + interference of one posture;
 //! - [`workspace`]: grids, scenes, the emptiness tests, classification, outputs;
 //! - [`decision`]: the decision space of one pose, R_σ per branch;
-//! - [`forward`]: what sampling the joint space shows (paper Fig. 1a);
+//! - [`forward`](mod@forward): what sampling the joint space shows (paper Fig. 1a);
 //! - [`trajectory`]: motions at constant orientation and where they block;
+//! - [`planning`]: routes around barriers over slices and orientation
+//!   stacks, with branch changes, executed by the follower;
 //! - [`inspect`]: closest-to-collision postures at barrier nodes;
 //! - [`logging`]: everything above, to the Rerun viewer or an `.rrd` file;
 //! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
@@ -76,6 +78,7 @@ pub mod kinematics;
 pub mod leg;
 pub mod logging;
 pub mod mechanism;
+pub mod planning;
 mod random;
 pub mod robot;
 pub mod script;

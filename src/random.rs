@@ -26,6 +26,14 @@ pub(crate) enum Stream {
     },
     /// Forward-kinematics sampling (the "node" is the chunk of samples).
     Forward,
+    /// The branch-change search for the pair whose σ2 = −1 branch has this
+    /// index.
+    BranchChange {
+        /// Index of the pair's second branch.
+        pair: usize,
+    },
+    /// The planner's executions (the "node" is the attempt).
+    Plan,
 }
 
 /// Stream ids per search attempt: attempt k of branch b uses id b + 8k.
@@ -36,6 +44,10 @@ const TRAJECTORY_ID: usize = 99;
 const INSPECTION_BASE: usize = 1000;
 /// Forward-kinematics sampling's stream id.
 const FORWARD_ID: usize = 2000;
+/// Branch-change searches use ids from here on (plus the branch index).
+const BRANCH_CHANGE_BASE: usize = 3000;
+/// The planner's stream id.
+const PLAN_ID: usize = 4000;
 
 impl Stream {
     fn id(self) -> usize {
@@ -44,6 +56,8 @@ impl Stream {
             Stream::Trajectory => TRAJECTORY_ID,
             Stream::Inspection { branch } => INSPECTION_BASE + branch,
             Stream::Forward => FORWARD_ID,
+            Stream::BranchChange { pair } => BRANCH_CHANGE_BASE + pair,
+            Stream::Plan => PLAN_ID,
         }
     }
 }

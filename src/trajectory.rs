@@ -29,6 +29,9 @@ pub struct TrajectoryRequest {
     pub branch: Branch,
     /// Largest step along the path (cm); the continuity bounds scale with it.
     pub step: f64,
+    /// The layer of an orientation stack whose orientation the motion keeps
+    /// (0 for a plain slice).
+    pub layer: usize,
 }
 
 impl TrajectoryRequest {
@@ -69,6 +72,7 @@ impl TrajectoryRequest {
             waypoints,
             branch,
             step,
+            layer: 0,
         })
     }
 }
@@ -170,6 +174,68 @@ pub fn discretise(waypoints: &[Vector3<f64>], step: f64) -> Vec<Vector3<f64>> {
         points.extend((1..=n).map(|k| a + (b - a) * (k as f64 / n as f64)));
     }
     points
+}
+
+/// The continuity bound of one step of a motion (`docs/model.md`,
+/// "Trajectories at constant orientation"): the largest change of an angle
+/// (rad) and of a length (cm) between consecutive postures. Distances
+/// measured against it are max-norms with every coordinate divided by its
+/// bound, so a step is continuous when its distance is at most 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuityBound {
+    /// Largest change of φ1B, αB (and, between two branches' postures, of
+    /// every revolute and hip angle) per step (rad).
+    pub angle: f64,
+    /// Largest change of ψB (and of ψA) per step (cm).
+    pub psi: f64,
+}
+
+impl ContinuityBound {
+    /// The bound of a step of `step` cm: `options.angle_per_cm · step` and
+    /// `options.psi_per_cm · step` (10° and 1 cm for the default 0.5 cm).
+    pub fn of_step(options: &TrajectoryOptions, step: f64) -> Self {
+        ContinuityBound {
+            angle: (options.angle_per_cm * step).to_radians(),
+            psi: options.psi_per_cm * step,
+        }
+    }
+
+    /// The bound of the default step ([`TrajectoryRequest::DEFAULT_STEP`])
+    /// with the default options.
+    pub fn default_step() -> Self {
+        Self::of_step(
+            &TrajectoryOptions::default(),
+            TrajectoryRequest::DEFAULT_STEP,
+        )
+    }
+
+    /// The scaled max-norm distance between two decisions over (φ1B, αB,
+    /// ψB), the angles wrapped.
+    pub fn decision_distance(&self, a: &Decision, b: &Decision) -> f64 {
+        scaled_distance(a, b, self.angle, self.psi)
+    }
+
+    /// The scaled max-norm distance between two postures over every joint:
+    /// φ1A, φ2A, θA, φ1B, φ2B, θB (wrapped) against the angle bound, ψA,
+    /// ψB against the length bound. What a branch change must keep within
+    /// 1: the two branches' postures at the same pose are then the same
+    /// posture up to one step.
+    pub fn posture_distance(&self, a: &Posture, b: &Posture) -> f64 {
+        let angles = [
+            a.phi1_a - b.phi1_a,
+            a.phi2_a - b.phi2_a,
+            a.theta_a - b.theta_a,
+            a.phi1_b - b.phi1_b,
+            a.phi2_b - b.phi2_b,
+            a.theta_b - b.theta_b,
+        ];
+        let angle = angles
+            .iter()
+            .map(|d| wrap_angle(*d).abs())
+            .fold(0.0, f64::max);
+        let psi = (a.psi_a - b.psi_a).abs().max((a.psi_b - b.psi_b).abs());
+        (angle / self.angle).max(psi / self.psi)
+    }
 }
 
 /// Max-norm distance between decisions, each coordinate divided by its bound.
@@ -289,7 +355,8 @@ pub fn attempt(
         };
         return traj;
     };
-    let start_node = ws.slice.grid.nearest(&points[0]);
+    let layer = request.layer.min(ws.slice.grid.layers - 1);
+    let start_node = ws.slice.grid.nearest_in(&points[0], layer);
     let Some(witness) = ws.branches[b].witness(start_node) else {
         traj.outcome = Outcome::NoStart {
             reason: format!(
@@ -304,9 +371,15 @@ pub fn attempt(
     };
     let mut prev = witness;
     let mut last_feasible = points[0];
-    let setup = BranchSetup::new(robot, ws.slice.rotation.matrix(), branch, &ws.structure);
+    // At the orientation of the request's layer.
+    let setup = BranchSetup::new(
+        robot,
+        ws.slice.layer_rotation(layer).matrix(),
+        branch,
+        &ws.structure,
+    );
     for (k, &p) in points.iter().enumerate() {
-        let pose = ws.slice.pose_at(&p);
+        let pose = ws.slice.pose_in(&p, layer);
         let problem = setup.node(&p);
         // The start re-solves the witness; a larger search box is allowed there
         // (the witness belongs to the nearest node, up to half a cell away).

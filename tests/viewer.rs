@@ -107,6 +107,17 @@ fn the_main_job_draws_one_2d_view_per_branch_and_the_trace_on_it() {
             .any(|k| k.starts_with("decision/1/"))
     );
     assert!(!rec.store.timelines["solution"].is_empty());
+    // It opens on the Fig. 5 trajectory: the time panel on `step` (the
+    // scene's [plan] finds no path in the plane and must not take it).
+    let panel_timelines: Vec<&String> = rec
+        .blueprint
+        .entities
+        .values()
+        .flat_map(|e| e.strings.iter())
+        .filter(|(k, _)| k.to_lowercase().contains("timeline"))
+        .flat_map(|(_, v)| v.iter())
+        .collect();
+    assert_eq!(panel_timelines, ["step"], "time panel");
     // Every 3D view has a camera.
     let eyes = rec
         .blueprint
@@ -260,4 +271,51 @@ fn node_shows_r_sigma_per_branch_empty_where_the_node_is_unreachable() {
         }
         assert_eq!(total > 0, reachable, "{at}: {total} feasible points");
     }
+}
+
+/// `hyrecro plan` on the lifted Example 1: the recording opens on the plan
+/// (timeline `step`), its route and robot, the branch changes as their own
+/// cloud, the straight line beside it; plan.json agrees.
+#[test]
+fn a_plan_is_recorded_with_its_route_robot_and_branch_changes() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("plan.json");
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/scenes/example1_lift.toml"
+    );
+    let rec = run(
+        &[
+            "plan",
+            "--scene",
+            scene,
+            "--grid",
+            "41x26x9",
+            "--out",
+            json.to_str().unwrap(),
+        ],
+        &dir.path().join("p.rrd"),
+    );
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(plan["status"], "found", "{plan}");
+    let steps = plan["steps"].as_array().unwrap().len();
+    assert_eq!(rec.store.timelines["step"].len(), steps);
+    let robot = &rec.store.entities["world/plan/robot/foot_b"];
+    assert!(robot.timelines.contains("step"));
+    assert!(
+        positions(&rec, "world/plan/route", "LineStrips3D:strips") >= 2,
+        "one strip per branch"
+    );
+    assert!(positions(&rec, "world/workspace/branch_changes", "Points3D:positions") > 100);
+    assert!(rec.store.entities.contains_key("world/trajectory/trace"));
+    let panel_timelines: Vec<&String> = rec
+        .blueprint
+        .entities
+        .values()
+        .flat_map(|e| e.strings.iter())
+        .filter(|(k, _)| k.to_lowercase().contains("timeline"))
+        .flat_map(|(_, v)| v.iter())
+        .collect();
+    assert_eq!(panel_timelines, ["step"]);
 }

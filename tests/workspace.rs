@@ -174,21 +174,19 @@ fn perpendicular_scene_has_four_branches() {
 fn classification_on_a_hand_made_set() {
     // 5×3 grid, branch reaches columns 0..=2, another branch column 3: the node
     // pairs (2, y) are boundary; barrier where every neighbour is reached by some branch.
-    let grid = Grid {
-        axes: [
-            Axis {
-                min: 0.0,
-                max: 4.0,
-                n: 5,
-            },
-            Axis {
-                min: 0.0,
-                max: 2.0,
-                n: 3,
-            },
-            Axis::fixed(0.0),
-        ],
-    };
+    let grid = Grid::new([
+        Axis {
+            min: 0.0,
+            max: 4.0,
+            n: 5,
+        },
+        Axis {
+            min: 0.0,
+            max: 2.0,
+            n: 3,
+        },
+        Axis::fixed(0.0),
+    ]);
     let a = NodeSet::from_fn_par(grid.len(), |i| grid.coords(i)[0] <= 2);
     let b = NodeSet::from_fn_par(grid.len(), |i| grid.coords(i)[0] == 3);
     let union = a.union(&b);
@@ -226,13 +224,13 @@ fn classification_on_a_hand_made_set() {
 #[test]
 fn a_grid_over_the_memory_limit_is_refused_before_work() {
     let mut s = Scene::example(1).unwrap();
-    s.slice.grid = Grid {
-        axes: [Axis {
+    s.slice.grid = Grid::new(
+        [Axis {
             min: -80.0,
             max: 80.0,
             n: 2000,
         }; 3],
-    };
+    );
     let options = Options {
         max_memory: 1 << 30,
         ..Options::default()
@@ -269,7 +267,7 @@ fn outputs_are_complete_and_atomic() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure"
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure,iw,gamma_deg"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 21 * 11 * 2);
@@ -282,8 +280,9 @@ fn outputs_are_complete_and_atomic() {
             .sum::<usize>()
     );
     for r in &rows {
-        assert_eq!(r.len(), 16);
+        assert_eq!(r.len(), 18);
         assert_eq!(r[15], "0", "the robot alone: nothing is closed");
+        assert_eq!((r[16], r[17]), ("0", "0"), "one layer, γ = 0");
         assert_eq!(r[12].is_empty(), r[8] == "0");
     }
     let summary: serde_json::Value =
@@ -293,4 +292,65 @@ fn outputs_are_complete_and_atomic() {
         ws.branches[0].reachable.count()
     );
     assert_eq!(summary["method"], "fast");
+}
+
+/// A stack over a full turn: its layer at γ = 0 is the plain slice, the
+/// last layer neighbours the first, every witness is valid at its layer's
+/// orientation, and the outputs carry the layer and γ.
+#[test]
+fn a_full_turn_stack_holds_its_slices_and_wraps() {
+    use hyrecro::workspace::stack::Sweep;
+    let plain = scene(1, 21, 11);
+    let ws_plain = compute(&plain, Method::Fast, 1);
+    let mut stacked = plain.clone();
+    let sweep = Sweep::new(nalgebra::Vector3::z(), -180.0, 180.0, 8, "sweep").unwrap();
+    stacked.slice = stacked.slice.with_sweep(Some(sweep));
+    let ws = compute(&stacked, Method::Fast, 1);
+    let grid = ws.slice.grid;
+    assert_eq!((grid.layers, grid.wrap), (8, true));
+    assert_eq!(ws.slice.gamma_deg(4), 0.0);
+    // Layer 4 (γ = 0) is Example 1: the same nodes reachable (continuation
+    // across layers may find a few more, never fewer than Monte Carlo finds).
+    for (a, b) in ws_plain.branches.iter().zip(&ws.branches) {
+        let in_layer: Vec<usize> = b
+            .reachable
+            .iter()
+            .filter(|&i| grid.layer(i) == 4)
+            .map(|i| i - 4 * grid.layer_len())
+            .collect();
+        let plain_nodes: Vec<usize> = a.reachable.iter().collect();
+        let missing = plain_nodes.iter().filter(|i| !in_layer.contains(i)).count();
+        assert!(
+            missing <= 2,
+            "{} nodes of the slice missing from its layer",
+            missing
+        );
+        assert!(in_layer.len() + 2 >= plain_nodes.len());
+    }
+    // Layer 0 neighbours layer 7.
+    let mut layers = Vec::new();
+    grid.for_each_neighbour(5 + 21 * 5, true, |n| layers.push(grid.layer(n)));
+    assert!(layers.contains(&7) && layers.contains(&1), "{layers:?}");
+    assert_witnesses_valid(&ws);
+    let dir = tempfile::tempdir().unwrap();
+    hyrecro::workspace::output::write_all(dir.path(), &ws, &Robot::default(), "stack", true)
+        .unwrap();
+    let csv = std::fs::read_to_string(dir.path().join("nodes.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 21 * 11 * 8 * 2);
+    for r in &rows {
+        let iw: usize = r[16].parse().unwrap();
+        let gamma: f64 = r[17].parse().unwrap();
+        assert_eq!(gamma, -180.0 + 45.0 * iw as f64);
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["sweep"]["layers"], 8);
+    assert_eq!(summary["sweep"]["wraps"], true);
+    assert_eq!(summary["branch_changes"]["count"], 0);
 }

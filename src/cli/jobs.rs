@@ -5,6 +5,7 @@ use anyhow::{Result, bail};
 use hyrecro::decision::{DecisionGrid, PoseSolutions, pose_solutions};
 use hyrecro::inspect::{self, inspect_nodes, pick_barrier_nodes};
 use hyrecro::logging::{self, Recorder, Run};
+use hyrecro::planning::{self, Plan, PlanOptions, PlanRequest};
 use hyrecro::script::Answer;
 use hyrecro::structure::Structure;
 use hyrecro::trajectory::{self, Outcome, Trajectory, TrajectoryOptions, TrajectoryRequest};
@@ -13,8 +14,8 @@ use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 
 use super::progress::Bar;
 use super::{
-    ForwardArgs, MainArgs, NodeArgs, ScriptArgs, SliceArgs, TrajectoryArgs, WorkspaceArgs,
-    parse_point,
+    ForwardArgs, MainArgs, NodeArgs, PlanArgs, ScriptArgs, SliceArgs, TrajectoryArgs,
+    WorkspaceArgs, parse_point, parse_target,
 };
 
 /// `hyrecro fk` / `hyrecro ik`: answers stdin's lines on stdout.
@@ -130,6 +131,27 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
         trajectory_request(&scene, &ws, None)?
     };
     let traj = request.as_ref().map(|r| attempt(&robot, &ws, r));
+    // The scene's [plan]: its route, or why there is none.
+    let plan = match plan_request(&scene, &ws, None)? {
+        Some(r) if !args.no_plan => {
+            let options = PlanOptions {
+                follower: TrajectoryOptions {
+                    seed: ws.seed,
+                    ..TrajectoryOptions::default()
+                },
+                ..PlanOptions::default()
+            };
+            Some(plan_and_attempt(&robot, &ws, &r, &options)?)
+        }
+        _ => None,
+    };
+    // A plan that moves owns the `step` timeline; its straight line is
+    // shown beside it (the scene's trajectory, if any, is not replayed).
+    let (plan, traj) = match plan {
+        Some((p, straight)) if !p.steps.is_empty() => (Some(p), Some(straight)),
+        Some((p, _)) => (Some(p), traj),
+        None => (None, traj),
+    };
     let inspect_branch = traj
         .as_ref()
         .and_then(|t| ws.branch_index(t.branch))
@@ -151,6 +173,7 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
     };
     let run = Run {
         trajectory: traj.as_ref(),
+        plan: plan.as_ref(),
         inspections: &inspections,
         closed: &closed,
         decisions: &decisions,
@@ -163,6 +186,9 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
         println!("{}", ws.report(&scene.name));
         if let Some(t) = &traj {
             println!("{}", t.describe(&ws));
+        }
+        if let Some(p) = &plan {
+            println!("{}", p.describe());
         }
         println!(
             "barrier inspection: {} postures on {} (timeline `barrier`)",
@@ -380,4 +406,137 @@ pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The motion to plan: `--from`/`--to`/`--sigma1`/`--sigma2`/`--step` over
+/// the scene's `[plan]`; `None` when neither gives one.
+fn plan_request(
+    scene: &Scene,
+    ws: &Workspace,
+    args: Option<&PlanArgs>,
+) -> Result<Option<PlanRequest>> {
+    let spec = scene.plan.as_ref();
+    let z = ws.slice.grid.axes[2].min;
+    let flag = |f: fn(&PlanArgs) -> Option<&String>| args.and_then(f);
+    let (from, to) = match (flag(|a| a.from.as_ref()), flag(|a| a.to.as_ref())) {
+        (Some(f), Some(t)) => (parse_target(f, "--from", z)?, parse_target(t, "--to", z)?),
+        (None, None) => match spec {
+            Some(s) => (s.from, s.to),
+            None => return Ok(None),
+        },
+        _ => bail!("give both --from and --to (or neither, for the scene's [plan])"),
+    };
+    let (sigma1, sigma2) = (args.and_then(|a| a.sigma1), args.and_then(|a| a.sigma2));
+    let branch = match (sigma1, sigma2) {
+        (None, None) => spec.and_then(|s| s.branch),
+        (_, Some(s2)) => Some(Branch::from_signs(sigma1, s2, ws.parallel, "--")?),
+        (Some(_), None) => bail!("invalid --sigma1: give --sigma2 with it"),
+    };
+    let step = args
+        .and_then(|a| a.step)
+        .or(spec.map(|s| s.step))
+        .unwrap_or(TrajectoryRequest::DEFAULT_STEP);
+    Ok(Some(PlanRequest::new(ws, from, to, branch, step, "--")?))
+}
+
+/// Plans `request` and attempts the straight line it is compared with (on
+/// the plan's start branch, else the requested or first branch reaching
+/// the start).
+fn plan_and_attempt(
+    robot: &Robot,
+    ws: &Workspace,
+    request: &PlanRequest,
+    options: &PlanOptions,
+) -> Result<(Plan, Trajectory)> {
+    let plan = planning::plan(robot, ws, request, options)?;
+    let branch = plan
+        .steps
+        .first()
+        .map(|s| s.branch)
+        .or(request.branch)
+        .unwrap_or_else(|| {
+            let (k, _) = planning::start_layer(ws, request);
+            let i = ws.slice.grid.nearest_in(&request.from.position, k);
+            ws.branches
+                .iter()
+                .find(|b| b.reachable.contains(i))
+                .unwrap_or(&ws.branches[0])
+                .branch
+        });
+    let straight = attempt(robot, ws, &planning::straight_line(ws, request, branch));
+    Ok((plan, straight))
+}
+
+/// The plan's JSON with the straight-line attempt beside it.
+fn plan_json(plan: &Plan, straight: &Trajectory, ws: &Workspace) -> serde_json::Value {
+    let mut v = plan.to_json();
+    v["straight_line"] = serde_json::json!({
+        "branch": {"sigma1": straight.branch.sigma1(), "sigma2": straight.branch.sigma2()},
+        "outcome": match &straight.outcome {
+            Outcome::Reached => "reached",
+            Outcome::Blocked { .. } => "blocked",
+            Outcome::NoStart { .. } => "no_start",
+        },
+        "description": straight.describe(ws),
+    });
+    v
+}
+
+/// `hyrecro plan`: compute the slice or stack, plan, execute, write the
+/// JSON and the recording.
+pub fn run_plan(args: &PlanArgs) -> Result<()> {
+    let scene = args.slice.scene.load()?;
+    let (robot, options) = prepare(&args.slice, &scene)?;
+    // Check where the outputs go before the work.
+    output::create_dir(&output_dir(&args.out))?;
+    let recorder = Recorder::new(&args.sink.sink(&format!("plan-{}", default_rrd(&scene))))?;
+    let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
+    let Some(request) = plan_request(&scene, &ws, Some(args))? else {
+        bail!("the scene has no [plan]: give --from X,Y[,Z][@γ] and --to X,Y[,Z][@γ]");
+    };
+    let plan_options = PlanOptions {
+        gamma_cost_per_deg: args.gamma_cost,
+        clearance_nodes: args.clearance,
+        max_replans: args.max_replans,
+        follower: TrajectoryOptions {
+            seed: ws.seed,
+            ..TrajectoryOptions::default()
+        },
+        ..PlanOptions::default()
+    };
+    if !(plan_options.gamma_cost_per_deg.is_finite() && plan_options.gamma_cost_per_deg >= 0.0) {
+        bail!(
+            "invalid --gamma-cost {}: a cost ≥ 0 in cm per degree",
+            args.gamma_cost
+        );
+    }
+    let (plan, straight) = plan_and_attempt(&robot, &ws, &request, &plan_options)?;
+    let text = serde_json::to_string_pretty(&plan_json(&plan, &straight, &ws))?;
+    output::write_atomically(&args.out, |out| writeln!(out, "{text}"))?;
+    let run = Run {
+        trajectory: Some(&straight),
+        plan: Some(&plan),
+        interior_points: args.sink.points,
+        ..Run::new(&scene, &robot, &ws)
+    };
+    logging::log_run(&recorder.rec, &run)?;
+    let saved = recorder.finish()?;
+    if !args.slice.scene.quiet {
+        println!("{}", ws.report(&scene.name));
+        println!("straight line: {}", straight.describe(&ws));
+        println!("{}", plan.describe());
+        println!("wrote {}", args.out.display());
+        if let Some(path) = saved {
+            println!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// The directory a file goes to.
+fn output_dir(path: &std::path::Path) -> std::path::PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => ".".into(),
+    }
 }

@@ -57,6 +57,56 @@ pub enum Command {
     /// workspace of the scene, logged to Rerun. The cloud has no
     /// orientation filter: it fills the space and hides the barriers.
     Forward(ForwardArgs),
+    /// Plan a motion of foot B from a start to a goal over a slice or an
+    /// orientation stack: a shortest route over (node, layer, branch) by
+    /// A* — with branch changes where two branches meet — executed by the
+    /// trajectory follower (every step a valid posture within the
+    /// continuity bound), replanned where the follower blocks. Writes
+    /// plan.json and a recording with the robot moving on timeline `step`.
+    Plan(PlanArgs),
+}
+
+/// Options of `plan`.
+#[derive(Debug, Clone, Args)]
+pub struct PlanArgs {
+    /// The slice or stack, the method and its budgets.
+    #[command(flatten)]
+    pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Start of foot B "x,y[,z][@γ]": cm, and γ in degrees on a stack
+    /// [default: the scene's [plan]; without @γ the layer nearest γ = 0].
+    #[arg(long, value_name = "X,Y[,Z][@γ]", allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// Goal of foot B "x,y[,z][@γ]" [default: the scene's [plan]; without
+    /// @γ any orientation of the stack].
+    #[arg(long, value_name = "X,Y[,Z][@γ]", allow_hyphen_values = true)]
+    pub to: Option<String>,
+    /// Start branch σ1 (case 1) [default: the scene's, else any branch the
+    /// start is reachable on].
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma1: Option<i64>,
+    /// Start branch σ2 [default: the scene's, else any].
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma2: Option<i64>,
+    /// Largest step of foot B (cm); the continuity bound is 20°·step and
+    /// 2·step cm [default: the scene's, else 0.5].
+    #[arg(long, value_name = "CM")]
+    pub step: Option<f64>,
+    /// The plan as JSON (written to a temporary file, renamed at the end).
+    #[arg(long, value_name = "FILE.json", default_value = "plan.json")]
+    pub out: PathBuf,
+    /// Cost of turning foot B by one degree of γ, in cm of travel.
+    #[arg(long, value_name = "CM", default_value_t = hyrecro::planning::PlanOptions::default().gamma_cost_per_deg)]
+    pub gamma_cost: f64,
+    /// Clearance margin: nodes closer than this many steps to a boundary or
+    /// barrier node cost more to enter (0: none).
+    #[arg(long, value_name = "NODES", default_value_t = hyrecro::planning::PlanOptions::default().clearance_nodes)]
+    pub clearance: usize,
+    /// Replans allowed after the follower blocks on an edge.
+    #[arg(long, value_name = "N", default_value_t = hyrecro::planning::PlanOptions::default().max_replans)]
+    pub max_replans: usize,
 }
 
 /// Options shared by every command that uses the robot.
@@ -144,6 +194,11 @@ pub struct SceneArgs {
     /// drawn but none is an obstacle.
     #[arg(long)]
     pub no_structure: bool,
+    /// Sweep foot B's orientation: AXIS:FROM:TO:N (axis x, y or z; angles in
+    /// degrees; N layers, R_k = Rot(axis, γ_k)·R_0; a 360° sweep wraps).
+    /// Replaces the scene's `[orientation.sweep]`.
+    #[arg(long, value_name = "AXIS:FROM:TO:N", allow_hyphen_values = true)]
+    pub sweep: Option<String>,
     /// Override the grid resolution: NXxNY (2D) or NXxNYxNZ (3D), nodes per free axis.
     #[arg(long, value_name = "NXxNY")]
     pub grid: Option<String>,
@@ -182,6 +237,11 @@ pub struct EngineArgs {
     /// seed node matches (0: n_t, as at every other node it searches).
     #[arg(long, value_name = "N", default_value_t = Options::default().seed_samples)]
     pub seed_samples: usize,
+    /// Candidate decisions per node reachable on two branches that can meet
+    /// (same σ1), in the search for branch changes: postures valid on both
+    /// within the continuity bound (0: no search).
+    #[arg(long, value_name = "N", default_value_t = Options::default().branch_change_samples)]
+    pub branch_change_samples: usize,
 }
 
 /// Which slice to compute and how.
@@ -336,6 +396,10 @@ pub struct MainArgs {
     /// Skip the trajectory attempt.
     #[arg(long)]
     pub no_trajectory: bool,
+    /// Skip the scene's [plan] (a route around the barriers, or why there
+    /// is none).
+    #[arg(long)]
+    pub no_plan: bool,
     /// Per branch, postures of the robot alone that the structure forbids
     /// (timeline `structure`; those where the hip hits a beam first).
     #[arg(long, value_name = "N", default_value_t = 6)]
@@ -367,6 +431,43 @@ pub fn parse_grid(text: &str) -> Result<Vec<usize>> {
         .collect()
 }
 
+/// Parses "AXIS:FROM:TO:N".
+pub fn parse_sweep(text: &str) -> Result<hyrecro::workspace::stack::Sweep> {
+    let bad =
+        || anyhow::anyhow!("invalid --sweep `{text}`: expected AXIS:FROM:TO:N, e.g. z:-180:180:72");
+    let parts: Vec<&str> = text.split(':').collect();
+    let [axis, from, to, n] = parts.as_slice() else {
+        return Err(bad());
+    };
+    let axis = hyrecro::workspace::stack::Sweep::named_axis(axis.trim()).ok_or_else(bad)?;
+    let num = |s: &str| s.trim().parse::<f64>().map_err(|_| bad());
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    Ok(hyrecro::workspace::stack::Sweep::new(
+        axis,
+        num(from)?,
+        num(to)?,
+        n,
+        "--sweep",
+    )?)
+}
+
+/// Parses "x,y[,z][@γ]" (cm, degrees); a missing z is `default_z`.
+pub fn parse_target(text: &str, field: &str, default_z: f64) -> Result<hyrecro::planning::Target> {
+    let (point, gamma) = match text.split_once('@') {
+        Some((p, g)) => {
+            let g: f64 = g.trim().parse().with_context(|| {
+                format!("invalid {field} `{text}`: γ after @ must be a number of degrees")
+            })?;
+            (p, Some(g))
+        }
+        None => (text, None),
+    };
+    Ok(hyrecro::planning::Target {
+        position: parse_point(point, field, default_z)?,
+        gamma_deg: gamma,
+    })
+}
+
 /// Parses "x,y" or "x,y,z" (cm); a missing z is `default_z`.
 pub fn parse_point(text: &str, field: &str, default_z: f64) -> Result<nalgebra::Vector3<f64>> {
     let v: Vec<f64> = text
@@ -391,6 +492,10 @@ impl SceneArgs {
         };
         if self.no_structure {
             scene.slice = scene.slice.without_structure();
+        }
+        if let Some(text) = &self.sweep {
+            scene.slice = scene.slice.with_sweep(Some(parse_sweep(text)?));
+            scene.slice.case()?;
         }
         if let Some(text) = &self.grid {
             let counts = parse_grid(text)?;
@@ -424,6 +529,7 @@ impl EngineArgs {
             seed_spacing: self.seed_spacing,
             local_samples: self.local_samples,
             seed_samples: self.seed_samples,
+            branch_change_samples: self.branch_change_samples,
         };
         options.validate().map_err(as_flag)?;
         Ok(options)
@@ -452,6 +558,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Run(args)) => jobs::run_main(&args),
         Some(Command::Forward(args)) => jobs::run_forward(&args),
         Some(Command::Node(args)) => jobs::run_node(&args),
+        Some(Command::Plan(args)) => jobs::run_plan(&args),
         None => jobs::run_main(&cli.main),
     }
 }

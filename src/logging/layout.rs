@@ -3,7 +3,7 @@
 
 use super::Run;
 use super::blueprint::{Eye, Node, TimeSettings, View, ViewKind};
-use super::slice2d::{Plane, origin};
+use super::slice2d::{AXIS_NAMES, Plane, origin};
 
 /// Paths as the views' entity filters write them.
 fn filter(items: &[&str]) -> Vec<String> {
@@ -72,6 +72,38 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
         ))
     };
     let mut out = Vec::new();
+    if let Some((space, _)) = super::workspace::stack_space(run.workspace) {
+        let centre = space.axes.map(|a| (0.5 * (a.min + a.max)) as f32);
+        let span = space.axes.iter().map(|a| a.max - a.min).fold(0.0, f64::max) as f32;
+        let eye = Eye {
+            position: [
+                centre[0] + 0.9 * span,
+                centre[1] + 0.7 * span,
+                centre[2] + 1.1 * span,
+            ],
+            target: centre,
+            up: [0.0, 1.0, 0.0],
+        };
+        let axes = Plane::of(&run.workspace.slice.grid);
+        out.push(Spatial {
+            node: Node::View(
+                View::new(
+                    ViewKind::Spatial3D,
+                    format!(
+                        "Stack: {}, {} (cm) and γ along {} ({} cm per degree)",
+                        AXIS_NAMES[axes.u],
+                        AXIS_NAMES[axes.v],
+                        AXIS_NAMES[axes.normal()],
+                        super::workspace::STACK_CM_PER_DEG
+                    ),
+                    "/stack",
+                    &filter(&["+ $origin/**"]),
+                )
+                .with_eye(eye),
+            ),
+            timeline: None,
+        });
+    }
     let workspace_and = |extra: &'static str| -> Vec<&'static str> {
         vec![
             "+ /world/scene/**",
@@ -84,7 +116,50 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
             },
         ]
     };
-    if run.trajectory.is_some() {
+    if let Some(plan) = run.plan.filter(|p| !p.steps.is_empty()) {
+        // A volume's surfaces would hide the route: the route, the robot
+        // and the structure, with the 2D views for the workspace.
+        let three_d = run.workspace.slice.grid.axes.iter().all(|a| a.is_free());
+        let mut contents = if three_d {
+            vec!["+ /world", "+ /world/scene/**", "+ /world/plan/**"]
+        } else {
+            workspace_and("+ /world/plan/**")
+        };
+        contents.push("+ /world/trajectory/**");
+        let robot = Node::View(
+            View::new(
+                ViewKind::Spatial3D,
+                "The plan, executed (the straight line in red)",
+                "/world",
+                &filter(&contents),
+            )
+            .with_eye(route_eye(plan)),
+        );
+        let mut plots = vec![
+            plot("Actuator lengths (cm)", &["/plots/actuators/**"]),
+            plot(
+                "Smallest separation of the robot's boxes (cm)",
+                &["/plots/separation"],
+            ),
+        ];
+        if run.workspace.slice.grid.layers > 1 {
+            plots.push(plot("γ (degrees)", &["/plots/gamma"]));
+        }
+        let n = plots.len();
+        out.push(Spatial {
+            node: Node::NamedRow(
+                format!(
+                    "Plan: {} steps, {} branch change(s) (timeline: step)",
+                    plan.steps.len(),
+                    plan.branch_changes()
+                ),
+                vec![robot, Node::Column(plots, vec![1.0; n])],
+                vec![2.2, 1.0],
+            ),
+            timeline: Some("step"),
+        });
+    }
+    if run.trajectory.is_some() && run.plan.is_none_or(|p| p.steps.is_empty()) {
         let robot = view(
             "Robot on the trajectory",
             &workspace_and("+ /world/trajectory/**"),
@@ -219,7 +294,7 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
     if out.is_empty()
         || out
             .iter()
-            .all(|s| s.timeline.is_some() && run.trajectory.is_none())
+            .all(|s| s.timeline.is_some() && run.trajectory.is_none() && run.plan.is_none())
     {
         out.insert(
             0,
@@ -232,10 +307,36 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
     out
 }
 
+/// A camera on a plan's route: obliquely from the front, far enough to see
+/// the route's box and the robot over it.
+fn route_eye(plan: &crate::planning::Plan) -> Eye {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for s in &plan.steps {
+        for k in 0..3 {
+            lo[k] = lo[k].min(s.position[k]);
+            hi[k] = hi[k].max(s.position[k]);
+        }
+    }
+    let mut target = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+    // The robot stands above foot A, at the origin.
+    target[1] = 0.5 * target[1] + 10.0;
+    let span = (0..3).map(|k| hi[k] - lo[k]).fold(60.0, f64::max);
+    Eye {
+        position: [
+            target[0] + 0.35 * span,
+            target[1] + 0.45 * span,
+            target[2] + 1.1 * span,
+        ]
+        .map(|v| v as f32),
+        target: target.map(|v| v as f32),
+        up: [0.0, 1.0, 0.0],
+    }
+}
+
 /// The timelines of a run besides `layer`, in the order they are preferred.
 pub(crate) fn timelines(run: &Run) -> Vec<&'static str> {
     let mut out = Vec::new();
-    if run.trajectory.is_some() {
+    if run.trajectory.is_some() || run.plan.is_some_and(|p| !p.steps.is_empty()) {
         out.push("step");
     }
     if !run.closed.is_empty() {
@@ -273,7 +374,11 @@ pub(crate) fn layout(run: &Run) -> (Node, TimeSettings) {
     let spatial = spatial_views(run);
     // A 3D slice opens on its surfaces and its layers; a 2D slice on the
     // first timed content (a trajectory first).
-    let (active, first_timeline) = if plane.layer.is_some() && run.trajectory.is_none() {
+    // A stack opens on its space unless a plan moves through it.
+    let stack = ws.slice.grid.layers > 1;
+    let moving =
+        (run.trajectory.is_some() && !stack) || run.plan.is_some_and(|p| !p.steps.is_empty());
+    let (active, first_timeline) = if plane.layer.is_some() && !moving {
         (0, Some("layer"))
     } else {
         match spatial.iter().position(|s| s.timeline.is_some()) {
@@ -294,6 +399,7 @@ pub(crate) fn layout(run: &Run) -> (Node, TimeSettings) {
     ));
     let has_events = plane.layer.is_some()
         || run.trajectory.is_some()
+        || run.plan.is_some()
         || !run.inspections.is_empty()
         || !run.closed.is_empty()
         || !run.decisions.is_empty();

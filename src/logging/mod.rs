@@ -13,6 +13,12 @@
 //! - `world/structure/robot/*`, `world/structure/node` — on timeline
 //!   `structure`: postures of the robot alone that the structure forbids;
 //! - `plots/actuators/<u1_a…>`, `plots/separation` — scalars on `step`;
+//! - `world/workspace/branch_changes` — nodes where two branches meet
+//!   within the continuity bound, static (a stack: layer 0);
+//! - `stack/<branch>/{boundary,barrier}_surface`, `stack/branch_changes`,
+//!   `stack/plan/*` — a stack of planes as the space (p_x, p_y, γ·0.5 cm/°);
+//! - `world/plan/{route,robot/*,foot_b,branch_changes}` — a planned motion,
+//!   the robot on timeline `step`; `plots/gamma` its γ;
 //! - `world/forward/points` — foot B's positions sampled by forward
 //!   kinematics (`hyrecro forward`), static;
 //! - `events` — text log (start, blocked step, inspections); `summary` — static text.
@@ -20,6 +26,7 @@
 mod blueprint;
 mod decision;
 mod layout;
+mod plan;
 mod robot;
 mod slice2d;
 mod trajectory;
@@ -30,14 +37,16 @@ use std::time::Duration;
 
 use rerun::{Color, Quaternion, RecordingStream};
 
+pub use self::plan::log_plan;
 pub use self::robot::{log_robot, log_robot_as};
-pub use self::trajectory::{log_closed, log_inspections, log_trajectory};
+pub use self::trajectory::{log_attempt_static, log_closed, log_inspections, log_trajectory};
 pub use self::workspace::{log_forward, log_scene, log_workspace};
 use crate::decision::PoseSolutions;
 use crate::error::{Error, Result};
 use crate::forward::ForwardCloud;
 use crate::inspect::{BarrierInspection, ClosedPosture};
 use crate::kinematics::Branch;
+use crate::planning::Plan;
 use crate::robot::Robot;
 use crate::trajectory::{Outcome, Trajectory};
 use crate::workspace::Workspace;
@@ -232,8 +241,11 @@ pub struct Run<'a> {
     pub robot: &'a Robot,
     /// The computed workspace of the scene's slice.
     pub workspace: &'a Workspace,
-    /// The trajectory attempt, if any.
+    /// The trajectory attempt, if any (with a plan: the straight line it
+    /// is compared with, drawn static).
     pub trajectory: Option<&'a Trajectory>,
+    /// A planned and executed motion, if any (timeline `step`).
+    pub plan: Option<&'a Plan>,
     /// Barrier inspections (may be empty).
     pub inspections: &'a [BarrierInspection],
     /// Postures the structure forbids (may be empty).
@@ -256,6 +268,7 @@ impl<'a> Run<'a> {
             robot,
             workspace,
             trajectory: None,
+            plan: None,
             inspections: &[],
             closed: &[],
             forward: None,
@@ -275,9 +288,25 @@ pub fn log_run(rec: &RecordingStream, run: &Run) -> Result<()> {
     log_scene(rec, &run.scene.slice.beams, &summary_markdown(run))?;
     log_workspace(rec, run.workspace, run.interior_points)?;
     slice2d::log_slices(rec, run.robot, run.workspace, &layout::timelines(run))?;
-    if let Some(t) = run.trajectory {
-        log_trajectory(rec, run.robot, t)?;
-        slice2d::log_trace(rec, run.workspace, t)?;
+    // A plan that moves owns timeline `step`; the trajectory is then its
+    // straight line, drawn static.
+    match (run.plan, run.trajectory) {
+        (Some(p), t) if !p.steps.is_empty() => {
+            log_plan(rec, run.robot, run.workspace, p)?;
+            slice2d::log_plan_route(rec, run.workspace, p)?;
+            if let Some(t) = t {
+                log_attempt_static(rec, run.robot, t)?;
+            }
+        }
+        (p, t) => {
+            if let Some(t) = t {
+                log_trajectory(rec, run.robot, t)?;
+                slice2d::log_trace(rec, run.workspace, t)?;
+            }
+            if let Some(p) = p {
+                log_plan(rec, run.robot, run.workspace, p)?;
+            }
+        }
     }
     log_inspections(rec, run.robot, run.inspections)?;
     log_closed(rec, run.robot, run.workspace, run.closed)?;
@@ -312,7 +341,17 @@ pub fn summary_markdown(run: &Run) -> String {
             c.in_structure
         );
     }
-    if let Some(t) = run.trajectory {
+    if let Some(p) = run.plan {
+        s += &format!("**{}**\n\n", p.describe());
+    }
+    if let Some(t) = run.trajectory
+        && run.plan.is_some_and(|p| !p.steps.is_empty())
+    {
+        s += &format!(
+            "The straight line it is compared with (red): {}\n\n",
+            t.describe(ws).replace('\n', " ")
+        );
+    } else if let Some(t) = run.trajectory {
         s += &format!(
             "Trajectory on {}: {} steps, ",
             t.branch.label(),

@@ -15,13 +15,14 @@ use rerun::{
 use super::{branch_color, colors, shade};
 use crate::error::Result;
 use crate::kinematics::Branch;
+use crate::planning::Plan;
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
 use crate::workspace::Workspace;
 use crate::workspace::grid::Grid;
 
 /// Names of the position coordinates, as the axes are labelled.
-const AXIS_NAMES: [&str; 3] = ["p_x", "p_y", "p_z"];
+pub(crate) const AXIS_NAMES: [&str; 3] = ["p_x", "p_y", "p_z"];
 
 /// The plane of the 2D views: the axes shown right (`u`) and up (`v`), and
 /// for a 3D slice the axis stepped through on the `layer` timeline.
@@ -29,35 +30,62 @@ const AXIS_NAMES: [&str; 3] = ["p_x", "p_y", "p_z"];
 pub(crate) struct Plane {
     pub u: usize,
     pub v: usize,
+    /// The axis stepped through on `layer`: a position axis (0–2), or
+    /// [`STACK`] for the layers of an orientation stack.
     pub layer: Option<usize>,
+    /// A stack of volumes: the third position axis, shown at its middle node.
+    pub middle_of: Option<usize>,
 }
+
+/// [`Plane::layer`] of an orientation stack.
+pub(crate) const STACK: usize = 3;
 
 impl Plane {
     /// The plane of `grid`: its first two free axes (x then y, or the free
-    /// ones of a slice at fixed x or y); a third free axis is the layer.
+    /// ones of a slice at fixed x or y); the layers are a stack's, or a
+    /// third free axis.
     pub fn of(grid: &Grid) -> Plane {
         let free: Vec<usize> = (0..3).filter(|&k| grid.axes[k].is_free()).collect();
-        match free.as_slice() {
-            [u, v, layer] => Plane {
-                u: *u,
-                v: *v,
-                layer: Some(*layer),
-            },
-            [u, v] => Plane {
-                u: *u,
-                v: *v,
-                layer: None,
-            },
-            [u] => Plane {
-                u: *u,
-                v: (*u + 1) % 3,
-                layer: None,
-            },
-            _ => Plane {
-                u: 0,
-                v: 1,
-                layer: None,
-            },
+        let (u, v, third) = match free.as_slice() {
+            [u, v, third] => (*u, *v, Some(*third)),
+            [u, v] => (*u, *v, None),
+            [u] => (*u, (*u + 1) % 3, None),
+            _ => (0, 1, None),
+        };
+        if grid.layers > 1 {
+            Plane {
+                u,
+                v,
+                layer: Some(STACK),
+                middle_of: third,
+            }
+        } else {
+            Plane {
+                u,
+                v,
+                layer: third,
+                middle_of: None,
+            }
+        }
+    }
+
+    /// Whether node `i` is shown in layer `layer` of the 2D views.
+    pub fn shows(&self, grid: &Grid, i: usize, layer: usize) -> bool {
+        let c = grid.coords(i);
+        let middle = self.middle_of.is_none_or(|k| c[k] == grid.axes[k].n / 2);
+        match self.layer {
+            None => true,
+            Some(STACK) => grid.layer(i) == layer && middle,
+            Some(k) => c[k] == layer,
+        }
+    }
+
+    /// The number of layers of the 2D views (1: none).
+    pub fn layers(&self, grid: &Grid) -> usize {
+        match self.layer {
+            None => 1,
+            Some(STACK) => grid.layers,
+            Some(k) => grid.axes[k].n,
         }
     }
 
@@ -237,7 +265,7 @@ pub(crate) fn log_slices(
         .map(|k| grid.axes[k].spacing())
         .fold(f64::INFINITY, f64::min) as f32;
     let radius = 0.45 * spacing;
-    let layers = plane.layer.map_or(1, |k| grid.axes[k].n);
+    let layers = plane.layers(grid);
     let middle = layers / 2;
     let passes = (0..layers)
         .map(|layer| (layer, true))
@@ -250,13 +278,18 @@ pub(crate) fn log_slices(
             }
         } else if let Some(k) = plane.layer {
             rec.set_time_sequence("layer", layer as i64);
-            let value = grid.axes[k].value(layer);
-            rec.log(
-                "events",
-                &rerun::TextLog::new(format!("layer {layer}: {} = {value:.2} cm", AXIS_NAMES[k])),
-            )?;
+            let text = if k == STACK {
+                format!("layer {layer}: γ = {:.2}°", ws.slice.gamma_deg(layer))
+            } else {
+                format!(
+                    "layer {layer}: {} = {:.2} cm",
+                    AXIS_NAMES[k],
+                    grid.axes[k].value(layer)
+                )
+            };
+            rec.log("events", &rerun::TextLog::new(text))?;
         }
-        let in_layer = |i: usize| plane.layer.is_none_or(|k| grid.coords(i)[k] == layer);
+        let in_layer = |i: usize| plane.shows(grid, i, layer);
         for bw in &ws.branches {
             let base = plane_path(bw.branch);
             let color = branch_color(bw.branch);
@@ -350,5 +383,38 @@ pub(crate) fn log_trace(rec: &RecordingStream, ws: &Workspace, traj: &Trajectory
         )?;
     }
     rec.reset_time();
+    Ok(())
+}
+
+/// Draws a plan's route in the 2D views, static: in each branch's view the
+/// steps taken on that branch, projected on the slice's plane.
+pub(crate) fn log_plan_route(rec: &RecordingStream, ws: &Workspace, plan: &Plan) -> Result<()> {
+    let plane = Plane::of(&ws.slice.grid);
+    let spacing = ws.slice.grid.axes[plane.u].spacing() as f32;
+    for bw in &ws.branches {
+        let mut strips: Vec<Vec<[f32; 2]>> = Vec::new();
+        let mut current: Vec<[f32; 2]> = Vec::new();
+        for s in &plan.steps {
+            if s.branch == bw.branch {
+                current.push(plane.project(&s.position));
+            } else if !current.is_empty() {
+                strips.push(std::mem::take(&mut current));
+            }
+        }
+        if !current.is_empty() {
+            strips.push(current);
+        }
+        if strips.is_empty() {
+            continue;
+        }
+        let [r, g, b] = colors::TRACE;
+        rec.log_static(
+            format!("{}/plan", plane_path(bw.branch)),
+            &LineStrips2D::new(strips)
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_radii([0.6 * spacing])
+                .with_labels(["plan"]),
+        )?;
+    }
     Ok(())
 }

@@ -187,3 +187,55 @@ pub fn log_closed(
     rec.reset_time();
     Ok(())
 }
+
+/// Logs a trajectory attempt as static data beside a plan (whose robot
+/// owns timeline `step`): foot B's trace up to where it blocks, the blocked
+/// posture with its colliding boxes red, and the outcome as an event.
+pub fn log_attempt_static(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -> Result<()> {
+    let trace: Vec<[f32; 3]> = traj
+        .steps
+        .iter()
+        .filter(|s| s.feasible)
+        .map(|s| vec3(&s.position))
+        .collect();
+    let [r, g, b, _] = colors::COLLISION;
+    rec.log_static(
+        "world/trajectory/trace",
+        &LineStrips3D::new([trace])
+            .with_colors([Color::from_rgb(r, g, b)])
+            .with_radii([0.25])
+            .with_labels([format!("straight line on {}", traj.branch.label())]),
+    )?;
+    if let Some(step) = traj.steps.last()
+        && let (false, Some(q), Some(a)) = (step.feasible, &step.posture, &step.assessment)
+    {
+        log_robot_as(
+            rec,
+            "world/trajectory/blocked",
+            robot,
+            q,
+            &a.colliding_parts(),
+            true,
+        )?;
+    }
+    let text = match &traj.outcome {
+        Outcome::Reached => format!("straight line on {}: goal reached", traj.branch.label()),
+        Outcome::Blocked {
+            reason,
+            last_feasible,
+            ..
+        } => format!(
+            "straight line on {}: {reason}; last feasible position ({:.2}, {:.2}, {:.2}) cm",
+            traj.branch.label(),
+            last_feasible.x,
+            last_feasible.y,
+            last_feasible.z
+        ),
+        Outcome::NoStart { reason } => format!("straight line: no start: {reason}"),
+    };
+    rec.log_static(
+        "events/straight_line",
+        &TextLog::new(text).with_level(TextLogLevel::WARN),
+    )?;
+    Ok(())
+}

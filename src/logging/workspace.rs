@@ -11,6 +11,8 @@ use crate::error::Result;
 use crate::forward::ForwardCloud;
 use crate::structure::Beam;
 use crate::workspace::Workspace;
+use crate::workspace::bitset::NodeSet;
+use crate::workspace::grid::{Axis, Grid};
 use crate::workspace::surface::surfaces;
 
 /// Logs the static parts: view coordinates, the beams and the summary text.
@@ -69,8 +71,12 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
         .filter(|s| *s > 0.0)
         .fold(f64::INFINITY, f64::min) as f32;
     let radius = 0.3 * spacing;
-    let three_d = grid.dimension() >= 3;
+    let stack = grid.layers > 1;
+    let three_d = grid.axes.iter().all(|a| a.is_free());
     let plane = Plane::of(grid);
+    // A stack shows its first layer in the world (one orientation), and
+    // its (p_x, p_y, γ) space as surfaces under `stack/`.
+    let first_layer = |i: &usize| !stack || grid.layer(*i) == 0;
     for (b, bw) in ws.branches.iter().enumerate() {
         let base = format!("world/workspace/{}", bw.branch.path());
         let color = branch_color(bw.branch);
@@ -96,7 +102,10 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
                     .map(|(id, label, c)| (*id, label.as_str(), *c)),
             ),
         )?;
-        if three_d {
+        if stack {
+            log_stack_surfaces(rec, ws, b)?;
+        }
+        if three_d && !stack {
             log_surfaces(rec, &base, ws, b)?;
             if !interior_points {
                 continue;
@@ -110,7 +119,7 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
             lift[plane.normal()] = -(SHEET_BEHIND + f64::from(BRANCH_LIFT * spacing) * b as f64);
         }
         let at = |i: usize| vec3(&(grid.position(i) + lift));
-        let reachable: Vec<usize> = bw.reachable.iter().collect();
+        let reachable: Vec<usize> = bw.reachable.iter().filter(first_layer).collect();
         let points = Points3D::new(reachable.iter().map(|&i| at(i)))
             .with_class_ids(
                 reachable
@@ -119,14 +128,19 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
             )
             .with_radii([radius]);
         rec.log_static(format!("{base}/reachable"), &points)?;
-        let boundary: Vec<usize> = bw.boundary.difference(&bw.barrier).iter().collect();
+        let boundary: Vec<usize> = bw
+            .boundary
+            .difference(&bw.barrier)
+            .iter()
+            .filter(first_layer)
+            .collect();
         rec.log_static(
             format!("{base}/boundary"),
             &Points3D::new(boundary.iter().map(|&i| at(i)))
                 .with_colors([shade(color, 0.45)])
                 .with_radii([radius * 1.2]),
         )?;
-        let barrier: Vec<usize> = bw.barrier.iter().collect();
+        let barrier: Vec<usize> = bw.barrier.iter().filter(first_layer).collect();
         rec.log_static(
             format!("{base}/barrier"),
             &Points3D::new(barrier.iter().map(|&i| at(i)))
@@ -136,7 +150,7 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
                 .with_show_labels(false),
         )?;
         if !ws.structure.is_empty() {
-            let closed: Vec<usize> = bw.closed_by_structure.iter().collect();
+            let closed: Vec<usize> = bw.closed_by_structure.iter().filter(first_layer).collect();
             rec.log_static(
                 format!("{base}/closed_by_structure"),
                 &Points3D::new(closed.iter().map(|&i| at(i)))
@@ -146,6 +160,42 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
                     .with_show_labels(false),
             )?;
         }
+    }
+    log_branch_changes(rec, ws, radius)?;
+    Ok(())
+}
+
+/// The nodes where two branches meet (`workspace::branch_change`), white:
+/// `world/workspace/branch_changes` (a stack's layer 0, as the world shows
+/// it) and, for a stack of planes, `stack/branch_changes` in its space.
+fn log_branch_changes(rec: &RecordingStream, ws: &Workspace, radius: f32) -> Result<()> {
+    if ws.branch_changes.is_empty() {
+        return Ok(());
+    }
+    let grid = &ws.slice.grid;
+    let nodes: std::collections::BTreeSet<usize> =
+        ws.branch_changes.iter().map(|c| c.node).collect();
+    let white = Color::from_rgb(255, 255, 255);
+    let world: Vec<[f32; 3]> = nodes
+        .iter()
+        .filter(|&&i| grid.layer(i) == 0)
+        .map(|&i| vec3(&grid.position(i)))
+        .collect();
+    rec.log_static(
+        "world/workspace/branch_changes",
+        &Points3D::new(world)
+            .with_colors([white])
+            .with_radii([radius * 1.3])
+            .with_labels(["branch change"])
+            .with_show_labels(false),
+    )?;
+    if let Some((space, map)) = stack_space(ws) {
+        rec.log_static(
+            "stack/branch_changes",
+            &Points3D::new(nodes.iter().map(|&i| vec3(&space.position(map(i)))))
+                .with_colors([white])
+                .with_radii([radius * 1.3]),
+        )?;
     }
     Ok(())
 }
@@ -166,6 +216,105 @@ fn log_surfaces(rec: &RecordingStream, base: &str, ws: &Workspace, b: usize) -> 
     let Some(s) = surfaces(&ws.slice.grid, &bw.reachable, &bw.barrier) else {
         return Ok(());
     };
+    log_meshes(rec, base, ws, b, &s)
+}
+
+/// How γ is drawn in the stack's space (cm per degree).
+pub(crate) const STACK_CM_PER_DEG: f64 = 0.5;
+
+/// The grid of a stack of 2D slices as a 3D space: the two free position
+/// axes, and γ (scaled by [`STACK_CM_PER_DEG`]) in place of the fixed one;
+/// with the map from the stack's node indices to this grid's. `None` for a
+/// stack of volumes.
+pub(crate) fn stack_space(ws: &Workspace) -> Option<(Grid, impl Fn(usize) -> usize + '_)> {
+    let grid = &ws.slice.grid;
+    let plane = Plane::of(grid);
+    if grid.layers <= 1 || plane.middle_of.is_some() {
+        return None;
+    }
+    let n = plane.normal();
+    let (g0, g1) = (ws.slice.gamma_deg(0), ws.slice.gamma_deg(grid.layers - 1));
+    let mut axes = grid.axes;
+    axes[n] = Axis {
+        min: g0 * STACK_CM_PER_DEG,
+        max: g1 * STACK_CM_PER_DEG,
+        n: grid.layers,
+    };
+    let space = Grid::new(axes);
+    let map = move |i: usize| {
+        let mut c = grid.coords(i);
+        c[n] = grid.layer(i);
+        space.index(c)
+    };
+    Some((space, map))
+}
+
+/// The surfaces of branch `b` of a stack, in the stack's space `stack/`.
+fn log_stack_surfaces(rec: &RecordingStream, ws: &Workspace, b: usize) -> Result<()> {
+    let Some((space, map)) = stack_space(ws) else {
+        return Ok(());
+    };
+    let bw = &ws.branches[b];
+    let remap = |set: &NodeSet| {
+        let mut out = NodeSet::new(space.len());
+        for i in set.iter() {
+            out.insert(map(i));
+        }
+        out
+    };
+    if b == 0 {
+        log_stack_axes(rec, ws, &space)?;
+    }
+    let Some(s) = surfaces(&space, &remap(&bw.reachable), &remap(&bw.barrier)) else {
+        return Ok(());
+    };
+    log_meshes(rec, &format!("stack/{}", bw.branch.path()), ws, b, &s)
+}
+
+/// The frame of the stack's space and its γ axis: a line along the
+/// corner of the box, labelled at its ends and every 90°.
+fn log_stack_axes(rec: &RecordingStream, ws: &Workspace, space: &Grid) -> Result<()> {
+    rec.log_static("stack", &ViewCoordinates::RIGHT_HAND_Y_UP())?;
+    let n = Plane::of(&ws.slice.grid).normal();
+    let layers = ws.slice.grid.layers;
+    let corner = |g: f64| {
+        let mut p = space.axes.map(|a| a.min as f32);
+        p[n] = (g * STACK_CM_PER_DEG) as f32;
+        p
+    };
+    let (g0, g1) = (ws.slice.gamma_deg(0), ws.slice.gamma_deg(layers - 1));
+    rec.log_static(
+        "stack/gamma_axis",
+        &rerun::LineStrips3D::new([[corner(g0), corner(g1)]])
+            .with_colors([Color::from_rgb(200, 200, 200)]),
+    )?;
+    let mut ticks: Vec<f64> = vec![g0, g1];
+    let first = (g0 / 90.0).ceil() as i64;
+    let last = (g1 / 90.0).floor() as i64;
+    ticks.extend(
+        (first..=last)
+            .map(|k| 90.0 * k as f64)
+            .filter(|g| (g - g0).abs() > 20.0 && (g1 - g).abs() > 20.0),
+    );
+    rec.log_static(
+        "stack/gamma_ticks",
+        &Points3D::new(ticks.iter().map(|&g| corner(g)))
+            .with_radii([0.6])
+            .with_labels(ticks.iter().map(|g| format!("γ = {g:.0}°")))
+            .with_show_labels(true),
+    )?;
+    Ok(())
+}
+
+/// A branch's boundary and barrier meshes under `base`.
+fn log_meshes(
+    rec: &RecordingStream,
+    base: &str,
+    ws: &Workspace,
+    b: usize,
+    s: &crate::workspace::surface::BranchSurfaces,
+) -> Result<()> {
+    let bw = &ws.branches[b];
     let c = branch_color(bw.branch);
     for (name, mesh, color) in [
         (

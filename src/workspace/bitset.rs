@@ -38,6 +38,12 @@ impl NodeSet {
         self.words[i / 64] >> (i % 64) & 1 == 1
     }
 
+    /// Adds node `i`.
+    #[inline]
+    pub fn insert(&mut self, i: usize) {
+        self.words[i / 64] |= 1 << (i % 64);
+    }
+
     /// Number of nodes in the set.
     pub fn count(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()

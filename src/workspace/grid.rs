@@ -59,16 +59,36 @@ impl Axis {
     }
 }
 
-/// A regular grid over p_x, p_y, p_z; nodes are numbered x fastest, then y, then z.
+/// A regular grid over p_x, p_y, p_z and, for an orientation stack, over
+/// its layers (γ); nodes are numbered x fastest, then y, then z, then the
+/// layer.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
     /// The three axes, for p_x, p_y, p_z.
     pub axes: [Axis; 3],
+    /// Layers of an orientation stack (1 for a plain slice).
+    pub layers: usize,
+    /// Whether the last layer neighbours the first (a sweep over 360°).
+    pub wrap: bool,
 }
 
 impl Grid {
+    /// A plain slice's grid over `axes` (one layer).
+    pub fn new(axes: [Axis; 3]) -> Self {
+        Grid {
+            axes,
+            layers: 1,
+            wrap: false,
+        }
+    }
+
     /// Number of nodes.
     pub fn len(&self) -> usize {
+        self.layer_len() * self.layers
+    }
+
+    /// Number of nodes of one layer.
+    pub fn layer_len(&self) -> usize {
         self.axes.iter().map(|a| a.n).product()
     }
 
@@ -77,26 +97,37 @@ impl Grid {
         self.len() == 0
     }
 
-    /// Node counts per axis.
+    /// Node counts per position axis (one layer).
     pub fn dims(&self) -> [usize; 3] {
         self.axes.map(|a| a.n)
     }
 
-    /// Number of free axes (2 for a plane slice, 3 for a volume).
+    /// Number of free axes, the layers counted as one when there are
+    /// several (2 for a plane slice, 3 for a volume or a stack of planes).
     pub fn dimension(&self) -> usize {
-        self.axes.iter().filter(|a| a.is_free()).count()
+        self.axes.iter().filter(|a| a.is_free()).count() + usize::from(self.layers > 1)
     }
 
-    /// Linear index of node (ix, iy, iz).
-    pub fn index(&self, [ix, iy, iz]: [usize; 3]) -> usize {
-        let [nx, ny, _] = self.dims();
-        ix + nx * (iy + ny * iz)
+    /// Linear index of node (ix, iy, iz) of layer 0.
+    pub fn index(&self, c: [usize; 3]) -> usize {
+        self.index_in(c, 0)
     }
 
-    /// Node indices (ix, iy, iz) of linear index `i`.
+    /// Linear index of node (ix, iy, iz) of layer `iw`.
+    pub fn index_in(&self, [ix, iy, iz]: [usize; 3], iw: usize) -> usize {
+        let [nx, ny, nz] = self.dims();
+        ix + nx * (iy + ny * (iz + nz * iw))
+    }
+
+    /// Node indices (ix, iy, iz) of linear index `i` (within its layer).
     pub fn coords(&self, i: usize) -> [usize; 3] {
-        let [nx, ny, _] = self.dims();
-        [i % nx, (i / nx) % ny, i / (nx * ny)]
+        let [nx, ny, nz] = self.dims();
+        [i % nx, (i / nx) % ny, (i / (nx * ny)) % nz]
+    }
+
+    /// The layer of node `i` (0 for a plain slice).
+    pub fn layer(&self, i: usize) -> usize {
+        i / self.layer_len()
     }
 
     /// Position of foot B at node `i`, in {A} (cm).
@@ -109,15 +140,35 @@ impl Grid {
         )
     }
 
-    /// The node nearest to a position (cm).
+    /// The node of layer 0 nearest to a position (cm).
     pub fn nearest(&self, p: &Vector3<f64>) -> usize {
         self.index([0, 1, 2].map(|k| self.axes[k].nearest(p[k])))
     }
 
-    /// Calls `f` on every in-grid neighbour of node `i`, in increasing index
-    /// order: the face neighbours only (4 in 2D, 6 in 3D: the neighbours of
-    /// boundaries), or all that share a face, edge or corner (8 in 2D, 26 in
-    /// 3D: the connectivity of components).
+    /// The node of layer `iw` nearest to a position (cm).
+    pub fn nearest_in(&self, p: &Vector3<f64>, iw: usize) -> usize {
+        self.index_in([0, 1, 2].map(|k| self.axes[k].nearest(p[k])), iw)
+    }
+
+    /// The layers next to layer `w` within `radius`, `w` included: clamped
+    /// to the stack, or wrapping around a 360° sweep (each once).
+    fn layer_span(&self, w: usize, radius: usize) -> Vec<usize> {
+        let n = self.layers;
+        if self.wrap && n > 2 * radius {
+            (0..=2 * radius).map(|k| (w + n + k - radius) % n).collect()
+        } else if self.wrap {
+            (0..n).collect()
+        } else {
+            (w.saturating_sub(radius)..=(w + radius).min(n - 1)).collect()
+        }
+    }
+
+    /// Calls `f` on every in-grid neighbour of node `i`: the face neighbours
+    /// only (4 in 2D, 6 in 3D, and ±1 layer in a stack: the neighbours of
+    /// boundaries), or all that differ by at most one step along every axis
+    /// (8 in 2D, 26 in 3D, 80 in a stack of volumes: the connectivity of
+    /// components). The order is fixed: increasing index within a layer,
+    /// layers from below; a wrapping stack's last layer neighbours its first.
     #[inline]
     pub fn for_each_neighbour(&self, i: usize, faces_only: bool, mut f: impl FnMut(usize)) {
         self.scan_neighbours::<()>(i, faces_only, |n| {
@@ -127,14 +178,13 @@ impl Grid {
     }
 
     /// The first `Some` that `f` returns over the neighbours of node `i`
-    /// (all of them, in increasing index order), stopping there.
+    /// (all of them, in the order of [`Grid::for_each_neighbour`]).
     #[inline]
     pub fn find_map_neighbour<T>(&self, i: usize, f: impl FnMut(usize) -> Option<T>) -> Option<T> {
         self.scan_neighbours(i, false, f)
     }
 
-    /// The neighbours of node `i` in increasing index order, until `f`
-    /// returns `Some`.
+    /// The neighbours of node `i`, until `f` returns `Some`.
     #[inline]
     fn scan_neighbours<T>(
         &self,
@@ -142,9 +192,47 @@ impl Grid {
         faces_only: bool,
         mut f: impl FnMut(usize) -> Option<T>,
     ) -> Option<T> {
+        if self.layers == 1 {
+            return self.scan_layer(i, 0, faces_only, &mut f);
+        }
+        let w = self.layer(i);
+        let local = i % self.layer_len();
+        for cw in self.layer_span(w, 1) {
+            let off = usize::from(cw != w);
+            let base = cw * self.layer_len();
+            if let Some(t) = self.scan_layer_at(local, base, off, faces_only, &mut f) {
+                return Some(t);
+            }
+        }
+        None
+    }
+
+    #[inline]
+    fn scan_layer<T>(
+        &self,
+        i: usize,
+        off_w: usize,
+        faces_only: bool,
+        f: &mut impl FnMut(usize) -> Option<T>,
+    ) -> Option<T> {
+        self.scan_layer_at(i, 0, off_w, faces_only, f)
+    }
+
+    /// Node `local` (an index within a layer) and its neighbours in the
+    /// layer starting at index `base`; `off_w` is 1 when that layer is not
+    /// the node's own.
+    #[inline]
+    fn scan_layer_at<T>(
+        &self,
+        local: usize,
+        base: usize,
+        off_w: usize,
+        faces_only: bool,
+        f: &mut impl FnMut(usize) -> Option<T>,
+    ) -> Option<T> {
         let [nx, ny, nz] = self.dims();
-        let x = i % nx;
-        let rest = i / nx;
+        let x = local % nx;
+        let rest = local / nx;
         let (y, z) = (rest % ny, rest / ny);
         let span = |v: usize, n: usize| (v.saturating_sub(1), (v + 1).min(n - 1));
         let (x0, x1) = span(x, nx);
@@ -152,8 +240,8 @@ impl Grid {
         let (z0, z1) = span(z, nz);
         for cz in z0..=z1 {
             for cy in y0..=y1 {
-                let row = nx * (cy + ny * cz);
-                let off_yz = usize::from(cy != y) + usize::from(cz != z);
+                let row = base + nx * (cy + ny * cz);
+                let off_yz = off_w + usize::from(cy != y) + usize::from(cz != z);
                 if faces_only && off_yz > 1 {
                     continue;
                 }
@@ -172,7 +260,9 @@ impl Grid {
     }
 
     /// Calls `f` on every in-grid node other than `i` within `radius` steps
-    /// of it along every axis (the cube of side 2·radius + 1 around it).
+    /// of it along every axis (the cube of side 2·radius + 1 around it) and
+    /// in the layers next to its own (one on either side: farther layers
+    /// are other orientations).
     pub fn for_each_within(&self, i: usize, radius: usize, mut f: impl FnMut(usize)) {
         let [nx, ny, nz] = self.dims();
         let c = self.coords(i);
@@ -180,12 +270,14 @@ impl Grid {
         let (x0, x1) = span(c[0], nx);
         let (y0, y1) = span(c[1], ny);
         let (z0, z1) = span(c[2], nz);
-        for cz in z0..=z1 {
-            for cy in y0..=y1 {
-                for cx in x0..=x1 {
-                    let n = cx + nx * (cy + ny * cz);
-                    if n != i {
-                        f(n);
+        for cw in self.layer_span(self.layer(i), radius.min(1)) {
+            for cz in z0..=z1 {
+                for cy in y0..=y1 {
+                    for cx in x0..=x1 {
+                        let n = self.index_in([cx, cy, cz], cw);
+                        if n != i {
+                            f(n);
+                        }
                     }
                 }
             }

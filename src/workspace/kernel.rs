@@ -69,10 +69,11 @@ pub(super) struct AngleFrame {
 }
 
 /// The last leg-B angle frame computed by [`NodeProblem::feasible_cached`],
-/// with its (φ1B, αB); valid for every node of one [`BranchSetup`].
+/// with its setup and (φ1B, αB); valid for every node of that setup.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct FrameCache {
-    key: Option<(f64, f64)>,
+    /// (the setup's address, φ1B, αB): frames depend on the orientation.
+    key: Option<(usize, f64, f64)>,
     frame: Option<AngleFrame>,
 }
 
@@ -245,6 +246,14 @@ impl<'a> NodeProblem<'a> {
         self.setup.fixed.map(|f| f.0)
     }
 
+    /// w_z, the z component (in {A}) of leg B's body axis w = R·d(φ1B) at
+    /// φ1B (rad): how ψB moves hip pivot B out of the plane z_A = p_z.
+    pub fn leg_b_axis_z(&self, phi1_b: f64) -> f64 {
+        let r = &self.setup.rotation;
+        let (s, c) = phi1_b.sin_cos();
+        -s * r[(2, 0)] + c * r[(2, 1)]
+    }
+
     /// Whether the feet boxes of this node interfere: then R_σ is empty.
     pub fn blocked(&self) -> bool {
         self.blocked
@@ -327,7 +336,7 @@ impl<'a> NodeProblem<'a> {
             return false;
         }
         let alpha_b = self.fixed_alpha_b().unwrap_or(dv.alpha_b);
-        let key = (dv.phi1_b, alpha_b);
+        let key = (std::ptr::from_ref(self.setup) as usize, dv.phi1_b, alpha_b);
         if cache.key != Some(key) {
             cache.frame = self.angle_frame(dv.phi1_b, alpha_b);
             cache.key = Some(key);

@@ -5,6 +5,7 @@
 //! [`compute`] is the entry point; [`Workspace`] holds the result.
 
 pub mod bitset;
+pub mod branch_change;
 pub mod classify;
 mod fast;
 pub mod grid;
@@ -17,6 +18,7 @@ pub mod output;
 pub(crate) mod sampling;
 pub mod scene;
 pub(crate) mod search;
+pub mod stack;
 pub mod surface;
 pub mod witness;
 
@@ -26,7 +28,7 @@ use rayon::prelude::*;
 
 use crate::collision::Obb;
 use crate::error::{Error, Result};
-use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, planes_parallel};
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
 use crate::structure::Structure;
@@ -80,6 +82,9 @@ pub struct Options {
     pub local_samples: usize,
     /// Refuse grids whose estimated memory exceeds this many bytes.
     pub max_memory: u64,
+    /// Candidate decisions per (node, pair of branches) of the
+    /// branch-change search (`branch_change`); 0 skips it.
+    pub branch_change_samples: usize,
 }
 
 impl Default for Options {
@@ -94,6 +99,7 @@ impl Default for Options {
             seed_samples: 0,
             local_samples: 100,
             max_memory: 4 << 30,
+            branch_change_samples: 64,
         }
     }
 }
@@ -197,6 +203,9 @@ pub struct Workspace {
     pub branches: Vec<BranchWorkspace>,
     /// Nodes reached by at least one branch.
     pub union: NodeSet,
+    /// Where two branches meet within the continuity bound
+    /// ([`branch_change`]), in grid order per pair of branches.
+    pub branch_changes: Vec<branch_change::BranchChange>,
 }
 
 impl Workspace {
@@ -235,8 +244,18 @@ impl Workspace {
             .filter(|&&n| n > 1)
             .map(|n| n.to_string())
             .collect();
+        let stack = match &self.slice.sweep {
+            Some(sw) => format!(
+                " × {} orientations (γ about {} from {}° by {}°)",
+                sw.n,
+                sw.axis_label(),
+                sw.from_deg,
+                sw.step_deg()
+            ),
+            None => String::new(),
+        };
         let mut s = format!(
-            "{scene_name}: {} grid, case {}, method {}, {:.2} s\n",
+            "{scene_name}: {} grid{stack}, case {}, method {}, {:.2} s\n",
             dims.join("×"),
             self.case(),
             self.method.name(),
@@ -252,7 +271,26 @@ impl Workspace {
                 &b.component_sizes[..b.component_sizes.len().min(6)]
             );
         }
+        s += &self.branch_change_report();
         s.trim_end().to_string()
+    }
+
+    /// One line on the branch changes: how many nodes, or that none exists
+    /// (and why, when the hip cannot reach cos θA = 0 anywhere).
+    pub fn branch_change_report(&self) -> String {
+        if self.branches.len() < 2 {
+            return String::new();
+        }
+        if self.branch_changes.is_empty() {
+            return "  branch changes: none (no node where two branches give the same posture within the continuity bound)\n".into();
+        }
+        let nodes: std::collections::BTreeSet<usize> =
+            self.branch_changes.iter().map(|c| c.node).collect();
+        format!(
+            "  branch changes: {} (node, pair) at {} nodes\n",
+            self.branch_changes.len(),
+            nodes.len()
+        )
     }
 }
 
@@ -319,7 +357,7 @@ pub fn compute_with_progress(
         ),
     )?;
     let grid = slice.grid;
-    let parallel = planes_parallel(slice.rotation.matrix());
+    let parallel = slice.case()?;
     let branches = Branch::all(parallel);
     let needed = memory_estimate(&grid, branches.len(), !structure.is_empty());
     if needed > options.max_memory {
@@ -389,7 +427,7 @@ pub fn compute_with_progress(
             }
         })
         .collect();
-    Ok(Workspace {
+    let mut ws = Workspace {
         slice: slice.clone(),
         structure,
         method: options.method,
@@ -399,7 +437,21 @@ pub fn compute_with_progress(
         parallel,
         branches,
         union,
-    })
+        branch_changes: Vec::new(),
+    };
+    if options.branch_change_samples > 0 {
+        ws.branch_changes = branch_change::find(
+            robot,
+            &ws,
+            &branch_change::BranchChangeOptions {
+                samples: options.branch_change_samples,
+                bound: crate::trajectory::ContinuityBound::default_step(),
+                seed: options.seed,
+            },
+        );
+    }
+    ws.elapsed = start.elapsed();
+    Ok(ws)
 }
 
 /// The witnesses of every branch of the slice against `structure`, up to
@@ -414,22 +466,23 @@ fn search(
     initial: Option<&[Witnesses]>,
     progress: &dyn Progress,
 ) -> Vec<Witnesses> {
-    let branches = Branch::all(planes_parallel(slice.rotation.matrix()));
+    let branches = Branch::all(slice.case().unwrap_or(false));
     let psi_range = leg_length_range(robot);
+    let rotations = slice.rotations();
     let search_branch = |b: usize, branch: Branch| {
-        let setup = BranchSetup::with_psi_range(
-            robot,
-            slice.rotation.matrix(),
-            branch,
-            structure,
-            psi_range,
-        );
+        let setups: Vec<BranchSetup> = rotations
+            .iter()
+            .map(|r| BranchSetup::with_psi_range(robot, r.matrix(), branch, structure, psi_range))
+            .collect();
         let initial = initial.map(|w| &w[b]);
         match options.method {
             Method::MonteCarlo => {
-                monte_carlo::monte_carlo_branch(&setup, slice, b, options, initial, progress)
+                monte_carlo::monte_carlo_branch(&setups, slice, b, options, initial, progress)
             }
-            Method::Fast => fast::fast_branch(&setup, slice, b, options, initial, progress),
+            Method::Fast if slice.grid.layers > 1 => {
+                fast_by_layer(&setups, slice, b, options, initial, progress)
+            }
+            Method::Fast => fast::fast_branch(&setups, slice, b, options, initial, progress),
         }
     };
     (0..branches.len())
@@ -442,4 +495,55 @@ fn search(
                 .collect::<Vec<_>>()
         })
         .collect()
+}
+
+/// The fast method over a stack, layer by layer: each layer is searched as
+/// the plain slice at its orientation (so layer k of a stack is exactly the
+/// slice at R_k), and the stack's classification then joins the layers.
+/// Searching the layers together, continuing witnesses across them, took
+/// twice as long for the same nodes give or take the fringe (the
+/// continuation retries nodes whenever a neighbour in another layer is
+/// found).
+fn fast_by_layer(
+    setups: &[BranchSetup],
+    slice: &Slice,
+    b: usize,
+    options: &Options,
+    initial: Option<&Witnesses>,
+    progress: &dyn Progress,
+) -> Witnesses {
+    let grid = slice.grid;
+    let n = grid.layer_len();
+    let mut out = Witnesses::new(grid.len());
+    for k in 0..grid.layers {
+        let layer = Slice {
+            rotation: slice.layer_rotation(k),
+            sweep: None,
+            grid: Grid::new(grid.axes),
+            beams: slice.beams.clone(),
+        };
+        let initial = initial.map(|w| {
+            let mut part = Witnesses::new(n);
+            for i in 0..n {
+                if let Some(x) = w.get(k * n + i) {
+                    part.set(i, x);
+                }
+            }
+            part
+        });
+        let found = fast::fast_branch(
+            &setups[k..=k],
+            &layer,
+            b,
+            options,
+            initial.as_ref(),
+            progress,
+        );
+        for i in 0..n {
+            if let Some(x) = found.get(i) {
+                out.set(k * n + i, x);
+            }
+        }
+    }
+    out
 }

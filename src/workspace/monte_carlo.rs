@@ -42,24 +42,25 @@ pub(crate) fn monte_carlo_node(
     None
 }
 
-/// Monte Carlo over every node of the slice for the branch of index `b`,
+/// Monte Carlo over every node of the slice for the branch of index `b`
+/// (`setups`: one per layer of the slice),
 /// rayon over nodes, each node with its own generator. A node whose
 /// `initial` witness is feasible keeps it without sampling.
 pub(crate) fn monte_carlo_branch(
-    setup: &BranchSetup,
+    setups: &[BranchSetup],
     slice: &Slice,
     b: usize,
     options: &Options,
     initial: Option<&Witnesses>,
     progress: &dyn Progress,
 ) -> Witnesses {
-    let psi_range = setup.psi_range();
+    let psi_range = setups[0].psi_range();
     let stream = Stream::Search {
         branch: b,
         attempt: 0,
     };
     Witnesses::from_par_fn(slice.grid.len(), |i| {
-        let problem = setup.node(&slice.grid.position(i));
+        let problem = setups[slice.grid.layer(i)].node(&slice.grid.position(i));
         let w = initial
             .and_then(|w| w.get(i))
             .filter(|w| problem.feasible(&w.decision()))

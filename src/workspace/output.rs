@@ -104,6 +104,14 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
         "samples": ws.samples,
         "seed": ws.seed,
         "grid": ws.slice.grid.dims(),
+        "sweep": ws.slice.sweep.map(|sw| json!({
+            "axis": [sw.axis.x, sw.axis.y, sw.axis.z],
+            "from_deg": sw.from_deg,
+            "to_deg": sw.to_deg,
+            "layers": sw.n,
+            "wraps": sw.wraps(),
+            "gamma_deg": (0..sw.n).map(|k| sw.gamma_deg(k)).collect::<Vec<_>>(),
+        })),
         "nodes": ws.slice.grid.len(),
         "time_s": ws.elapsed.as_secs_f64(),
         "union_reachable": ws.union.count(),
@@ -112,7 +120,28 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
             "closed_by_structure": ws.branches.iter().map(|b| b.closed_by_structure.count()).sum::<usize>(),
         },
         "branches": branches,
+        "branch_changes": branch_changes_json(ws),
     })
+}
+
+/// The branch changes of a workspace per pair of branches that can meet.
+fn branch_changes_json(ws: &Workspace) -> Value {
+    let pairs: Vec<Value> = crate::workspace::branch_change::meeting_pairs(ws)
+        .into_iter()
+        .map(|pair| {
+            let nodes = ws
+                .branch_changes
+                .iter()
+                .filter(|c| c.branches == pair)
+                .count();
+            json!({
+                "from": {"sigma1": ws.branches[pair[0]].branch.sigma1(), "sigma2": ws.branches[pair[0]].branch.sigma2()},
+                "to": {"sigma1": ws.branches[pair[1]].branch.sigma1(), "sigma2": ws.branches[pair[1]].branch.sigma2()},
+                "nodes": nodes,
+            })
+        })
+        .collect();
+    json!({"count": ws.branch_changes.len(), "pairs": pairs})
 }
 
 /// Writes `nodes.csv`: one row per (node, branch), branches in order, nodes
@@ -120,15 +149,21 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
 pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> std::io::Result<()> {
     writeln!(
         out,
-        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure"
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure,iw,gamma_deg"
     )?;
     let grid = &ws.slice.grid;
     for b in &ws.branches {
-        // αB is fixed by the orientation in case 1, the same at every node.
-        let fixed_alpha_b = InverseKinematics::new(robot, &ws.pose(0))
-            .branch(b.branch)
-            .fixed_alpha_b();
+        // αB is fixed by the orientation in case 1, the same at every node
+        // of a layer.
+        let fixed_alpha_b: Vec<Option<f64>> = (0..grid.layers)
+            .map(|k| {
+                InverseKinematics::new(robot, &ws.pose(k * grid.layer_len()))
+                    .branch(b.branch)
+                    .fixed_alpha_b()
+            })
+            .collect();
         for i in 0..grid.len() {
+            let iw = grid.layer(i);
             let [ix, iy, iz] = grid.coords(i);
             let p = grid.position(i);
             write!(
@@ -145,7 +180,7 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
             )?;
             match b.witness(i) {
                 Some(dv) => {
-                    let alpha_b = fixed_alpha_b.unwrap_or(dv.alpha_b);
+                    let alpha_b = fixed_alpha_b[iw].unwrap_or(dv.alpha_b);
                     write!(
                         out,
                         "{},{},{},{}",
@@ -157,21 +192,27 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
                 }
                 None => write!(out, ",,,")?,
             }
-            writeln!(out, ",{}", u8::from(b.closed_by_structure.contains(i)))?;
+            writeln!(
+                out,
+                ",{},{iw},{}",
+                u8::from(b.closed_by_structure.contains(i)),
+                ws.slice.gamma_deg(iw)
+            )?;
         }
     }
     Ok(())
 }
 
-/// Writes `nodes.bin`, the compact form for 3D slices: the magic `HYRECRO1`,
-/// then u32 little-endian nx, ny, nz, branch count, then per branch σ1, σ2
+/// Writes `nodes.bin`, the compact form for 3D slices and stacks: the magic
+/// `HYRECRO2`, then u32 little-endian nx, ny, nz, layers, branch count, then per branch σ1, σ2
 /// (i8) and per node one flags byte (bit 0 reachable, 1 boundary, 2 barrier,
 /// 3 closed by the structure)
 /// followed, for reachable nodes, by the witness φ1B (deg), ψB (cm), αB (deg)
 /// as f32.
 pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<()> {
-    out.write_all(b"HYRECRO1")?;
-    for n in ws.slice.grid.dims() {
+    out.write_all(b"HYRECRO2")?;
+    let grid = &ws.slice.grid;
+    for n in grid.dims().into_iter().chain([grid.layers]) {
         out.write_all(&(n as u32).to_le_bytes())?;
     }
     out.write_all(&(ws.branches.len() as u32).to_le_bytes())?;

@@ -12,6 +12,7 @@ use crate::kinematics::{
 use crate::structure::Beam;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::grid::{Axis, Grid};
+use crate::workspace::stack::Sweep;
 use crate::workspace::{Method, Options};
 
 /// The paper's Example 1 (R = I, p_z = 0), embedded.
@@ -32,6 +33,7 @@ struct SceneFile {
     #[serde(default)]
     search: SearchFile,
     trajectory: Option<TrajectoryFile>,
+    plan: Option<PlanFile>,
     #[serde(default, rename = "beam")]
     beams: Vec<BeamFile>,
 }
@@ -41,6 +43,51 @@ struct SceneFile {
 struct OrientationFile {
     matrix: Option<[[f64; 3]; 3]>,
     euler_zyx_deg: Option<[f64; 3]>,
+    sweep: Option<SweepFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    axis: AxisName,
+    from: f64,
+    to: f64,
+    n: i64,
+}
+
+/// A sweep's axis: `"x"`, `"y"`, `"z"` or a vector.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum AxisName {
+    Name(String),
+    Vector([f64; 3]),
+}
+
+impl SweepFile {
+    fn validate(&self) -> Result<Sweep> {
+        let axis = match &self.axis {
+            AxisName::Name(name) => Sweep::named_axis(name).ok_or_else(|| {
+                Error::invalid(
+                    "orientation.sweep.axis",
+                    format!("`{name}`: expected \"x\", \"y\", \"z\" or a vector [x, y, z]"),
+                )
+            })?,
+            AxisName::Vector(v) => Vector3::from(*v),
+        };
+        if self.n < 1 {
+            return Err(Error::invalid(
+                "orientation.sweep.n",
+                format!("{}: at least one layer", self.n),
+            ));
+        }
+        Sweep::new(
+            axis,
+            self.from,
+            self.to,
+            self.n as usize,
+            "orientation.sweep",
+        )
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -79,6 +126,18 @@ struct TrajectoryFile {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+struct PlanFile {
+    from: [f64; 3],
+    to: [f64; 3],
+    from_gamma: Option<f64>,
+    to_gamma: Option<f64>,
+    sigma1: Option<i64>,
+    sigma2: Option<i64>,
+    step: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct BeamFile {
     name: Option<String>,
     centre: [f64; 3],
@@ -95,12 +154,15 @@ fn yes() -> bool {
     true
 }
 
-/// A slice of the workspace: fixed orientation of foot B, a grid of
-/// positions, and the structure the robot climbs.
+/// A slice of the workspace: fixed orientation of foot B (or a stack of
+/// orientations), a grid of positions, and the structure the robot climbs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Slice {
-    /// Orientation ᴬR_B of foot B, the same at every node.
+    /// Orientation ᴬR_B of foot B, the same at every node (R_0 of a stack).
     pub rotation: Rotation3<f64>,
+    /// The orientation stack, if the slice sweeps its orientation; the
+    /// grid then has its layers (`grid.layers == sweep.n`).
+    pub sweep: Option<Sweep>,
     /// Grid of positions of foot B in {A} (cm).
     pub grid: Grid,
     /// The beams of the structure; those with `collide` are obstacles.
@@ -108,14 +170,82 @@ pub struct Slice {
 }
 
 impl Slice {
-    /// The pose of foot B at position `p` (cm, in {A}) with the slice's orientation.
+    /// The pose of foot B at position `p` (cm, in {A}) with the slice's
+    /// orientation (layer 0 of a stack).
     pub fn pose_at(&self, p: &Vector3<f64>) -> Pose {
-        Pose::from_parts((*p).into(), self.rotation)
+        self.pose_in(p, 0)
+    }
+
+    /// The pose of foot B at position `p` (cm, in {A}) in layer `k`.
+    pub fn pose_in(&self, p: &Vector3<f64>, k: usize) -> Pose {
+        Pose::from_parts((*p).into(), self.layer_rotation(k))
     }
 
     /// The pose of foot B at grid node `i`.
     pub fn node_pose(&self, i: usize) -> Pose {
-        self.pose_at(&self.grid.position(i))
+        self.pose_in(&self.grid.position(i), self.grid.layer(i))
+    }
+
+    /// The orientation of layer `k`: R_k = Rot(axis, γ_k)·R_0 (R_0 without a
+    /// sweep).
+    pub fn layer_rotation(&self, k: usize) -> Rotation3<f64> {
+        match &self.sweep {
+            Some(s) => s.rotation(&self.rotation, k),
+            None => self.rotation,
+        }
+    }
+
+    /// The orientation at γ (degrees): Rot(axis, γ)·R_0, R_0 without a
+    /// sweep.
+    pub fn rotation_at(&self, gamma_deg: f64) -> Rotation3<f64> {
+        match &self.sweep {
+            Some(s) => s.rotation_at(&self.rotation, gamma_deg),
+            None => self.rotation,
+        }
+    }
+
+    /// The change of γ (degrees) from `from` to `to`, the shorter way round
+    /// a 360° sweep.
+    pub fn gamma_change(&self, from: f64, to: f64) -> f64 {
+        self.sweep
+            .as_ref()
+            .map_or(to - from, |s| s.gamma_change(from, to))
+    }
+
+    /// γ (degrees) brought into [from, from + 360°) on a full-turn sweep;
+    /// unchanged otherwise.
+    pub fn normalise_gamma(&self, gamma_deg: f64) -> f64 {
+        match &self.sweep {
+            Some(s) if s.wraps() => s.from_deg + (gamma_deg - s.from_deg).rem_euclid(360.0),
+            _ => gamma_deg,
+        }
+    }
+
+    /// γ of layer `k` (degrees; 0 without a sweep).
+    pub fn gamma_deg(&self, k: usize) -> f64 {
+        self.sweep.as_ref().map_or(0.0, |s| s.gamma_deg(k))
+    }
+
+    /// Every layer's orientation.
+    pub fn rotations(&self) -> Vec<Rotation3<f64>> {
+        (0..self.grid.layers)
+            .map(|k| self.layer_rotation(k))
+            .collect()
+    }
+
+    /// The slice's IK case (true: case 2, the legs' planes parallel);
+    /// refuses a stack whose layers mix the cases, naming the layers.
+    pub fn case(&self) -> Result<bool> {
+        super::stack::common_case(&self.rotations(), "orientation.sweep")
+    }
+
+    /// The same slice swept as `sweep` says (`None`: a plain slice).
+    pub fn with_sweep(&self, sweep: Option<Sweep>) -> Slice {
+        let mut out = self.clone();
+        out.grid.layers = sweep.map_or(1, |s| s.n);
+        out.grid.wrap = sweep.is_some_and(|s| s.wraps() && s.n > 1);
+        out.sweep = sweep;
+        out
     }
 
     /// Whether some beam is an obstacle.
@@ -159,6 +289,64 @@ pub struct Scene {
     pub search: SearchDefaults,
     /// Default trajectory, if any.
     pub trajectory: Option<TrajectoryRequest>,
+    /// Default motion to plan (`hyrecro plan`, and the main job), if any.
+    pub plan: Option<ScenePlan>,
+}
+
+/// A scene's `[plan]`: the motion `hyrecro plan` and the main job plan by
+/// default.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenePlan {
+    /// Start of foot B (cm, γ in degrees on a stack).
+    pub from: crate::planning::Target,
+    /// Goal of foot B.
+    pub to: crate::planning::Target,
+    /// The start branch, if the scene fixes it.
+    pub branch: Option<Branch>,
+    /// Largest step (cm).
+    pub step: f64,
+}
+
+impl PlanFile {
+    /// The plan, its numbers finite and its branch valid for the case.
+    fn validate(self, parallel: bool) -> Result<ScenePlan> {
+        for (name, v) in [("from", self.from), ("to", self.to)] {
+            for x in v {
+                finite(&format!("plan.{name}"), x)?;
+            }
+        }
+        for (name, g) in [("from_gamma", self.from_gamma), ("to_gamma", self.to_gamma)] {
+            if let Some(g) = g {
+                finite(&format!("plan.{name}"), g)?;
+            }
+        }
+        let branch = match self.sigma2 {
+            Some(s2) => Some(Branch::from_signs(self.sigma1, s2, parallel, "plan.")?),
+            None if self.sigma1.is_some() => {
+                return Err(Error::invalid("plan.sigma2", "required with plan.sigma1"));
+            }
+            None => None,
+        };
+        let step = self.step.unwrap_or(TrajectoryRequest::DEFAULT_STEP);
+        if !(step.is_finite() && step > 0.0) {
+            return Err(Error::invalid(
+                "plan.step",
+                format!("{step} cm must be a positive length"),
+            ));
+        }
+        Ok(ScenePlan {
+            from: crate::planning::Target {
+                position: Vector3::from(self.from),
+                gamma_deg: self.from_gamma,
+            },
+            to: crate::planning::Target {
+                position: Vector3::from(self.to),
+                gamma_deg: self.to_gamma,
+            },
+            branch,
+            step,
+        })
+    }
 }
 
 fn finite(field: &str, v: f64) -> Result<f64> {
@@ -255,13 +443,11 @@ impl SceneFile {
                 ));
             }
         };
-        let grid = Grid {
-            axes: [
-                self.grid.x.to_axis("x")?,
-                self.grid.y.to_axis("y")?,
-                self.grid.z.to_axis("z")?,
-            ],
-        };
+        let grid = Grid::new([
+            self.grid.x.to_axis("x")?,
+            self.grid.y.to_axis("y")?,
+            self.grid.z.to_axis("z")?,
+        ]);
         if grid.dimension() == 0 {
             return Err(Error::invalid("grid", "at least one axis must be free"));
         }
@@ -271,8 +457,22 @@ impl SceneFile {
             }
             n => n.map(|n| n as usize),
         };
-        let parallel = planes_parallel(rotation.matrix());
+        let sweep = self
+            .orientation
+            .sweep
+            .as_ref()
+            .map(SweepFile::validate)
+            .transpose()?;
+        // The case of every layer (a stack's are checked to agree).
+        let parallel = match &sweep {
+            Some(sw) => {
+                let rotations: Vec<_> = (0..sw.n).map(|k| sw.rotation(&rotation, k)).collect();
+                super::stack::common_case(&rotations, "orientation.sweep")?
+            }
+            None => planes_parallel(rotation.matrix()),
+        };
         let trajectory = self.trajectory.map(|t| t.validate(parallel)).transpose()?;
+        let plan = self.plan.map(|p| p.validate(parallel)).transpose()?;
         let beams = self
             .beams
             .into_iter()
@@ -285,20 +485,25 @@ impl SceneFile {
                 "more than one beam has `support = true`: foot A stands on one",
             ));
         }
+        let slice = Slice {
+            rotation,
+            sweep: None,
+            grid,
+            beams,
+        }
+        .with_sweep(sweep);
+        slice.case()?;
         Ok(Scene {
             name: self.name,
             description: self.description,
-            slice: Slice {
-                rotation,
-                grid,
-                beams,
-            },
+            slice,
             search: SearchDefaults {
                 method: self.search.method,
                 samples,
                 seed: self.search.seed,
             },
             trajectory,
+            plan,
         })
     }
 }
@@ -373,6 +578,6 @@ impl Scene {
     /// Whether the slice is in case 2 (the legs' planes parallel: two
     /// branches, αB free) rather than case 1 (four branches).
     pub fn is_parallel(&self) -> bool {
-        planes_parallel(self.slice.rotation.matrix())
+        self.slice.case().unwrap_or(false)
     }
 }

@@ -173,13 +173,13 @@ mod tests {
     use crate::workspace::grid::Axis;
 
     fn cube_grid(n: usize, half: f64) -> Grid {
-        Grid {
-            axes: [Axis {
+        Grid::new(
+            [Axis {
                 min: -half,
                 max: half,
                 n,
             }; 3],
-        }
+        )
     }
 
     /// A ball of nodes of radius `r` (cm) in a grid of `n`³ nodes over

@@ -1,0 +1,160 @@
+//! Planned motions (timeline `step`): the route over the workspace or the
+//! stack, the robot moving, its actuators, separation and γ, and the
+//! events (start, branch changes, replans, goal).
+
+use rerun::{Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel};
+
+use super::slice2d::Plane;
+use super::workspace::STACK_CM_PER_DEG;
+use super::{branch_color, colors, log_robot, shade, vec3};
+use crate::error::Result;
+use crate::kinematics::{ACTUATOR_NAMES, Branch};
+use crate::planning::{Plan, PlanOutcome, PlanStep, StepKind};
+use crate::robot::Robot;
+use crate::workspace::Workspace;
+
+/// Where a step is in the stack's space `stack/`: the slice's plane, and
+/// γ scaled by [`STACK_CM_PER_DEG`] along its normal.
+fn in_stack(ws: &Workspace, s: &PlanStep) -> [f32; 3] {
+    let n = Plane::of(&ws.slice.grid).normal();
+    let mut p = vec3(&s.position);
+    p[n] = (s.gamma_deg * STACK_CM_PER_DEG) as f32;
+    p
+}
+
+/// The steps split into runs on one branch (a branch change starts a run).
+fn runs(steps: &[PlanStep]) -> Vec<(Branch, &[PlanStep])> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for k in 1..=steps.len() {
+        if k == steps.len() || steps[k].branch != steps[start].branch {
+            out.push((steps[start].branch, &steps[start..k]));
+            start = k;
+        }
+    }
+    out
+}
+
+/// Logs a plan: the executed route (static, one colour per branch) in the
+/// world and in the stack's space, then the robot on timeline `step`.
+pub fn log_plan(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plan: &Plan) -> Result<()> {
+    let stack = ws.slice.grid.layers > 1;
+    let runs = runs(&plan.steps);
+    let strips = |map: &dyn Fn(&PlanStep) -> [f32; 3]| {
+        LineStrips3D::new(
+            runs.iter()
+                .map(|(_, r)| r.iter().map(map).collect::<Vec<_>>()),
+        )
+        .with_colors(runs.iter().map(|(b, _)| shade(branch_color(*b), 0.8)))
+        .with_radii([0.35])
+        .with_labels(runs.iter().map(|(b, _)| format!("plan on {}", b.label())))
+    };
+    if !plan.steps.is_empty() {
+        rec.log_static("world/plan/route", &strips(&|s| vec3(&s.position)))?;
+        if stack && Plane::of(&ws.slice.grid).middle_of.is_none() {
+            rec.log_static("stack/plan/route", &strips(&|s| in_stack(ws, s)))?;
+        }
+        let changes: Vec<&PlanStep> = plan
+            .steps
+            .iter()
+            .filter(|s| s.kind == StepKind::BranchChange)
+            .collect();
+        if !changes.is_empty() {
+            rec.log_static(
+                "world/plan/branch_changes",
+                &Points3D::new(changes.iter().map(|s| vec3(&s.position)))
+                    .with_colors([Color::from_rgb(255, 255, 255)])
+                    .with_radii([1.2])
+                    .with_labels(
+                        changes
+                            .iter()
+                            .map(|s| format!("branch change to {}", s.branch.label())),
+                    ),
+            )?;
+        }
+    }
+    for b in &plan.blocks {
+        rec.set_time_sequence("step", b.after_steps.saturating_sub(1) as i64);
+        rec.log(
+            "events",
+            &TextLog::new(format!("replanned: {}", b.reason)).with_level(TextLogLevel::WARN),
+        )?;
+    }
+    for (k, s) in plan.steps.iter().enumerate() {
+        rec.set_time_sequence("step", k as i64);
+        log_robot(rec, "world/plan/robot", robot, &s.posture, &[])?;
+        for (name, seg) in ACTUATOR_NAMES
+            .iter()
+            .zip(s.posture.actuator_segments(robot))
+        {
+            rec.log(
+                format!("plots/actuators/{name}"),
+                &Scalars::single((seg[1] - seg[0]).norm()),
+            )?;
+        }
+        rec.log(
+            "plots/separation",
+            &Scalars::single(s.assessment.interference.min_separation),
+        )?;
+        if stack {
+            rec.log("plots/gamma", &Scalars::single(s.gamma_deg))?;
+        }
+        let [r, g, b] = colors::TRACE;
+        rec.log(
+            "world/plan/foot_b",
+            &Points3D::new([vec3(&s.position)])
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_radii([0.8]),
+        )?;
+        if stack {
+            rec.log(
+                "stack/plan/foot_b",
+                &Points3D::new([in_stack(ws, s)])
+                    .with_colors([Color::from_rgb(255, 255, 255)])
+                    .with_radii([1.0]),
+            )?;
+        }
+        let event = match s.kind {
+            StepKind::Start => Some(format!(
+                "plan starts at ({:.1}, {:.1}, {:.1}) cm{} on {}",
+                s.position.x,
+                s.position.y,
+                s.position.z,
+                gamma_words(ws, s),
+                s.branch.label()
+            )),
+            StepKind::BranchChange => Some(format!(
+                "branch change to {} at ({:.1}, {:.1}, {:.1}) cm{}: θA = {:.1}°, joints within {:.0}% of the continuity bound",
+                s.branch.label(),
+                s.position.x,
+                s.position.y,
+                s.position.z,
+                gamma_words(ws, s),
+                s.posture.theta_a.to_degrees(),
+                100.0 * s.jump
+            )),
+            _ => None,
+        };
+        if let Some(text) = event {
+            rec.log("events", &TextLog::new(text).with_level(TextLogLevel::INFO))?;
+        }
+    }
+    // The outcome at the last step; a plan without steps says why at the
+    // first step of the timeline the run opens on.
+    rec.set_time_sequence("step", plan.steps.len().saturating_sub(1) as i64);
+    let (level, text) = match &plan.outcome {
+        PlanOutcome::Found => (TextLogLevel::INFO, plan.describe()),
+        PlanOutcome::NoPath { .. } => (TextLogLevel::WARN, plan.describe()),
+    };
+    rec.log("events", &TextLog::new(text).with_level(level))?;
+    rec.reset_time();
+    Ok(())
+}
+
+fn gamma_words(ws: &Workspace, s: &PlanStep) -> String {
+    if ws.slice.sweep.is_some() {
+        format!(", γ = {:.1}°", s.gamma_deg)
+    } else {
+        String::new()
+    }
+}

@@ -1,0 +1,360 @@
+//! Executing a plan's edges with the trajectory follower's rule
+//! (`docs/model.md`, "Trajectories at constant orientation"), extended to
+//! orientation steps and to branch changes:
+//!
+//! - a *move* from one pose to the next goes in steps of at most `step` cm
+//!   and `max_turn_deg` degrees of γ; at each, on the same branch, the
+//!   feasible posture nearest the previous one in the max-norm over (φ1B,
+//!   αB, ψB) is taken, and the step is continuous when that distance is
+//!   within the bound (20·step degrees, 2·step cm);
+//! - a *branch change* at a node switches to the other branch at a decision
+//!   feasible on both whose postures are within the bound in every joint:
+//!   at the current decision if it is one, else after a self-motion (foot B
+//!   fixed) in the current branch's decision space to the change's decision,
+//!   in steps within the bound.
+
+use nalgebra::{Rotation3, Vector3};
+use rand::rngs::SmallRng;
+
+use crate::check::{Assessment, assess_in};
+use crate::interval::Interval;
+use crate::kinematics::{Branch, Decision, Posture, wrap_angle};
+use crate::mechanism::leg_length_range;
+use crate::random::{Stream, rng};
+use crate::robot::Robot;
+use crate::trajectory::{ContinuityBound, nearest_feasible};
+use crate::workspace::Workspace;
+use crate::workspace::branch_change::BranchChange;
+use crate::workspace::kernel::BranchSetup;
+
+/// What a step of a plan does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepKind {
+    /// The start posture.
+    Start,
+    /// Foot B moves (position and/or orientation).
+    Move,
+    /// Foot B stays; the legs move in the branch's decision space towards a
+    /// branch change.
+    SelfMotion,
+    /// The robot passes to the other branch at the same pose.
+    BranchChange,
+}
+
+/// One step of an executed plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanStep {
+    /// Position of foot B in {A} (cm).
+    pub position: Vector3<f64>,
+    /// γ of the orientation (degrees; 0 without a stack).
+    pub gamma_deg: f64,
+    /// Orientation ᴬR_B of foot B.
+    pub rotation: Rotation3<f64>,
+    /// The branch of the posture.
+    pub branch: Branch,
+    /// Its decision variables.
+    pub decision: Decision,
+    /// The posture.
+    pub posture: Posture,
+    /// Distance from the previous step as a fraction of the continuity
+    /// bound: over the decision variables, or over every joint at a branch
+    /// change (≤ 1; 0 at the start).
+    pub jump: f64,
+    /// Limits, joints, interference and structure of the posture.
+    pub assessment: Assessment,
+    /// What the step does.
+    pub kind: StepKind,
+}
+
+/// Why an edge could not be executed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Blocked {
+    /// What blocked, for a person.
+    pub reason: String,
+    /// Where foot B was (cm).
+    pub position: Vector3<f64>,
+    /// Steps the plan had executed when it blocked (the step of the
+    /// recording's `step` timeline where the robot was).
+    pub after_steps: usize,
+}
+
+/// The follower over a workspace's poses.
+pub(crate) struct Executor<'a> {
+    robot: &'a Robot,
+    ws: &'a Workspace,
+    pub bound: ContinuityBound,
+    step: f64,
+    max_turn_deg: f64,
+    samples_per_shell: usize,
+    psi_range: Interval,
+    rng: SmallRng,
+}
+
+impl<'a> Executor<'a> {
+    pub fn new(
+        robot: &'a Robot,
+        ws: &'a Workspace,
+        bound: ContinuityBound,
+        step: f64,
+        max_turn_deg: f64,
+        samples_per_shell: usize,
+        seed: u64,
+    ) -> Self {
+        Executor {
+            robot,
+            ws,
+            bound,
+            step,
+            max_turn_deg,
+            samples_per_shell,
+            psi_range: leg_length_range(robot),
+            rng: rng(seed, 0, Stream::Plan),
+        }
+    }
+
+    fn setup(&self, gamma_deg: f64, branch: Branch) -> BranchSetup<'a> {
+        BranchSetup::with_psi_range(
+            self.robot,
+            self.ws.slice.rotation_at(gamma_deg).matrix(),
+            branch,
+            &self.ws.structure,
+            self.psi_range,
+        )
+    }
+
+    fn make_step(
+        &self,
+        position: Vector3<f64>,
+        gamma_deg: f64,
+        branch: Branch,
+        (decision, posture): (Decision, Posture),
+        jump: f64,
+        kind: StepKind,
+    ) -> PlanStep {
+        let gamma_deg = self.ws.slice.normalise_gamma(gamma_deg);
+        PlanStep {
+            position,
+            gamma_deg,
+            rotation: self.ws.slice.rotation_at(gamma_deg),
+            branch,
+            decision,
+            posture,
+            jump,
+            assessment: assess_in(self.robot, &posture, &self.ws.structure),
+            kind,
+        }
+    }
+
+    /// The start posture at (position, γ) on `branch`, near `seed` (a grid
+    /// node's witness up to half a cell away: a box of 4× the bound).
+    pub fn start(
+        &mut self,
+        position: Vector3<f64>,
+        gamma_deg: f64,
+        branch: Branch,
+        seed: &Decision,
+    ) -> Result<PlanStep, Blocked> {
+        let setup = self.setup(gamma_deg, branch);
+        let problem = setup.node(&position);
+        let found = nearest_feasible(
+            &problem,
+            seed,
+            4.0 * self.bound.angle,
+            4.0 * self.bound.psi,
+            self.samples_per_shell,
+            &mut self.rng,
+        );
+        let (dv, q) = found.ok_or_else(|| Blocked {
+            reason: format!(
+                "no feasible posture on {} at the start near the grid node's witness",
+                branch.label()
+            ),
+            position,
+            after_steps: 0,
+        })?;
+        Ok(self.make_step(position, gamma_deg, branch, (dv, q), 0.0, StepKind::Start))
+    }
+
+    /// Steps from `from` to (position, γ) on its branch.
+    pub fn move_to(
+        &mut self,
+        from: &PlanStep,
+        position: Vector3<f64>,
+        gamma_deg: f64,
+    ) -> Result<Vec<PlanStep>, Blocked> {
+        let dp = position - from.position;
+        let dg = self.ws.slice.gamma_change(from.gamma_deg, gamma_deg);
+        let m = ((dp.norm() / self.step).ceil())
+            .max((dg.abs() / self.max_turn_deg).ceil())
+            .max(1.0) as usize;
+        let mut out: Vec<PlanStep> = Vec::with_capacity(m);
+        for k in 1..=m {
+            let f = k as f64 / m as f64;
+            let p = from.position + dp * f;
+            let g = from.gamma_deg + dg * f;
+            let prev = out.last().unwrap_or(from);
+            let setup = self.setup(g, from.branch);
+            let problem = setup.node(&p);
+            let found = nearest_feasible(
+                &problem,
+                &prev.decision,
+                self.bound.angle,
+                self.bound.psi,
+                self.samples_per_shell,
+                &mut self.rng,
+            );
+            let Some((dv, q)) = found else {
+                return Err(Blocked {
+                    reason: format!(
+                        "no feasible posture on {} within the continuity bound at ({:.2}, {:.2}, {:.2}) cm, γ = {g:.1}°",
+                        from.branch.label(),
+                        p.x,
+                        p.y,
+                        p.z
+                    ),
+                    position: prev.position,
+                    after_steps: 0,
+                });
+            };
+            let jump = self.bound.decision_distance(&dv, &prev.decision);
+            if jump > 1.0 + 1e-9 {
+                return Err(Blocked {
+                    reason: format!(
+                        "turning foot B to γ = {g:.1}° moves αB by more than the continuity bound"
+                    ),
+                    position: prev.position,
+                    after_steps: 0,
+                });
+            }
+            let step = self.make_step(p, g, from.branch, (dv, q), jump, StepKind::Move);
+            out.push(step);
+        }
+        Ok(out)
+    }
+
+    /// Steps from `from` (at the node's pose) through the branch change `c`
+    /// to `to_branch`.
+    pub fn change(
+        &mut self,
+        from: &PlanStep,
+        c: &BranchChange,
+        to_branch: Branch,
+    ) -> Result<Vec<PlanStep>, Blocked> {
+        let (p, g) = (from.position, from.gamma_deg);
+        let setups = [self.setup(g, from.branch), self.setup(g, to_branch)];
+        let problems = [setups[0].node(&p), setups[1].node(&p)];
+        let mut out: Vec<PlanStep> = Vec::new();
+        // At the current decision if the branches meet there, else at the
+        // change's after a self-motion.
+        let target =
+            if crate::workspace::branch_change::meet(&problems, &from.decision, &self.bound)
+                .is_some()
+            {
+                from.decision
+            } else {
+                let target = problems[0].normalise(c.decision);
+                out = self.self_motion(from, target).map_err(|mut b| {
+                    b.reason += &format!(
+                        " (towards the posture where it meets {})",
+                        to_branch.label()
+                    );
+                    b
+                })?;
+                target
+            };
+        let (Some(qa), Some(qb)) = (problems[0].evaluate(&target), problems[1].evaluate(&target))
+        else {
+            return Err(Blocked {
+                reason: format!(
+                    "the branch-change posture at ({:.2}, {:.2}, {:.2}) cm is not feasible on both branches",
+                    p.x, p.y, p.z
+                ),
+                position: p,
+                after_steps: 0,
+            });
+        };
+        let jump = self.bound.posture_distance(&qa, &qb);
+        if jump > 1.0 + 1e-9 {
+            return Err(Blocked {
+                reason: format!(
+                    "the postures of {} and {} differ by {jump:.2}× the continuity bound",
+                    from.branch.label(),
+                    to_branch.label()
+                ),
+                position: p,
+                after_steps: 0,
+            });
+        }
+        out.push(self.make_step(p, g, to_branch, (target, qb), jump, StepKind::BranchChange));
+        Ok(out)
+    }
+
+    /// Steps of a self-motion at `from`'s pose (foot B fixed): the legs move
+    /// in the branch's decision space from `from`'s decision to `target`
+    /// (feasible there) along the straight line, each step within half the
+    /// bound of its aim and within the bound of the previous step.
+    pub fn self_motion(
+        &mut self,
+        from: &PlanStep,
+        target: Decision,
+    ) -> Result<Vec<PlanStep>, Blocked> {
+        let (p, g) = (from.position, from.gamma_deg);
+        let setup = self.setup(g, from.branch);
+        let problem = setup.node(&p);
+        let target = problem.normalise(target);
+        let d = self.bound.decision_distance(&from.decision, &target);
+        let n = (2.0 * d).ceil().max(1.0) as usize;
+        let mut out: Vec<PlanStep> = Vec::with_capacity(n);
+        for k in 1..=n {
+            let aim = lerp(&from.decision, &target, k as f64 / n as f64);
+            let prev = out.last().unwrap_or(from);
+            let found = match problem.evaluate(&aim) {
+                Some(q) => Some((aim, q)),
+                None if k < n => nearest_feasible(
+                    &problem,
+                    &aim,
+                    0.5 * self.bound.angle,
+                    0.5 * self.bound.psi,
+                    self.samples_per_shell,
+                    &mut self.rng,
+                ),
+                None => None,
+            };
+            let jump = found.as_ref().map_or(f64::INFINITY, |(dv, _)| {
+                self.bound.decision_distance(dv, &prev.decision)
+            });
+            match found {
+                Some((dv, q)) if jump <= 1.0 + 1e-9 => {
+                    let step =
+                        self.make_step(p, g, from.branch, (dv, q), jump, StepKind::SelfMotion);
+                    out.push(step);
+                }
+                _ => {
+                    return Err(Blocked {
+                        reason: format!(
+                            "no continuous self-motion on {} at ({:.2}, {:.2}, {:.2}) cm",
+                            from.branch.label(),
+                            p.x,
+                            p.y,
+                            p.z
+                        ),
+                        position: p,
+                        after_steps: 0,
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The decision a fraction `f` of the way from `a` to `b`, angles the
+/// shorter way round.
+fn lerp(a: &Decision, b: &Decision, f: f64) -> Decision {
+    Decision {
+        phi1_b: a.phi1_b + f * wrap_angle(b.phi1_b - a.phi1_b),
+        psi_b: a.psi_b + f * (b.psi_b - a.psi_b),
+        alpha_b: a.alpha_b + f * wrap_angle(b.alpha_b - a.alpha_b),
+    }
+}
