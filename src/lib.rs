@@ -67,6 +67,7 @@
 //! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
 //! - [`interval`]: the real intervals the model is written with.
 
+pub mod certify;
 pub mod check;
 pub mod collision;
 pub mod decision;

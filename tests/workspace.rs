@@ -267,7 +267,7 @@ fn outputs_are_complete_and_atomic() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure,iw,gamma_deg"
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure,iw,gamma_deg,status,uncertain_barrier"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 21 * 11 * 2);
@@ -280,8 +280,14 @@ fn outputs_are_complete_and_atomic() {
             .sum::<usize>()
     );
     for r in &rows {
-        assert_eq!(r.len(), 18);
+        assert_eq!(r.len(), 20);
         assert_eq!(r[15], "0", "the robot alone: nothing is closed");
+        let status = if r[8] == "1" {
+            "reachable"
+        } else {
+            "not_found"
+        };
+        assert_eq!((r[18], r[19]), (status, "0"), "fast: nothing proved");
         assert_eq!((r[16], r[17]), ("0", "0"), "one layer, γ = 0");
         assert_eq!(r[12].is_empty(), r[8] == "0");
     }

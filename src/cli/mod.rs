@@ -170,6 +170,10 @@ pub enum MethodArg {
     Fast,
     /// The paper's: up to n_t uniform samples per (node, branch).
     MonteCarlo,
+    /// Fast, then a proof (interval branch and prune) for every node it
+    /// leaves unreachable: reachable, unreachable (proved) or undecided
+    /// (docs/certified.md). Slow: use coarse grids.
+    Certified,
 }
 
 impl From<MethodArg> for Method {
@@ -177,6 +181,7 @@ impl From<MethodArg> for Method {
         match m {
             MethodArg::Fast => Method::Fast,
             MethodArg::MonteCarlo => Method::MonteCarlo,
+            MethodArg::Certified => Method::Certified,
         }
     }
 }
@@ -242,6 +247,15 @@ pub struct EngineArgs {
     /// within the continuity bound (0: no search).
     #[arg(long, value_name = "N", default_value_t = Options::default().branch_change_samples)]
     pub branch_change_samples: usize,
+    /// Certified method: decision boxes narrower than this in every
+    /// dimension (degrees for φ1B, φ2B; cm for ψB) are not bisected further
+    /// but left undecided (smaller: fewer undecided, more time).
+    #[arg(long, value_name = "W", default_value_t = Options::default().certify.min_width)]
+    pub certify_width: f64,
+    /// Certified method: decision boxes examined at most per (node, branch)
+    /// before it is left undecided.
+    #[arg(long, value_name = "N", default_value_t = Options::default().certify.max_boxes)]
+    pub certify_boxes: usize,
 }
 
 /// Which slice to compute and how.
@@ -530,6 +544,11 @@ impl EngineArgs {
             local_samples: self.local_samples,
             seed_samples: self.seed_samples,
             branch_change_samples: self.branch_change_samples,
+            certify: hyrecro::certify::CertifyOptions {
+                min_width: self.certify_width,
+                max_boxes: self.certify_boxes,
+                ..Default::default()
+            },
         };
         options.validate().map_err(as_flag)?;
         Ok(options)

@@ -4,7 +4,7 @@
 //! Entity tree (frame {A}, cm, y up):
 //! - `world` — view coordinates (right-handed, y up);
 //! - `world/scene/beams` — beams of the scene (grey boxes, static);
-//! - `world/workspace/<branch>/{reachable,boundary,barrier,closed_by_structure}` (branch:
+//! - `world/workspace/<branch>/{reachable,boundary,barrier,closed_by_structure,undecided,uncertain_barrier}` (branch:
 //!   [`Branch::path`], e.g. `sigma2_pos`, `sigma1_neg_sigma2_pos`) — static
 //!   point clouds per IK branch; `reachable` carries component class ids;
 //! - `world/trajectory/robot/*`, `world/trajectory/trace` — on timeline `step`;
@@ -207,6 +207,12 @@ pub mod colors {
     pub const BEAM_DRAWN_ONLY: [u8; 4] = [200, 200, 200, 50];
     /// Nodes the robot alone reaches and the structure closes.
     pub const CLOSED: [u8; 3] = [110, 110, 110];
+    /// Certified method: nodes neither proved unreachable nor found
+    /// reachable (magenta, unlike every branch and the barriers).
+    pub const UNDECIDED: [u8; 3] = [235, 0, 235];
+    /// Certified method: barrier nodes next to undecided ones (cyan: a
+    /// barrier that may be a gap in the proof).
+    pub const UNCERTAIN: [u8; 3] = [0, 225, 255];
     /// Foot B's positions sampled by forward kinematics.
     pub const FORWARD: [u8; 3] = [120, 200, 120];
     /// Foot B's trace and target.

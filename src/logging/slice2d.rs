@@ -341,6 +341,20 @@ pub(crate) fn log_slices(
                         .with_radii([radius * 0.8]),
                 )?;
             }
+            if bw.proof.is_some() {
+                log(
+                    format!("{base}/undecided"),
+                    &points(&nodes(&bw.undecided))
+                        .with_colors([shade(colors::UNDECIDED, 1.0)])
+                        .with_radii([radius * 1.2]),
+                )?;
+                log(
+                    format!("{base}/uncertain_barrier"),
+                    &points(&nodes(&bw.uncertain_barrier))
+                        .with_colors([shade(colors::UNCERTAIN, 1.0)])
+                        .with_radii([radius * 1.5]),
+                )?;
+            }
         }
     }
     if plane.layer.is_some() {

@@ -160,6 +160,32 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
                     .with_show_labels(false),
             )?;
         }
+        if bw.proof.is_some() {
+            for (path, set, color, label) in [
+                (
+                    "undecided",
+                    &bw.undecided,
+                    colors::UNDECIDED,
+                    "undecided: no proof, no witness",
+                ),
+                (
+                    "uncertain_barrier",
+                    &bw.uncertain_barrier,
+                    colors::UNCERTAIN,
+                    "barrier next to undecided nodes",
+                ),
+            ] {
+                let nodes: Vec<usize> = set.iter().filter(first_layer).collect();
+                rec.log_static(
+                    format!("{base}/{path}"),
+                    &Points3D::new(nodes.iter().map(|&i| at(i)))
+                        .with_colors([shade(color, 1.0)])
+                        .with_radii([radius * 1.4])
+                        .with_labels([label])
+                        .with_show_labels(false),
+                )?;
+            }
+        }
     }
     log_branch_changes(rec, ws, radius)?;
     Ok(())

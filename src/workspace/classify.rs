@@ -32,6 +32,22 @@ pub fn barrier(grid: &Grid, boundary: &NodeSet, union: &NodeSet) -> NodeSet {
     })
 }
 
+/// The barrier nodes with a face neighbour in `undecided` (the certified
+/// method's nodes neither proved unreachable nor found reachable): where
+/// the barrier may be a gap in the proof rather than a wall.
+pub fn uncertain(grid: &Grid, barrier: &NodeSet, undecided: &NodeSet) -> NodeSet {
+    if undecided.count() == 0 {
+        return NodeSet::new(grid.len());
+    }
+    NodeSet::from_fn_par(grid.len(), |i| {
+        let mut next_to = false;
+        if barrier.contains(i) {
+            grid.for_each_neighbour(i, true, |n| next_to |= undecided.contains(n));
+        }
+        next_to
+    })
+}
+
 /// Connected components of a branch's reachable nodes (8-connectivity in
 /// 2D, 26 in 3D), numbered 1 = largest (ties: lowest first node first).
 /// Returns the label of every node (0 = unreachable) and the sizes, largest first.

@@ -49,6 +49,11 @@ pub enum Method {
     Fast,
     /// The paper's algorithm: up to n_t uniform samples per (node, branch).
     MonteCarlo,
+    /// The fast method, then a proof for every node it leaves unreachable:
+    /// interval branch and prune over the decision variables
+    /// ([`crate::certify`], `docs/certified.md`). Each (node, branch) ends
+    /// reachable (a witness), unreachable (proved) or undecided.
+    Certified,
 }
 
 impl Method {
@@ -57,6 +62,7 @@ impl Method {
         match self {
             Method::Fast => "fast",
             Method::MonteCarlo => "monte-carlo",
+            Method::Certified => "certified",
         }
     }
 }
@@ -85,6 +91,8 @@ pub struct Options {
     /// Candidate decisions per (node, pair of branches) of the
     /// branch-change search (`branch_change`); 0 skips it.
     pub branch_change_samples: usize,
+    /// Certified method: the width limit and box budgets of the proofs.
+    pub certify: crate::certify::CertifyOptions,
 }
 
 impl Default for Options {
@@ -100,6 +108,7 @@ impl Default for Options {
             local_samples: 100,
             max_memory: 4 << 30,
             branch_change_samples: 64,
+            certify: crate::certify::CertifyOptions::default(),
         }
     }
 }
@@ -120,7 +129,7 @@ impl Options {
                 format!("{} must be a positive length in cm", self.seed_spacing),
             ));
         }
-        Ok(())
+        self.certify.validate()
     }
 }
 
@@ -165,6 +174,32 @@ pub struct BranchWorkspace {
     /// The robot alone's witness at each node of `closed_by_structure` (a
     /// posture that the structure forbids); no nodes without a structure.
     pub closed: Witnesses,
+    /// Certified method: nodes neither proved unreachable nor found
+    /// reachable (empty for the other methods).
+    pub undecided: NodeSet,
+    /// Certified method: barrier nodes with an undecided face neighbour in
+    /// this branch — the barrier there may be a gap in the proof.
+    pub uncertain_barrier: NodeSet,
+    /// Certified method: what the proofs of this branch did.
+    pub proof: Option<ProofCounts>,
+}
+
+/// What the proofs of one branch did (`--method certified`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProofCounts {
+    /// (node, branch) pairs proved unreachable.
+    pub unreachable: usize,
+    /// Pairs left undecided.
+    pub undecided: usize,
+    /// Pairs the fast method missed and the proof's search found reachable.
+    pub found: usize,
+    /// Decision boxes examined.
+    pub boxes: u64,
+    /// Total volume of the undecided leaves (deg²·cm in case 2, deg·cm in
+    /// case 1).
+    pub undecided_volume: f64,
+    /// Wall time of this branch's proofs (s).
+    pub time_s: f64,
 }
 
 impl BranchWorkspace {
@@ -270,6 +305,18 @@ impl Workspace {
                 b.barrier.count(),
                 &b.component_sizes[..b.component_sizes.len().min(6)]
             );
+            if let Some(p) = &b.proof {
+                s += &format!(
+                    "  {:<22} proved unreachable {:>6}  undecided {:>4}  found reachable {:>4}  uncertain barrier {:>4}  ({} boxes, {:.2} s)\n",
+                    "",
+                    p.unreachable,
+                    p.undecided,
+                    p.found,
+                    b.uncertain_barrier.count(),
+                    p.boxes,
+                    p.time_s
+                );
+            }
         }
         s += &self.branch_change_report();
         s.trim_end().to_string()
@@ -385,6 +432,12 @@ pub fn compute_with_progress(
         progress,
     );
     progress.finish();
+    let (witnesses, proofs) = if options.method == Method::Certified {
+        certify_all(robot, slice, options, &structure, witnesses, progress)
+    } else {
+        let none = vec![None; witnesses.len()];
+        (witnesses, none)
+    };
     let reachable: Vec<NodeSet> = witnesses
         .iter()
         .map(|w| NodeSet::from_fn_par(grid.len(), |i| w.contains(i)))
@@ -397,20 +450,26 @@ pub fn compute_with_progress(
         .iter()
         .zip(witnesses)
         .zip(reachable)
-        .map(|((&branch, witnesses), reachable)| {
+        .zip(proofs)
+        .map(|(((&branch, witnesses), reachable), proof)| {
             // The robot alone's witnesses where the structure closes the node.
             let mut closed = alone
                 .as_mut()
                 .and_then(Iterator::next)
                 .unwrap_or_else(|| Witnesses::new(0));
             closed.remove_where(|i| reachable.contains(i));
-            (branch, witnesses, reachable, closed)
+            (branch, witnesses, reachable, closed, proof)
         })
         .collect::<Vec<_>>()
         .into_par_iter()
-        .map(|(branch, witnesses, reachable, closed)| {
+        .map(|(branch, witnesses, reachable, closed, proof)| {
             let boundary = classify::boundary(&grid, &reachable);
             let barrier = classify::barrier(&grid, &boundary, &union);
+            let (undecided, proof) = match proof {
+                Some((set, counts)) => (set, Some(counts)),
+                None => (NodeSet::new(grid.len()), None),
+            };
+            let uncertain_barrier = classify::uncertain(&grid, &barrier, &undecided);
             let (components, component_sizes) = classify::components(&grid, &reachable);
             BranchWorkspace {
                 branch,
@@ -424,6 +483,9 @@ pub fn compute_with_progress(
                     i < closed.len() && closed.contains(i)
                 }),
                 closed,
+                undecided,
+                uncertain_barrier,
+                proof,
             }
         })
         .collect();
@@ -454,6 +516,53 @@ pub fn compute_with_progress(
     Ok(ws)
 }
 
+/// The certified method's second stage: every node of every branch without
+/// a witness is proved unreachable, found reachable (its witness added) or
+/// left undecided, against `structure`.
+#[allow(clippy::type_complexity)]
+fn certify_all(
+    robot: &Robot,
+    slice: &Slice,
+    options: &Options,
+    structure: &Structure,
+    mut witnesses: Vec<Witnesses>,
+    progress: &dyn Progress,
+) -> (Vec<Witnesses>, Vec<Option<(NodeSet, ProofCounts)>>) {
+    let branches = Branch::all(slice.case().unwrap_or(false));
+    let open: usize = witnesses
+        .iter()
+        .map(|w| (0..w.len()).filter(|&i| !w.contains(i)).count())
+        .sum();
+    progress.start("certifying", open as u64);
+    let mut proofs = Vec::new();
+    for (b, &branch) in branches.iter().enumerate() {
+        let start = Instant::now();
+        let proof = crate::certify::certify_branch(
+            robot,
+            slice,
+            structure,
+            branch,
+            &witnesses[b],
+            &options.certify,
+            progress,
+        );
+        for (i, dv) in &proof.found {
+            witnesses[b].set(*i, witness::Witness::new(dv));
+        }
+        let counts = ProofCounts {
+            unreachable: proof.proved,
+            undecided: proof.undecided.count(),
+            found: proof.found.len(),
+            boxes: proof.boxes,
+            undecided_volume: proof.undecided_volume,
+            time_s: start.elapsed().as_secs_f64(),
+        };
+        proofs.push(Some((proof.undecided, counts)));
+    }
+    progress.finish();
+    (witnesses, proofs)
+}
+
 /// The witnesses of every branch of the slice against `structure`, up to
 /// [`BRANCHES_AT_ONCE`] branches at once (the small rounds of one fill the
 /// other's idle threads). `initial` witnesses (of the robot alone) that
@@ -479,10 +588,12 @@ fn search(
             Method::MonteCarlo => {
                 monte_carlo::monte_carlo_branch(&setups, slice, b, options, initial, progress)
             }
-            Method::Fast if slice.grid.layers > 1 => {
+            Method::Fast | Method::Certified if slice.grid.layers > 1 => {
                 fast_by_layer(&setups, slice, b, options, initial, progress)
             }
-            Method::Fast => fast::fast_branch(&setups, slice, b, options, initial, progress),
+            Method::Fast | Method::Certified => {
+                fast::fast_branch(&setups, slice, b, options, initial, progress)
+            }
         }
     };
     (0..branches.len())

@@ -10,7 +10,7 @@ use serde_json::{Value, json};
 use crate::error::{Error, Result};
 use crate::kinematics::InverseKinematics;
 use crate::robot::Robot;
-use crate::workspace::Workspace;
+use crate::workspace::{BranchWorkspace, Method, Workspace};
 
 /// Writes `path` atomically: `write` fills a temporary file beside it, which
 /// is then renamed to `path`. On any error the temporary file is removed.
@@ -88,6 +88,15 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
                 "components": b.component_sizes.len(),
                 "component_sizes": b.component_sizes,
                 "closed_by_structure": b.closed_by_structure.count(),
+                "certified": b.proof.map(|p| json!({
+                    "unreachable": p.unreachable,
+                    "undecided": p.undecided,
+                    "found_reachable": p.found,
+                    "uncertain_barrier": b.uncertain_barrier.count(),
+                    "boxes": p.boxes,
+                    "undecided_volume": p.undecided_volume,
+                    "time_s": p.time_s,
+                })),
             })
         })
         .collect();
@@ -149,7 +158,7 @@ fn branch_changes_json(ws: &Workspace) -> Value {
 pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> std::io::Result<()> {
     writeln!(
         out,
-        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure,iw,gamma_deg"
+        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure,iw,gamma_deg,status,uncertain_barrier"
     )?;
     let grid = &ws.slice.grid;
     for b in &ws.branches {
@@ -194,19 +203,37 @@ pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> st
             }
             writeln!(
                 out,
-                ",{},{iw},{}",
+                ",{},{iw},{},{},{}",
                 u8::from(b.closed_by_structure.contains(i)),
-                ws.slice.gamma_deg(iw)
+                ws.slice.gamma_deg(iw),
+                status(ws, b, i),
+                u8::from(b.uncertain_barrier.contains(i)),
             )?;
         }
     }
     Ok(())
 }
 
+/// The `status` column: `reachable` (a witness), and for the unreachable
+/// nodes `unreachable` (proved, certified method), `undecided` (certified
+/// method, no proof within the limits) or `not_found` (the other methods:
+/// no posture found, nothing proved).
+fn status(ws: &Workspace, b: &BranchWorkspace, i: usize) -> &'static str {
+    if b.reachable.contains(i) {
+        "reachable"
+    } else if ws.method != Method::Certified {
+        "not_found"
+    } else if b.undecided.contains(i) {
+        "undecided"
+    } else {
+        "unreachable"
+    }
+}
+
 /// Writes `nodes.bin`, the compact form for 3D slices and stacks: the magic
 /// `HYRECRO2`, then u32 little-endian nx, ny, nz, layers, branch count, then per branch σ1, σ2
 /// (i8) and per node one flags byte (bit 0 reachable, 1 boundary, 2 barrier,
-/// 3 closed by the structure)
+/// 3 closed by the structure, 4 undecided by the certified method)
 /// followed, for reachable nodes, by the witness φ1B (deg), ψB (cm), αB (deg)
 /// as f32.
 pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<()> {
@@ -222,7 +249,8 @@ pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<(
             let flags = u8::from(b.reachable.contains(i))
                 | u8::from(b.boundary.contains(i)) << 1
                 | u8::from(b.barrier.contains(i)) << 2
-                | u8::from(b.closed_by_structure.contains(i)) << 3;
+                | u8::from(b.closed_by_structure.contains(i)) << 3
+                | u8::from(b.undecided.contains(i)) << 4;
             out.write_all(&[flags])?;
             if let Some(dv) = b.witness(i) {
                 for v in [dv.phi1_b.to_degrees(), dv.psi_b, dv.alpha_b.to_degrees()] {

@@ -1,0 +1,288 @@
+//! The robot's boxes over a box of decision variables, and a certain
+//! intersection test (`docs/certified.md`, "Interference").
+//!
+//! Two convex boxes intersect iff they share a point. Over a family of
+//! configurations, a point x that lies in both boxes for **every**
+//! configuration proves that every pair intersects. Each box is kept as a
+//! rigid frame — a fixed rotation, then a turn about its z axis by an
+//! angle interval (a joint angle: φ1A, φ1B, αA), then for the hip a tilt
+//! about its y axis by θA — so that the local coordinates of x are
+//! enclosed as ρ·cos(θ − β) and ρ·sin(β − θ), one angle interval each:
+//! no wrapping effect from enclosing the axes component by component.
+//! The point is chosen at the family's middle configuration, by
+//! alternating projections onto the two middle boxes shrunk by a depth
+//! (deepest first). A margin of [`CERTAIN_MARGIN`] inside every face covers
+//! the difference between the float frames (orthonormal to 1e-6, as
+//! validated) and exact ones; for a beam, a point that deep inside both
+//! boxes holds a ball of that radius, so the overlap along every axis
+//! exceeds the penetration tolerance τ.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::interval::Iv;
+use crate::collision::Obb;
+use crate::robot::Robot;
+use crate::structure::PENETRATION_DEPTH;
+
+/// How deep inside every face (cm) the common point must be.
+pub const CERTAIN_MARGIN: f64 = 1e-4;
+
+/// An oriented box whose pose and extents are enclosures: local
+/// coordinates v = Y(θ)ᵀ · Rz(turn)ᵀ · frameᵀ · (x − origin) lie in
+/// [lo, hi] along each axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IvBox {
+    /// The frame's origin in {A} (cm).
+    pub origin: [Iv; 3],
+    /// A fixed rotation (float columns, taken as exact data).
+    pub frame: Matrix3<f64>,
+    /// The turn about the frame's z axis (rad).
+    pub turn: Iv,
+    /// sin and cos of the tilt about the turned y axis (the hip's θA;
+    /// `None`: no tilt).
+    pub tilt: Option<(Iv, Iv)>,
+    /// Lower ends of the box along its local axes (cm).
+    pub lo: [Iv; 3],
+    /// Upper ends of the box along its local axes (cm).
+    pub hi: [Iv; 3],
+}
+
+fn point3(v: &Vector3<f64>) -> [Iv; 3] {
+    [Iv::point(v.x), Iv::point(v.y), Iv::point(v.z)]
+}
+
+/// Rᵀ·u in interval arithmetic.
+fn transpose_mul(r: &Matrix3<f64>, u: &[Iv; 3]) -> [Iv; 3] {
+    [0, 1, 2].map(|j| {
+        u[0].scale(r[(0, j)])
+            .add(&u[1].scale(r[(1, j)]))
+            .add(&u[2].scale(r[(2, j)]))
+    })
+}
+
+/// Rz(θ)ᵀ·u for every θ in `turn` and u in the box `u`: the naive form and
+/// the polar form ρ·cos(θ − β), ρ·sin(β − θ), intersected (both enclose).
+fn unturn(u: &[Iv; 3], turn: &Iv) -> [Iv; 3] {
+    let (s, c) = (turn.sin(), turn.cos());
+    let naive = [
+        u[0].mul(&c).add(&u[1].mul(&s)),
+        u[1].mul(&c).sub(&u[0].mul(&s)),
+    ];
+    let rho = u[0]
+        .sqr()
+        .add(&u[1].sqr())
+        .sqrt()
+        .expect("a sum of squares");
+    let beta = Iv::atan2(&u[1], &u[0]);
+    let polar = [
+        rho.mul(&turn.sub(&beta).cos()),
+        rho.mul(&beta.sub(turn).sin()),
+    ];
+    let best = |k: usize| naive[k].intersect(&polar[k]).unwrap_or(naive[k]);
+    [best(0), best(1), u[2]]
+}
+
+impl IvBox {
+    /// A box of fixed pose: local coordinates from `origin` along the
+    /// columns of `frame`, within [lo, hi].
+    fn fixed(origin: &[Iv; 3], frame: &Matrix3<f64>, lo: [f64; 3], hi: [f64; 3]) -> IvBox {
+        IvBox {
+            origin: *origin,
+            frame: *frame,
+            turn: Iv::point(0.0),
+            tilt: None,
+            lo: lo.map(Iv::point),
+            hi: hi.map(Iv::point),
+        }
+    }
+
+    /// A foot's box, as [`Obb::foot`]: from the foot frame's origin, x
+    /// within ±p/2, y within [−foot_height, 0], z within ±foot_depth/2.
+    pub fn foot(robot: &Robot, origin: &[Iv; 3], axes: &Matrix3<f64>) -> IvBox {
+        let c = &robot.collision;
+        let half = [0.5 * robot.geometry.p, 0.0, 0.5 * c.foot_depth];
+        IvBox::fixed(
+            origin,
+            axes,
+            [-half[0], -c.foot_height, -half[2]],
+            [half[0], 0.0, half[2]],
+        )
+    }
+
+    /// A body box, as [`Obb::body`]: axes frame·Rz(turn) (its y column the
+    /// body axis), from `origin` over the leg length ψ: x within ±w/2, y
+    /// within [0, ψ], z within ±d/2.
+    pub fn body(
+        half_xz: [f64; 2],
+        origin: &[Iv; 3],
+        frame: &Matrix3<f64>,
+        turn: &Iv,
+        psi: &Iv,
+    ) -> IvBox {
+        IvBox {
+            origin: *origin,
+            frame: *frame,
+            turn: *turn,
+            tilt: None,
+            lo: [
+                Iv::point(-half_xz[0]),
+                Iv::point(0.0),
+                Iv::point(-half_xz[1]),
+            ],
+            hi: [Iv::point(half_xz[0]), *psi, Iv::point(half_xz[1])],
+        }
+    }
+
+    /// The hip box, as [`Obb::hip`]: axes Rz(αA)·Y(θA) (x from hip pivot A
+    /// towards B, y along hip axis A), from hip pivot A `ha`: x within
+    /// [0, t], y within ±h_h/2, z within ±d_h/2 (`half`: t/2, h_h/2, d_h/2).
+    pub fn hip(half: [f64; 3], ha: &[Iv; 3], alpha_a: &Iv, tilt: (Iv, Iv)) -> IvBox {
+        IvBox {
+            origin: *ha,
+            frame: Matrix3::identity(),
+            turn: *alpha_a,
+            tilt: Some(tilt),
+            lo: [Iv::point(0.0), Iv::point(-half[1]), Iv::point(-half[2])],
+            hi: [
+                Iv::point(2.0 * half[0]),
+                Iv::point(half[1]),
+                Iv::point(half[2]),
+            ],
+        }
+    }
+
+    /// A fixed box (a beam).
+    pub fn from_obb(b: &Obb) -> IvBox {
+        let h = b.half_extents;
+        IvBox::fixed(
+            &point3(&b.centre),
+            &b.axes,
+            [-h.x, -h.y, -h.z],
+            [h.x, h.y, h.z],
+        )
+    }
+
+    /// Enclosure of the local coordinates of `x` over the family.
+    pub fn local(&self, x: &Vector3<f64>) -> [Iv; 3] {
+        let d = [0, 1, 2].map(|i| Iv::point(x[i]).sub(&self.origin[i]));
+        let u = unturn(&transpose_mul(&self.frame, &d), &self.turn);
+        match &self.tilt {
+            None => u,
+            Some((s, c)) => [
+                c.mul(&u[0]).sub(&s.mul(&u[2])),
+                u[1],
+                s.mul(&u[0]).add(&c.mul(&u[2])),
+            ],
+        }
+    }
+
+    /// The float box at the middle of every enclosure (for choosing a
+    /// common point): centre, unit axes, half-extents.
+    pub fn middle(&self) -> Option<Obb> {
+        let turn = self.turn.mid();
+        let mut axes = self.frame * Matrix3::new_rotation(turn);
+        if let Some((s, c)) = &self.tilt {
+            let (s, c) = (s.mid(), c.mid());
+            let n = (s * s + c * c).sqrt();
+            let (s, c) = (s / n, c / n);
+            let y = Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c);
+            axes *= y;
+        }
+        let lo = self.lo.map(|v| v.hi);
+        let hi = self.hi.map(|v| v.lo);
+        if (0..3).any(|k| hi[k] <= lo[k]) {
+            return None;
+        }
+        let origin = Vector3::new(
+            self.origin[0].mid(),
+            self.origin[1].mid(),
+            self.origin[2].mid(),
+        );
+        let local_centre = Vector3::new(
+            0.5 * (lo[0] + hi[0]),
+            0.5 * (lo[1] + hi[1]),
+            0.5 * (lo[2] + hi[2]),
+        );
+        Some(Obb {
+            centre: origin + axes * local_centre,
+            axes,
+            half_extents: Vector3::new(
+                0.5 * (hi[0] - lo[0]),
+                0.5 * (hi[1] - lo[1]),
+                0.5 * (hi[2] - lo[2]),
+            ),
+        })
+    }
+
+    /// Whether `x` lies inside the box, `margin` inside every face, for
+    /// every box of the family.
+    fn certainly_holds(&self, x: &Vector3<f64>, margin: f64) -> bool {
+        let v = self.local(x);
+        (0..3).all(|k| v[k].lo >= self.lo[k].hi + margin && v[k].hi <= self.hi[k].lo - margin)
+    }
+}
+
+/// The point of the float box shrunk by `depth` nearest to `x`.
+fn clamp_into(b: &Obb, depth: f64, x: &Vector3<f64>) -> Vector3<f64> {
+    let d = x - b.centre;
+    let mut out = b.centre;
+    for k in 0..3 {
+        let axis = b.axes.column(k);
+        let h = (b.half_extents[k] - depth).max(0.0);
+        out += axis * axis.dot(&d).clamp(-h, h);
+    }
+    out
+}
+
+/// A point inside both boxes at least `depth`/2 inside each, by
+/// alternating projections onto them shrunk by `depth` (`None` when those
+/// do not find one).
+fn common_point(a: &Obb, b: &Obb, depth: f64) -> Option<Vector3<f64>> {
+    let inside = |m: &Obb, x: &Vector3<f64>| {
+        let d = x - m.centre;
+        (0..3).all(|k| m.axes.column(k).dot(&d).abs() <= m.half_extents[k] - 0.5 * depth)
+    };
+    let mut x = 0.5 * (a.centre + b.centre);
+    for _ in 0..60 {
+        x = clamp_into(a, depth, &clamp_into(b, depth, &x));
+        if inside(b, &x) {
+            return inside(a, &x).then_some(x);
+        }
+    }
+    None
+}
+
+/// Whether the boxes share a point `margin` inside both, for every box of
+/// both families: tries common points of the middle boxes from the deepest
+/// down (nothing when the middle boxes do not overlap by `margin`).
+fn certainly_share(a: &IvBox, b: &IvBox, margin: f64) -> bool {
+    let (Some(ma), Some(mb)) = (a.middle(), b.middle()) else {
+        return false;
+    };
+    if !ma.penetrates(&mb, 2.0 * margin) {
+        return false;
+    }
+    let smallest = ma.half_extents.min().min(mb.half_extents.min());
+    for fraction in [0.6, 0.3, 0.1] {
+        let depth = (fraction * smallest).max(margin);
+        if let Some(x) = common_point(&ma, &mb, depth)
+            && a.certainly_holds(&x, margin)
+            && b.certainly_holds(&x, margin)
+        {
+            return true;
+        }
+    }
+    false
+}
+
+/// Whether the boxes intersect for every configuration of the families
+/// (the robot's own pairs: touching counts).
+pub fn certainly_intersect(a: &IvBox, b: &IvBox) -> bool {
+    certainly_share(a, b, CERTAIN_MARGIN)
+}
+
+/// Whether a box penetrates a beam by more than the tolerance τ for every
+/// configuration of the family.
+pub fn certainly_penetrate(a: &IvBox, beam: &IvBox) -> bool {
+    certainly_share(a, beam, CERTAIN_MARGIN.max(PENETRATION_DEPTH))
+}

@@ -1,0 +1,407 @@
+//! Interval arithmetic with outward rounding: every operation returns an
+//! interval that contains the exact result of the operation on every pair
+//! of reals in its operands (`docs/certified.md`, "Rounding").
+//!
+//! +, −, ×, ÷ and √ are correctly rounded in IEEE 754, so one step of
+//! [`f64::next_down`] / [`f64::next_up`] on each end of their result
+//! encloses the exact value. sin, cos and atan2 come from the platform's
+//! libm, which is not correctly rounded: their values are widened by
+//! [`LIBM_SLACK`], far more than the documented error of glibc's (at most
+//! 1 ulp on x86-64; 4·ε ≥ 4 ulp for |value| ≤ 1, and ≥ 2 ulp of π for
+//! atan2). Extrema inside an angle interval are added whenever the interval
+//! comes within [`ANGLE_SLACK`] of one, so the rounding of π never loses
+//! one.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Absolute widening of a libm value of sin, cos (at most 1 in magnitude)
+/// and atan2 (at most π): 4ε ≈ 8.9e-16.
+pub const LIBM_SLACK: f64 = 4.0 * f64::EPSILON;
+
+/// How close (rad) an angle interval may come to a critical angle (an
+/// extremum of sin or cos, the cut of atan2) before it is treated as
+/// containing it.
+pub const ANGLE_SLACK: f64 = 1e-12;
+
+/// A closed interval [lo, hi] of reals, lo ≤ hi, both finite (a NaN input
+/// makes the interval the whole line: nothing is claimed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Iv {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+#[inline]
+fn down(x: f64) -> f64 {
+    x.next_down()
+}
+
+#[inline]
+fn up(x: f64) -> f64 {
+    x.next_up()
+}
+
+impl Iv {
+    /// The whole real line (what a NaN turns into).
+    pub const ENTIRE: Iv = Iv {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+
+    /// [lo, hi]; the ends are swapped if needed.
+    #[inline]
+    pub fn new(lo: f64, hi: f64) -> Iv {
+        if lo.is_nan() || hi.is_nan() {
+            Iv::ENTIRE
+        } else if lo <= hi {
+            Iv { lo, hi }
+        } else {
+            Iv { lo: hi, hi: lo }
+        }
+    }
+
+    /// The point interval [x, x] (exact: x is a float).
+    #[inline]
+    pub fn point(x: f64) -> Iv {
+        Iv::new(x, x)
+    }
+
+    /// Width hi − lo (rounded up).
+    #[inline]
+    pub fn width(&self) -> f64 {
+        up(self.hi - self.lo)
+    }
+
+    /// Midpoint (a float inside the interval).
+    #[inline]
+    pub fn mid(&self) -> f64 {
+        let m = 0.5 * self.lo + 0.5 * self.hi;
+        m.clamp(self.lo, self.hi)
+    }
+
+    /// Whether x ∈ [lo, hi].
+    #[inline]
+    pub fn contains(&self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+
+    /// The convex hull of both.
+    #[inline]
+    pub fn hull(&self, other: &Iv) -> Iv {
+        Iv::new(self.lo.min(other.lo), self.hi.max(other.hi))
+    }
+
+    /// The two halves at the midpoint.
+    #[inline]
+    pub fn bisect(&self) -> (Iv, Iv) {
+        let m = self.mid();
+        (Iv::new(self.lo, m), Iv::new(m, self.hi))
+    }
+
+    /// Sum.
+    #[inline]
+    pub fn add(&self, o: &Iv) -> Iv {
+        Iv::new(down(self.lo + o.lo), up(self.hi + o.hi))
+    }
+
+    /// Difference.
+    #[inline]
+    pub fn sub(&self, o: &Iv) -> Iv {
+        Iv::new(down(self.lo - o.hi), up(self.hi - o.lo))
+    }
+
+    /// Negation (exact).
+    #[inline]
+    pub fn neg(&self) -> Iv {
+        Iv::new(-self.hi, -self.lo)
+    }
+
+    /// Product.
+    #[inline]
+    pub fn mul(&self, o: &Iv) -> Iv {
+        let p = [
+            self.lo * o.lo,
+            self.lo * o.hi,
+            self.hi * o.lo,
+            self.hi * o.hi,
+        ];
+        if p.iter().any(|v| v.is_nan()) {
+            return Iv::ENTIRE;
+        }
+        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Iv::new(down(lo), up(hi))
+    }
+
+    /// Product with a float (exact constant).
+    #[inline]
+    pub fn scale(&self, k: f64) -> Iv {
+        self.mul(&Iv::point(k))
+    }
+
+    /// Quotient; the whole line when the divisor contains 0.
+    #[inline]
+    pub fn div(&self, o: &Iv) -> Iv {
+        if o.lo <= 0.0 && o.hi >= 0.0 {
+            return Iv::ENTIRE;
+        }
+        let q = [
+            self.lo / o.lo,
+            self.lo / o.hi,
+            self.hi / o.lo,
+            self.hi / o.hi,
+        ];
+        if q.iter().any(|v| v.is_nan()) {
+            return Iv::ENTIRE;
+        }
+        let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Iv::new(down(lo), up(hi))
+    }
+
+    /// The square {x² : x ∈ self} (tighter than self·self).
+    #[inline]
+    pub fn sqr(&self) -> Iv {
+        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
+        if self.lo <= 0.0 && self.hi >= 0.0 {
+            Iv::new(0.0, up(a.max(b)))
+        } else {
+            Iv::new(down(a.min(b)).max(0.0), up(a.max(b)))
+        }
+    }
+
+    /// |x| over the interval.
+    #[inline]
+    pub fn abs(&self) -> Iv {
+        if self.lo >= 0.0 {
+            *self
+        } else if self.hi <= 0.0 {
+            self.neg()
+        } else {
+            Iv::new(0.0, (-self.lo).max(self.hi))
+        }
+    }
+
+    /// √x over the part of the interval with x ≥ 0; `None` when it is
+    /// entirely negative.
+    #[inline]
+    pub fn sqrt(&self) -> Option<Iv> {
+        if self.hi < 0.0 {
+            return None;
+        }
+        let lo = if self.lo <= 0.0 {
+            0.0
+        } else {
+            down(self.lo.sqrt()).max(0.0)
+        };
+        Some(Iv::new(lo, up(self.hi.sqrt())))
+    }
+
+    /// The smallest interval containing min(x, y).
+    #[inline]
+    pub fn min(&self, o: &Iv) -> Iv {
+        Iv::new(self.lo.min(o.lo), self.hi.min(o.hi))
+    }
+
+    /// The smallest interval containing max(x, y).
+    #[inline]
+    pub fn max(&self, o: &Iv) -> Iv {
+        Iv::new(self.lo.max(o.lo), self.hi.max(o.hi))
+    }
+
+    /// The intersection, `None` when empty.
+    #[inline]
+    pub fn intersect(&self, o: &Iv) -> Option<Iv> {
+        let (lo, hi) = (self.lo.max(o.lo), self.hi.min(o.hi));
+        (lo <= hi).then_some(Iv { lo, hi })
+    }
+
+    /// Whether the interval contains a point c + 2kπ for some integer k
+    /// (within [`ANGLE_SLACK`]).
+    fn meets_angle(&self, c: f64) -> bool {
+        if self.width() >= TAU {
+            return true;
+        }
+        // The smallest c + 2kπ ≥ lo − slack.
+        let k = ((self.lo - ANGLE_SLACK - c) / TAU).ceil();
+        let x = c + k * TAU;
+        x <= self.hi + ANGLE_SLACK
+            || c + (k - 1.0) * TAU >= self.lo - ANGLE_SLACK
+            || c + (k + 1.0) * TAU <= self.hi + ANGLE_SLACK
+    }
+
+    /// sin over the interval (rad).
+    #[inline]
+    pub fn sin(&self) -> Iv {
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            return Iv::new(-1.0, 1.0);
+        }
+        let (a, b) = (self.lo.sin(), self.hi.sin());
+        let mut lo = a.min(b) - LIBM_SLACK;
+        let mut hi = a.max(b) + LIBM_SLACK;
+        if self.meets_angle(FRAC_PI_2) {
+            hi = 1.0;
+        }
+        if self.meets_angle(-FRAC_PI_2) {
+            lo = -1.0;
+        }
+        Iv::new(down(lo).max(-1.0), up(hi).min(1.0))
+    }
+
+    /// cos over the interval (rad).
+    #[inline]
+    pub fn cos(&self) -> Iv {
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            return Iv::new(-1.0, 1.0);
+        }
+        let (a, b) = (self.lo.cos(), self.hi.cos());
+        let mut lo = a.min(b) - LIBM_SLACK;
+        let mut hi = a.max(b) + LIBM_SLACK;
+        if self.meets_angle(0.0) {
+            hi = 1.0;
+        }
+        if self.meets_angle(PI) {
+            lo = -1.0;
+        }
+        Iv::new(down(lo).max(-1.0), up(hi).min(1.0))
+    }
+
+    /// atan2(y, x) over the box y × x, in (−π, π]: the angle of the points
+    /// of the box. A box touching the origin gives [−π, π]; a box across the
+    /// cut (x < 0, y through 0) gives an interval past π (its angles taken
+    /// in (0, 2π)), so that it stays one interval.
+    #[inline]
+    pub fn atan2(y: &Iv, x: &Iv) -> Iv {
+        if x.lo <= 0.0 && x.hi >= 0.0 && y.lo <= 0.0 && y.hi >= 0.0 {
+            return Iv::new(-PI, PI).widen(LIBM_SLACK);
+        }
+        let corners = [(y.lo, x.lo), (y.lo, x.hi), (y.hi, x.lo), (y.hi, x.hi)];
+        let across_cut = x.hi < 0.0 && y.lo < 0.0 && y.hi >= 0.0;
+        let angle = |(yy, xx): (f64, f64)| {
+            let a = yy.atan2(xx);
+            if across_cut && a < 0.0 { a + TAU } else { a }
+        };
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for c in corners {
+            let a = angle(c);
+            lo = lo.min(a);
+            hi = hi.max(a);
+        }
+        // A box across the positive y or x axes is covered by its corners:
+        // the angle is monotone along each edge of a box that misses the
+        // origin, so its extremes are at corners.
+        Iv::new(lo, hi).widen(
+            LIBM_SLACK
+                + if across_cut {
+                    4.0 * f64::EPSILON * TAU
+                } else {
+                    0.0
+                },
+        )
+    }
+
+    /// The interval widened by `slack` on both sides (outward rounded).
+    #[inline]
+    pub fn widen(&self, slack: f64) -> Iv {
+        Iv::new(down(self.lo - slack), up(self.hi + slack))
+    }
+
+    /// Whether |wrap(x)| > `limit` for every x in the interval, wrap being
+    /// the reduction to (−π, π]: the interval meets no [2kπ − limit, 2kπ +
+    /// limit].
+    #[inline]
+    pub fn wrapped_abs_exceeds(&self, limit: f64) -> bool {
+        if self.width() >= TAU - 2.0 * limit {
+            return false;
+        }
+        let k = ((self.lo - limit) / TAU).ceil();
+        // Windows [2kπ − limit, 2kπ + limit] that could meet the interval.
+        for kk in [k - 1.0, k, k + 1.0] {
+            let centre = Iv::point(kk).mul(&Iv::point(TAU));
+            let window = Iv::new(down(centre.lo - limit), up(centre.hi + limit));
+            if window.hi >= self.lo - ANGLE_SLACK && window.lo <= self.hi + ANGLE_SLACK {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::SmallRng;
+    use rand::{Rng, SeedableRng};
+
+    /// 10⁵ random boxes and points in them: every point evaluation lies in
+    /// the interval evaluation, for every function.
+    #[test]
+    fn point_evaluations_lie_in_the_interval_evaluations() {
+        let mut rng = SmallRng::seed_from_u64(1);
+        let draw_iv = |rng: &mut SmallRng, scale: f64| {
+            let c: f64 = rng.random_range(-scale..scale);
+            let w: f64 = scale * rng.random::<f64>().powi(3);
+            Iv::new(c - w, c + w)
+        };
+        let pick = |rng: &mut SmallRng, i: &Iv| {
+            if rng.random_bool(0.1) {
+                if rng.random_bool(0.5) { i.lo } else { i.hi }
+            } else {
+                i.lo + (i.hi - i.lo) * rng.random::<f64>()
+            }
+        };
+        for n in 0..100_000 {
+            let scale = [1.0, 10.0, 100.0, 4.0][n % 4];
+            let (a, b) = (draw_iv(&mut rng, scale), draw_iv(&mut rng, scale));
+            let (x, y) = (pick(&mut rng, &a), pick(&mut rng, &b));
+            let check = |name: &str, iv: Iv, v: f64| {
+                assert!(
+                    iv.contains(v),
+                    "{name}: {v} ∉ [{}, {}] for {a:?}, {b:?}, x={x}, y={y}",
+                    iv.lo,
+                    iv.hi
+                );
+            };
+            check("add", a.add(&b), x + y);
+            check("sub", a.sub(&b), x - y);
+            check("mul", a.mul(&b), x * y);
+            if !b.contains(0.0) {
+                check("div", a.div(&b), x / y);
+            }
+            check("sqr", a.sqr(), x * x);
+            check("abs", a.abs(), x.abs());
+            if x >= 0.0 {
+                check("sqrt", a.sqrt().unwrap(), x.sqrt());
+            }
+            check("sin", a.sin(), x.sin());
+            check("cos", a.cos(), x.cos());
+            let t = Iv::atan2(&a, &b);
+            let v = x.atan2(y);
+            let in_range = t.contains(v) || t.contains(v + TAU) || t.contains(v - TAU);
+            assert!(in_range, "atan2: {v} ∉ {t:?} for y ∈ {a:?}, x ∈ {b:?}");
+            check("min", a.min(&b), x.min(y));
+            check("max", a.max(&b), x.max(y));
+            let limit = 1.2;
+            if a.wrapped_abs_exceeds(limit) {
+                let w = (x + PI).rem_euclid(TAU) - PI;
+                assert!(w.abs() > limit - 1e-12, "wrap: {x} → {w} within {limit}");
+            }
+        }
+    }
+
+    #[test]
+    fn extrema_inside_are_included() {
+        let i = Iv::new(1.0, 2.0);
+        assert_eq!(i.sin().hi, 1.0);
+        let j = Iv::new(-0.1, 0.1);
+        assert_eq!(j.cos().hi, 1.0);
+        let k = Iv::new(3.0, 3.3);
+        assert_eq!(k.cos().lo, -1.0);
+        assert!(Iv::new(0.5, 0.6).wrapped_abs_exceeds(0.4));
+        assert!(!Iv::new(0.3, 0.6).wrapped_abs_exceeds(0.4));
+        assert!(!Iv::new(6.0, 6.1).wrapped_abs_exceeds(0.4));
+    }
+}

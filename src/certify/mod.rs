@@ -1,0 +1,22 @@
+//! Certified workspaces (`docs/certified.md`): a proof for every (node,
+//! branch) called unreachable, by interval branch and prune over its
+//! decision variables.
+//!
+//! [`interval`] is interval arithmetic with outward rounding; [`node`]
+//! encloses the closed-form IK and every constraint over a box of decision
+//! variables; [`boxes`] proves that two of the robot's boxes (or a box and
+//! a beam) meet for every configuration of a box; [`search`] bisects the
+//! decision domain until every leaf violates a constraint (unreachable), a
+//! midpoint passes the point kernel (reachable), or the width limit leaves
+//! some undecided.
+
+pub mod boxes;
+pub mod interval;
+pub mod node;
+pub mod run;
+pub mod search;
+
+pub use interval::Iv;
+pub use node::{DecisionBox, IntervalNode, Violation};
+pub use run::{BranchProof, certify_branch};
+pub use search::{Certificate, CertifyOptions, Verdict, certify_pose};

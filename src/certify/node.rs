@@ -1,0 +1,418 @@
+//! The node problem over a box of decision variables, in interval
+//! arithmetic (`docs/certified.md`): every quantity of the closed-form IK
+//! (`docs/model.md`, "Inverse kinematics") enclosed, and every constraint
+//! tested for being *certainly violated* on the whole box.
+//!
+//! The decision box is (φ1B, ψB) in case 1, where αB is fixed by the
+//! orientation, and (φ1B, φ2B, ψB) in case 2, where αB = φ1B + φ2B: the
+//! same set as the kernel's (φ1B, αB, ψB), with leg B's angle limits built
+//! into the domain.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::boxes::{IvBox, certainly_intersect, certainly_penetrate};
+use super::interval::Iv;
+use crate::collision::Pair;
+use crate::kinematics::{Branch, planes_parallel};
+use crate::robot::Robot;
+use crate::structure::Structure;
+
+/// A constraint that fails on a whole box: what a certificate's leaf says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Violation {
+    /// |φ2B| > φ_max (case 1, αB fixed).
+    Phi2B,
+    /// ψB below, above, or no interval of leg B's actuators.
+    LegB,
+    /// |sin θA| > 1: the hip cannot reach.
+    HipReach,
+    /// |φ1A| > φ_max.
+    Phi1A,
+    /// |φ2A| > φ_max.
+    Phi2A,
+    /// ψA outside h + I(φ1A) ⊕ I(φ2A).
+    LegA,
+    /// The feet boxes intersect (the whole node).
+    Feet,
+    /// A pair of the robot's boxes certainly intersects.
+    Pair(PairId),
+    /// A box of the robot certainly penetrates a beam (index in the
+    /// structure).
+    Beam(usize),
+}
+
+/// A pair of [`Pair::ALL`] by index (serialisable).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub struct PairId(pub u8);
+
+impl PairId {
+    /// The pair.
+    pub fn pair(&self) -> Pair {
+        Pair::ALL[self.0 as usize]
+    }
+}
+
+/// A box of decision variables: φ1B (rad), φ2B (rad, case 2 only) and ψB
+/// (cm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DecisionBox {
+    /// φ1B (rad).
+    pub phi1_b: Iv,
+    /// φ2B (rad); unused in case 1.
+    pub phi2_b: Iv,
+    /// ψB (cm).
+    pub psi_b: Iv,
+}
+
+impl DecisionBox {
+    /// Widths in the bisection's scale: degrees for the angles, cm for ψB
+    /// (φ2B's 0 in case 1).
+    pub fn scaled_widths(&self, parallel: bool) -> [f64; 3] {
+        [
+            self.phi1_b.width().to_degrees(),
+            if parallel {
+                self.phi2_b.width().to_degrees()
+            } else {
+                0.0
+            },
+            self.psi_b.width(),
+        ]
+    }
+
+    /// The two halves across dimension `k` (0: φ1B, 1: φ2B, 2: ψB).
+    pub fn bisect(&self, k: usize) -> (DecisionBox, DecisionBox) {
+        let (mut a, mut b) = (*self, *self);
+        match k {
+            0 => (a.phi1_b, b.phi1_b) = self.phi1_b.bisect(),
+            1 => (a.phi2_b, b.phi2_b) = self.phi2_b.bisect(),
+            _ => (a.psi_b, b.psi_b) = self.psi_b.bisect(),
+        }
+        (a, b)
+    }
+
+    /// Volume in (deg, deg, cm) (deg² · cm in case 2, deg · cm in case 1).
+    pub fn volume(&self, parallel: bool) -> f64 {
+        let w = self.scaled_widths(parallel);
+        if parallel {
+            w[0] * w[1] * w[2]
+        } else {
+            w[0] * w[2]
+        }
+    }
+}
+
+/// Everything of a (node, branch) that the interval evaluation needs: the
+/// pose, the branch, the robot's dimensions as point intervals.
+pub struct IntervalNode<'a> {
+    robot: &'a Robot,
+    structure: &'a Structure,
+    rotation: Matrix3<f64>,
+    /// Foot B's position (cm, {A}): one node, or the hull of a block.
+    position: [Iv; 3],
+    sigma2: f64,
+    parallel: bool,
+    /// Case 1: αB as an interval (its float computation enclosed) and αA.
+    fixed: Option<(Iv, Iv)>,
+    phi_max: f64,
+    t: Iv,
+}
+
+/// (b/2, p/2, h, L0², L1²) as intervals.
+fn mechanism_constants(robot: &Robot) -> [Iv; 5] {
+    let g = &robot.geometry;
+    [
+        Iv::point(g.b).scale(0.5),
+        Iv::point(g.p).scale(0.5),
+        Iv::point(g.h),
+        Iv::point(robot.l_min()).sqr(),
+        Iv::point(robot.l_max()).sqr(),
+    ]
+}
+
+/// Enclosure of I(φ) = [(p/2)|sin φ| + √(L0² − K), −(p/2)|sin φ| + √(L1² − K)],
+/// K = (b/2 − (p/2) cos φ)², from enclosures of sin φ and cos φ: the
+/// enclosures of its lower and upper ends (`None`: no ψ at all).
+pub fn mechanism_interval(robot: &Robot, s: &Iv, c: &Iv) -> Option<(Iv, Iv)> {
+    let [half_b, half_p, _, l0, l1] = mechanism_constants(robot);
+    let k = half_b.sub(&half_p.mul(c)).sqr();
+    let side = half_p.mul(&s.abs());
+    let lo = side.add(&l0.sub(&k).sqrt()?);
+    let hi = l1.sub(&k).sqrt()?.sub(&side);
+    Some((lo, hi))
+}
+
+/// An enclosure of h + I(φ1) ⊕ I(φ2) over the enclosures of the angles'
+/// sines and cosines: the leg lengths ψ that may fit (`None`: none).
+fn leg_range(robot: &Robot, one: [&Iv; 2], two: [&Iv; 2]) -> Option<Iv> {
+    let (lo1, hi1) = mechanism_interval(robot, one[0], one[1])?;
+    let (lo2, hi2) = mechanism_interval(robot, two[0], two[1])?;
+    let h = Iv::point(robot.geometry.h);
+    let lo = h.add(&lo1).add(&lo2);
+    let hi = h.add(&hi1).add(&hi2);
+    (lo.lo <= hi.hi).then(|| Iv::new(lo.lo, hi.hi))
+}
+
+/// αA = atan2(−u_x, u_y), u = R·d(α), for every α in `alpha`: the angle
+/// of hip axis A in leg A's plane. When R is exactly a turn γ about z_A
+/// (αA = α + γ) or a half-turn flip (αA = π + γ − α) in its float entries,
+/// that exact form; otherwise the atan2 of the enclosed (u_x, u_y).
+fn hip_angle(r: &Matrix3<f64>, alpha: &Iv) -> Iv {
+    let off_plane = [r[(2, 0)], r[(2, 1)], r[(0, 2)], r[(1, 2)]];
+    if off_plane.iter().all(|v| *v == 0.0) {
+        let gamma = Iv::atan2(&Iv::point(r[(1, 0)]), &Iv::point(r[(0, 0)]));
+        if r[(2, 2)] > 0.0 && r[(0, 0)] == r[(1, 1)] && r[(0, 1)] == -r[(1, 0)] {
+            return alpha.add(&gamma);
+        }
+        if r[(2, 2)] < 0.0 && r[(0, 0)] == -r[(1, 1)] && r[(0, 1)] == r[(1, 0)] {
+            return Iv::point(std::f64::consts::PI).add(&gamma).sub(alpha);
+        }
+    }
+    let (s, c) = (alpha.sin(), alpha.cos());
+    let ux = s.scale(-r[(0, 0)]).add(&c.scale(r[(0, 1)]));
+    let uy = s.scale(-r[(1, 0)]).add(&c.scale(r[(1, 1)]));
+    Iv::atan2(&ux.neg(), &uy)
+}
+
+/// The enclosed posture of a box: what the box tests need.
+pub struct IvPosture {
+    /// φ1A (rad) and ψA (cm).
+    pub phi1_a: Iv,
+    pub psi_a: Iv,
+    /// φ1B (rad) and ψB (cm).
+    pub phi1_b: Iv,
+    pub psi_b: Iv,
+    /// Hip pivot A (q_x, q_y) in {A}; sin θA, cos θA; αA (rad).
+    pub q: [Iv; 2],
+    pub sin_ta: Iv,
+    pub cos_ta: Iv,
+    pub alpha_a: Iv,
+}
+
+impl<'a> IntervalNode<'a> {
+    /// The problem of the node at `position` (cm, {A}) with orientation
+    /// `rotation` on `branch`, against `structure`.
+    pub fn new(
+        robot: &'a Robot,
+        structure: &'a Structure,
+        rotation: &Matrix3<f64>,
+        position: &Vector3<f64>,
+        branch: Branch,
+    ) -> Self {
+        Self::block(robot, structure, rotation, [position, position], branch)
+    }
+
+    /// The problem of every foot-B position in the box `corners` (cm, {A};
+    /// lower and upper corner) at once: a proof over it holds at each node
+    /// inside.
+    pub fn block(
+        robot: &'a Robot,
+        structure: &'a Structure,
+        rotation: &Matrix3<f64>,
+        corners: [&Vector3<f64>; 2],
+        branch: Branch,
+    ) -> Self {
+        let parallel = planes_parallel(rotation);
+        let fixed = (!parallel).then(|| {
+            // αB = atan2(−σ1 r32, −σ1 r31), as the IK computes it.
+            let s1 = if branch.sigma1() < 0 { -1.0 } else { 1.0 };
+            let alpha = Iv::atan2(
+                &Iv::point(-s1 * rotation[(2, 1)]),
+                &Iv::point(-s1 * rotation[(2, 0)]),
+            );
+            (alpha, hip_angle(rotation, &alpha))
+        });
+        let phi_max = robot.phi_max();
+        IntervalNode {
+            robot,
+            structure,
+            rotation: *rotation,
+            position: [0, 1, 2].map(|i| Iv::new(corners[0][i], corners[1][i])),
+            sigma2: f64::from(branch.sigma2()),
+            parallel,
+            fixed,
+            phi_max,
+            t: Iv::point(robot.geometry.t),
+        }
+    }
+
+    /// True in case 2 (three decision variables).
+    pub fn is_parallel(&self) -> bool {
+        self.parallel
+    }
+
+    /// The whole decision domain: |φ1B|, |φ2B| ≤ φ_max, and ψB over an
+    /// outer enclosure of h + 2·I(φ) for |φ| ≤ φ_max.
+    pub fn domain(&self) -> DecisionBox {
+        let angles = Iv::new(-self.phi_max, self.phi_max);
+        let (lo, hi) = mechanism_interval(self.robot, &angles.sin(), &angles.cos())
+            .expect("the robot's mechanisms assemble");
+        let h = Iv::point(self.robot.geometry.h);
+        DecisionBox {
+            phi1_b: angles,
+            phi2_b: if self.parallel {
+                angles
+            } else {
+                Iv::point(0.0)
+            },
+            psi_b: Iv::new(h.add(&lo.scale(2.0)).lo.max(0.0), h.add(&hi.scale(2.0)).hi),
+        }
+    }
+
+    /// A constraint that fails everywhere on the box, if one is found
+    /// (cheapest first); `None` when none is certain.
+    pub fn violated(&self, b: &DecisionBox) -> Option<Violation> {
+        self.prune(b).err()
+    }
+
+    /// The box with ψB narrowed to leg B's enclosed length range when no
+    /// constraint is certainly violated on it; the violated one otherwise.
+    /// What the narrowing removes violates leg B's length ([`Violation::LegB`]).
+    pub fn prune(&self, b: &DecisionBox) -> Result<DecisionBox, Violation> {
+        let q = self.posture(b)?;
+        match self.interference(&q) {
+            Some(v) => Err(v),
+            None => Ok(DecisionBox {
+                psi_b: q.psi_b,
+                ..*b
+            }),
+        }
+    }
+
+    /// Leg B's limits, the hip reach, leg A's limits, then the enclosed
+    /// posture.
+    pub fn posture(&self, b: &DecisionBox) -> Result<IvPosture, Violation> {
+        let robot = self.robot;
+        let r = &self.rotation;
+        let [px, py, pz] = self.position;
+        let (s1, c1) = (b.phi1_b.sin(), b.phi1_b.cos());
+        // φ2B and αA.
+        let (phi2_b, alpha_a) = match &self.fixed {
+            Some((alpha_b, alpha_a)) => (alpha_b.sub(&b.phi1_b), *alpha_a),
+            None => (b.phi2_b, hip_angle(r, &b.phi1_b.add(&b.phi2_b))),
+        };
+        if phi2_b.wrapped_abs_exceeds(self.phi_max) {
+            return Err(Violation::Phi2B);
+        }
+        let (s2, c2) = (phi2_b.sin(), phi2_b.cos());
+        let Some(psi_b) =
+            leg_range(robot, [&s1, &c1], [&s2, &c2]).and_then(|range| range.intersect(&b.psi_b))
+        else {
+            return Err(Violation::LegB);
+        };
+        // w = R d(φ1B).
+        let w = [0, 1, 2].map(|i| s1.scale(-r[(i, 0)]).add(&c1.scale(r[(i, 1)])));
+        // sin θA = −(p_z + ψB w_z)/t.
+        let sin_ta = pz.add(&psi_b.mul(&w[2])).neg().div(&self.t);
+        if sin_ta.lo > 1.0 || sin_ta.hi < -1.0 {
+            return Err(Violation::HipReach);
+        }
+        let sin_ta = sin_ta.clamp_unit();
+        let cos_abs = Iv::point(1.0)
+            .sub(&sin_ta.sqr())
+            .sqrt()
+            .unwrap_or(Iv::point(0.0));
+        let cos_ta = if self.sigma2 < 0.0 {
+            cos_abs.neg()
+        } else {
+            cos_abs
+        };
+        let offset = self.t.mul(&cos_ta);
+        let qx = px.add(&psi_b.mul(&w[0])).sub(&offset.mul(&alpha_a.cos()));
+        let qy = py.add(&psi_b.mul(&w[1])).sub(&offset.mul(&alpha_a.sin()));
+        let psi_a = qx.sqr().add(&qy.sqr()).sqrt().expect("a sum of squares");
+        // d(φ1A) = (−sin φ1A, cos φ1A) = (q_x, q_y)/ψA; φ2A = αA − φ1A.
+        let phi1_a = Iv::atan2(&qx.neg(), &qy);
+        if phi1_a.wrapped_abs_exceeds(self.phi_max) {
+            return Err(Violation::Phi1A);
+        }
+        let phi2_a = alpha_a.sub(&phi1_a);
+        if phi2_a.wrapped_abs_exceeds(self.phi_max) {
+            return Err(Violation::Phi2A);
+        }
+        let (s1a, c1a) = (phi1_a.sin(), phi1_a.cos());
+        let (s2a, c2a) = (phi2_a.sin(), phi2_a.cos());
+        let fits =
+            leg_range(robot, [&s1a, &c1a], [&s2a, &c2a]).and_then(|range| range.intersect(&psi_a));
+        if fits.is_none() {
+            return Err(Violation::LegA);
+        }
+        Ok(IvPosture {
+            phi1_a,
+            psi_a,
+            phi1_b: b.phi1_b,
+            psi_b,
+            q: [qx, qy],
+            sin_ta,
+            cos_ta,
+            alpha_a,
+        })
+    }
+
+    /// The robot's boxes over the enclosed posture.
+    pub fn boxes(&self, q: &IvPosture) -> [IvBox; 5] {
+        let robot = self.robot;
+        let c = &robot.collision;
+        let g = &robot.geometry;
+        let foot_a = IvBox::foot(robot, &[Iv::point(0.0); 3], &Matrix3::identity());
+        let foot_b = IvBox::foot(robot, &self.position, &self.rotation);
+        let half = [0.5 * c.body_width, 0.5 * c.body_depth];
+        let zero = [Iv::point(0.0); 3];
+        let body_a = IvBox::body(half, &zero, &Matrix3::identity(), &q.phi1_a, &q.psi_a);
+        let body_b = IvBox::body(half, &self.position, &self.rotation, &q.phi1_b, &q.psi_b);
+        // Hip frame Rz(αA)·Y(θA): x_H = (cos θA cos αA, cos θA sin αA,
+        // −sin θA), y_H = (−sin αA, cos αA, 0).
+        let hip = IvBox::hip(
+            [0.5 * g.t, 0.5 * c.hip_height, 0.5 * c.hip_depth],
+            &[q.q[0], q.q[1], Iv::point(0.0)],
+            &q.alpha_a,
+            (q.sin_ta, q.cos_ta),
+        );
+        [foot_a, body_a, foot_b, body_b, hip]
+    }
+
+    /// A violation of the whole node (block), whatever the decision
+    /// variables: the feet boxes intersect, or foot B is in a beam.
+    pub fn node_violation(&self) -> Option<Violation> {
+        let foot_a = IvBox::foot(self.robot, &[Iv::point(0.0); 3], &Matrix3::identity());
+        let foot_b = IvBox::foot(self.robot, &self.position, &self.rotation);
+        if certainly_intersect(&foot_a, &foot_b) {
+            return Some(Violation::Feet);
+        }
+        self.structure
+            .beams()
+            .iter()
+            .position(|(_, beam)| certainly_penetrate(&foot_b, &IvBox::from_obb(beam)))
+            .map(Violation::Beam)
+    }
+
+    /// A pair of the robot's boxes, or a box and a beam, that meet for
+    /// every posture of the enclosure.
+    fn interference(&self, q: &IvPosture) -> Option<Violation> {
+        let boxes = self.boxes(q);
+        let index = |p: crate::collision::Part| p as usize;
+        // The feet (pair 0) and foot B in a beam are whole-node tests
+        // (`node_violation`); foot A stands on its beam, never in one.
+        for (k, pair) in Pair::ALL.iter().enumerate().skip(1) {
+            if certainly_intersect(&boxes[index(pair.0)], &boxes[index(pair.1)]) {
+                return Some(Violation::Pair(PairId(k as u8)));
+            }
+        }
+        for (k, (_, beam)) in self.structure.beams().iter().enumerate() {
+            let beam = IvBox::from_obb(beam);
+            for b in [&boxes[1], &boxes[3], &boxes[4]] {
+                if certainly_penetrate(b, &beam) {
+                    return Some(Violation::Beam(k));
+                }
+            }
+        }
+        None
+    }
+}
+
+impl Iv {
+    /// The part within [−1, 1] (a sine or cosine).
+    pub(crate) fn clamp_unit(&self) -> Iv {
+        Iv::new(self.lo.max(-1.0), self.hi.min(1.0))
+    }
+}

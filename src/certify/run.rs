@@ -1,0 +1,269 @@
+//! Certifying a branch of a workspace (`--method certified`): every node the
+//! fast method left unreachable is proved unreachable, found reachable (a
+//! witness), or left undecided.
+//!
+//! Blocks first: a block of neighbouring unreachable nodes is certified at
+//! once, foot B's position an interval box over it (a proof over the box
+//! holds at every node inside), with a small budget; a block that is not
+//! proved is halved, down to single nodes, which get the full budget and
+//! the witness check.
+
+use std::ops::Range;
+
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+use super::node::IntervalNode;
+use super::search::{CertifyOptions, Verdict, certify};
+use crate::kinematics::{Branch, Decision};
+use crate::mechanism::leg_length_range;
+use crate::robot::Robot;
+use crate::structure::Structure;
+use crate::workspace::Progress;
+use crate::workspace::bitset::NodeSet;
+use crate::workspace::kernel::BranchSetup;
+use crate::workspace::scene::Slice;
+use crate::workspace::witness::Witnesses;
+
+/// Side (nodes) of the tiles the grid is cut into for the threads.
+const TILE: usize = 16;
+
+/// What certifying one branch found.
+#[derive(Debug, Clone)]
+pub struct BranchProof {
+    /// Nodes neither proved unreachable nor found reachable.
+    pub undecided: NodeSet,
+    /// Nodes the fast method missed, with the witness the proof's search
+    /// found (grid index, decision variables).
+    pub found: Vec<(usize, Decision)>,
+    /// Nodes proved unreachable.
+    pub proved: usize,
+    /// Decision boxes examined, over every block and node.
+    pub boxes: u64,
+    /// Total volume of the undecided leaves (deg²·cm in case 2, deg·cm in
+    /// case 1), over every undecided node.
+    pub undecided_volume: f64,
+}
+
+/// The outcome of one block or node.
+#[derive(Default)]
+struct Tally {
+    undecided: Vec<usize>,
+    found: Vec<(usize, Decision)>,
+    proved: usize,
+    boxes: u64,
+    volume: f64,
+}
+
+impl Tally {
+    fn join(mut self, other: Tally) -> Tally {
+        self.undecided.extend(other.undecided);
+        self.found.extend(other.found);
+        self.proved += other.proved;
+        self.boxes += other.boxes;
+        self.volume += other.volume;
+        self
+    }
+}
+
+/// Certifies every node of `branch` without a witness in `witnesses`,
+/// against `structure`, layer by layer.
+pub fn certify_branch(
+    robot: &Robot,
+    slice: &Slice,
+    structure: &Structure,
+    branch: Branch,
+    witnesses: &Witnesses,
+    options: &CertifyOptions,
+    progress: &dyn Progress,
+) -> BranchProof {
+    let grid = slice.grid;
+    let psi_range = leg_length_range(robot);
+    let dims = grid.dims();
+    let mut total = Tally::default();
+    for layer in 0..grid.layers {
+        let rotation = slice.layer_rotation(layer);
+        let setup =
+            BranchSetup::with_psi_range(robot, rotation.matrix(), branch, structure, psi_range);
+        let job = Job {
+            robot,
+            structure,
+            slice,
+            layer,
+            branch,
+            setup: &setup,
+            witnesses,
+            options,
+            progress,
+        };
+        let tiles = tiles(dims);
+        let tally = tiles
+            .into_par_iter()
+            .map(|t| job.block(t))
+            .reduce(Tally::default, Tally::join);
+        total = total.join(tally);
+    }
+    let mut undecided = NodeSet::new(grid.len());
+    for i in &total.undecided {
+        undecided.insert(*i);
+    }
+    total.found.sort_by_key(|f| f.0);
+    BranchProof {
+        undecided,
+        found: total.found,
+        proved: total.proved,
+        boxes: total.boxes,
+        undecided_volume: total.volume,
+    }
+}
+
+/// The grid cut into tiles of [`TILE`] nodes along each free axis.
+fn tiles(dims: [usize; 3]) -> Vec<[Range<usize>; 3]> {
+    let cuts = |n: usize| -> Vec<Range<usize>> {
+        (0..n.div_ceil(TILE))
+            .map(|k| k * TILE..((k + 1) * TILE).min(n))
+            .collect()
+    };
+    let (xs, ys, zs) = (cuts(dims[0]), cuts(dims[1]), cuts(dims[2]));
+    let mut out = Vec::new();
+    for z in &zs {
+        for y in &ys {
+            for x in &xs {
+                out.push([x.clone(), y.clone(), z.clone()]);
+            }
+        }
+    }
+    out
+}
+
+/// One layer of one branch being certified.
+struct Job<'a> {
+    robot: &'a Robot,
+    structure: &'a Structure,
+    slice: &'a Slice,
+    layer: usize,
+    branch: Branch,
+    setup: &'a BranchSetup<'a>,
+    witnesses: &'a Witnesses,
+    options: &'a CertifyOptions,
+    progress: &'a dyn Progress,
+}
+
+impl Job<'_> {
+    /// The grid indices of the block.
+    fn indices(&self, block: &[Range<usize>; 3]) -> Vec<usize> {
+        let grid = &self.slice.grid;
+        let mut out = Vec::new();
+        for z in block[2].clone() {
+            for y in block[1].clone() {
+                for x in block[0].clone() {
+                    out.push(grid.index_in([x, y, z], self.layer));
+                }
+            }
+        }
+        out
+    }
+
+    /// Certifies the unreachable nodes of a block: at once when they all
+    /// are, by halves otherwise or when the block proof fails.
+    fn block(&self, block: [Range<usize>; 3]) -> Tally {
+        let nodes = self.indices(&block);
+        let open: Vec<usize> = nodes
+            .iter()
+            .copied()
+            .filter(|&i| !self.witnesses.contains(i))
+            .collect();
+        if open.is_empty() {
+            return Tally::default();
+        }
+        if nodes.len() == 1 {
+            return self.node(nodes[0]);
+        }
+        let mut tally = Tally::default();
+        if open.len() == nodes.len() {
+            let grid = &self.slice.grid;
+            let (a, b) = (
+                grid.position(nodes[0]),
+                grid.position(nodes[nodes.len() - 1]),
+            );
+            let lo = a.inf(&b);
+            let hi = a.sup(&b);
+            let problem = self.interval_node([&lo, &hi]);
+            let options = CertifyOptions {
+                max_boxes: self.options.block_boxes,
+                ..*self.options
+            };
+            let (verdict, _) = certify(&problem, None, &options, false);
+            match verdict {
+                Verdict::Unreachable { boxes } => {
+                    self.advance(nodes.len());
+                    return Tally {
+                        proved: nodes.len(),
+                        boxes: boxes as u64,
+                        ..Tally::default()
+                    };
+                }
+                Verdict::Undecided { boxes, .. } => {
+                    tally.boxes += boxes as u64;
+                }
+                Verdict::Reachable(_) => {}
+            }
+        }
+        let (first, second) = halves(block);
+        tally.join(self.block(first)).join(self.block(second))
+    }
+
+    /// Certifies one node with the full budget and the witness check.
+    fn node(&self, i: usize) -> Tally {
+        let position = self.slice.grid.position(i);
+        let problem = self.interval_node([&position, &position]);
+        let point = self.setup.node(&position);
+        let (verdict, _) = certify(&problem, Some(&point), self.options, false);
+        self.advance(1);
+        match verdict {
+            Verdict::Unreachable { boxes } => Tally {
+                proved: 1,
+                boxes: boxes as u64,
+                ..Tally::default()
+            },
+            Verdict::Reachable(dv) => Tally {
+                found: vec![(i, dv)],
+                ..Tally::default()
+            },
+            Verdict::Undecided { boxes, volume, .. } => Tally {
+                undecided: vec![i],
+                boxes: boxes as u64,
+                volume,
+                ..Tally::default()
+            },
+        }
+    }
+
+    fn interval_node(&self, corners: [&Vector3<f64>; 2]) -> IntervalNode<'_> {
+        let rotation = self.slice.layer_rotation(self.layer);
+        IntervalNode::block(
+            self.robot,
+            self.structure,
+            rotation.matrix(),
+            corners,
+            self.branch,
+        )
+    }
+
+    fn advance(&self, n: usize) {
+        self.progress.advance(n as u64);
+    }
+}
+
+/// The block halved across its longest range.
+fn halves(block: [Range<usize>; 3]) -> ([Range<usize>; 3], [Range<usize>; 3]) {
+    let k = (0..3)
+        .max_by_key(|&k| block[k].len())
+        .expect("three ranges");
+    let r = block[k].clone();
+    let mid = r.start + r.len() / 2;
+    let (mut a, mut b) = (block.clone(), block);
+    a[k] = r.start..mid;
+    b[k] = mid..r.end;
+    (a, b)
+}

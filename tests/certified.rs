@@ -1,0 +1,353 @@
+//! The certified method (`docs/certified.md`): no node it proves unreachable
+//! is reachable by Monte Carlo (seeds 1–20, n_t = 5000 and 50 000) or by the
+//! fast method, and every certificate survives a re-check that does not
+//! share the search code.
+
+use std::path::Path;
+use std::process::Command;
+
+use hyrecro::certify::{
+    CertifyOptions, DecisionBox, IntervalNode, Verdict, Violation, certify_pose,
+};
+use hyrecro::decision::{Constraint, first_failure};
+use hyrecro::kinematics::Decision;
+use hyrecro::{Method, Options, Robot, Scene, Workspace, compute};
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+
+/// A scene at a coarse grid (with its structure).
+fn scene(example: u8, nx: usize, ny: usize) -> Scene {
+    let mut s = Scene::example(example).unwrap();
+    s.slice.grid.axes[0].n = nx;
+    s.slice.grid.axes[1].n = ny;
+    s
+}
+
+fn run(robot: &Robot, scene: &Scene, method: Method, samples: usize, seed: u64) -> Workspace {
+    let options = Options {
+        method,
+        samples,
+        seed,
+        branch_change_samples: 0,
+        ..Options::default()
+    };
+    compute(robot, &scene.slice, &options).unwrap()
+}
+
+fn compact() -> Robot {
+    Robot::from_file(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/robot/compact75.toml"
+    )))
+    .unwrap()
+}
+
+/// The certified run's proved-unreachable nodes per branch.
+fn proved(ws: &Workspace) -> Vec<Vec<usize>> {
+    ws.branches
+        .iter()
+        .map(|b| {
+            (0..ws.slice.grid.len())
+                .filter(|&i| !b.reachable.contains(i) && !b.undecided.contains(i))
+                .collect()
+        })
+        .collect()
+}
+
+/// No contradiction: Monte Carlo (seeds 1–20, two budgets) and the fast
+/// method never reach a node the certified method proved unreachable; the
+/// certified run reaches everything the fast one does.
+fn assert_no_contradiction(robot: &Robot, scene: &Scene) {
+    let certified = run(robot, scene, Method::Certified, 5000, 1);
+    let proved = proved(&certified);
+    let total: usize = proved.iter().map(Vec::len).sum();
+    assert!(total > 0, "{}: nothing proved", scene.name);
+    for b in &certified.branches {
+        let p = b.proof.expect("the certified method reports its proofs");
+        assert_eq!(
+            p.unreachable + p.undecided + b.reachable.count(),
+            certified.slice.grid.len()
+        );
+        assert_eq!(p.undecided, b.undecided.count());
+    }
+    let fast = run(robot, scene, Method::Fast, 5000, 1);
+    for (k, b) in fast.branches.iter().enumerate() {
+        for &i in &proved[k] {
+            assert!(
+                !b.reachable.contains(i),
+                "{}: fast reaches proved node {i}",
+                scene.name
+            );
+        }
+        assert!(
+            b.reachable
+                .difference(&certified.branches[k].reachable)
+                .count()
+                == 0
+        );
+    }
+    for samples in [5000, 50_000] {
+        for seed in 1..=20 {
+            let mc = run(robot, scene, Method::MonteCarlo, samples, seed);
+            for (k, b) in mc.branches.iter().enumerate() {
+                for &i in &proved[k] {
+                    assert!(
+                        !b.reachable.contains(i),
+                        "{}: Monte Carlo (n_t {samples}, seed {seed}) reaches node {i}, proved unreachable on {}",
+                        scene.name,
+                        b.branch.label()
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn no_contradiction_on_example_1() {
+    assert_no_contradiction(&Robot::default(), &scene(1, 11, 7));
+}
+
+#[test]
+fn no_contradiction_on_example_2() {
+    assert_no_contradiction(&Robot::default(), &scene(2, 11, 7));
+}
+
+#[test]
+fn no_contradiction_on_the_case_1_scene() {
+    assert_no_contradiction(&Robot::default(), &scene(3, 21, 13));
+}
+
+#[test]
+fn no_contradiction_on_a_second_design() {
+    let robot = compact();
+    assert_no_contradiction(&robot, &scene(1, 11, 7));
+    assert_no_contradiction(&robot, &scene(3, 15, 9));
+}
+
+/// The reference path's first failing constraint, as a rank comparable
+/// with a leaf's claim: a point may fail an earlier constraint of the
+/// chain (then the claimed quantity does not exist there), never only a
+/// later one.
+fn rank(c: &Constraint) -> u8 {
+    match c {
+        Constraint::Feasible => 0,
+        Constraint::LegBAngles => 1,
+        Constraint::LegBLength => 2,
+        Constraint::HipReach => 3,
+        Constraint::LegAAngles => 4,
+        Constraint::LegALength => 5,
+        Constraint::Collision(_) => 6,
+        Constraint::Beam(..) => 7,
+    }
+}
+
+fn claimed_rank(v: &Violation) -> u8 {
+    match v {
+        Violation::Phi2B => 1,
+        Violation::LegB => 2,
+        Violation::HipReach => 3,
+        Violation::Phi1A | Violation::Phi2A => 4,
+        Violation::LegA => 5,
+        Violation::Pair(_) => 6,
+        Violation::Beam(_) | Violation::Feet => 7,
+    }
+}
+
+fn decision(b: &DecisionBox, parallel: bool, f: [f64; 3], alpha_b: f64) -> Decision {
+    let at = |iv: &hyrecro::certify::Iv, t: f64| iv.lo + (iv.hi - iv.lo) * t;
+    let phi1_b = at(&b.phi1_b, f[0]);
+    Decision {
+        phi1_b,
+        psi_b: at(&b.psi_b, f[2]),
+        alpha_b: if parallel {
+            phi1_b + at(&b.phi2_b, f[1])
+        } else {
+            alpha_b
+        },
+    }
+}
+
+/// Re-checks the certificates of the unreachable nodes next to reachable
+/// ones: the leaves tile the domain (their volumes add up to it, and random
+/// points of it fall in some leaf), each leaf's constraint is violated on
+/// it when evaluated again (interval, without the search), and at its
+/// corners, centre and random points the reference path (closed-form IK,
+/// limits, boxes: no interval code) finds the point infeasible, failing the
+/// claimed constraint or an earlier one.
+#[test]
+fn certificates_survive_an_independent_recheck() {
+    let robot = Robot::default();
+    let mut rng = SmallRng::seed_from_u64(3);
+    let (mut checked, mut leaves_checked) = (0, 0);
+    for (example, nx, ny) in [(1, 11, 7), (3, 21, 13)] {
+        let scene = scene(example, nx, ny);
+        let ws = run(&robot, &scene, Method::Fast, 5000, 1);
+        let grid = &ws.slice.grid;
+        for b in &ws.branches {
+            let fringe: Vec<usize> = (0..grid.len())
+                .filter(|&i| !b.reachable.contains(i))
+                .filter(|&i| {
+                    grid.find_map_neighbour(i, |n| b.reachable.contains(n).then_some(()))
+                        .is_some()
+                })
+                .take(3)
+                .collect();
+            for i in fringe {
+                let pose = ws.pose(i);
+                let options = CertifyOptions::default();
+                let (verdict, leaves) =
+                    certify_pose(&robot, &ws.structure, &pose, b.branch, &options, true);
+                let Verdict::Unreachable { .. } = verdict else {
+                    continue;
+                };
+                let node = IntervalNode::new(
+                    &robot,
+                    &ws.structure,
+                    pose.rotation.matrix(),
+                    &pose.translation.vector,
+                    b.branch,
+                );
+                let parallel = node.is_parallel();
+                let domain = node.domain();
+                let volume: f64 = leaves.iter().map(|(l, _)| l.volume(parallel)).sum();
+                let whole = domain.volume(parallel);
+                assert!(
+                    (volume - whole).abs() <= 1e-9 * whole,
+                    "leaves cover {volume} of {whole}"
+                );
+                let at = |iv: &hyrecro::certify::Iv, t: f64| iv.lo + (iv.hi - iv.lo) * t;
+                for _ in 0..300 {
+                    let f: [f64; 3] = [rng.random(), rng.random(), rng.random()];
+                    let x = [
+                        at(&domain.phi1_b, f[0]),
+                        at(&domain.phi2_b, f[1]),
+                        at(&domain.psi_b, f[2]),
+                    ];
+                    let inside = leaves.iter().any(|(l, _)| {
+                        l.phi1_b.contains(x[0]) && l.phi2_b.contains(x[1]) && l.psi_b.contains(x[2])
+                    });
+                    assert!(inside, "a point of the domain in no leaf: {x:?}");
+                }
+                let alpha_b = hyrecro::kinematics::InverseKinematics::new(&robot, &pose)
+                    .branch(b.branch)
+                    .fixed_alpha_b()
+                    .unwrap_or(0.0);
+                checked += 1;
+                leaves_checked += leaves.len();
+                for (leaf, claim) in &leaves {
+                    if leaves.len() == 1 && node.node_violation() == Some(*claim) {
+                        // The whole node: the feet meet, or foot B is in a beam.
+                    } else {
+                        match node.prune(leaf) {
+                            Err(_) => {}
+                            // A slab the narrowing of ψB cut off: leg B's
+                            // range meets it on its shared face only.
+                            Ok(rest) => assert!(
+                                *claim == Violation::LegB
+                                    && rest.psi_b.lo == rest.psi_b.hi
+                                    && (rest.psi_b.lo == leaf.psi_b.lo
+                                        || rest.psi_b.hi == leaf.psi_b.hi),
+                                "leaf {leaf:?} ({claim:?}) not violated again: {rest:?}"
+                            ),
+                        }
+                    }
+                    let mut points: Vec<[f64; 3]> = vec![[0.5, 0.5, 0.5]];
+                    for c in 0..8 {
+                        let e = |bit: usize| if c >> bit & 1 == 1 { 1.0 - 1e-9 } else { 1e-9 };
+                        points.push([e(0), e(1), e(2)]);
+                    }
+                    points.push([rng.random(), rng.random(), rng.random()]);
+                    for f in points {
+                        let dv = decision(leaf, parallel, f, alpha_b);
+                        let c = first_failure(&robot, &ws.structure, &pose, b.branch, &dv);
+                        assert!(
+                            c != Constraint::Feasible && rank(&c) <= claimed_rank(claim),
+                            "{}: leaf {leaf:?} claims {claim:?}, the reference finds {c:?} at {dv:?}",
+                            scene.name
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked >= 8, "only {checked} certificates re-checked");
+    eprintln!("{checked} certificates, {leaves_checked} leaves re-checked");
+    assert!(
+        leaves_checked >= 1000,
+        "only {leaves_checked} leaves re-checked"
+    );
+}
+
+/// `--method certified`: nodes.csv's `status` column and summary.json's
+/// counts agree; a coarse width limit leaves nodes undecided, which the
+/// CSV and the summary report; a zero width is refused naming the flag.
+#[test]
+fn the_command_line_reports_statuses() {
+    let dir = std::env::temp_dir().join(format!("hyrecro-certified-{}", std::process::id()));
+    let run = |width: &str| {
+        Command::new(env!("CARGO_BIN_EXE_hyrecro"))
+            .args([
+                "workspace",
+                "--example",
+                "3",
+                "--grid",
+                "21x13",
+                "--method",
+                "certified",
+                "--quiet",
+            ])
+            .args(["--certify-width", width, "--out"])
+            .arg(&dir)
+            .output()
+            .unwrap()
+    };
+    for width in ["0.05", "4"] {
+        let out = run(width);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let csv = std::fs::read_to_string(dir.join("nodes.csv")).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let col = header.iter().position(|h| *h == "status").unwrap();
+        let mut counts = std::collections::HashMap::new();
+        for line in csv.lines().skip(1) {
+            *counts
+                .entry(line.split(',').nth(col).unwrap().to_string())
+                .or_insert(0usize) += 1;
+        }
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        let sum = |key: &str| -> usize {
+            summary["branches"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|b| b["certified"][key].as_u64().unwrap() as usize)
+                .sum()
+        };
+        assert_eq!(
+            counts.get("unreachable").copied().unwrap_or(0),
+            sum("unreachable")
+        );
+        assert_eq!(
+            counts.get("undecided").copied().unwrap_or(0),
+            sum("undecided")
+        );
+        assert!(!counts.contains_key("not_found"));
+        if width == "4" {
+            assert!(
+                sum("undecided") > 0,
+                "a 4° width limit should leave some undecided"
+            );
+        }
+    }
+    let out = run("0");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--certify-width"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
