@@ -296,6 +296,7 @@ fn the_command_line_reports_statuses() {
                 "--method",
                 "certified",
                 "--quiet",
+                "--csv",
             ])
             .args(["--certify-width", width, "--out"])
             .arg(&dir)

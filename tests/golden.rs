@@ -127,7 +127,7 @@ fn workspace_outputs_are_unchanged() {
         let status = Command::new(env!("CARGO_BIN_EXE_hyrecro"))
             .arg("workspace")
             .args(args)
-            .args(["--quiet", "--out"])
+            .args(["--quiet", "--csv", "--out"])
             .arg(&out)
             .status()
             .unwrap();

@@ -17,6 +17,15 @@ fn scene(example: u8, nx: usize, ny: usize) -> Scene {
     s
 }
 
+/// The node table as CSV only.
+fn csv_only() -> hyrecro::workspace::output::Tables {
+    hyrecro::workspace::output::Tables {
+        parquet: false,
+        csv: true,
+        bin: false,
+    }
+}
+
 fn compute(scene: &Scene, method: Method, seed: u64) -> Workspace {
     let options = Options {
         method,
@@ -256,7 +265,8 @@ fn outputs_are_complete_and_atomic() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let files =
-        hyrecro::workspace::output::write_all(&out, &ws, &Robot::default(), &s.name, true).unwrap();
+        hyrecro::workspace::output::write_all(&out, &ws, &Robot::default(), &s.name, csv_only())
+            .unwrap();
     assert_eq!(files.len(), 2);
     let names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
@@ -339,7 +349,7 @@ fn a_full_turn_stack_holds_its_slices_and_wraps() {
     assert!(layers.contains(&7) && layers.contains(&1), "{layers:?}");
     assert_witnesses_valid(&ws);
     let dir = tempfile::tempdir().unwrap();
-    hyrecro::workspace::output::write_all(dir.path(), &ws, &Robot::default(), "stack", true)
+    hyrecro::workspace::output::write_all(dir.path(), &ws, &Robot::default(), "stack", csv_only())
         .unwrap();
     let csv = std::fs::read_to_string(dir.path().join("nodes.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv

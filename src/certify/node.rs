@@ -116,6 +116,8 @@ pub struct IntervalNode<'a> {
     fixed: Option<(Iv, Iv)>,
     phi_max: f64,
     t: Iv,
+    /// ∂αA/∂αB in the planar case (see [`planar_sign`]).
+    planar: Option<f64>,
 }
 
 /// (b/2, p/2, h, L0², L1²) as intervals.
@@ -172,6 +174,47 @@ fn hip_angle(r: &Matrix3<f64>, alpha: &Iv) -> Iv {
     let ux = s.scale(-r[(0, 0)]).add(&c.scale(r[(0, 1)]));
     let uy = s.scale(-r[(1, 0)]).add(&c.scale(r[(1, 1)]));
     Iv::atan2(&ux.neg(), &uy)
+}
+
+/// s = ∂αA/∂αB when R is exactly a turn about z_A (+1) or a half-turn flip
+/// (−1) in its float entries (then w_z = 0: θA is fixed by p_z); `None`
+/// otherwise.
+fn planar_sign(r: &Matrix3<f64>) -> Option<f64> {
+    let off_plane = [r[(2, 0)], r[(2, 1)], r[(0, 2)], r[(1, 2)]];
+    if !off_plane.iter().all(|v| *v == 0.0) {
+        return None;
+    }
+    if r[(2, 2)] > 0.0 && r[(0, 0)] == r[(1, 1)] && r[(0, 1)] == -r[(1, 0)] {
+        Some(1.0)
+    } else if r[(2, 2)] < 0.0 && r[(0, 0)] == -r[(1, 1)] && r[(0, 1)] == r[(1, 0)] {
+        Some(-1.0)
+    } else {
+        None
+    }
+}
+
+/// The centred (mean-value) forms of φ1A, φ2A and ψA over a box, in the
+/// planar case: f(X) ⊆ f(m) + Σ ∂f/∂x_i(X)·(X_i − m_i) over the variables
+/// (φ1B, φ2B, ψB, p_x, p_y), with q = p + ψB w(φ1B) − t cos θA (cos αA,
+/// sin αA), cos θA fixed, αA = s·(φ1B + φ2B) + const. Much tighter than the
+/// natural forms on small boxes, where q's box is a skewed sliver.
+struct Centred {
+    phi1_a: Iv,
+    phi2_a: Iv,
+    psi_a: Iv,
+}
+
+/// The variables of a box at its middle and their deviations X − m.
+fn deviations(x: &Iv) -> (Iv, Iv) {
+    let m = x.mid();
+    (Iv::point(m), x.sub(&Iv::point(m)))
+}
+
+/// d(φ1A) and d(ψA) from dq over the box (Q: q's enclosure).
+fn polar_derivatives(q: &[Iv; 2], norm2: &Iv, norm: &Iv, dq: &[Iv; 2]) -> (Iv, Iv) {
+    let d_phi = q[0].mul(&dq[1]).sub(&q[1].mul(&dq[0])).div(norm2);
+    let d_psi = q[0].mul(&dq[0]).add(&q[1].mul(&dq[1])).div(norm);
+    (d_phi, d_psi)
 }
 
 /// The enclosed posture of a box: what the box tests need.
@@ -233,6 +276,11 @@ impl<'a> IntervalNode<'a> {
             fixed,
             phi_max,
             t: Iv::point(robot.geometry.t),
+            planar: if parallel {
+                planar_sign(rotation)
+            } else {
+                None
+            },
         }
     }
 
@@ -320,22 +368,23 @@ impl<'a> IntervalNode<'a> {
         let offset = self.t.mul(&cos_ta);
         let qx = px.add(&psi_b.mul(&w[0])).sub(&offset.mul(&alpha_a.cos()));
         let qy = py.add(&psi_b.mul(&w[1])).sub(&offset.mul(&alpha_a.sin()));
-        let psi_a = qx.sqr().add(&qy.sqr()).sqrt().expect("a sum of squares");
+        let mut psi_a = qx.sqr().add(&qy.sqr()).sqrt().expect("a sum of squares");
         // d(φ1A) = (−sin φ1A, cos φ1A) = (q_x, q_y)/ψA; φ2A = αA − φ1A.
-        let phi1_a = Iv::atan2(&qx.neg(), &qy);
-        if phi1_a.wrapped_abs_exceeds(self.phi_max) {
-            return Err(Violation::Phi1A);
-        }
-        let phi2_a = alpha_a.sub(&phi1_a);
-        if phi2_a.wrapped_abs_exceeds(self.phi_max) {
-            return Err(Violation::Phi2A);
-        }
-        let (s1a, c1a) = (phi1_a.sin(), phi1_a.cos());
-        let (s2a, c2a) = (phi2_a.sin(), phi2_a.cos());
-        let fits =
-            leg_range(robot, [&s1a, &c1a], [&s2a, &c2a]).and_then(|range| range.intersect(&psi_a));
-        if fits.is_none() {
-            return Err(Violation::LegA);
+        let mut phi1_a = Iv::atan2(&qx.neg(), &qy);
+        let mut phi2_a = alpha_a.sub(&phi1_a);
+        // Leg A by the natural forms, then (when they prove nothing) by the
+        // centred ones, whose result also serves the box tests.
+        self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
+        if let Some(c) = self.centred(b, &psi_b, &cos_ta, &alpha_a, [&qx, &qy]) {
+            // Both enclose (the angles modulo 2π): keep the narrower.
+            if c.phi1_a.width() < phi1_a.width() {
+                phi1_a = c.phi1_a;
+            }
+            if c.phi2_a.width() < phi2_a.width() {
+                phi2_a = c.phi2_a;
+            }
+            psi_a = psi_a.intersect(&c.psi_a).unwrap_or(psi_a);
+            self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
         }
         Ok(IvPosture {
             phi1_a,
@@ -346,6 +395,96 @@ impl<'a> IntervalNode<'a> {
             sin_ta,
             cos_ta,
             alpha_a,
+        })
+    }
+
+    /// Leg A's joint limits and length range over enclosures of φ1A, φ2A
+    /// and ψA: the first certainly violated.
+    fn leg_a_violation(&self, phi1_a: &Iv, phi2_a: &Iv, psi_a: &Iv) -> Result<(), Violation> {
+        if phi1_a.wrapped_abs_exceeds(self.phi_max) {
+            return Err(Violation::Phi1A);
+        }
+        if phi2_a.wrapped_abs_exceeds(self.phi_max) {
+            return Err(Violation::Phi2A);
+        }
+        let (s1a, c1a) = (phi1_a.sin(), phi1_a.cos());
+        let (s2a, c2a) = (phi2_a.sin(), phi2_a.cos());
+        match leg_range(self.robot, [&s1a, &c1a], [&s2a, &c2a]).and_then(|r| r.intersect(psi_a)) {
+            Some(_) => Ok(()),
+            None => Err(Violation::LegA),
+        }
+    }
+
+    /// [`Centred`] forms in the planar case (`None` otherwise, or when q's
+    /// enclosure meets the origin).
+    fn centred(
+        &self,
+        b: &DecisionBox,
+        psi_b: &Iv,
+        cos_ta: &Iv,
+        alpha_a: &Iv,
+        q: [&Iv; 2],
+    ) -> Option<Centred> {
+        let s = self.planar?;
+        if self.position[2].lo != self.position[2].hi {
+            // A block across p_z: θA varies, cos θA is not a constant.
+            return None;
+        }
+        let r = &self.rotation;
+        let q = [*q[0], *q[1]];
+        let norm2 = q[0].sqr().add(&q[1].sqr());
+        if norm2.lo <= 0.0 {
+            return None;
+        }
+        let norm = norm2.sqrt()?;
+        let (m1, d1) = deviations(&b.phi1_b);
+        let (m2, d2) = deviations(&b.phi2_b);
+        let (mpsi, dpsi) = deviations(psi_b);
+        let (mpx, dpx) = deviations(&self.position[0]);
+        let (mpy, dpy) = deviations(&self.position[1]);
+        let offset = self.t.mul(cos_ta);
+        // At the middle (point intervals, tight).
+        let (sm, cm) = (m1.sin(), m1.cos());
+        let wm = [0, 1].map(|i| sm.scale(-r[(i, 0)]).add(&cm.scale(r[(i, 1)])));
+        let am = hip_angle(r, &m1.add(&m2));
+        let qm = [
+            mpx.add(&mpsi.mul(&wm[0])).sub(&offset.mul(&am.cos())),
+            mpy.add(&mpsi.mul(&wm[1])).sub(&offset.mul(&am.sin())),
+        ];
+        let phi1_m = Iv::atan2(&qm[0].neg(), &qm[1]);
+        let psi_m = qm[0].sqr().add(&qm[1].sqr()).sqrt()?;
+        // Derivatives of q over the box.
+        let (sx, cx) = (b.phi1_b.sin(), b.phi1_b.cos());
+        let w = [0, 1].map(|i| sx.scale(-r[(i, 0)]).add(&cx.scale(r[(i, 1)])));
+        let w_prime = [0, 1].map(|i| cx.scale(-r[(i, 0)]).sub(&sx.scale(r[(i, 1)])));
+        // ∂/∂αA of (cos αA, sin αA), times −t cos θA · s.
+        let k = offset.scale(-s);
+        let h_prime = [alpha_a.sin().neg(), alpha_a.cos()];
+        let dq_phi2 = [k.mul(&h_prime[0]), k.mul(&h_prime[1])];
+        let dq_phi1 = [
+            psi_b.mul(&w_prime[0]).add(&dq_phi2[0]),
+            psi_b.mul(&w_prime[1]).add(&dq_phi2[1]),
+        ];
+        let one = Iv::point(1.0);
+        let zero = Iv::point(0.0);
+        let terms = [
+            (dq_phi1, d1, s),
+            (dq_phi2, d2, s),
+            (w, dpsi, 0.0),
+            ([one, zero], dpx, 0.0),
+            ([zero, one], dpy, 0.0),
+        ];
+        let (mut phi1_a, mut psi_a, mut phi2_a) = (phi1_m, psi_m, am.sub(&phi1_m));
+        for (dq, dx, d_alpha) in terms {
+            let (d_phi, d_psi) = polar_derivatives(&q, &norm2, &norm, &dq);
+            phi1_a = phi1_a.add(&d_phi.mul(&dx));
+            psi_a = psi_a.add(&d_psi.mul(&dx));
+            phi2_a = phi2_a.add(&Iv::point(d_alpha).sub(&d_phi).mul(&dx));
+        }
+        Some(Centred {
+            phi1_a,
+            phi2_a,
+            psi_a,
         })
     }
 

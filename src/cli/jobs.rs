@@ -397,8 +397,12 @@ pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
     let (robot, options) = prepare(&args.slice, &scene)?;
     output::create_dir(&args.out)?;
     let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
-    let csv = args.csv || ws.slice.grid.dimension() < 3;
-    let files = output::write_all(&args.out, &ws, &robot, &scene.name, csv)?;
+    let tables = output::Tables {
+        parquet: true,
+        csv: args.csv,
+        bin: args.bin,
+    };
+    let files = output::write_all(&args.out, &ws, &robot, &scene.name, tables)?;
     if !args.slice.scene.quiet {
         eprintln!("{}", ws.report(&scene.name));
         for f in files {

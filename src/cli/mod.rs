@@ -39,7 +39,7 @@ pub enum Command {
     /// Inverse kinematics as JSON lines: pose, branch and decision variables
     /// on stdin, posture, limits and interference on stdout.
     Ik(ScriptArgs),
-    /// Compute a workspace slice and write summary.json and nodes.csv.
+    /// Compute a workspace slice and write summary.json and nodes.parquet.
     Workspace(WorkspaceArgs),
     /// Move foot B along a segment or polyline at constant orientation and
     /// log every step (and where it is blocked) to Rerun.
@@ -275,12 +275,18 @@ pub struct WorkspaceArgs {
     /// The slice, the method and its budgets.
     #[command(flatten)]
     pub slice: SliceArgs,
-    /// Output directory (created): summary.json, nodes.csv (nodes.bin for 3D).
+    /// Output directory (created): summary.json and nodes.parquet, the
+    /// node table (columns and types in docs/tables.md).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Write nodes.csv also for a 3D slice (it can reach gigabytes).
+    /// Also write the node table as nodes.csv (the same columns; slower to
+    /// write and read, and large for 3D slices).
     #[arg(long)]
     pub csv: bool,
+    /// Also write nodes.bin, the compact binary form (flags and f32
+    /// witnesses; format in hyrecro::workspace::output).
+    #[arg(long)]
+    pub bin: bool,
 }
 
 /// Where the Rerun recording goes.

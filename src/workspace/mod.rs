@@ -20,6 +20,7 @@ pub mod scene;
 pub(crate) mod search;
 pub mod stack;
 pub mod surface;
+pub mod table;
 pub mod witness;
 
 use std::time::{Duration, Instant};

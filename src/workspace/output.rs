@@ -1,5 +1,6 @@
-//! Files written by `hyrecro workspace`: `summary.json` and `nodes.csv`
-//! (or `nodes.bin` for 3D slices), each written to a temporary file in the
+//! Files written by `hyrecro workspace`: `summary.json` and the node table
+//! (`nodes.parquet`, and on request `nodes.csv`, `nodes.bin`; see
+//! [`crate::workspace::table`]), each written to a temporary file in the
 //! output directory and renamed into place, so no half-written file remains.
 
 use std::io::Write;
@@ -8,9 +9,9 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 
 use crate::error::{Error, Result};
-use crate::kinematics::InverseKinematics;
 use crate::robot::Robot;
-use crate::workspace::{BranchWorkspace, Method, Workspace};
+use crate::workspace::Workspace;
+pub use crate::workspace::table::{write_nodes_csv, write_nodes_parquet};
 
 /// Writes `path` atomically: `write` fills a temporary file beside it, which
 /// is then renamed to `path`. On any error the temporary file is removed.
@@ -153,83 +154,6 @@ fn branch_changes_json(ws: &Workspace) -> Value {
     json!({"count": ws.branch_changes.len(), "pairs": pairs})
 }
 
-/// Writes `nodes.csv`: one row per (node, branch), branches in order, nodes
-/// in grid order; degrees and cm; witness columns empty when unreachable.
-pub fn write_nodes_csv(out: &mut dyn Write, ws: &Workspace, robot: &Robot) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "ix,iy,iz,px,py,pz,sigma1,sigma2,reachable,boundary,barrier,component,phi1_b,psi_b,alpha_b,closed_by_structure,iw,gamma_deg,status,uncertain_barrier"
-    )?;
-    let grid = &ws.slice.grid;
-    for b in &ws.branches {
-        // αB is fixed by the orientation in case 1, the same at every node
-        // of a layer.
-        let fixed_alpha_b: Vec<Option<f64>> = (0..grid.layers)
-            .map(|k| {
-                InverseKinematics::new(robot, &ws.pose(k * grid.layer_len()))
-                    .branch(b.branch)
-                    .fixed_alpha_b()
-            })
-            .collect();
-        for i in 0..grid.len() {
-            let iw = grid.layer(i);
-            let [ix, iy, iz] = grid.coords(i);
-            let p = grid.position(i);
-            write!(
-                out,
-                "{ix},{iy},{iz},{},{},{},{},{},{},{},{},",
-                p.x,
-                p.y,
-                p.z,
-                b.branch.sigma1(),
-                b.branch.sigma2(),
-                u8::from(b.reachable.contains(i)),
-                u8::from(b.boundary.contains(i)),
-                u8::from(b.barrier.contains(i)),
-            )?;
-            match b.witness(i) {
-                Some(dv) => {
-                    let alpha_b = fixed_alpha_b[iw].unwrap_or(dv.alpha_b);
-                    write!(
-                        out,
-                        "{},{},{},{}",
-                        b.components[i],
-                        dv.phi1_b.to_degrees(),
-                        dv.psi_b,
-                        alpha_b.to_degrees()
-                    )?;
-                }
-                None => write!(out, ",,,")?,
-            }
-            writeln!(
-                out,
-                ",{},{iw},{},{},{}",
-                u8::from(b.closed_by_structure.contains(i)),
-                ws.slice.gamma_deg(iw),
-                status(ws, b, i),
-                u8::from(b.uncertain_barrier.contains(i)),
-            )?;
-        }
-    }
-    Ok(())
-}
-
-/// The `status` column: `reachable` (a witness), and for the unreachable
-/// nodes `unreachable` (proved, certified method), `undecided` (certified
-/// method, no proof within the limits) or `not_found` (the other methods:
-/// no posture found, nothing proved).
-fn status(ws: &Workspace, b: &BranchWorkspace, i: usize) -> &'static str {
-    if b.reachable.contains(i) {
-        "reachable"
-    } else if ws.method != Method::Certified {
-        "not_found"
-    } else if b.undecided.contains(i) {
-        "undecided"
-    } else {
-        "unreachable"
-    }
-}
-
 /// Writes `nodes.bin`, the compact form for 3D slices and stacks: the magic
 /// `HYRECRO2`, then u32 little-endian nx, ny, nz, layers, branch count, then per branch σ1, σ2
 /// (i8) and per node one flags byte (bit 0 reachable, 1 boundary, 2 barrier,
@@ -262,13 +186,36 @@ pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<(
     Ok(())
 }
 
-/// Writes every output of a workspace into `dir`; returns the files written.
+/// Which node tables [`write_all`] writes beside summary.json.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Tables {
+    /// `nodes.parquet` (the default).
+    pub parquet: bool,
+    /// `nodes.csv`.
+    pub csv: bool,
+    /// `nodes.bin` (the compact binary form).
+    pub bin: bool,
+}
+
+impl Default for Tables {
+    /// nodes.parquet only.
+    fn default() -> Self {
+        Tables {
+            parquet: true,
+            csv: false,
+            bin: false,
+        }
+    }
+}
+
+/// Writes summary.json and the chosen node tables into `dir`; returns the
+/// files written.
 pub fn write_all(
     dir: &Path,
     ws: &Workspace,
     robot: &Robot,
     scene_name: &str,
-    csv: bool,
+    tables: Tables,
 ) -> Result<Vec<PathBuf>> {
     create_dir(dir)?;
     let mut written = Vec::new();
@@ -277,11 +224,17 @@ pub fn write_all(
         .expect("JSON of plain values");
     write_atomically(&summary, |out| writeln!(out, "{text}"))?;
     written.push(summary);
-    if csv {
+    if tables.parquet {
+        let path = dir.join("nodes.parquet");
+        write_atomically(&path, |out| write_nodes_parquet(out, ws, robot))?;
+        written.push(path);
+    }
+    if tables.csv {
         let path = dir.join("nodes.csv");
         write_atomically(&path, |out| write_nodes_csv(out, ws, robot))?;
         written.push(path);
-    } else {
+    }
+    if tables.bin {
         let path = dir.join("nodes.bin");
         write_atomically(&path, |out| write_nodes_bin(out, ws))?;
         written.push(path);
