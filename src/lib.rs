@@ -67,6 +67,7 @@
 //! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
 //! - [`interval`]: the real intervals the model is written with.
 
+pub mod cache;
 pub mod certify;
 pub mod check;
 pub mod collision;
@@ -84,6 +85,7 @@ mod random;
 pub mod robot;
 pub mod script;
 pub mod structure;
+pub mod sweep;
 pub mod trajectory;
 pub mod workspace;
 

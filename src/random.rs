@@ -34,6 +34,8 @@ pub(crate) enum Stream {
     },
     /// The planner's executions (the "node" is the attempt).
     Plan,
+    /// A sweep's random designs.
+    Sweep,
 }
 
 /// Stream ids per search attempt: attempt k of branch b uses id b + 8k.
@@ -48,6 +50,8 @@ const FORWARD_ID: usize = 2000;
 const BRANCH_CHANGE_BASE: usize = 3000;
 /// The planner's stream id.
 const PLAN_ID: usize = 4000;
+/// The stream id of a sweep's random designs.
+const SWEEP_ID: usize = 5000;
 
 impl Stream {
     fn id(self) -> usize {
@@ -58,6 +62,7 @@ impl Stream {
             Stream::Forward => FORWARD_ID,
             Stream::BranchChange { pair } => BRANCH_CHANGE_BASE + pair,
             Stream::Plan => PLAN_ID,
+            Stream::Sweep => SWEEP_ID,
         }
     }
 }

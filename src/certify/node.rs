@@ -219,16 +219,21 @@ fn polar_derivatives(q: &[Iv; 2], norm2: &Iv, norm: &Iv, dq: &[Iv; 2]) -> (Iv, I
 
 /// The enclosed posture of a box: what the box tests need.
 pub struct IvPosture {
-    /// φ1A (rad) and ψA (cm).
+    /// φ1A (rad).
     pub phi1_a: Iv,
+    /// ψA (cm).
     pub psi_a: Iv,
-    /// φ1B (rad) and ψB (cm).
+    /// φ1B (rad).
     pub phi1_b: Iv,
+    /// ψB (cm), narrowed to leg B's length range.
     pub psi_b: Iv,
-    /// Hip pivot A (q_x, q_y) in {A}; sin θA, cos θA; αA (rad).
+    /// Hip pivot A (q_x, q_y) in {A} (cm).
     pub q: [Iv; 2],
+    /// sin θA.
     pub sin_ta: Iv,
+    /// cos θA (its sign the branch's σ2).
     pub cos_ta: Iv,
+    /// αA (rad), hip axis A's angle in leg A's plane.
     pub alpha_a: Iv,
 }
 

@@ -64,6 +64,80 @@ pub enum Command {
     /// continuity bound), replanned where the follower blocks. Writes
     /// plan.json and a recording with the robot moving on timeline `step`.
     Plan(PlanArgs),
+    /// Sweep robot designs: vary numeric keys of the robot file (full
+    /// factorial, or a seeded random set), compute every design's workspace
+    /// on each scene, and write one row per (design, scene, branch) —
+    /// reachable area, components, boundary and barrier lengths, the union,
+    /// whether the scene's trajectory is blocked — to sweep.parquet and
+    /// sweep.csv. An invalid design gets its error in its rows.
+    Sweep(SweepArgs),
+    /// Assemble the shards of a sweep (`hyrecro sweep --shard K/N`) into
+    /// OUT/sweep.parquet and OUT/sweep.csv, byte-identical to a single-
+    /// process sweep; refuses missing or duplicated shards and shards of
+    /// another sweep.
+    Merge(MergeArgs),
+}
+
+/// Options of `merge`.
+#[derive(Debug, Clone, Args)]
+pub struct MergeArgs {
+    /// Output directory (created).
+    #[arg(value_name = "OUT")]
+    pub out: PathBuf,
+    /// The shard files (shard-K-of-N.json).
+    #[arg(value_name = "SHARDS", required = true)]
+    pub shards: Vec<PathBuf>,
+    /// No report on the terminal.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Options of `sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// A scene of the paper (1, 2) or ours (3); repeat for several.
+    #[arg(long = "example", value_name = "N")]
+    pub examples: Vec<u8>,
+    /// A scene file (TOML); repeat for several.
+    #[arg(long = "scene", value_name = "FILE")]
+    pub scenes: Vec<PathBuf>,
+    /// A varied key of the robot file: KEY=FROM:TO:COUNT (COUNT values,
+    /// ends included) or KEY=A,B,C, e.g. geometry.t=12:20:9 or
+    /// limits.phi_max_deg=60,75,90; repeat for several keys.
+    #[arg(long = "vary", value_name = "KEY=RANGE", required = true)]
+    pub vary: Vec<String>,
+    /// Instead of the full factorial, N designs drawn uniformly within
+    /// each key's range (seeded by --seed).
+    #[arg(long, value_name = "N")]
+    pub random_designs: Option<usize>,
+    /// Compute only shard K of N (designs k with k mod N = K, the same
+    /// designs and seeds as a single run) and write DIR/shard-K-of-N.json
+    /// for `hyrecro merge` (e.g. one Slurm array task each).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Grid NXxNY of every scene [default: each scene's].
+    #[arg(long, value_name = "NXxNY")]
+    pub grid: Option<String>,
+    /// The robot alone: the scenes' beams are not obstacles.
+    #[arg(long)]
+    pub no_structure: bool,
+    /// The method and its budgets.
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    /// Output directory (created): sweep.parquet and sweep.csv.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Result cache: a (design, scene) computed before with the same
+    /// robot, scene, method, grid, seed, options and crate version is read
+    /// back (entries are checksummed; a corrupt one is recomputed).
+    #[arg(long, value_name = "DIR")]
+    pub cache: Option<PathBuf>,
+    /// No progress bar and no report on the terminal.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// The base robot description.
+    #[command(flatten)]
+    pub robot: RobotArgs,
 }
 
 /// Options of `plan`.
@@ -287,6 +361,12 @@ pub struct WorkspaceArgs {
     /// witnesses; format in hyrecro::workspace::output).
     #[arg(long)]
     pub bin: bool,
+    /// Result cache: the same workspace (robot, scene, method, grid, seed,
+    /// options, tables, crate version) computed before is read back
+    /// instead of recomputed (entries are checksummed; a corrupt or partial
+    /// one is recomputed).
+    #[arg(long, value_name = "DIR")]
+    pub cache: Option<PathBuf>,
 }
 
 /// Where the Rerun recording goes.
@@ -584,6 +664,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Forward(args)) => jobs::run_forward(&args),
         Some(Command::Node(args)) => jobs::run_node(&args),
         Some(Command::Plan(args)) => jobs::run_plan(&args),
+        Some(Command::Sweep(args)) => jobs::run_sweep(&args),
+        Some(Command::Merge(args)) => jobs::run_merge(&args),
         None => jobs::run_main(&cli.main),
     }
 }

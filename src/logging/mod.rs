@@ -29,6 +29,7 @@ mod layout;
 mod plan;
 mod robot;
 mod slice2d;
+pub mod sweep;
 mod trajectory;
 mod workspace;
 
