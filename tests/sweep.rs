@@ -399,7 +399,7 @@ fn the_recording_has_plots_over_each_key_and_heat_maps() {
     for needle in [
         "geometry.t",
         "limits.phi_max_deg",
-        "sweep/example_1/sigma1_0_sigma2_1/area_cm2",
+        "sweep/area_cm2/example_1/sigma1_0_sigma2_1",
         "sweep/heatmap/example_1",
     ] {
         assert!(text.contains(needle), "{needle} missing from the recording");

@@ -69,11 +69,12 @@ pub enum Command {
     /// on each scene, and write one row per (design, scene, branch) —
     /// reachable area, components, boundary and barrier lengths, the union,
     /// whether the scene's trajectory is blocked — to sweep.parquet and
-    /// sweep.csv. An invalid design gets its error in its rows.
+    /// sweep.csv, and the metrics as plots over each key (and heat maps for
+    /// two keys) to sweep.rrd. An invalid design gets its error in its rows.
     Sweep(SweepArgs),
     /// Assemble the shards of a sweep (`hyrecro sweep --shard K/N`) into
-    /// OUT/sweep.parquet and OUT/sweep.csv, byte-identical to a single-
-    /// process sweep; refuses missing or duplicated shards and shards of
+    /// OUT/sweep.parquet, OUT/sweep.csv (byte-identical to a single-process
+    /// sweep) and OUT/sweep.rrd; refuses missing or duplicated shards and shards of
     /// another sweep.
     Merge(MergeArgs),
 }
@@ -124,7 +125,8 @@ pub struct SweepArgs {
     /// The method and its budgets.
     #[command(flatten)]
     pub engine: EngineArgs,
-    /// Output directory (created): sweep.parquet and sweep.csv.
+    /// Output directory (created): sweep.parquet, sweep.csv, sweep.rrd (or,
+    /// with --shard, shard-K-of-N.json).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Result cache: a (design, scene) computed before with the same

@@ -2,7 +2,7 @@
 //! plot over each varied key, and for two or more keys a heat map of each
 //! scene's union area over the first two.
 //!
-//! Entities: `sweep/<scene>/<branch>/<metric>` (Scalars) on one timeline per
+//! Entities: `sweep/<metric>/<scene>/<branch>` (Scalars) on one timeline per
 //! varied key, named after the key, whose value counts thousandths of the
 //! key's unit (cm, degrees) — Rerun timelines are integers — and on the
 //! timeline `design` (the design's index); `sweep/heatmap/<scene>` (an RGB
@@ -60,17 +60,102 @@ pub fn log_sweep(rec: &RecordingStream, varies: &[Vary], rows: &[SweepRow]) -> R
         for (name, value) in plotted(m) {
             if value.is_finite() {
                 rec.log(
-                    format!("sweep/{}/{branch}/{name}", segment(&row.scene)),
+                    format!("sweep/{name}/{}/{branch}", segment(&row.scene)),
                     &Scalars::single(value),
                 )?;
             }
         }
     }
     rec.reset_time();
+    let scenes = scene_names(rows);
     if varies.len() >= 2 {
         log_heatmaps(rec, varies, rows)?;
     }
-    Ok(())
+    send_layout(rec, varies, &scenes)
+}
+
+/// The scenes of the rows, in order of appearance.
+fn scene_names(rows: &[SweepRow]) -> Vec<String> {
+    let mut scenes: Vec<String> = Vec::new();
+    for r in rows {
+        if !scenes.contains(&r.scene) {
+            scenes.push(r.scene.clone());
+        }
+    }
+    scenes
+}
+
+/// The layout: one plot per metric (every scene and branch) over the first
+/// key's timeline, the cursor at its end so that every design shows; below,
+/// each scene's heat map with its legend.
+fn send_layout(rec: &RecordingStream, varies: &[Vary], scenes: &[String]) -> Result<()> {
+    use super::blueprint::{Node, TimeSettings, View, ViewKind, send};
+    let names: Vec<&str> = plotted(&Metrics {
+        reachable: 0,
+        area_cm2: 0.0,
+        components: 0,
+        largest_area_cm2: 0.0,
+        boundary: 0,
+        boundary_length_cm: 0.0,
+        barrier: 0,
+        barrier_length_cm: 0.0,
+        union_area_cm2: 0.0,
+        blocked: None,
+        blocked_at: None,
+    })
+    .map(|(n, _)| n)
+    .to_vec();
+    let plots: Vec<Node> = names
+        .iter()
+        .map(|n| {
+            Node::View(View::new(
+                ViewKind::TimeSeries,
+                *n,
+                "/",
+                &[format!("+ /sweep/{n}/**")],
+            ))
+        })
+        .collect();
+    let widths = vec![1.0; plots.len()];
+    let mut rows = vec![Node::Row(plots, widths)];
+    if varies.len() >= 2 {
+        let maps: Vec<Node> = scenes
+            .iter()
+            .flat_map(|s| {
+                let path = format!("/sweep/heatmap/{}", segment(s));
+                [
+                    Node::View(View::new(
+                        ViewKind::Spatial2D,
+                        format!(
+                            "{s}: union area over ({}, {})",
+                            varies[0].key, varies[1].key
+                        ),
+                        &path,
+                        &[format!("+ {path}")],
+                    )),
+                    Node::View(View::new(
+                        ViewKind::TextDocument,
+                        "legend",
+                        &format!("{path}/legend"),
+                        &[format!("+ {path}/legend")],
+                    )),
+                ]
+            })
+            .collect();
+        let widths = (0..maps.len())
+            .map(|k| if k % 2 == 0 { 2.0 } else { 1.0 })
+            .collect();
+        rows.push(Node::Row(maps, widths));
+    }
+    let heights = vec![1.0; rows.len()];
+    send(
+        rec,
+        &Node::Column(rows, heights),
+        &TimeSettings {
+            timeline: varies.first().map(|v| v.key.clone()),
+            follow: true,
+        },
+    )
 }
 
 /// One heat map per scene over the first two keys (mean over the others).
