@@ -85,6 +85,15 @@ fn a_job_array_and_its_merge_equal_the_single_run() {
         );
         return;
     }
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    if !root {
+        assert!(!required, "the local cluster's daemons need root");
+        eprintln!("skipped: the local cluster's daemons need root");
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let bin = env!("CARGO_BIN_EXE_hyrecro");
