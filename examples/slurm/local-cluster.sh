@@ -7,8 +7,8 @@
 #   examples/slurm/local-cluster.sh stop DIR    # stops the daemons it started (pid files)
 #
 # munged runs as the munge user, slurmctld and slurmd as root; this host is
-# the controller and the only node (CPUs = nproc); no accounting; state,
-# spool, logs and pid files in DIR.
+# the controller and the only node (CPUs = nproc), reached at 127.0.0.1 (no
+# name lookup needed); no accounting; state, spool, logs and pid files in DIR.
 set -euo pipefail
 cmd=${1:?usage: local-cluster.sh start|stop DIR}
 dir=$(realpath -m "${2:?usage: local-cluster.sh start|stop DIR}")
@@ -30,7 +30,7 @@ start)
   fi
   cat > "$dir/slurm.conf" <<CONF
 ClusterName=hyrecro-local
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
@@ -54,7 +54,7 @@ SlurmctldLogFile=$dir/slurmctld.log
 SlurmdLogFile=$dir/slurmd.log
 SlurmctldPort=${SLURMCTLD_PORT:-6817}
 SlurmdPort=${SLURMD_PORT:-6818}
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
   export SLURM_CONF="$dir/slurm.conf"
