@@ -726,11 +726,7 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let parquet = args.out.join("sweep.parquet");
-    output::write_atomically(&parquet, |out| sweep::write_parquet(out, &varies, &rows))?;
-    let csv = args.out.join("sweep.csv");
-    output::write_atomically(&csv, |out| sweep::write_csv(out, &varies, &rows))?;
-    let rrd = write_sweep_recording(&args.out, &varies, &rows)?;
+    let written = write_sweep_outputs(&args.out, &varies, &rows)?;
     if !args.quiet {
         let invalid = designs.len()
             - designs
@@ -751,27 +747,30 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
                 String::new()
             }
         );
-        eprintln!(
-            "wrote {}\nwrote {}\nwrote {}",
-            parquet.display(),
-            csv.display(),
-            rrd.display()
-        );
+        for f in written {
+            eprintln!("wrote {}", f.display());
+        }
     }
     Ok(())
 }
 
-/// Writes DIR/sweep.rrd: the metrics over each key, the heat maps.
-fn write_sweep_recording(
+/// Writes a sweep's DIR/sweep.parquet, DIR/sweep.csv and DIR/sweep.rrd
+/// (the metrics over each key, the heat maps); returns their paths.
+fn write_sweep_outputs(
     dir: &std::path::Path,
     varies: &[hyrecro::sweep::Vary],
     rows: &[hyrecro::sweep::SweepRow],
-) -> Result<std::path::PathBuf> {
-    let path = dir.join("sweep.rrd");
-    let recorder = Recorder::new(&hyrecro::logging::Sink::Save(path.clone()))?;
+) -> Result<[std::path::PathBuf; 3]> {
+    use hyrecro::sweep;
+    let parquet = dir.join("sweep.parquet");
+    output::write_atomically(&parquet, |out| sweep::write_parquet(out, varies, rows))?;
+    let csv = dir.join("sweep.csv");
+    output::write_atomically(&csv, |out| sweep::write_csv(out, varies, rows))?;
+    let rrd = dir.join("sweep.rrd");
+    let recorder = Recorder::new(&hyrecro::logging::Sink::Save(rrd.clone()))?;
     logging::sweep::log_sweep(&recorder.rec, varies, rows)?;
     recorder.finish()?;
-    Ok(path)
+    Ok([parquet, csv, rrd])
 }
 
 /// `hyrecro merge`: the shards of a sweep into its tables.
@@ -787,19 +786,12 @@ pub fn run_merge(args: &MergeArgs) -> Result<()> {
     let (keys, rows) = sweep::merge(&files)?;
     let columns = sweep::keys_as_columns(&keys);
     output::create_dir(&args.out)?;
-    let parquet = args.out.join("sweep.parquet");
-    output::write_atomically(&parquet, |out| sweep::write_parquet(out, &columns, &rows))?;
-    let csv = args.out.join("sweep.csv");
-    output::write_atomically(&csv, |out| sweep::write_csv(out, &columns, &rows))?;
-    let rrd = write_sweep_recording(&args.out, &columns, &rows)?;
+    let written = write_sweep_outputs(&args.out, &columns, &rows)?;
     if !args.quiet {
         eprintln!("merged {} shards, {} rows", files.len(), rows.len());
-        eprintln!(
-            "wrote {}\nwrote {}\nwrote {}",
-            parquet.display(),
-            csv.display(),
-            rrd.display()
-        );
+        for f in written {
+            eprintln!("wrote {}", f.display());
+        }
     }
     Ok(())
 }
