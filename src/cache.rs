@@ -16,7 +16,7 @@ use crate::workspace::output::{create_dir, write_atomically};
 const MAGIC: &str = "hyrecro-cache 1";
 
 /// FNV-1a 64 of `bytes`.
-fn fnv64(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h ^= u64::from(*b);

@@ -546,12 +546,7 @@ pub fn write_parquet(
 /// sweep's definition in its shards (stable across runs and machines; a
 /// check against mixing shards, not a security measure).
 pub fn definition_hash(text: &str) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    format!("{:016x}", crate::cache::fnv64(text.as_bytes()))
 }
 
 /// Which part of a sweep a process computes: designs k with k mod `of` =

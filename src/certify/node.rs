@@ -160,15 +160,13 @@ fn leg_range(robot: &Robot, one: [&Iv; 2], two: [&Iv; 2]) -> Option<Iv> {
 /// (αA = α + γ) or a half-turn flip (αA = π + γ − α) in its float entries,
 /// that exact form; otherwise the atan2 of the enclosed (u_x, u_y).
 fn hip_angle(r: &Matrix3<f64>, alpha: &Iv) -> Iv {
-    let off_plane = [r[(2, 0)], r[(2, 1)], r[(0, 2)], r[(1, 2)]];
-    if off_plane.iter().all(|v| *v == 0.0) {
+    if let Some(sign) = planar_sign(r) {
         let gamma = Iv::atan2(&Iv::point(r[(1, 0)]), &Iv::point(r[(0, 0)]));
-        if r[(2, 2)] > 0.0 && r[(0, 0)] == r[(1, 1)] && r[(0, 1)] == -r[(1, 0)] {
-            return alpha.add(&gamma);
-        }
-        if r[(2, 2)] < 0.0 && r[(0, 0)] == -r[(1, 1)] && r[(0, 1)] == r[(1, 0)] {
-            return Iv::point(std::f64::consts::PI).add(&gamma).sub(alpha);
-        }
+        return if sign > 0.0 {
+            alpha.add(&gamma)
+        } else {
+            Iv::point(std::f64::consts::PI).add(&gamma).sub(alpha)
+        };
     }
     let (s, c) = (alpha.sin(), alpha.cos());
     let ux = s.scale(-r[(0, 0)]).add(&c.scale(r[(0, 1)]));
@@ -371,8 +369,9 @@ impl<'a> IntervalNode<'a> {
             cos_abs
         };
         let offset = self.t.mul(&cos_ta);
-        let qx = px.add(&psi_b.mul(&w[0])).sub(&offset.mul(&alpha_a.cos()));
-        let qy = py.add(&psi_b.mul(&w[1])).sub(&offset.mul(&alpha_a.sin()));
+        let (sin_aa, cos_aa) = (alpha_a.sin(), alpha_a.cos());
+        let qx = px.add(&psi_b.mul(&w[0])).sub(&offset.mul(&cos_aa));
+        let qy = py.add(&psi_b.mul(&w[1])).sub(&offset.mul(&sin_aa));
         let mut psi_a = qx.sqr().add(&qy.sqr()).sqrt().expect("a sum of squares");
         // d(φ1A) = (−sin φ1A, cos φ1A) = (q_x, q_y)/ψA; φ2A = αA − φ1A.
         let mut phi1_a = Iv::atan2(&qx.neg(), &qy);
@@ -380,7 +379,14 @@ impl<'a> IntervalNode<'a> {
         // Leg A by the natural forms, then (when they prove nothing) by the
         // centred ones, whose result also serves the box tests.
         self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
-        if let Some(c) = self.centred(b, &psi_b, &cos_ta, &alpha_a, [&qx, &qy]) {
+        if let Some(c) = self.centred(
+            b,
+            &psi_b,
+            &cos_ta,
+            [&s1, &c1],
+            [&sin_aa, &cos_aa],
+            [&qx, &qy],
+        ) {
             // Both enclose (the angles modulo 2π): keep the narrower.
             if c.phi1_a.width() < phi1_a.width() {
                 phi1_a = c.phi1_a;
@@ -422,12 +428,15 @@ impl<'a> IntervalNode<'a> {
 
     /// [`Centred`] forms in the planar case (`None` otherwise, or when q's
     /// enclosure meets the origin).
+    /// `phi1_b` and `alpha_a` are the enclosures of (sin, cos) of φ1B and
+    /// αA over the box, as the posture computed them.
     fn centred(
         &self,
         b: &DecisionBox,
         psi_b: &Iv,
         cos_ta: &Iv,
-        alpha_a: &Iv,
+        phi1_b: [&Iv; 2],
+        alpha_a: [&Iv; 2],
         q: [&Iv; 2],
     ) -> Option<Centred> {
         let s = self.planar?;
@@ -459,12 +468,12 @@ impl<'a> IntervalNode<'a> {
         let phi1_m = Iv::atan2(&qm[0].neg(), &qm[1]);
         let psi_m = qm[0].sqr().add(&qm[1].sqr()).sqrt()?;
         // Derivatives of q over the box.
-        let (sx, cx) = (b.phi1_b.sin(), b.phi1_b.cos());
+        let [sx, cx] = phi1_b;
         let w = [0, 1].map(|i| sx.scale(-r[(i, 0)]).add(&cx.scale(r[(i, 1)])));
         let w_prime = [0, 1].map(|i| cx.scale(-r[(i, 0)]).sub(&sx.scale(r[(i, 1)])));
         // ∂/∂αA of (cos αA, sin αA), times −t cos θA · s.
         let k = offset.scale(-s);
-        let h_prime = [alpha_a.sin().neg(), alpha_a.cos()];
+        let h_prime = [alpha_a[0].neg(), *alpha_a[1]];
         let dq_phi2 = [k.mul(&h_prime[0]), k.mul(&h_prime[1])];
         let dq_phi1 = [
             psi_b.mul(&w_prime[0]).add(&dq_phi2[0]),

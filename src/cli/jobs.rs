@@ -610,21 +610,7 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
             scene.slice = scene.slice.without_structure();
         }
         if let Some(text) = &args.grid {
-            let counts = super::parse_grid(text)?;
-            let free: Vec<usize> = (0..3)
-                .filter(|&k| scene.slice.grid.axes[k].is_free())
-                .collect();
-            if counts.len() != free.len() {
-                bail!(
-                    "invalid --grid `{text}`: scene `{}` has {} free axes, the option gives {}",
-                    scene.name,
-                    free.len(),
-                    counts.len()
-                );
-            }
-            for (k, n) in free.into_iter().zip(counts) {
-                scene.slice.grid.axes[k].n = n;
-            }
+            super::apply_grid(scene, text)?;
         }
         if scene.slice.grid.dimension() != 2 || scene.slice.grid.layers > 1 {
             bail!(

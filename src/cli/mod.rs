@@ -512,7 +512,28 @@ pub struct MainArgs {
     pub no_decision_spaces: bool,
 }
 
-/// Parses "NXxNY" or "NXxNYxNZ".
+/// Sets the node counts of the scene's free axes from `--grid`; the error
+/// names the scene when the counts do not match its free axes.
+pub fn apply_grid(scene: &mut Scene, text: &str) -> Result<()> {
+    let counts = parse_grid(text)?;
+    let free: Vec<usize> = (0..3)
+        .filter(|&k| scene.slice.grid.axes[k].is_free())
+        .collect();
+    if counts.len() != free.len() {
+        bail!(
+            "invalid --grid `{text}`: scene `{}` has {} free axes, the option gives {}",
+            scene.name,
+            free.len(),
+            counts.len()
+        );
+    }
+    for (k, n) in free.into_iter().zip(counts) {
+        scene.slice.grid.axes[k].n = n;
+    }
+    Ok(())
+}
+
+/// Parses `--grid NXxNY[xNZ]` into node counts.
 pub fn parse_grid(text: &str) -> Result<Vec<usize>> {
     let parts: Vec<&str> = text.split(['x', 'X']).collect();
     if !(2..=3).contains(&parts.len()) {
@@ -600,20 +621,7 @@ impl SceneArgs {
             scene.slice.case()?;
         }
         if let Some(text) = &self.grid {
-            let counts = parse_grid(text)?;
-            let free: Vec<usize> = (0..3)
-                .filter(|&k| scene.slice.grid.axes[k].is_free())
-                .collect();
-            if counts.len() != free.len() {
-                bail!(
-                    "invalid --grid `{text}`: the scene has {} free axes, the option gives {}",
-                    free.len(),
-                    counts.len()
-                );
-            }
-            for (k, n) in free.into_iter().zip(counts) {
-                scene.slice.grid.axes[k].n = n;
-            }
+            apply_grid(&mut scene, text)?;
         }
         Ok(scene)
     }

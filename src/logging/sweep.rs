@@ -14,20 +14,29 @@ use rerun::{Image, RecordingStream, Scalars, TextDocument};
 use crate::error::Result;
 use crate::sweep::{Metrics, SweepRow, Vary};
 
-/// The plotted metrics: entity name and value.
+/// The plotted metrics' entity names, in the order of [`plotted`].
+const PLOTTED: [&str; 7] = [
+    "area_cm2",
+    "components",
+    "largest_area_cm2",
+    "boundary_length_cm",
+    "barrier_length_cm",
+    "union_area_cm2",
+    "trajectory_blocked",
+];
+
+/// The plotted metrics with their names ([`PLOTTED`]).
 fn plotted(m: &Metrics) -> [(&'static str, f64); 7] {
-    [
-        ("area_cm2", m.area_cm2),
-        ("components", m.components as f64),
-        ("largest_area_cm2", m.largest_area_cm2),
-        ("boundary_length_cm", m.boundary_length_cm),
-        ("barrier_length_cm", m.barrier_length_cm),
-        ("union_area_cm2", m.union_area_cm2),
-        (
-            "trajectory_blocked",
-            m.blocked.map_or(f64::NAN, |b| f64::from(u8::from(b))),
-        ),
-    ]
+    let values = [
+        m.area_cm2,
+        m.components as f64,
+        m.largest_area_cm2,
+        m.boundary_length_cm,
+        m.barrier_length_cm,
+        m.union_area_cm2,
+        m.blocked.map_or(f64::NAN, |b| f64::from(u8::from(b))),
+    ];
+    std::array::from_fn(|k| (PLOTTED[k], values[k]))
 }
 
 /// An entity path segment from a free text (scene names).
@@ -69,7 +78,7 @@ pub fn log_sweep(rec: &RecordingStream, varies: &[Vary], rows: &[SweepRow]) -> R
     rec.reset_time();
     let scenes = scene_names(rows);
     if varies.len() >= 2 {
-        log_heatmaps(rec, varies, rows)?;
+        log_heatmaps(rec, varies, rows, &scenes)?;
     }
     send_layout(rec, varies, &scenes)
 }
@@ -90,22 +99,7 @@ fn scene_names(rows: &[SweepRow]) -> Vec<String> {
 /// each scene's heat map with its legend.
 fn send_layout(rec: &RecordingStream, varies: &[Vary], scenes: &[String]) -> Result<()> {
     use super::blueprint::{Node, TimeSettings, View, ViewKind, send};
-    let names: Vec<&str> = plotted(&Metrics {
-        reachable: 0,
-        area_cm2: 0.0,
-        components: 0,
-        largest_area_cm2: 0.0,
-        boundary: 0,
-        boundary_length_cm: 0.0,
-        barrier: 0,
-        barrier_length_cm: 0.0,
-        union_area_cm2: 0.0,
-        blocked: None,
-        blocked_at: None,
-    })
-    .map(|(n, _)| n)
-    .to_vec();
-    let plots: Vec<Node> = names
+    let plots: Vec<Node> = PLOTTED
         .iter()
         .map(|n| {
             Node::View(View::new(
@@ -159,13 +153,12 @@ fn send_layout(rec: &RecordingStream, varies: &[Vary], scenes: &[String]) -> Res
 }
 
 /// One heat map per scene over the first two keys (mean over the others).
-fn log_heatmaps(rec: &RecordingStream, varies: &[Vary], rows: &[SweepRow]) -> Result<()> {
-    let mut scenes: Vec<&str> = Vec::new();
-    for r in rows {
-        if !scenes.contains(&r.scene.as_str()) {
-            scenes.push(&r.scene);
-        }
-    }
+fn log_heatmaps(
+    rec: &RecordingStream,
+    varies: &[Vary],
+    rows: &[SweepRow],
+    scenes: &[String],
+) -> Result<()> {
     // The keys' values as the designs have them (a merge knows only these).
     let axis = |k: usize| {
         let mut v: Vec<f64> = rows.iter().map(|r| r.design.values[k]).collect();
@@ -177,7 +170,7 @@ fn log_heatmaps(rec: &RecordingStream, varies: &[Vary], rows: &[SweepRow]) -> Re
     for scene in scenes {
         let mut sum = vec![0.0; xs.len() * ys.len()];
         let mut count = vec![0usize; xs.len() * ys.len()];
-        for r in rows.iter().filter(|r| r.scene == scene) {
+        for r in rows.iter().filter(|r| r.scene == *scene) {
             let (Some(i), Some(j)) = (
                 xs.iter().position(|x| *x == r.design.values[0]),
                 ys.iter().position(|y| *y == r.design.values[1]),
