@@ -352,3 +352,70 @@ fn the_command_line_reports_statuses() {
     assert!(err.contains("--certify-width"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The crossing test of the bodies (`crossing.rs`) on its own: random
+/// decision boxes of 0.5–8° (and cm) at random positions of Examples 1 and
+/// 2 (R = I exactly; Rz(90°) as re-orthonormalised, not exactly a turn).
+/// Wherever the box is claimed to make the bodies meet, the reference path
+/// (parry's boxes, no interval code) finds at random points of the box the
+/// bodies meeting, or an earlier constraint failing — never a feasible point
+/// nor only a later pair.
+#[test]
+fn crossing_bodies_are_confirmed_by_the_reference() {
+    let robot = Robot::default();
+    let mut rng = SmallRng::seed_from_u64(5);
+    let mut claimed = 0;
+    for example in [1, 2] {
+        let s = Scene::example(example).unwrap();
+        let slice = s.slice.without_structure();
+        let structure = hyrecro::structure::Structure::none();
+        let rotation = slice.rotation.matrix();
+        for _ in 0..40_000 {
+            let p = nalgebra::Vector3::new(
+                rng.random_range(-60.0..60.0),
+                rng.random_range(-40.0..60.0),
+                0.0,
+            );
+            let branch = hyrecro::Branch::all(true)[rng.random_range(0..2)];
+            let node = IntervalNode::new(&robot, &structure, rotation, &p, branch);
+            let half: f64 = rng.random_range(0.25..4.0);
+            let around = |c: f64, h: f64| hyrecro::certify::Iv::new(c - h, c + h);
+            let b = DecisionBox {
+                phi1_b: around(
+                    rng.random_range(-85.0f64..85.0).to_radians(),
+                    half.to_radians(),
+                ),
+                phi2_b: around(
+                    rng.random_range(-85.0f64..85.0).to_radians(),
+                    half.to_radians(),
+                ),
+                psi_b: around(rng.random_range(56.0..67.0), half),
+            };
+            if node.violated(&b) != Some(Violation::Pair(hyrecro::certify::node::PairId(3))) {
+                continue;
+            }
+            claimed += 1;
+            let pose = slice.pose_at(&p);
+            for _ in 0..8 {
+                let f = [rng.random(), rng.random(), rng.random()];
+                let found = first_failure(
+                    &robot,
+                    &structure,
+                    &pose,
+                    branch,
+                    &decision(&b, true, f, 0.0),
+                );
+                assert!(
+                    rank(&found) >= 1
+                        && rank(&found) <= 6
+                        && !matches!(found, Constraint::Collision(j) if j > 3),
+                    "Example {example}, p {p:?}, {branch:?}, box {b:?}: claimed body_a/body_b, reference {found:?}"
+                );
+            }
+        }
+    }
+    assert!(
+        claimed > 500,
+        "only {claimed} boxes claimed crossing bodies"
+    );
+}

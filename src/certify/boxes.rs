@@ -259,6 +259,11 @@ fn certainly_share(a: &IvBox, b: &IvBox, margin: f64) -> bool {
     let (Some(ma), Some(mb)) = (a.middle(), b.middle()) else {
         return false;
     };
+    // Bounding spheres apart: the middle boxes do not meet (most pairs).
+    let reach = ma.half_extents.norm() + mb.half_extents.norm();
+    if (ma.centre - mb.centre).norm_squared() > reach * reach {
+        return false;
+    }
     if !ma.penetrates(&mb, 2.0 * margin) {
         return false;
     }

@@ -100,15 +100,32 @@ impl Iv {
         (Iv::new(self.lo, m), Iv::new(m, self.hi))
     }
 
+    /// Whether the interval is [0, 0].
+    #[inline]
+    pub fn is_zero(&self) -> bool {
+        self.lo == 0.0 && self.hi == 0.0
+    }
+
     /// Sum.
     #[inline]
     pub fn add(&self, o: &Iv) -> Iv {
+        // x + 0 is exact (and widening 0 would breed subnormals, which are
+        // slow).
+        if o.is_zero() {
+            return *self;
+        }
+        if self.is_zero() {
+            return *o;
+        }
         Iv::new(down(self.lo + o.lo), up(self.hi + o.hi))
     }
 
     /// Difference.
     #[inline]
     pub fn sub(&self, o: &Iv) -> Iv {
+        if o.is_zero() {
+            return *self;
+        }
         Iv::new(down(self.lo - o.hi), up(self.hi - o.lo))
     }
 
@@ -121,6 +138,12 @@ impl Iv {
     /// Product.
     #[inline]
     pub fn mul(&self, o: &Iv) -> Iv {
+        // 0 · x = 0 exactly for finite x.
+        if (self.is_zero() && o.lo.is_finite() && o.hi.is_finite())
+            || (o.is_zero() && self.lo.is_finite() && self.hi.is_finite())
+        {
+            return Iv { lo: 0.0, hi: 0.0 };
+        }
         let p = [
             self.lo * o.lo,
             self.lo * o.hi,

@@ -11,6 +11,7 @@
 //! some undecided.
 
 pub mod boxes;
+pub mod crossing;
 pub mod interval;
 pub mod node;
 pub mod run;

@@ -11,6 +11,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::boxes::{IvBox, certainly_intersect, certainly_penetrate};
+use super::crossing::{PlanarLegs, bodies_cross};
 use super::interval::Iv;
 use crate::collision::Pair;
 use crate::kinematics::{Branch, planes_parallel};
@@ -41,6 +42,9 @@ pub enum Violation {
     /// structure).
     Beam(usize),
 }
+
+/// The index of `body_a/body_b` in [`Pair::ALL`].
+const BODIES: u8 = 3;
 
 /// A pair of [`Pair::ALL`] by index (serialisable).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -118,6 +122,9 @@ pub struct IntervalNode<'a> {
     t: Iv,
     /// ∂αA/∂αB in the planar case (see [`planar_sign`]).
     planar: Option<f64>,
+    /// R's third row and column are exactly (0, 0, ±1): both bodies are
+    /// prisms along z_A (see [`crate::certify::crossing`]).
+    z_prisms: bool,
 }
 
 /// (b/2, p/2, h, L0², L1²) as intervals.
@@ -172,6 +179,14 @@ fn hip_angle(r: &Matrix3<f64>, alpha: &Iv) -> Iv {
     let ux = s.scale(-r[(0, 0)]).add(&c.scale(r[(0, 1)]));
     let uy = s.scale(-r[(1, 0)]).add(&c.scale(r[(1, 1)]));
     Iv::atan2(&ux.neg(), &uy)
+}
+
+/// Whether R's third row and third column are exactly (0, 0, ±1) in its
+/// float entries: R maps z_A to ±z_A and the xy plane onto itself, so leg
+/// B's boxes are prisms along z_A, as leg A's are.
+fn z_prisms(r: &Matrix3<f64>) -> bool {
+    let off_plane = [r[(2, 0)], r[(2, 1)], r[(0, 2)], r[(1, 2)]];
+    off_plane.iter().all(|v| *v == 0.0) && r[(2, 2)].abs() == 1.0
 }
 
 /// s = ∂αA/∂αB when R is exactly a turn about z_A (+1) or a half-turn flip
@@ -233,6 +248,20 @@ pub struct IvPosture {
     pub cos_ta: Iv,
     /// αA (rad), hip axis A's angle in leg A's plane.
     pub alpha_a: Iv,
+    /// (sin, cos) of φ1A, φ1B and αA, and cos φ2A, over the enclosures.
+    pub trig: PostureTrig,
+}
+
+/// Sines and cosines of a posture's angles, computed once.
+pub struct PostureTrig {
+    /// (sin, cos) of φ1A.
+    pub phi1_a: [Iv; 2],
+    /// cos φ2A.
+    pub cos_phi2_a: Iv,
+    /// (sin, cos) of φ1B.
+    pub phi1_b: [Iv; 2],
+    /// (sin, cos) of αA.
+    pub alpha_a: [Iv; 2],
 }
 
 impl<'a> IntervalNode<'a> {
@@ -284,6 +313,7 @@ impl<'a> IntervalNode<'a> {
             } else {
                 None
             },
+            z_prisms: z_prisms(rotation),
         }
     }
 
@@ -378,7 +408,7 @@ impl<'a> IntervalNode<'a> {
         let mut phi2_a = alpha_a.sub(&phi1_a);
         // Leg A by the natural forms, then (when they prove nothing) by the
         // centred ones, whose result also serves the box tests.
-        self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
+        let mut leg_a = self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
         if let Some(c) = self.centred(
             b,
             &psi_b,
@@ -395,7 +425,7 @@ impl<'a> IntervalNode<'a> {
                 phi2_a = c.phi2_a;
             }
             psi_a = psi_a.intersect(&c.psi_a).unwrap_or(psi_a);
-            self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
+            leg_a = self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
         }
         Ok(IvPosture {
             phi1_a,
@@ -406,12 +436,24 @@ impl<'a> IntervalNode<'a> {
             sin_ta,
             cos_ta,
             alpha_a,
+            trig: PostureTrig {
+                phi1_a: leg_a.0,
+                cos_phi2_a: leg_a.1,
+                phi1_b: [s1, c1],
+                alpha_a: [sin_aa, cos_aa],
+            },
         })
     }
 
     /// Leg A's joint limits and length range over enclosures of φ1A, φ2A
-    /// and ψA: the first certainly violated.
-    fn leg_a_violation(&self, phi1_a: &Iv, phi2_a: &Iv, psi_a: &Iv) -> Result<(), Violation> {
+    /// and ψA: the first certainly violated; else (sin, cos) of φ1A and
+    /// cos φ2A.
+    fn leg_a_violation(
+        &self,
+        phi1_a: &Iv,
+        phi2_a: &Iv,
+        psi_a: &Iv,
+    ) -> Result<([Iv; 2], Iv), Violation> {
         if phi1_a.wrapped_abs_exceeds(self.phi_max) {
             return Err(Violation::Phi1A);
         }
@@ -421,7 +463,7 @@ impl<'a> IntervalNode<'a> {
         let (s1a, c1a) = (phi1_a.sin(), phi1_a.cos());
         let (s2a, c2a) = (phi2_a.sin(), phi2_a.cos());
         match leg_range(self.robot, [&s1a, &c1a], [&s2a, &c2a]).and_then(|r| r.intersect(psi_a)) {
-            Some(_) => Ok(()),
+            Some(_) => Ok(([s1a, c1a], c2a)),
             None => Err(Violation::LegA),
         }
     }
@@ -539,6 +581,24 @@ impl<'a> IntervalNode<'a> {
             .map(Violation::Beam)
     }
 
+    /// The crossing test of the two bodies (`crossing.rs`), when R keeps
+    /// the legs in parallel planes exactly.
+    fn bodies_cross(&self, q: &IvPosture) -> bool {
+        if !self.z_prisms {
+            return false;
+        }
+        let c = &self.robot.collision;
+        let legs = PlanarLegs {
+            p: &self.position,
+            phi1_a: q.trig.phi1_a,
+            cos_phi2_a: q.trig.cos_phi2_a,
+            phi1_b: [&q.trig.phi1_b[0], &q.trig.phi1_b[1]],
+            alpha_a: [&q.trig.alpha_a[0], &q.trig.alpha_a[1]],
+            k: self.t.mul(&q.cos_ta),
+        };
+        bodies_cross(&self.rotation, &legs, 0.5 * c.body_width, c.body_depth)
+    }
+
     /// A pair of the robot's boxes, or a box and a beam, that meet for
     /// every posture of the enclosure.
     fn interference(&self, q: &IvPosture) -> Option<Violation> {
@@ -546,6 +606,9 @@ impl<'a> IntervalNode<'a> {
         let index = |p: crate::collision::Part| p as usize;
         // The feet (pair 0) and foot B in a beam are whole-node tests
         // (`node_violation`); foot A stands on its beam, never in one.
+        if self.bodies_cross(q) {
+            return Some(Violation::Pair(PairId(BODIES)));
+        }
         for (k, pair) in Pair::ALL.iter().enumerate().skip(1) {
             if certainly_intersect(&boxes[index(pair.0)], &boxes[index(pair.1)]) {
                 return Some(Violation::Pair(PairId(k as u8)));

@@ -13,8 +13,9 @@ use std::ops::Range;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+use super::node::DecisionBox;
 use super::node::IntervalNode;
-use super::search::{CertifyOptions, Verdict, certify};
+use super::search::{CertifyOptions, Verdict, certify_from};
 use crate::kinematics::{Branch, Decision};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
@@ -99,7 +100,7 @@ pub fn certify_branch(
         let tiles = tiles(dims);
         let tally = tiles
             .into_par_iter()
-            .map(|t| job.block(t))
+            .map(|t| job.block(t, None))
             .reduce(Tally::default, Tally::join);
         total = total.join(tally);
     }
@@ -165,8 +166,11 @@ impl Job<'_> {
     }
 
     /// Certifies the unreachable nodes of a block: at once when they all
-    /// are, by halves otherwise or when the block proof fails.
-    fn block(&self, block: [Range<usize>; 3]) -> Tally {
+    /// are, by halves otherwise or when the block proof fails. `start`:
+    /// the boxes a larger block holding this one left open (`None`: the
+    /// whole domain); a proof over the larger block holds here, so the
+    /// search goes on from them.
+    fn block(&self, block: [Range<usize>; 3], start: Option<&[DecisionBox]>) -> Tally {
         let nodes = self.indices(&block);
         let open: Vec<usize> = nodes
             .iter()
@@ -177,9 +181,10 @@ impl Job<'_> {
             return Tally::default();
         }
         if nodes.len() == 1 {
-            return self.node(nodes[0]);
+            return self.node(nodes[0], start);
         }
         let mut tally = Tally::default();
+        let mut left = None;
         if open.len() == nodes.len() {
             let grid = &self.slice.grid;
             let (a, b) = (
@@ -189,12 +194,18 @@ impl Job<'_> {
             let lo = a.inf(&b);
             let hi = a.sup(&b);
             let problem = self.interval_node([&lo, &hi]);
+            // Decision boxes narrower than the block (1° of an angle moves
+            // a leg's end by about 1 cm) gain nothing from the block: its
+            // positions' spread dominates their enclosures.
+            let spread = (hi - lo).max();
             let options = CertifyOptions {
                 max_boxes: self.options.block_boxes,
+                min_width: self.options.min_width.max(spread),
                 ..*self.options
             };
-            let (verdict, _) = certify(&problem, None, &options, false);
-            match verdict {
+            let from = start.map_or_else(|| vec![problem.domain()], <[DecisionBox]>::to_vec);
+            let search = certify_from(&problem, None, &options, false, from);
+            match search.verdict {
                 Verdict::Unreachable { boxes } => {
                     self.advance(nodes.len());
                     return Tally {
@@ -205,22 +216,33 @@ impl Job<'_> {
                 }
                 Verdict::Undecided { boxes, .. } => {
                     tally.boxes += boxes as u64;
+                    left = Some(search.open);
                 }
                 Verdict::Reachable(_) => {}
             }
         }
+        let start = left.as_deref().or(start);
         let (first, second) = halves(block);
-        tally.join(self.block(first)).join(self.block(second))
+        tally
+            .join(self.block(first, start))
+            .join(self.block(second, start))
     }
 
-    /// Certifies one node with the full budget and the witness check.
-    fn node(&self, i: usize) -> Tally {
+    /// Certifies one node with the full budget and the witness check, from
+    /// `start` (see [`Job::block`]).
+    fn node(&self, i: usize, start: Option<&[DecisionBox]>) -> Tally {
         let position = self.slice.grid.position(i);
         let problem = self.interval_node([&position, &position]);
         let point = self.setup.node(&position);
-        let (verdict, _) = certify(&problem, Some(&point), self.options, false);
+        // A long inherited list would eat the node's budget before its own
+        // search starts: then from the whole domain.
+        let from = match start {
+            Some(open) if open.len() <= self.options.max_boxes / 4 => open.to_vec(),
+            _ => vec![problem.domain()],
+        };
+        let search = certify_from(&problem, Some(&point), self.options, false, from);
         self.advance(1);
-        match verdict {
+        match search.verdict {
             Verdict::Unreachable { boxes } => Tally {
                 proved: 1,
                 boxes: boxes as u64,

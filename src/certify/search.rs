@@ -22,12 +22,12 @@ pub struct CertifyOptions {
 }
 
 impl Default for CertifyOptions {
-    /// 0.05° / 0.05 cm, 200 000 boxes a node, 2 000 a block.
+    /// 0.05° / 0.05 cm, 2 000 boxes a node, 500 a block.
     fn default() -> Self {
         CertifyOptions {
             min_width: 0.05,
-            max_boxes: 200_000,
-            block_boxes: 2_000,
+            max_boxes: 2_000,
+            block_boxes: 500,
         }
     }
 }
@@ -106,18 +106,54 @@ pub(crate) fn certify(
     options: &CertifyOptions,
     keep: bool,
 ) -> (Verdict, Certificate) {
+    let search = certify_from(node, point, options, keep, vec![node.domain()]);
+    (search.verdict, search.leaves)
+}
+
+/// What a search left: its verdict, its certificate (with `keep`), and the
+/// boxes it did not settle (undecided leaves and, when the budget ran out,
+/// the boxes not yet examined).
+pub(crate) struct Search {
+    /// How it ended.
+    pub verdict: Verdict,
+    /// The discarded leaves, with `keep`.
+    pub leaves: Certificate,
+    /// The boxes still open: every posture of R_σ lies in one of them.
+    pub open: Vec<DecisionBox>,
+}
+
+/// [`certify`] from the boxes `start` instead of the whole domain: they must
+/// cover every decision point not already proved infeasible for this node
+/// (e.g. the open boxes of a block of nodes holding it, since a proof over
+/// a block holds at each of its nodes). Stops when the budget runs out,
+/// returning the boxes not examined among the open ones.
+pub(crate) fn certify_from(
+    node: &IntervalNode,
+    point: Option<&NodeProblem>,
+    options: &CertifyOptions,
+    keep: bool,
+    start: Vec<DecisionBox>,
+) -> Search {
     let parallel = node.is_parallel();
     let mut leaves = Vec::new();
-    let domain = node.domain();
     if let Some(v) = node.node_violation() {
         if keep {
-            leaves.push((domain, v));
+            leaves.push((node.domain(), v));
         }
-        return (Verdict::Unreachable { boxes: 1 }, leaves);
+        return Search {
+            verdict: Verdict::Unreachable { boxes: 1 },
+            leaves,
+            open: Vec::new(),
+        };
     }
-    let mut stack = vec![domain];
-    let (mut boxes, mut undecided, mut volume) = (0usize, 0usize, 0.0);
+    let mut stack = start;
+    let mut open = Vec::new();
+    let (mut boxes, mut volume) = (0usize, 0.0);
     while let Some(b) = stack.pop() {
+        if boxes >= options.max_boxes {
+            stack.push(b);
+            break;
+        }
         boxes += 1;
         let b = match node.prune(&b) {
             Err(v) => {
@@ -137,7 +173,11 @@ pub(crate) fn certify(
             // The witness as it will be stored (f32), checked as stored.
             let mid = Witness::new(&point.normalise(midpoint(&b, parallel))).decision();
             if point.feasible(&mid) {
-                return (Verdict::Reachable(mid), leaves);
+                return Search {
+                    verdict: Verdict::Reachable(mid),
+                    leaves,
+                    open: Vec::new(),
+                };
             }
         }
         let w = b.scaled_widths(parallel);
@@ -147,25 +187,40 @@ pub(crate) fn certify(
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .expect("three widths");
-        if widest <= options.min_width || boxes + stack.len() >= options.max_boxes {
-            undecided += 1;
+        if widest <= options.min_width {
+            if let Some(point) = point
+                && let Some(mid) = probe_leaf(&b, parallel, point)
+            {
+                return Search {
+                    verdict: Verdict::Reachable(mid),
+                    leaves,
+                    open: Vec::new(),
+                };
+            }
             volume += b.volume(parallel);
+            open.push(b);
             continue;
         }
         let (lo, hi) = b.bisect(k);
         stack.push(hi);
         stack.push(lo);
     }
-    let verdict = if undecided == 0 {
+    volume += stack.iter().map(|b| b.volume(parallel)).sum::<f64>();
+    open.extend(stack);
+    let verdict = if open.is_empty() {
         Verdict::Unreachable { boxes }
     } else {
         Verdict::Undecided {
             boxes,
-            leaves: undecided,
+            leaves: open.len(),
             volume,
         }
     };
-    (verdict, leaves)
+    Search {
+        verdict,
+        leaves,
+        open,
+    }
 }
 
 /// The parts of `b` below and above `narrowed`'s ψB (empty parts left
@@ -200,4 +255,31 @@ pub fn certify_pose(
     let point = setup.node(&position);
     let node = IntervalNode::new(robot, structure, rotation, &position, branch);
     certify(&node, Some(&point), options, keep)
+}
+
+/// Points of a leaf left at the width limit on a regular 4×4×4 lattice (its
+/// midpoint was tried already): a witness in a sliver the midpoints miss.
+fn probe_leaf(b: &DecisionBox, parallel: bool, point: &NodeProblem) -> Option<Decision> {
+    let at = |v: &Iv, k: usize| v.lo + (k as f64 + 0.5) / 4.0 * v.width();
+    for i in 0..4 {
+        for j in 0..if parallel { 4 } else { 1 } {
+            for k in 0..4 {
+                let phi1_b = at(&b.phi1_b, i);
+                let dv = Decision {
+                    phi1_b,
+                    psi_b: at(&b.psi_b, k),
+                    alpha_b: if parallel {
+                        phi1_b + at(&b.phi2_b, j)
+                    } else {
+                        0.0
+                    },
+                };
+                let stored = Witness::new(&point.normalise(dv)).decision();
+                if point.feasible(&stored) {
+                    return Some(stored);
+                }
+            }
+        }
+    }
+    None
 }
