@@ -18,7 +18,7 @@ cargo build --release --quiet
 "$bin" forward --quiet --save "$tmp/forward.rrd"
 "$bin" plan --scene assets/scenes/example1_lift.toml --quiet --out "$tmp/plan.json" --save "$tmp/plan.rrd"
 "$bin" plan --scene assets/scenes/example1_sweep_z.toml --quiet --out "$tmp/stack.json" --save "$tmp/stack.rrd"
-"$bin" run --example 3 --method certified --grid 41x26 --quiet --save "$tmp/certified.rrd"
+"$bin" run --example 3 --method certified --quiet --save "$tmp/certified.rrd"
 "$bin" sweep --example 1 --example 2 --vary geometry.t=12:20:9 --vary limits.phi_max_deg=60:90:7 --grid 41x26 --quiet --out "$tmp/sweep"
 cp "$tmp/sweep/sweep.rrd" "$tmp/sweep.rrd"
 for name in example1 fig7 volume node blocked_node forward plan stack certified sweep; do

@@ -4,7 +4,7 @@
 //! (the robot alone, as in the paper's figures); then the undecided count
 //! as a function of the width limit.
 //!
-//! `cargo run --release --example certified_bench [-- --grid 41x26 --examples 1,2,3 --widths 0.05,0.2,1]`
+//! `cargo run --release --example certified_bench [-- --grid 200x200 --examples 1,2,3 --widths 0.05,0.2,1]`
 //!
 //! Prints Markdown tables: per branch the nodes Monte Carlo, fast and
 //! certified reach, the pairs proved unreachable and left undecided, how
@@ -21,8 +21,8 @@ use hyrecro::{Method, Options, Robot, Scene, Workspace, compute};
 /// Monte Carlo, fast and certified in the same run.
 #[derive(Debug, Parser)]
 struct Args {
-    /// Grid NXxNY of the 2D slices.
-    #[arg(long, default_value = "41x26")]
+    /// Grid NXxNY of the 2D slices (the paper's 200×200 by default).
+    #[arg(long, default_value = "200x200")]
     grid: String,
     /// The examples (1, 2: the paper's; 3: the case-1 scene).
     #[arg(long, value_delimiter = ',', default_value = "1,2,3")]

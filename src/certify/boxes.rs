@@ -252,6 +252,65 @@ fn common_point(a: &Obb, b: &Obb, depth: f64) -> Option<Vector3<f64>> {
     None
 }
 
+/// The part [t0, t1] of the line x0 + t·u (t within `range`) inside the
+/// float box shrunk by `depth` (slab clipping in the box's frame).
+fn clip(
+    b: &Obb,
+    depth: f64,
+    x0: &Vector3<f64>,
+    u: &Vector3<f64>,
+    range: (f64, f64),
+) -> Option<(f64, f64)> {
+    let (mut t0, mut t1) = range;
+    let d = x0 - b.centre;
+    for k in 0..3 {
+        let axis = b.axes.column(k);
+        let (o, v) = (axis.dot(&d), axis.dot(u));
+        let h = b.half_extents[k] - depth;
+        if h < 0.0 {
+            return None;
+        }
+        if v.abs() < 1e-12 {
+            if o.abs() > h {
+                return None;
+            }
+            continue;
+        }
+        let (a, c) = ((-h - o) / v, (h - o) / v);
+        t0 = t0.max(a.min(c));
+        t1 = t1.min(a.max(c));
+        if t0 > t1 {
+            return None;
+        }
+    }
+    Some((t0, t1))
+}
+
+/// Common points of two float boxes by clipping lines of one against the
+/// other: lines parallel to `a`'s longest axis through its centre and
+/// through points halfway to its faces, each clipped to `a` and to `b`
+/// shrunk by `depth`; the middle of each clipped part. Exact where
+/// alternating projections converge slowly (long boxes meeting at a
+/// shallow angle).
+fn clipped_points(a: &Obb, b: &Obb, depth: f64) -> impl Iterator<Item = Vector3<f64>> {
+    let long = (0..3)
+        .max_by(|&i, &j| a.half_extents[i].total_cmp(&a.half_extents[j]))
+        .expect("three axes");
+    let (i, j) = ((long + 1) % 3, (long + 2) % 3);
+    let u: Vector3<f64> = a.axes.column(long).into();
+    let h = (a.half_extents[long] - depth).max(0.0);
+    let a = *a;
+    let b = *b;
+    let offsets = [(0.0, 0.0), (0.5, 0.0), (-0.5, 0.0), (0.0, 0.5), (0.0, -0.5)];
+    offsets.into_iter().filter_map(move |(si, sj)| {
+        let x0 = a.centre
+            + a.axes.column(i) * (si * (a.half_extents[i] - depth).max(0.0))
+            + a.axes.column(j) * (sj * (a.half_extents[j] - depth).max(0.0));
+        let (t0, t1) = clip(&b, depth, &x0, &u, (-h, h))?;
+        Some(x0 + u * (0.5 * (t0 + t1)))
+    })
+}
+
 /// Whether the boxes share a point `margin` inside both, for every box of
 /// both families: tries common points of the middle boxes from the deepest
 /// down (nothing when the middle boxes do not overlap by `margin`).
@@ -268,11 +327,19 @@ fn certainly_share(a: &IvBox, b: &IvBox, margin: f64) -> bool {
         return false;
     }
     let smallest = ma.half_extents.min().min(mb.half_extents.min());
+    let holds = |x: &Vector3<f64>| a.certainly_holds(x, margin) && b.certainly_holds(x, margin);
     for fraction in [0.6, 0.3, 0.1] {
         let depth = (fraction * smallest).max(margin);
         if let Some(x) = common_point(&ma, &mb, depth)
-            && a.certainly_holds(&x, margin)
-            && b.certainly_holds(&x, margin)
+            && holds(&x)
+        {
+            return true;
+        }
+    }
+    for fraction in [0.3, 0.1] {
+        let depth = (fraction * smallest).max(margin);
+        if clipped_points(&ma, &mb, depth).any(|x| holds(&x))
+            || clipped_points(&mb, &ma, depth).any(|x| holds(&x))
         {
             return true;
         }
