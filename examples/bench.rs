@@ -6,7 +6,9 @@
 //! Prints a Markdown table: wall time (medians over three rounds of three
 //! fast runs and one Monte Carlo run, interleaved; every run of a method has
 //! the same seed and result), nodes reachable per branch, nodes found by one
-//! method and not the other, and the speed ratio. With `--3d N`
+//! method and not the other, and the speed ratio; then the structure's cost and
+//! the certified method beside the other two (Examples 1, 2 and the case-1
+//! scene, one run each: times, proved, undecided pairs). With `--3d N`
 //! it also computes a 3D slice of Example 1 (N³ nodes, p_z ∈ [−40, 40]) with
 //! the fast method and prints its time, the engine's memory estimate and the
 //! process's peak resident memory.
@@ -142,6 +144,35 @@ const FAST_PER_ROUND: usize = 3;
 /// The structure's cost: the fast method on Examples 1 and 2 with the
 /// scene's beams as obstacles (the robot alone first, then the structure:
 /// what `hyrecro workspace` runs) against the robot alone, interleaved.
+/// The certified method beside the other two (`docs/certified.md`): the
+/// robot alone on Examples 1, 2 and the case-1 scene, each method once in
+/// the same run; the undecided pairs as a share of all (node, branch)
+/// pairs.
+fn certified_cost(robot: &Robot, args: &Args) {
+    println!(
+        "\n| scene | Monte Carlo (s) | fast (s) | certified (s) | proved unreachable | undecided pairs | of all pairs |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for example in [1u8, 2, 3] {
+        let mut scene = Scene::example(example).expect("embedded scene");
+        scene.slice = scene.slice.without_structure();
+        scene.slice.grid.axes[0].n = args.grid;
+        scene.slice.grid.axes[1].n = args.grid;
+        let (_, t_mc) = run(robot, &scene, Method::MonteCarlo, args);
+        let (_, t_fast) = run(robot, &scene, Method::Fast, args);
+        let (ws, t_cert) = run(robot, &scene, Method::Certified, args);
+        let proofs = ws.branches.iter().filter_map(|b| b.proof);
+        let (proved, undecided) =
+            proofs.fold((0, 0), |(p, u), c| (p + c.unreachable, u + c.undecided));
+        let pairs = ws.slice.grid.len() * ws.branches.len();
+        println!(
+            "| {} | {t_mc:.2} | {t_fast:.3} | {t_cert:.2} | {proved} | {undecided} | {:.3} % |",
+            scene.name,
+            100.0 * undecided as f64 / pairs as f64
+        );
+    }
+}
+
 fn structure_cost(robot: &Robot, args: &Args) {
     println!(
         "\n| scene | fast, robot alone (s) | fast, with the structure (s) | ratio | reachable alone | reachable with the structure | closed by the structure |"
@@ -264,6 +295,7 @@ fn main() {
         }
     }
     structure_cost(&robot, &args);
+    certified_cost(&robot, &args);
     if let Some(n3) = args.three_d {
         let mut scene = Scene::example(1).expect("embedded scene");
         scene.slice.grid.axes[0].n = n3;

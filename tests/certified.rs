@@ -353,30 +353,37 @@ fn the_command_line_reports_statuses() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// The crossing test of the bodies (`crossing.rs`) on its own: random
-/// decision boxes of 0.5–8° (and cm) at random positions of Examples 1 and
-/// 2 (R = I exactly; Rz(90°) as re-orthonormalised, not exactly a turn).
-/// Wherever the box is claimed to make the bodies meet, the reference path
-/// (parry's boxes, no interval code) finds at random points of the box the
-/// bodies meeting, or an earlier constraint failing — never a feasible point
-/// nor only a later pair.
+/// The interference tests on their own (the bodies' crossing, common
+/// points, the per-axis test): random decision boxes of 0.5–8° (and cm) at
+/// random positions of Examples 1 and 2 (R = I exactly; Rz(90°) as
+/// re-orthonormalised, not exactly a turn) and of the case-1 scene.
+/// Wherever a box is claimed to make a pair of the robot's boxes meet, the
+/// reference path (parry's boxes, no interval code) finds at random points
+/// of the box that pair or an earlier one meeting, or an earlier constraint
+/// failing — never a feasible point nor only a later pair.
 #[test]
-fn crossing_bodies_are_confirmed_by_the_reference() {
+fn claimed_interference_is_confirmed_by_the_reference() {
     let robot = Robot::default();
     let mut rng = SmallRng::seed_from_u64(5);
-    let mut claimed = 0;
-    for example in [1, 2] {
+    for example in [1, 2, 3] {
         let s = Scene::example(example).unwrap();
         let slice = s.slice.without_structure();
         let structure = hyrecro::structure::Structure::none();
         let rotation = slice.rotation.matrix();
-        for _ in 0..40_000 {
+        let parallel = hyrecro::kinematics::planes_parallel(rotation);
+        let z = slice.grid.axes[2].value(0);
+        let mut claimed = [0usize; 6];
+        // Case 1 has one decision variable fewer and fewer boxes survive
+        // to the pair tests: more draws.
+        let draws = if parallel { 40_000 } else { 200_000 };
+        for _ in 0..draws {
             let p = nalgebra::Vector3::new(
                 rng.random_range(-60.0..60.0),
                 rng.random_range(-40.0..60.0),
-                0.0,
+                z,
             );
-            let branch = hyrecro::Branch::all(true)[rng.random_range(0..2)];
+            let branches = hyrecro::Branch::all(parallel);
+            let branch = branches[rng.random_range(0..branches.len())];
             let node = IntervalNode::new(&robot, &structure, rotation, &p, branch);
             let half: f64 = rng.random_range(0.25..4.0);
             let around = |c: f64, h: f64| hyrecro::certify::Iv::new(c - h, c + h);
@@ -385,37 +392,41 @@ fn crossing_bodies_are_confirmed_by_the_reference() {
                     rng.random_range(-85.0f64..85.0).to_radians(),
                     half.to_radians(),
                 ),
-                phi2_b: around(
-                    rng.random_range(-85.0f64..85.0).to_radians(),
-                    half.to_radians(),
-                ),
+                phi2_b: if parallel {
+                    around(
+                        rng.random_range(-85.0f64..85.0).to_radians(),
+                        half.to_radians(),
+                    )
+                } else {
+                    hyrecro::certify::Iv::point(0.0)
+                },
                 psi_b: around(rng.random_range(56.0..67.0), half),
             };
-            if node.violated(&b) != Some(Violation::Pair(hyrecro::certify::node::PairId(3))) {
+            let Some(Violation::Pair(pair)) = node.violated(&b) else {
                 continue;
-            }
-            claimed += 1;
+            };
+            let k = pair.0 as usize;
+            claimed[k] += 1;
             let pose = slice.pose_at(&p);
+            let alpha_b = hyrecro::InverseKinematics::new(&robot, &pose)
+                .branch(branch)
+                .fixed_alpha_b()
+                .unwrap_or(0.0);
             for _ in 0..8 {
                 let f = [rng.random(), rng.random(), rng.random()];
-                let found = first_failure(
-                    &robot,
-                    &structure,
-                    &pose,
-                    branch,
-                    &decision(&b, true, f, 0.0),
-                );
+                let dv = decision(&b, parallel, f, alpha_b);
+                let found = first_failure(&robot, &structure, &pose, branch, &dv);
                 assert!(
                     rank(&found) >= 1
                         && rank(&found) <= 6
-                        && !matches!(found, Constraint::Collision(j) if j > 3),
-                    "Example {example}, p {p:?}, {branch:?}, box {b:?}: claimed body_a/body_b, reference {found:?}"
+                        && !matches!(found, Constraint::Collision(j) if j > k),
+                    "Example {example}, p {p:?}, {branch:?}, box {b:?}: claimed pair {k}, reference {found:?}"
                 );
             }
         }
+        assert!(
+            claimed[3] > 100,
+            "Example {example}: only {claimed:?} boxes claimed per pair"
+        );
     }
-    assert!(
-        claimed > 500,
-        "only {claimed} boxes claimed crossing bodies"
-    );
 }

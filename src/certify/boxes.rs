@@ -315,20 +315,29 @@ fn clipped_points(a: &Obb, b: &Obb, depth: f64) -> impl Iterator<Item = Vector3<
 /// both families: tries common points of the middle boxes from the deepest
 /// down (nothing when the middle boxes do not overlap by `margin`).
 fn certainly_share(a: &IvBox, b: &IvBox, margin: f64) -> bool {
-    let (Some(ma), Some(mb)) = (a.middle(), b.middle()) else {
-        return false;
-    };
+    middles_meet(a, b, margin).is_some_and(|(ma, mb)| share_at(a, b, &ma, &mb, margin))
+}
+
+/// The families' middle boxes when they overlap by `2·margin` (a
+/// configuration of the families where the boxes do not meet rules out
+/// every certain test).
+fn middles_meet(a: &IvBox, b: &IvBox, margin: f64) -> Option<(Obb, Obb)> {
+    let (ma, mb) = (a.middle()?, b.middle()?);
     // Bounding spheres apart: the middle boxes do not meet (most pairs).
     let reach = ma.half_extents.norm() + mb.half_extents.norm();
     if (ma.centre - mb.centre).norm_squared() > reach * reach {
-        return false;
+        return None;
     }
-    if !ma.penetrates(&mb, 2.0 * margin) {
-        return false;
-    }
+    ma.penetrates(&mb, 2.0 * margin).then_some((ma, mb))
+}
+
+/// [`certainly_share`] with the middle boxes `ma`, `mb` already known to
+/// overlap.
+fn share_at(a: &IvBox, b: &IvBox, ma: &Obb, mb: &Obb, margin: f64) -> bool {
+    let (ma, mb) = (*ma, *mb);
     let smallest = ma.half_extents.min().min(mb.half_extents.min());
     let holds = |x: &Vector3<f64>| a.certainly_holds(x, margin) && b.certainly_holds(x, margin);
-    for fraction in [0.6, 0.3, 0.1] {
+    for fraction in [0.3, 0.1] {
         let depth = (fraction * smallest).max(margin);
         if let Some(x) = common_point(&ma, &mb, depth)
             && holds(&x)
@@ -347,10 +356,88 @@ fn certainly_share(a: &IvBox, b: &IvBox, margin: f64) -> bool {
     false
 }
 
+/// The widest turn interval (rad, ≈ 3°) over which the per-axis test is
+/// tried (allowing wider ones: 3 % fewer boxes and a quarter more time on
+/// the case-1 scene at 200×200).
+const SAT_TURN: f64 = 0.05;
+
+/// An interval 3-vector.
+type V3 = [Iv; 3];
+
+fn dot(u: &V3, v: &V3) -> Iv {
+    u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
+}
+
+fn cross3(u: &V3, v: &V3) -> V3 {
+    [
+        u[1].mul(&v[2]).sub(&u[2].mul(&v[1])),
+        u[2].mul(&v[0]).sub(&u[0].mul(&v[2])),
+        u[0].mul(&v[1]).sub(&u[1].mul(&v[0])),
+    ]
+}
+
+/// The family's boxes as (axes, centre, half-extents' lower bounds): the
+/// axes frame·Rz(turn)·Y(tilt) as interval columns, the centre enclosed.
+fn enclosed_frame(b: &IvBox) -> ([V3; 3], V3, [f64; 3]) {
+    let (s, c) = (b.turn.sin(), b.turn.cos());
+    let f = |i: usize, j: usize| b.frame[(i, j)];
+    // frame·Rz(turn): columns frame·(c, s, 0), frame·(−s, c, 0), frame·e_z.
+    let mut axes: [V3; 3] = [
+        std::array::from_fn(|i| c.scale(f(i, 0)).add(&s.scale(f(i, 1)))),
+        std::array::from_fn(|i| c.scale(f(i, 1)).sub(&s.scale(f(i, 0)))),
+        std::array::from_fn(|i| Iv::point(f(i, 2))),
+    ];
+    if let Some((st, ct)) = &b.tilt {
+        let (x, z) = (axes[0], axes[2]);
+        axes[0] = std::array::from_fn(|i| ct.mul(&x[i]).sub(&st.mul(&z[i])));
+        axes[2] = std::array::from_fn(|i| st.mul(&x[i]).add(&ct.mul(&z[i])));
+    }
+    let mid: [Iv; 3] = std::array::from_fn(|k| b.lo[k].add(&b.hi[k]).scale(0.5));
+    let centre = std::array::from_fn(|i| {
+        (0..3).fold(b.origin[i], |acc, k| acc.add(&axes[k][i].mul(&mid[k])))
+    });
+    let half = std::array::from_fn(|k| (0.5 * (b.hi[k].lo - b.lo[k].hi)).next_down().max(0.0));
+    (axes, centre, half)
+}
+
+/// Whether the projections of the boxes overlap on all 15 axes of the
+/// separating-axis test for every configuration of the families (touching
+/// counts): then no axis separates any pair, and every pair intersects.
+/// Each axis is enclosed as an interval vector (not normalised: the test is
+/// homogeneous in it), the centres' distance along it from above, the
+/// projected radii from below (with each box's smallest half-extents).
+fn certainly_overlap_on_every_axis(a: &IvBox, b: &IvBox) -> bool {
+    // Over wider turns the enclosed axes are too loose to pass: not tried.
+    if a.turn.width() > SAT_TURN || b.turn.width() > SAT_TURN {
+        return false;
+    }
+    let (aa, ca, ha) = enclosed_frame(a);
+    let (ab, cb, hb) = enclosed_frame(b);
+    let d: V3 = std::array::from_fn(|i| cb[i].sub(&ca[i]));
+    let overlaps = |l: &V3| {
+        let reach = |axes: &[V3; 3], half: &[f64; 3]| {
+            (0..3).fold(0.0, |acc, k| {
+                acc + (half[k] * dot(l, &axes[k]).abs().lo).next_down()
+            })
+        };
+        let size = l.iter().map(|v| v.abs().hi).sum::<f64>();
+        dot(l, &d).abs().hi + CERTAIN_MARGIN * size
+            <= (reach(&aa, &ha) + reach(&ab, &hb)).next_down()
+    };
+    aa.iter().all(&overlaps)
+        && ab.iter().all(&overlaps)
+        && aa
+            .iter()
+            .all(|u| ab.iter().all(|v| overlaps(&cross3(u, v))))
+}
+
 /// Whether the boxes intersect for every configuration of the families
-/// (the robot's own pairs: touching counts).
+/// (the robot's own pairs: touching counts): a common point, or the
+/// overlap on every separating axis.
 pub fn certainly_intersect(a: &IvBox, b: &IvBox) -> bool {
-    certainly_share(a, b, CERTAIN_MARGIN)
+    middles_meet(a, b, CERTAIN_MARGIN).is_some_and(|(ma, mb)| {
+        share_at(a, b, &ma, &mb, CERTAIN_MARGIN) || certainly_overlap_on_every_axis(a, b)
+    })
 }
 
 /// Whether a box penetrates a beam by more than the tolerance τ for every

@@ -27,7 +27,7 @@ use crate::workspace::scene::Slice;
 use crate::workspace::witness::Witnesses;
 
 /// Side (nodes) of the tiles the grid is cut into for the threads.
-const TILE: usize = 16;
+const TILE: usize = 32;
 
 /// What certifying one branch found.
 #[derive(Debug, Clone)]

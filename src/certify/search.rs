@@ -22,12 +22,12 @@ pub struct CertifyOptions {
 }
 
 impl Default for CertifyOptions {
-    /// 0.05° / 0.05 cm, 2 000 boxes a node, 500 a block.
+    /// 0.01° / 0.01 cm, 2 000 boxes a node, 250 a block.
     fn default() -> Self {
         CertifyOptions {
-            min_width: 0.05,
+            min_width: 0.01,
             max_boxes: 2_000,
-            block_boxes: 500,
+            block_boxes: 250,
         }
     }
 }
