@@ -68,7 +68,8 @@ pub enum Verdict {
     Undecided {
         /// Boxes examined.
         boxes: usize,
-        /// Leaf boxes left undecided.
+        /// Boxes left open: at the width limit, or not examined when the
+        /// budget ran out.
         leaves: usize,
         /// Their total volume (deg·cm in case 1, deg²·cm in case 2).
         volume: f64,
@@ -169,34 +170,18 @@ pub(crate) fn certify_from(
                 narrowed
             }
         };
-        if let Some(point) = point {
-            // The witness as it will be stored (f32), checked as stored.
-            let mid = Witness::new(&point.normalise(midpoint(&b, parallel))).decision();
-            if point.feasible(&mid) {
-                return Search {
-                    verdict: Verdict::Reachable(mid),
-                    leaves,
-                    open: Vec::new(),
-                };
-            }
+        let (k, widest) = widest(&b.scaled_widths(parallel));
+        let at_limit = widest <= options.min_width;
+        if let Some(point) = point
+            && let Some(dv) = witness_in(&b, parallel, point, at_limit)
+        {
+            return Search {
+                verdict: Verdict::Reachable(dv),
+                leaves,
+                open: Vec::new(),
+            };
         }
-        let w = b.scaled_widths(parallel);
-        let (k, widest) = w
-            .iter()
-            .copied()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .expect("three widths");
-        if widest <= options.min_width {
-            if let Some(point) = point
-                && let Some(mid) = probe_leaf(&b, parallel, point)
-            {
-                return Search {
-                    verdict: Verdict::Reachable(mid),
-                    leaves,
-                    open: Vec::new(),
-                };
-            }
+        if at_limit {
             volume += b.volume(parallel);
             open.push(b);
             continue;
@@ -255,6 +240,31 @@ pub fn certify_pose(
     let point = setup.node(&position);
     let node = IntervalNode::new(robot, structure, rotation, &position, branch);
     certify(&node, Some(&point), options, keep)
+}
+
+/// The widest dimension of a box and its width (in the bisection's scale).
+fn widest(w: &[f64; 3]) -> (usize, f64) {
+    w.iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("three widths")
+}
+
+/// A witness in a box, as it will be stored (f32) and checked as stored:
+/// its midpoint, and for a box at the width limit a lattice of it
+/// ([`probe_leaf`]).
+fn witness_in(
+    b: &DecisionBox,
+    parallel: bool,
+    point: &NodeProblem,
+    at_limit: bool,
+) -> Option<Decision> {
+    let mid = Witness::new(&point.normalise(midpoint(b, parallel))).decision();
+    if point.feasible(&mid) {
+        return Some(mid);
+    }
+    at_limit.then(|| probe_leaf(b, parallel, point)).flatten()
 }
 
 /// Points of a leaf left at the width limit on a regular 4×4×4 lattice (its
