@@ -354,25 +354,31 @@ fn the_command_line_reports_statuses() {
 }
 
 /// The interference tests on their own (the bodies' crossing, common
-/// points, the per-axis test): random decision boxes of 0.5–8° (and cm) at
+/// points, the per-axis test, the axes through a beam): random decision boxes of 0.5–8° (and cm) at
 /// random positions of Examples 1 and 2 (R = I exactly; Rz(90°) as
 /// re-orthonormalised, not exactly a turn) and of the case-1 scene.
 /// Wherever a box is claimed to make a pair of the robot's boxes meet, the
 /// reference path (parry's boxes, no interval code) finds at random points
 /// of the box that pair or an earlier one meeting, or an earlier constraint
-/// failing — never a feasible point nor only a later pair.
+/// failing — never a feasible point nor only a later pair; the same for a
+/// box claimed in a beam (the scenes' structures).
 #[test]
 fn claimed_interference_is_confirmed_by_the_reference() {
     let robot = Robot::default();
     let mut rng = SmallRng::seed_from_u64(5);
     for example in [1, 2, 3] {
         let s = Scene::example(example).unwrap();
-        let slice = s.slice.without_structure();
-        let structure = hyrecro::structure::Structure::none();
+        let slice = s.slice;
+        let foot_a = hyrecro::collision::Obb::foot(
+            &robot,
+            &nalgebra::Vector3::zeros(),
+            &nalgebra::Matrix3::identity(),
+        );
+        let structure = hyrecro::structure::Structure::new(&slice.beams, &foot_a).unwrap();
         let rotation = slice.rotation.matrix();
         let parallel = hyrecro::kinematics::planes_parallel(rotation);
         let z = slice.grid.axes[2].value(0);
-        let mut claimed = [0usize; 6];
+        let (mut claimed, mut in_beams) = ([0usize; 6], 0);
         // Case 1 has one decision variable fewer and fewer boxes survive
         // to the pair tests: more draws.
         let draws = if parallel { 40_000 } else { 200_000 };
@@ -402,11 +408,21 @@ fn claimed_interference_is_confirmed_by_the_reference() {
                 },
                 psi_b: around(rng.random_range(56.0..67.0), half),
             };
-            let Some(Violation::Pair(pair)) = node.violated(&b) else {
-                continue;
+            // The claim as a test on the reference's answer.
+            let accepts: Box<dyn Fn(&Constraint) -> bool> = match node.violated(&b) {
+                Some(Violation::Pair(pair)) => {
+                    let k = pair.0 as usize;
+                    claimed[k] += 1;
+                    Box::new(move |c| {
+                        !matches!(c, Constraint::Collision(j) if *j > k) && rank(c) <= 6
+                    })
+                }
+                Some(Violation::Beam(k)) => {
+                    in_beams += 1;
+                    Box::new(move |c| !matches!(c, Constraint::Beam(_, j) if *j > k))
+                }
+                _ => continue,
             };
-            let k = pair.0 as usize;
-            claimed[k] += 1;
             let pose = slice.pose_at(&p);
             let alpha_b = hyrecro::InverseKinematics::new(&robot, &pose)
                 .branch(branch)
@@ -417,16 +433,15 @@ fn claimed_interference_is_confirmed_by_the_reference() {
                 let dv = decision(&b, parallel, f, alpha_b);
                 let found = first_failure(&robot, &structure, &pose, branch, &dv);
                 assert!(
-                    rank(&found) >= 1
-                        && rank(&found) <= 6
-                        && !matches!(found, Constraint::Collision(j) if j > k),
-                    "Example {example}, p {p:?}, {branch:?}, box {b:?}: claimed pair {k}, reference {found:?}"
+                    rank(&found) >= 1 && accepts(&found),
+                    "Example {example}, p {p:?}, {branch:?}, box {b:?}: claim {:?}, reference {found:?}",
+                    node.violated(&b)
                 );
             }
         }
         assert!(
-            claimed[3] > 100,
-            "Example {example}: only {claimed:?} boxes claimed per pair"
+            claimed[3] > 100 && (example == 3 || in_beams > 100),
+            "Example {example}: only {claimed:?} boxes claimed per pair, {in_beams} in a beam"
         );
     }
 }

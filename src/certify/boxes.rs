@@ -440,6 +440,48 @@ pub fn certainly_intersect(a: &IvBox, b: &IvBox) -> bool {
     })
 }
 
+/// Whether the segment from `e0` to `e1` (enclosures, cm, {A}) — the axis
+/// of a robot box whose half-extents across it are at least `half` and
+/// whose length is at least `length` — meets the beam shrunk by a margin m
+/// at a point at least m from both its ends, for every configuration: the
+/// parameter windows in which the segment lies within each of the beam's
+/// slabs (clipping, in interval arithmetic) certainly overlap inside
+/// [m/length, 1 − m/length]. A ball of radius m about that point then lies
+/// in both boxes, so they overlap by more than τ along every axis. m =
+/// 2·max([`CERTAIN_MARGIN`], τ) also covers the float beam frame.
+pub fn segment_in_beam(beam: &Obb, e0: &[Iv; 3], e1: &[Iv; 3], half: f64, length: f64) -> bool {
+    let m = 2.0 * CERTAIN_MARGIN.max(PENETRATION_DEPTH);
+    if half <= m || length <= 2.0 * m {
+        return false;
+    }
+    let local = |e: &[Iv; 3]| {
+        let d: [Iv; 3] = std::array::from_fn(|i| e[i].sub(&Iv::point(beam.centre[i])));
+        transpose_mul(&beam.axes, &d)
+    };
+    let (l0, l1) = (local(e0), local(e1));
+    let mut enter = m / length;
+    let mut exit = 1.0 - m / length;
+    for k in 0..3 {
+        let h = Iv::point(beam.half_extents[k] - m);
+        let d = l1[k].sub(&l0[k]);
+        if d.lo > 0.0 || d.hi < 0.0 {
+            // t where the segment crosses the shrunk slab's faces.
+            let a = h.neg().sub(&l0[k]).div(&d);
+            let b = h.sub(&l0[k]).div(&d);
+            let (first, last) = if d.lo > 0.0 { (a, b) } else { (b, a) };
+            enter = enter.max(first.hi);
+            exit = exit.min(last.lo);
+        } else if l0[k].abs().hi > h.lo || l1[k].abs().hi > h.lo {
+            // Nearly parallel to the slab: only inside it as a whole.
+            return false;
+        }
+        if enter >= exit {
+            return false;
+        }
+    }
+    true
+}
+
 /// Whether a box penetrates a beam by more than the tolerance τ for every
 /// configuration of the family.
 pub fn certainly_penetrate(a: &IvBox, beam: &IvBox) -> bool {

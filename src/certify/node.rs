@@ -10,7 +10,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::boxes::{IvBox, certainly_intersect, certainly_penetrate};
+use super::boxes::{IvBox, certainly_intersect, certainly_penetrate, segment_in_beam};
 use super::crossing::{PlanarLegs, bodies_cross};
 use super::interval::Iv;
 use crate::collision::Pair;
@@ -614,8 +614,15 @@ impl<'a> IntervalNode<'a> {
                 return Some(Violation::Pair(PairId(k as u8)));
             }
         }
-        for (k, (_, beam)) in self.structure.beams().iter().enumerate() {
-            let beam = IvBox::from_obb(beam);
+        let segments = self.axes_of_bodies(q);
+        for (k, (_, obb)) in self.structure.beams().iter().enumerate() {
+            if segments
+                .iter()
+                .any(|(e0, e1, half, length)| segment_in_beam(obb, e0, e1, *half, *length))
+            {
+                return Some(Violation::Beam(k));
+            }
+            let beam = IvBox::from_obb(obb);
             for b in [&boxes[1], &boxes[3], &boxes[4]] {
                 if certainly_penetrate(b, &beam) {
                     return Some(Violation::Beam(k));
@@ -623,6 +630,34 @@ impl<'a> IntervalNode<'a> {
             }
         }
         None
+    }
+
+    /// The axes of body A (foot pivot A → hip pivot A), body B (foot pivot
+    /// B → hip pivot B) and the hip box (hip pivot A → B), enclosed, with
+    /// each box's smallest half-extent across its axis and its shortest
+    /// length (cm, {A}).
+    fn axes_of_bodies(&self, q: &IvPosture) -> [([Iv; 3], [Iv; 3], f64, f64); 3] {
+        let c = &self.robot.collision;
+        let zero = Iv::point(0.0);
+        let hip_a = [q.q[0], q.q[1], zero];
+        // Hip pivot B = hip pivot A + t·x_H, x_H = (cos θA cos αA,
+        // cos θA sin αA, −sin θA).
+        let [sin_aa, cos_aa] = &q.trig.alpha_a;
+        let k = self.t.mul(&q.cos_ta);
+        let hip_b = [
+            hip_a[0].add(&k.mul(cos_aa)),
+            hip_a[1].add(&k.mul(sin_aa)),
+            self.t.mul(&q.sin_ta).neg(),
+        ];
+        let body = 0.5 * c.body_width.min(c.body_depth);
+        let hip = 0.5 * c.hip_height.min(c.hip_depth);
+        // A leg is never shorter than its body h.
+        let h = self.robot.geometry.h;
+        [
+            ([zero; 3], hip_a, body, h),
+            (self.position, hip_b, body, h),
+            (hip_a, hip_b, hip, self.robot.geometry.t),
+        ]
     }
 }
 
