@@ -141,9 +141,6 @@ const ROUNDS: usize = 3;
 /// Fast runs per round.
 const FAST_PER_ROUND: usize = 3;
 
-/// The structure's cost: the fast method on Examples 1 and 2 with the
-/// scene's beams as obstacles (the robot alone first, then the structure:
-/// what `hyrecro workspace` runs) against the robot alone, interleaved.
 /// The certified method beside the other two (`docs/certified.md`): the
 /// robot alone on Examples 1, 2 and the case-1 scene, each method once in
 /// the same run; the undecided pairs as a share of all (node, branch)
@@ -173,6 +170,9 @@ fn certified_cost(robot: &Robot, args: &Args) {
     }
 }
 
+/// The structure's cost: the fast method on Examples 1 and 2 with the
+/// scene's beams as obstacles (the robot alone first, then the structure:
+/// what `hyrecro workspace` runs) against the robot alone, interleaved.
 fn structure_cost(robot: &Robot, args: &Args) {
     println!(
         "\n| scene | fast, robot alone (s) | fast, with the structure (s) | ratio | reachable alone | reachable with the structure | closed by the structure |"

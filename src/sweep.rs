@@ -180,7 +180,7 @@ pub struct SweepRow {
 /// cm², lengths in cm as node counts × grid spacing).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Metrics {
-    /// Reachable nodes and their area (nodes × cell area).
+    /// Reachable nodes.
     pub reachable: usize,
     /// Area of the reachable nodes (cm²).
     pub area_cm2: f64,
@@ -188,7 +188,7 @@ pub struct Metrics {
     pub components: usize,
     /// Area of the largest component (cm²).
     pub largest_area_cm2: f64,
-    /// Boundary nodes and their length (cm).
+    /// Boundary nodes.
     pub boundary: usize,
     /// Length of the boundary (cm).
     pub boundary_length_cm: f64,
@@ -525,21 +525,8 @@ pub fn write_parquet(
     varies: &[Vary],
     rows: &[SweepRow],
 ) -> std::io::Result<()> {
-    use parquet::arrow::ArrowWriter;
-    use parquet::basic::Compression;
-    use parquet::file::properties::WriterProperties;
     let batch = record_batch(varies, rows);
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .build();
-    let mut buffer = Vec::new();
-    {
-        let mut writer = ArrowWriter::try_new(&mut buffer, batch.schema(), Some(props))
-            .map_err(std::io::Error::other)?;
-        writer.write(&batch).map_err(std::io::Error::other)?;
-        writer.close().map_err(std::io::Error::other)?;
-    }
-    out.write_all(&buffer)
+    crate::workspace::table::write_parquet(out, batch.schema(), [batch])
 }
 
 /// A 64-bit FNV-1a hash of `text`, as 16 hex digits: the identity of a

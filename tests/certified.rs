@@ -3,6 +3,8 @@
 //! fast method, and every certificate survives a re-check that does not
 //! share the search code.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -305,11 +307,7 @@ fn the_command_line_reports_statuses() {
     };
     for width in ["0.05", "4"] {
         let out = run(width);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_success(&out);
         let csv = std::fs::read_to_string(dir.join("nodes.csv")).unwrap();
         let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
         let col = header.iter().position(|h| *h == "status").unwrap();

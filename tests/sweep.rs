@@ -1,5 +1,7 @@
 //! `hyrecro sweep`: designs, robots per design, metrics, and its tables.
 
+mod common;
+
 use std::fs::File;
 use std::process::Command;
 
@@ -123,11 +125,7 @@ fn the_command_line_writes_both_tables() {
         .arg(dir.path())
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let csv = std::fs::read_to_string(dir.path().join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     let header: Vec<&str> = lines[0].split(',').collect();
@@ -202,13 +200,7 @@ fn shards_merge_into_the_single_run() {
         "--vary",
         "limits.phi_max_deg=60:90:4",
     ];
-    let ok = |out: std::process::Output| {
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-    };
+    let ok = |out: std::process::Output| common::assert_success(&out);
     ok(hyrecro(
         &[&sweep_args[..], &["--out", "single"]].concat(),
         d,

@@ -5,8 +5,8 @@
 #SBATCH --output=hyrecro-merge-%j.out
 # The merge job of a sharded sweep: run it after the array succeeded,
 #   sbatch --dependency=afterok:$jobid examples/slurm/merge.sbatch OUT
-# It assembles OUT/shards/shard-*.json into OUT/merged/sweep.parquet and
-# OUT/merged/sweep.csv (refusing missing or duplicated shards and shards of
+# It assembles OUT/shards/shard-*.json into OUT/merged/sweep.parquet,
+# OUT/merged/sweep.csv and OUT/merged/sweep.rrd (refusing missing or duplicated shards and shards of
 # another sweep).
 set -euo pipefail
 out=${1:?usage: merge.sbatch OUT}

@@ -11,7 +11,10 @@
 //! no wrapping effect from enclosing the axes component by component.
 //! The point is chosen at the family's middle configuration, by
 //! alternating projections onto the two middle boxes shrunk by a depth
-//! (deepest first). A margin of [`CERTAIN_MARGIN`] inside every face covers
+//! (deepest first), else by clipping lines of one middle box against the
+//! other. Failing that, the overlap on every separating axis over the
+//! family is tried; against a beam, also the robot boxes' axes clipped
+//! against it ([`segment_in_beam`]). A margin of [`CERTAIN_MARGIN`] inside every face covers
 //! the difference between the float frames (orthonormal to 1e-6, as
 //! validated) and exact ones; for a beam, a point that deep inside both
 //! boxes holds a ball of that radius, so the overlap along every axis
@@ -38,6 +41,8 @@ pub struct IvBox {
     pub frame: Matrix3<f64>,
     /// The turn about the frame's z axis (rad).
     pub turn: Iv,
+    /// Its sine and cosine, computed once (every point tested reads them).
+    pub turn_sc: (Iv, Iv),
     /// sin and cos of the tilt about the turned y axis (the hip's θA;
     /// `None`: no tilt).
     pub tilt: Option<(Iv, Iv)>,
@@ -62,8 +67,7 @@ fn transpose_mul(r: &Matrix3<f64>, u: &[Iv; 3]) -> [Iv; 3] {
 
 /// Rz(θ)ᵀ·u for every θ in `turn` and u in the box `u`: the naive form and
 /// the polar form ρ·cos(θ − β), ρ·sin(β − θ), intersected (both enclose).
-fn unturn(u: &[Iv; 3], turn: &Iv) -> [Iv; 3] {
-    let (s, c) = (turn.sin(), turn.cos());
+fn unturn(u: &[Iv; 3], turn: &Iv, (s, c): (Iv, Iv)) -> [Iv; 3] {
     let naive = [
         u[0].mul(&c).add(&u[1].mul(&s)),
         u[1].mul(&c).sub(&u[0].mul(&s)),
@@ -90,6 +94,7 @@ impl IvBox {
             origin: *origin,
             frame: *frame,
             turn: Iv::point(0.0),
+            turn_sc: (Iv::point(0.0).sin(), Iv::point(0.0).cos()),
             tilt: None,
             lo: lo.map(Iv::point),
             hi: hi.map(Iv::point),
@@ -123,6 +128,7 @@ impl IvBox {
             origin: *origin,
             frame: *frame,
             turn: *turn,
+            turn_sc: (turn.sin(), turn.cos()),
             tilt: None,
             lo: [
                 Iv::point(-half_xz[0]),
@@ -141,6 +147,7 @@ impl IvBox {
             origin: *ha,
             frame: Matrix3::identity(),
             turn: *alpha_a,
+            turn_sc: (alpha_a.sin(), alpha_a.cos()),
             tilt: Some(tilt),
             lo: [Iv::point(0.0), Iv::point(-half[1]), Iv::point(-half[2])],
             hi: [
@@ -165,7 +172,7 @@ impl IvBox {
     /// Enclosure of the local coordinates of `x` over the family.
     pub fn local(&self, x: &Vector3<f64>) -> [Iv; 3] {
         let d = [0, 1, 2].map(|i| Iv::point(x[i]).sub(&self.origin[i]));
-        let u = unturn(&transpose_mul(&self.frame, &d), &self.turn);
+        let u = unturn(&transpose_mul(&self.frame, &d), &self.turn, self.turn_sc);
         match &self.tilt {
             None => u,
             Some((s, c)) => [
@@ -323,11 +330,7 @@ fn certainly_share(a: &IvBox, b: &IvBox, margin: f64) -> bool {
 /// every certain test).
 fn middles_meet(a: &IvBox, b: &IvBox, margin: f64) -> Option<(Obb, Obb)> {
     let (ma, mb) = (a.middle()?, b.middle()?);
-    // Bounding spheres apart: the middle boxes do not meet (most pairs).
-    let reach = ma.half_extents.norm() + mb.half_extents.norm();
-    if (ma.centre - mb.centre).norm_squared() > reach * reach {
-        return None;
-    }
+    // `penetrates` rejects by bounding spheres first (most pairs).
     ma.penetrates(&mb, 2.0 * margin).then_some((ma, mb))
 }
 
@@ -379,7 +382,7 @@ fn cross3(u: &V3, v: &V3) -> V3 {
 /// The family's boxes as (axes, centre, half-extents' lower bounds): the
 /// axes frame·Rz(turn)·Y(tilt) as interval columns, the centre enclosed.
 fn enclosed_frame(b: &IvBox) -> ([V3; 3], V3, [f64; 3]) {
-    let (s, c) = (b.turn.sin(), b.turn.cos());
+    let (s, c) = b.turn_sc;
     let f = |i: usize, j: usize| b.frame[(i, j)];
     // frame·Rz(turn): columns frame·(c, s, 0), frame·(−s, c, 0), frame·e_z.
     let mut axes: [V3; 3] = [

@@ -87,12 +87,6 @@ impl Iv {
         self.lo <= x && x <= self.hi
     }
 
-    /// The convex hull of both.
-    #[inline]
-    pub fn hull(&self, other: &Iv) -> Iv {
-        Iv::new(self.lo.min(other.lo), self.hi.max(other.hi))
-    }
-
     /// The two halves at the midpoint.
     #[inline]
     pub fn bisect(&self) -> (Iv, Iv) {
@@ -144,12 +138,18 @@ impl Iv {
         {
             return Iv { lo: 0.0, hi: 0.0 };
         }
-        let p = [
+        Iv::outward_hull([
             self.lo * o.lo,
             self.lo * o.hi,
             self.hi * o.lo,
             self.hi * o.hi,
-        ];
+        ])
+    }
+
+    /// The hull of four rounded end-point results (of × or ÷), widened by
+    /// one step each way; the whole line when one is NaN (0·∞, ∞/∞).
+    #[inline]
+    fn outward_hull(p: [f64; 4]) -> Iv {
         if p.iter().any(|v| v.is_nan()) {
             return Iv::ENTIRE;
         }
@@ -170,18 +170,12 @@ impl Iv {
         if o.lo <= 0.0 && o.hi >= 0.0 {
             return Iv::ENTIRE;
         }
-        let q = [
+        Iv::outward_hull([
             self.lo / o.lo,
             self.lo / o.hi,
             self.hi / o.lo,
             self.hi / o.hi,
-        ];
-        if q.iter().any(|v| v.is_nan()) {
-            return Iv::ENTIRE;
-        }
-        let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Iv::new(down(lo), up(hi))
+        ])
     }
 
     /// The square {x² : x ∈ self} (tighter than self·self).
@@ -326,6 +320,11 @@ impl Iv {
         )
     }
 
+    /// The part within [−1, 1] (a sine or cosine).
+    pub fn clamp_unit(&self) -> Iv {
+        Iv::new(self.lo.max(-1.0), self.hi.min(1.0))
+    }
+
     /// The interval widened by `slack` on both sides (outward rounded).
     #[inline]
     pub fn widen(&self, slack: f64) -> Iv {
@@ -344,7 +343,7 @@ impl Iv {
         // Windows [2kπ − limit, 2kπ + limit] that could meet the interval.
         for kk in [k - 1.0, k, k + 1.0] {
             let centre = Iv::point(kk).mul(&Iv::point(TAU));
-            let window = Iv::new(down(centre.lo - limit), up(centre.hi + limit));
+            let window = centre.widen(limit);
             if window.hi >= self.lo - ANGLE_SLACK && window.lo <= self.hi + ANGLE_SLACK {
                 return false;
             }

@@ -4,11 +4,15 @@
 //!
 //! [`interval`] is interval arithmetic with outward rounding; [`node`]
 //! encloses the closed-form IK and every constraint over a box of decision
-//! variables; [`boxes`] proves that two of the robot's boxes (or a box and
-//! a beam) meet for every configuration of a box; [`search`] bisects the
+//! variables (its interference tests in `node/interference.rs`); [`boxes`]
+//! proves that two of the robot's boxes (or a box and a beam) meet for
+//! every configuration of a box — a common point, the overlap on every
+//! separating axis, an axis through a beam — and [`crossing`] that the two
+//! bodies cross when the legs' planes are parallel; [`search`] bisects the
 //! decision domain until every leaf violates a constraint (unreachable), a
-//! midpoint passes the point kernel (reachable), or the width limit leaves
-//! some undecided.
+//! midpoint or a lattice point of a leaf at the width limit passes the
+//! point kernel (reachable), or some are left undecided; [`run`] certifies
+//! a branch by blocks of nodes.
 
 pub mod boxes;
 pub mod crossing;

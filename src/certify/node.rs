@@ -115,8 +115,7 @@ pub struct IntervalNode<'a> {
     /// Foot B's position (cm, {A}): one node, or the hull of a block.
     position: [Iv; 3],
     sigma2: f64,
-    parallel: bool,
-    /// Case 1: αB as an interval (its float computation enclosed) and αA.
+    /// Case 1 (`None`: case 2, the planes parallel): αB as an interval (its float computation enclosed) and αA.
     fixed: Option<(Iv, Iv)>,
     phi_max: f64,
     t: Iv,
@@ -304,7 +303,6 @@ impl<'a> IntervalNode<'a> {
             rotation: *rotation,
             position: [0, 1, 2].map(|i| Iv::new(corners[0][i], corners[1][i])),
             sigma2: f64::from(branch.sigma2()),
-            parallel,
             fixed,
             phi_max,
             t: Iv::point(robot.geometry.t),
@@ -319,7 +317,7 @@ impl<'a> IntervalNode<'a> {
 
     /// True in case 2 (three decision variables).
     pub fn is_parallel(&self) -> bool {
-        self.parallel
+        self.fixed.is_none()
     }
 
     /// The whole decision domain: |φ1B|, |φ2B| ≤ φ_max, and ψB over an
@@ -331,7 +329,7 @@ impl<'a> IntervalNode<'a> {
         let h = Iv::point(self.robot.geometry.h);
         DecisionBox {
             phi1_b: angles,
-            phi2_b: if self.parallel {
+            phi2_b: if self.is_parallel() {
                 angles
             } else {
                 Iv::point(0.0)
@@ -542,12 +540,5 @@ impl<'a> IntervalNode<'a> {
             phi2_a,
             psi_a,
         })
-    }
-}
-
-impl Iv {
-    /// The part within [−1, 1] (a sine or cosine).
-    pub(crate) fn clamp_unit(&self) -> Iv {
-        Iv::new(self.lo.max(-1.0), self.hi.min(1.0))
     }
 }

@@ -10,7 +10,7 @@
 
 use std::ops::Range;
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
 use super::node::DecisionBox;
@@ -82,6 +82,7 @@ pub fn certify_branch(
     let psi_range = leg_length_range(robot);
     let dims = grid.dims();
     let mut total = Tally::default();
+    let tiles = tiles(dims);
     for layer in 0..grid.layers {
         let rotation = slice.layer_rotation(layer);
         let setup =
@@ -91,16 +92,16 @@ pub fn certify_branch(
             structure,
             slice,
             layer,
+            rotation: *rotation.matrix(),
             branch,
             setup: &setup,
             witnesses,
             options,
             progress,
         };
-        let tiles = tiles(dims);
         let tally = tiles
-            .into_par_iter()
-            .map(|t| job.block(t, None))
+            .par_iter()
+            .map(|t| job.block(t.clone(), None))
             .reduce(Tally::default, Tally::join);
         total = total.join(tally);
     }
@@ -143,6 +144,8 @@ struct Job<'a> {
     structure: &'a Structure,
     slice: &'a Slice,
     layer: usize,
+    /// The layer's orientation R_k.
+    rotation: Matrix3<f64>,
     branch: Branch,
     setup: &'a BranchSetup<'a>,
     witnesses: &'a Witnesses,
@@ -262,11 +265,10 @@ impl Job<'_> {
     }
 
     fn interval_node(&self, corners: [&Vector3<f64>; 2]) -> IntervalNode<'_> {
-        let rotation = self.slice.layer_rotation(self.layer);
         IntervalNode::block(
             self.robot,
             self.structure,
-            rotation.matrix(),
+            &self.rotation,
             corners,
             self.branch,
         )

@@ -97,8 +97,8 @@ pub fn midpoint(b: &DecisionBox, parallel: bool) -> Decision {
 /// Proves R_σ empty at a node (or over a block of nodes), or finds a
 /// witness, or leaves it undecided: boxes where a constraint certainly
 /// fails are discarded, ψB is narrowed to leg B's length range, a box whose
-/// midpoint the kernel (`point`, single nodes only) accepts ends the
-/// search, the others are bisected across their widest dimension (degrees
+/// midpoint (or, at the width limit, a lattice point) the kernel (`point`,
+/// single nodes only) accepts ends the search, the others are bisected across their widest dimension (degrees
 /// vs cm) down to `options.min_width`. With `keep`, the discarded leaves
 /// are returned, the slabs the narrowing removed among them.
 pub(crate) fn certify(

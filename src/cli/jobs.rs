@@ -629,7 +629,12 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         None => hyrecro::robot::DEFAULT_ROBOT_TOML.to_string(),
     };
     // The base design itself must be valid: a typo there is not a design.
-    args.robot.load()?;
+    let origin = args
+        .robot
+        .robot
+        .as_ref()
+        .map_or("the default robot".to_string(), |p| p.display().to_string());
+    Robot::from_toml_str(&base, &origin)?;
     let options = |scene: &Scene| -> hyrecro::Options {
         args.engine
             .options(scene)

@@ -134,7 +134,7 @@ pub struct SweepArgs {
     /// back (entries are checksummed; a corrupt one is recomputed).
     #[arg(long, value_name = "DIR")]
     pub cache: Option<PathBuf>,
-    /// No progress bar and no report on the terminal.
+    /// No per-design lines and no report on the terminal.
     #[arg(long, short)]
     pub quiet: bool,
     /// The base robot description.

@@ -330,14 +330,25 @@ pub fn write_nodes_parquet(
     ws: &Workspace,
     robot: &Robot,
 ) -> std::io::Result<()> {
+    write_parquet(out, Arc::new(schema()), record_batches(ws, robot))
+}
+
+/// Writes record batches as a Parquet file (Snappy, one row group per
+/// batch): the one Parquet writer of the crate's tables.
+pub(crate) fn write_parquet(
+    out: &mut dyn Write,
+    schema: arrow_schema::SchemaRef,
+    batches: impl IntoIterator<Item = RecordBatch>,
+) -> std::io::Result<()> {
     let props = WriterProperties::builder()
         .set_compression(Compression::SNAPPY)
         .build();
+    // ArrowWriter needs `Write + Send`; `out` is only `Write`.
     let mut buffer = Vec::new();
     {
-        let mut writer = ArrowWriter::try_new(&mut buffer, Arc::new(schema()), Some(props))
+        let mut writer = ArrowWriter::try_new(&mut buffer, schema, Some(props))
             .map_err(std::io::Error::other)?;
-        for batch in record_batches(ws, robot) {
+        for batch in batches {
             writer.write(&batch).map_err(std::io::Error::other)?;
             writer.flush().map_err(std::io::Error::other)?;
         }

@@ -1,11 +1,13 @@
 //! Code shared by the integration tests: reading an `.rrd` recording back
 //! (which entities it holds, on which timelines, with how many instances
-//! and which texts) with the SDK's own decoder, and an error's full message.
+//! and which texts) with the SDK's own decoder, an error's full message,
+//! and the check that a command succeeded.
 
 #![allow(dead_code)] // each test binary uses its own part
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
+use std::process::Output;
 
 use rerun::external::arrow::array::{Array, StringArray};
 use rerun::log::{Chunk, LogMsg};
@@ -120,4 +122,13 @@ fn add_chunk(summary: &mut Store, chunk: &Chunk) {
                 .extend(values);
         }
     }
+}
+
+/// Asserts that a command exited successfully, showing its stderr if not.
+pub fn assert_success(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
