@@ -1,100 +1,27 @@
 //! # hyrecro
 //!
-//! Workspace, boundaries and internal barriers of the HyReCRo 10-DOF biped
-//! climbing robot (Peidró et al., ICINCO 2016), computed by checking every
-//! node of a Cartesian grid with the inverse kinematics, branch by branch,
-//! and shown in the Rerun viewer.
+//! The HyReCRo climbing robot's workspace, boundaries and barriers in the
+//! [Rerun](https://rerun.io) viewer: the core crate [`hyrecro_core`] (the
+//! model, the workspace engine, motion and planning; re-exported here, so
+//! `hyrecro::compute` is `hyrecro_core::compute`) and the logging layer
+//! [`logging`] on it. The `hyrecro` binary (feature `cli`) is the command
+//! line on both.
 //!
-//! Foot A holds on to the structure; the workspace is the set of poses of
-//! foot B in frame {A} of foot A (origin at foot A's pivot, **y up** along
-//! the foot normal, x in leg A's plane of motion). Lengths are in cm;
-//! angles in radians in the API, degrees in files. The model, in this
-//! crate's words, is `docs/model.md`.
-//!
-//! ## Start here
-//!
-//! A [`Robot`] (the paper's design by default, or a TOML file), a
-//! [`Scene`] (a [`Slice`] of the workspace: foot B's orientation and a grid
-//! of positions), [`compute`] with [`Options`], and a [`Workspace`] with
-//! one [`BranchWorkspace`] per IK [`Branch`]:
-//!
-//! ```
+//! ```no_run
+//! use hyrecro::logging::{self, Recorder, Run, Sink};
 //! use hyrecro::{Robot, Scene, compute};
 //!
 //! let robot = Robot::default();
-//! let mut scene = Scene::example(1)?; // the paper's Example 1: R = I, p_z = 0
-//! scene.slice.grid.axes[0].n = 41; // a coarse grid for the example
-//! scene.slice.grid.axes[1].n = 26;
+//! let scene = Scene::example(1)?;
 //! let ws = compute(&robot, &scene.slice, &scene.options())?;
-//! let up = &ws.branches[0]; // σ2 = +1
-//! assert_eq!(up.branch.label(), "sigma2=+1");
-//! println!(
-//!     "{} of {} nodes reachable, {} on internal barriers, {} closed by the beam",
-//!     up.reachable.count(),
-//!     ws.slice.grid.len(),
-//!     up.barrier.count(),
-//!     up.closed_by_structure.count()
-//! );
-//! assert!(up.reachable.count() > 200 && up.barrier.count() > 0);
-//! // Foot A stands on the scene's beam; foot B cannot go below its top face.
-//! assert!(up.closed_by_structure.count() > 200);
-//! # Ok::<(), hyrecro::Error>(())
+//! let recorder = Recorder::new(&Sink::Save("example1.rrd".into()))?;
+//! logging::log_run(&recorder.rec, &Run::new(&scene, &robot, &ws))?;
+//! recorder.finish()?;
+//! # Ok::<(), hyrecro::logging::Error>(())
 //! ```
-//!
-//! Then follow a motion with [`trajectory::attempt`] (a
-//! [`TrajectoryRequest`]), solve single poses with [`InverseKinematics`] and
-//! [`forward()`], check a posture with [`assess`], and log everything to Rerun
-//! with a [`Recorder`] and [`logging::log_run`].
-//!
-//! ## Modules
-//!
-//! They mirror the model:
-//! - [`robot`]: design parameters and our reconstruction choices;
-//! - [`mechanism`]: one 2RPR-PR parallel mechanism, the exact interval I(φ);
-//! - [`leg`]: two mechanisms in series, the Minkowski-sum feasibility rule;
-//! - [`kinematics`]: forward and inverse kinematics, branches;
-//! - [`collision`]: the boxes of the robot and their interference;
-//! - [`structure`]: the climbed structure's beams as obstacles;
-//! - [`check`]: limits + joints + interference of one posture;
-//! - [`workspace`]: grids, scenes, the emptiness tests, classification, outputs;
-//! - [`decision`]: the decision space of one pose, R_σ per branch;
-//! - [`forward`](mod@forward): what sampling the joint space shows (paper Fig. 1a);
-//! - [`trajectory`]: motions at constant orientation and where they block;
-//! - [`planning`]: routes around barriers over slices and orientation
-//!   stacks, with branch changes, executed by the follower;
-//! - [`inspect`]: closest-to-collision postures at barrier nodes;
-//! - [`logging`]: everything above, to the Rerun viewer or an `.rrd` file;
-//! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
-//! - [`interval`]: the real intervals the model is written with.
 
-pub mod cache;
-pub mod certify;
-pub mod check;
-pub mod collision;
-pub mod decision;
-pub mod error;
-pub mod forward;
-pub mod inspect;
-pub mod interval;
-pub mod kinematics;
-pub mod leg;
+pub use hyrecro_core::*;
+
 pub mod logging;
-pub mod mechanism;
-pub mod planning;
-mod random;
-pub mod robot;
-pub mod script;
-pub mod structure;
-pub mod sweep;
-pub mod trajectory;
-pub mod workspace;
 
-pub use check::{Assessment, assess};
-pub use error::{Error, Result};
-pub use interval::Interval;
-pub use kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, forward};
 pub use logging::{Recorder, Sink};
-pub use robot::Robot;
-pub use trajectory::{Trajectory, TrajectoryOptions, TrajectoryRequest};
-pub use workspace::scene::{Scene, Slice};
-pub use workspace::{BranchWorkspace, Method, Options, Workspace, compute};

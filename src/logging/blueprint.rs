@@ -21,7 +21,7 @@ use rerun::external::re_sdk_types::blueprint::components::{
 };
 use rerun::external::re_sdk_types::datatypes::{self, Range2D, Uuid};
 
-use crate::error::Result;
+use super::error::Result;
 
 /// The kind of a view, as the viewer names its class.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

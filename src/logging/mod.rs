@@ -25,6 +25,7 @@
 
 mod blueprint;
 mod decision;
+mod error;
 mod layout;
 mod plan;
 mod robot;
@@ -38,12 +39,12 @@ use std::time::Duration;
 
 use rerun::{Color, Quaternion, RecordingStream};
 
+pub use self::error::{Error, Result};
 pub use self::plan::log_plan;
 pub use self::robot::{log_robot, log_robot_as};
 pub use self::trajectory::{log_attempt_static, log_closed, log_inspections, log_trajectory};
 pub use self::workspace::{log_forward, log_scene, log_workspace};
 use crate::decision::PoseSolutions;
-use crate::error::{Error, Result};
 use crate::forward::ForwardCloud;
 use crate::inspect::{BarrierInspection, ClosedPosture};
 use crate::kinematics::Branch;
@@ -146,7 +147,7 @@ impl Recorder {
             Some((tmp, path)) => {
                 rec.flush_blocking()?;
                 drop(rec);
-                crate::workspace::output::make_readable(&tmp).map_err(|e| Error::io(&path, e))?;
+                hyrecro_core::files::make_readable(&tmp).map_err(|e| Error::io(&path, e))?;
                 tmp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
                 Ok(Some(path))
             }

@@ -4,10 +4,10 @@
 
 use rerun::{Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel};
 
+use super::error::Result;
 use super::slice2d::Plane;
 use super::workspace::STACK_CM_PER_DEG;
 use super::{branch_color, colors, log_robot, shade, vec3};
-use crate::error::Result;
 use crate::kinematics::{ACTUATOR_NAMES, Branch};
 use crate::planning::{Plan, PlanOutcome, PlanStep, StepKind};
 use crate::robot::Robot;

@@ -2,9 +2,9 @@
 
 use rerun::{Arrows3D, Boxes3D, Color, FillMode, LineStrips3D, RecordingStream};
 
+use super::error::Result;
 use super::{BODY_ALPHA, FOOT_ALPHA, colors, quat, vec3};
 use crate::collision::{Part, RobotBoxes};
-use crate::error::Result;
 use crate::kinematics::{ACTUATOR_NAMES, LinkFrames, Posture};
 use crate::robot::Robot;
 

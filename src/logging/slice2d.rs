@@ -12,8 +12,8 @@ use rerun::{
     AnnotationContext, Boxes2D, Color, LineStrips2D, Points2D, RecordingStream, Transform3D,
 };
 
+use super::error::Result;
 use super::{branch_color, colors, shade};
-use crate::error::Result;
 use crate::kinematics::Branch;
 use crate::planning::Plan;
 use crate::robot::Robot;

@@ -11,7 +11,7 @@
 
 use rerun::{Image, RecordingStream, Scalars, TextDocument};
 
-use crate::error::Result;
+use super::error::Result;
 use crate::sweep::{Metrics, SweepRow, Vary};
 
 /// The plotted metrics' entity names, in the order of [`plotted`].

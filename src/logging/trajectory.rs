@@ -3,9 +3,9 @@
 
 use rerun::{Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel};
 
+use super::error::Result;
 use super::{colors, log_robot, log_robot_as, shade, vec3};
 use crate::collision::Part;
-use crate::error::Result;
 use crate::inspect::{BarrierInspection, ClosedPosture};
 use crate::kinematics::ACTUATOR_NAMES;
 use crate::robot::Robot;

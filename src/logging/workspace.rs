@@ -5,9 +5,9 @@ use rerun::{
     ViewCoordinates,
 };
 
+use super::error::Result;
 use super::slice2d::Plane;
 use super::{branch_color, colors, quat, shade, vec3};
-use crate::error::Result;
 use crate::forward::ForwardCloud;
 use crate::structure::Beam;
 use crate::workspace::Workspace;

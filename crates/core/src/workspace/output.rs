@@ -8,56 +8,13 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+pub use crate::files::{create_dir, write_atomically};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
-pub use crate::workspace::table::{write_nodes_csv, write_nodes_parquet};
-
-/// Writes `path` atomically: `write` fills a temporary file beside it, which
-/// is then renamed to `path`. On any error the temporary file is removed.
-pub fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".hyrecro-")
-        .suffix(".tmp")
-        .tempfile_in(&dir)
-        .map_err(|e| Error::io(&dir, e))?;
-    {
-        let mut out = std::io::BufWriter::new(tmp.as_file_mut());
-        write(&mut out).map_err(|e| Error::io(path, e))?;
-        out.flush().map_err(|e| Error::io(path, e))?;
-    }
-    make_readable(tmp.path()).map_err(|e| Error::io(path, e))?;
-    tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
-    Ok(())
-}
-
-/// Gives a finished output file the usual permissions (rw-r--r--): temporary
-/// files are created private (rw-------).
-pub fn make_readable(path: &Path) -> std::io::Result<()> {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o644))?;
-    }
-    #[cfg(not(unix))]
-    let _ = path;
-    Ok(())
-}
-
-/// Creates the output directory (and parents) or explains why it cannot.
-pub fn create_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let probe = tempfile::tempfile_in(dir).map_err(|e| Error::io(dir, e))?;
-    drop(probe);
-    Ok(())
-}
+#[cfg(feature = "parquet")]
+pub use crate::workspace::parquet::write_nodes_parquet;
+pub use crate::workspace::table::write_nodes_csv;
 
 /// The summary of a workspace as JSON (see the README for the fields).
 pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
@@ -226,7 +183,7 @@ pub fn write_all(
     written.push(summary);
     if tables.parquet {
         let path = dir.join("nodes.parquet");
-        write_atomically(&path, |out| write_nodes_parquet(out, ws, robot))?;
+        write_parquet_table(&path, ws, robot)?;
         written.push(path);
     }
     if tables.csv {
@@ -240,4 +197,23 @@ pub fn write_all(
         written.push(path);
     }
     Ok(written)
+}
+
+/// Writes `nodes.parquet` at `path`.
+#[cfg(feature = "parquet")]
+fn write_parquet_table(path: &Path, ws: &Workspace, robot: &Robot) -> Result<()> {
+    write_atomically(path, |out| write_nodes_parquet(out, ws, robot))
+}
+
+/// Without the `parquet` feature there is no Parquet writer: an error
+/// naming the file.
+#[cfg(not(feature = "parquet"))]
+fn write_parquet_table(path: &Path, _: &Workspace, _: &Robot) -> Result<()> {
+    Err(crate::error::Error::invalid(
+        "tables.parquet",
+        format!(
+            "{}: this build has no Parquet writer (feature `parquet` of hyrecro-core)",
+            path.display()
+        ),
+    ))
 }

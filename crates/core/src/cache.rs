@@ -11,7 +11,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::workspace::output::{create_dir, write_atomically};
+use crate::files::{create_dir, write_atomically};
 
 const MAGIC: &str = "hyrecro-cache 1";
 

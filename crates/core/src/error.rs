@@ -8,7 +8,7 @@ use std::path::PathBuf;
 ///
 /// Messages name the offending field (TOML key, JSON field or option) and
 /// the reason, so that a user can fix the input without reading code. An
-/// underlying error (operating system, TOML parser, Rerun) is the
+/// underlying error (operating system, TOML parser) is the
 /// [`source`](std::error::Error::source), not part of the message: print
 /// the chain (as the `hyrecro` binary does) to see both.
 #[derive(Debug, thiserror::Error)]
@@ -58,15 +58,6 @@ pub enum Error {
         /// The limit (bytes), [`crate::workspace::Options::max_memory`].
         limit: u64,
     },
-    /// The Rerun SDK could not open or write a recording.
-    #[error("rerun")]
-    Rerun(#[from] rerun::RecordingStreamError),
-    /// A recording could not be delivered to its sink (file, viewer).
-    #[error("rerun: the recording could not be delivered")]
-    Delivery(#[from] rerun::sink::SinkFlushError),
-    /// The `rerun` viewer was asked for but cannot be started.
-    #[error("{0}")]
-    Viewer(String),
 }
 
 impl Error {

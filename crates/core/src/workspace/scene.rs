@@ -16,11 +16,11 @@ use crate::workspace::stack::Sweep;
 use crate::workspace::{Method, Options};
 
 /// The paper's Example 1 (R = I, p_z = 0), embedded.
-pub const EXAMPLE1_TOML: &str = include_str!("../../assets/scenes/example1.toml");
+pub const EXAMPLE1_TOML: &str = include_str!("../../../../assets/scenes/example1.toml");
 /// The paper's Example 2 (R = Rz(90°), p_z = 0), embedded.
-pub const EXAMPLE2_TOML: &str = include_str!("../../assets/scenes/example2.toml");
+pub const EXAMPLE2_TOML: &str = include_str!("../../../../assets/scenes/example2.toml");
 /// Our case-1 slice with four branches (R = Rx(90°), p_z = −40), embedded.
-pub const PERPENDICULAR_TOML: &str = include_str!("../../assets/scenes/perpendicular.toml");
+pub const PERPENDICULAR_TOML: &str = include_str!("../../../../assets/scenes/perpendicular.toml");
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -9,7 +9,7 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 
 /// The robot of the paper (Peidró et al., ICINCO 2016), embedded in the binary.
-pub const DEFAULT_ROBOT_TOML: &str = include_str!("../assets/robot/icinco2016.toml");
+pub const DEFAULT_ROBOT_TOML: &str = include_str!("../../../assets/robot/icinco2016.toml");
 
 /// Geometric design parameters of the paper (cm).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]

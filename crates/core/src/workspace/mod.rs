@@ -15,6 +15,8 @@ mod kernel_tests;
 mod monte_carlo;
 mod obstacles;
 pub mod output;
+#[cfg(feature = "parquet")]
+pub mod parquet;
 pub(crate) mod sampling;
 pub mod scene;
 pub(crate) mod search;

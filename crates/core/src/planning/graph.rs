@@ -315,7 +315,7 @@ mod tests {
             Sweep::new(nalgebra::Vector3::z(), -180.0, 180.0, 12, "sweep").unwrap(),
         ));
         let lift = Scene::from_toml_str(
-            include_str!("../../assets/scenes/example1_lift.toml"),
+            include_str!("../../../../assets/scenes/example1_lift.toml"),
             "example1_lift.toml",
         )
         .unwrap();

@@ -4,10 +4,14 @@
 //! summarised per (design, scene, branch) in a table.
 
 use std::io::Write;
+#[cfg(feature = "parquet")]
 use std::sync::Arc;
 
+#[cfg(feature = "parquet")]
 use arrow_array::builder::{BooleanBuilder, Float64Builder, StringBuilder, UInt64Builder};
+#[cfg(feature = "parquet")]
 use arrow_array::{ArrayRef, RecordBatch};
+#[cfg(feature = "parquet")]
 use arrow_schema::{Field, Schema};
 use rand::Rng;
 
@@ -428,6 +432,7 @@ pub fn write_csv(out: &mut dyn Write, varies: &[Vary], rows: &[SweepRow]) -> std
 }
 
 /// The sweep table as one Arrow record batch.
+#[cfg(feature = "parquet")]
 pub fn record_batch(varies: &[Vary], rows: &[SweepRow]) -> RecordBatch {
     let n = rows.len();
     let f = || Float64Builder::with_capacity(n);
@@ -520,13 +525,14 @@ pub fn record_batch(varies: &[Vary], rows: &[SweepRow]) -> RecordBatch {
 }
 
 /// Writes the sweep table as Parquet (Snappy).
+#[cfg(feature = "parquet")]
 pub fn write_parquet(
     out: &mut dyn Write,
     varies: &[Vary],
     rows: &[SweepRow],
 ) -> std::io::Result<()> {
     let batch = record_batch(varies, rows);
-    crate::workspace::table::write_parquet(out, batch.schema(), [batch])
+    crate::files::write_parquet(out, batch.schema(), [batch])
 }
 
 /// A 64-bit FNV-1a hash of `text`, as 16 hex digits: the identity of a
