@@ -2,7 +2,7 @@
 //! reasons of missing ones, stacks of one layer and of a full turn, and
 //! the branch changes the plans use.
 
-use hyrecro::check::assess_in;
+use hyrecro::feasibility::assess_in;
 use hyrecro::kinematics::wrap_angle;
 use hyrecro::planning::{self, Plan, PlanOptions, PlanOutcome, PlanRequest, StepKind, Target};
 use hyrecro::workspace::stack::Sweep;

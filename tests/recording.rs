@@ -5,7 +5,8 @@ mod common;
 use std::process::Command;
 
 use common::read_recording;
-use hyrecro::trajectory::{self, TrajectoryOptions};
+use hyrecro::motion::FollowerOptions;
+use hyrecro::trajectory;
 use hyrecro::{Robot, Scene, compute};
 
 #[test]
@@ -36,7 +37,7 @@ fn main_job_recording_holds_the_engines_results() {
     scene.slice.grid.axes[1].n = 100;
     let ws = compute(&robot, &scene.slice, &scene.options()).unwrap();
     let request = scene.trajectory.as_ref().unwrap();
-    let traj = trajectory::attempt(&robot, &ws, request, &TrajectoryOptions::default());
+    let traj = trajectory::attempt(&robot, &ws, request, &FollowerOptions::default());
     assert!(traj.is_blocked());
 
     let read = read_recording(&path);

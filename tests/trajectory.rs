@@ -1,6 +1,7 @@
 //! Trajectory attempts at constant orientation (paper Fig. 5).
 
-use hyrecro::trajectory::{self, Outcome, TrajectoryOptions, blocked_at_barrier};
+use hyrecro::motion::FollowerOptions;
+use hyrecro::trajectory::{self, Outcome, blocked_at_barrier};
 use hyrecro::{Branch, Robot, Scene, TrajectoryRequest, Workspace, compute, forward};
 use nalgebra::Vector3;
 
@@ -51,7 +52,7 @@ fn figure5_segment_is_blocked_at_the_barrier() {
         &Robot::default(),
         &ws,
         &request((40.0, 20.0), (-40.0, 20.0)),
-        &TrajectoryOptions::default(),
+        &FollowerOptions::default(),
     );
     check_continuous_and_valid(&traj, &ws);
     let Outcome::Blocked {
@@ -98,7 +99,7 @@ fn segment_inside_one_component_is_not_blocked() {
         &Robot::default(),
         &ws,
         &request((40.0, 20.0), (10.0, 20.0)),
-        &TrajectoryOptions::default(),
+        &FollowerOptions::default(),
     );
     assert_eq!(traj.outcome, Outcome::Reached);
     assert_eq!(traj.steps.len(), 61);

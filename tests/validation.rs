@@ -4,7 +4,7 @@ mod common;
 
 use common::chain;
 use hyrecro::robot::DEFAULT_ROBOT_TOML;
-use hyrecro::workspace::scene::EXAMPLE1_TOML;
+use hyrecro::scene::EXAMPLE1_TOML;
 use hyrecro::{Robot, Scene};
 
 fn robot_err(from: &str, to: &str) -> String {

@@ -5,10 +5,11 @@ use anyhow::{Result, bail};
 use hyrecro::decision::{DecisionGrid, PoseSolutions, pose_solutions};
 use hyrecro::inspect::{self, inspect_nodes, pick_barrier_nodes};
 use hyrecro::logging::{self, Recorder, Run};
+use hyrecro::motion::FollowerOptions;
 use hyrecro::planning::{self, Plan, PlanOptions, PlanRequest};
 use hyrecro::script::Answer;
 use hyrecro::structure::Structure;
-use hyrecro::trajectory::{self, Outcome, Trajectory, TrajectoryOptions, TrajectoryRequest};
+use hyrecro::trajectory::{self, Outcome, Trajectory, TrajectoryRequest};
 use hyrecro::workspace::{self, output};
 use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 
@@ -113,9 +114,9 @@ fn trajectory_request(
 }
 
 fn attempt(robot: &Robot, ws: &Workspace, request: &TrajectoryRequest) -> Trajectory {
-    let options = TrajectoryOptions {
+    let options = FollowerOptions {
         seed: ws.seed,
-        ..TrajectoryOptions::default()
+        ..FollowerOptions::default()
     };
     trajectory::attempt(robot, ws, request, &options)
 }
@@ -135,9 +136,9 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
     let plan = match plan_request(&scene, &ws, None)? {
         Some(r) if !args.no_plan => {
             let options = PlanOptions {
-                follower: TrajectoryOptions {
+                follower: FollowerOptions {
                     seed: ws.seed,
-                    ..TrajectoryOptions::default()
+                    ..FollowerOptions::default()
                 },
                 ..PlanOptions::default()
             };
@@ -548,9 +549,9 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
         gamma_cost_per_deg: args.gamma_cost,
         clearance_nodes: args.clearance,
         max_replans: args.max_replans,
-        follower: TrajectoryOptions {
+        follower: FollowerOptions {
             seed: ws.seed,
-            ..TrajectoryOptions::default()
+            ..FollowerOptions::default()
         },
         ..PlanOptions::default()
     };

@@ -50,9 +50,9 @@ use crate::inspect::{BarrierInspection, ClosedPosture};
 use crate::kinematics::Branch;
 use crate::planning::Plan;
 use crate::robot::Robot;
+use crate::scene::Scene;
 use crate::trajectory::{Outcome, Trajectory};
 use crate::workspace::Workspace;
-use crate::workspace::scene::Scene;
 
 /// Where a recording goes.
 #[derive(Debug, Clone, PartialEq)]

@@ -346,7 +346,7 @@ mod tests {
 
     use super::*;
     use crate::Scene;
-    use crate::workspace::kernel::BranchSetup;
+    use crate::feasibility::kernel::BranchSetup;
 
     /// The decision space's feasible points are exactly those the kernel
     /// accepts, and R_σ is empty where no branch reaches.

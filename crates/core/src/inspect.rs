@@ -6,12 +6,12 @@ use nalgebra::Vector3;
 use rand::Rng;
 
 use crate::collision::{InterferenceReport, Part, RobotBoxes};
+use crate::feasibility::kernel::BranchSetup;
 use crate::kinematics::{Decision, InverseKinematics, Posture};
 use crate::random::{Stream, rng};
 use crate::robot::Robot;
 use crate::structure::BeamHit;
 use crate::workspace::Workspace;
-use crate::workspace::kernel::BranchSetup;
 
 /// Candidates searched per inspected node by default (half around the
 /// current best, half over the reduced decision space).

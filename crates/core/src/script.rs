@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use serde_json::{Map, Value, json};
 
-use crate::check::assess_in;
+use crate::feasibility::assess_in;
 use crate::kinematics::{
     Branch, Decision, IkFailure, InverseKinematics, Pose, Posture, forward, planes_parallel,
     rotation_from_matrix,

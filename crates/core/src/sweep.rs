@@ -16,10 +16,11 @@ use arrow_schema::{Field, Schema};
 use rand::Rng;
 
 use crate::error::{Error, Result};
+use crate::motion::FollowerOptions;
 use crate::random::{Stream, rng};
 use crate::robot::Robot;
-use crate::trajectory::{self, TrajectoryOptions};
-use crate::workspace::scene::Scene;
+use crate::scene::Scene;
+use crate::trajectory;
 use crate::workspace::{Options, Workspace, compute};
 
 /// One varied key of the robot file (e.g. `geometry.t`) and its values.
@@ -221,9 +222,9 @@ pub fn metrics(robot: &Robot, scene: &Scene, ws: &Workspace) -> Vec<([i8; 2], Me
     let spacing = free.iter().copied().sum::<f64>() / free.len().max(1) as f64;
     let (blocked, blocked_at) = match &scene.trajectory {
         Some(request) => {
-            let options = TrajectoryOptions {
+            let options = FollowerOptions {
                 seed: ws.seed,
-                ..TrajectoryOptions::default()
+                ..FollowerOptions::default()
             };
             let t = trajectory::attempt(robot, ws, request, &options);
             let at = match &t.outcome {

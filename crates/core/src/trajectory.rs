@@ -6,18 +6,20 @@
 //! previous one in the max-norm over (φ1B and αB in degrees, ψB in cm) is taken;
 //! the motion is blocked when none lies within 20·step degrees and 2·step cm.
 
-use nalgebra::Vector3;
-use rand::Rng;
+use nalgebra::{Rotation3, Vector3};
 use rand::rngs::SmallRng;
 
-use crate::check::{Assessment, assess_in};
 use crate::error::{Error, Result};
-use crate::interval::Interval;
-use crate::kinematics::{Branch, Decision, InverseKinematics, Posture, wrap_angle};
+use crate::feasibility::kernel::{BranchSetup, NodeProblem};
+use crate::feasibility::{Assessment, assess_in};
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
+use crate::motion::{
+    ContinuityBound, Follower, FollowerOptions, SETTLE_SCALE, discretise, nearest_accepted,
+    scaled_distance,
+};
 use crate::random::{Stream, rng};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
-use crate::workspace::kernel::{BranchSetup, NodeProblem};
 
 /// What to attempt: foot B along a polyline at the slice's orientation, on
 /// one branch, in steps of at most `step`.
@@ -37,7 +39,7 @@ pub struct TrajectoryRequest {
 impl TrajectoryRequest {
     /// The default step s (cm): `docs/model.md`, "Trajectories at constant
     /// orientation".
-    pub const DEFAULT_STEP: f64 = 0.5;
+    pub const DEFAULT_STEP: f64 = crate::motion::DEFAULT_STEP;
 
     /// A validated request: at least two waypoints, all finite, and a
     /// positive finite step. `prefix` goes before `waypoints`/`step` in the
@@ -74,33 +76,6 @@ impl TrajectoryRequest {
             step,
             layer: 0,
         })
-    }
-}
-
-/// How the follower searches: continuity bounds per cm of path, budgets and
-/// the seed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrajectoryOptions {
-    /// Largest change of φ1B and αB per cm of path (degrees per cm).
-    pub angle_per_cm: f64,
-    /// Largest change of ψB per cm of path (cm per cm).
-    pub psi_per_cm: f64,
-    /// Candidates drawn per search shell around the previous posture.
-    pub samples_per_shell: usize,
-    /// Seed of the local search.
-    pub seed: u64,
-}
-
-impl Default for TrajectoryOptions {
-    /// The bounds of `docs/model.md` (20° and 2 cm per cm of path), 400
-    /// candidates per shell, seed 1.
-    fn default() -> Self {
-        TrajectoryOptions {
-            angle_per_cm: 20.0,
-            psi_per_cm: 2.0,
-            samples_per_shell: 400,
-            seed: 1,
-        }
     }
 }
 
@@ -165,184 +140,17 @@ impl Trajectory {
     }
 }
 
-/// The points of a polyline at most `step` apart, ends included.
-pub fn discretise(waypoints: &[Vector3<f64>], step: f64) -> Vec<Vector3<f64>> {
-    let mut points = vec![waypoints[0]];
-    for pair in waypoints.windows(2) {
-        let (a, b) = (pair[0], pair[1]);
-        let n = ((b - a).norm() / step).ceil().max(1.0) as usize;
-        points.extend((1..=n).map(|k| a + (b - a) * (k as f64 / n as f64)));
-    }
-    points
-}
-
-/// The continuity bound of one step of a motion (`docs/model.md`,
-/// "Trajectories at constant orientation"): the largest change of an angle
-/// (rad) and of a length (cm) between consecutive postures. Distances
-/// measured against it are max-norms with every coordinate divided by its
-/// bound, so a step is continuous when its distance is at most 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContinuityBound {
-    /// Largest change of φ1B, αB (and, between two branches' postures, of
-    /// every revolute and hip angle) per step (rad).
-    pub angle: f64,
-    /// Largest change of ψB (and of ψA) per step (cm).
-    pub psi: f64,
-}
-
-impl ContinuityBound {
-    /// The bound of a step of `step` cm: `options.angle_per_cm · step` and
-    /// `options.psi_per_cm · step` (10° and 1 cm for the default 0.5 cm).
-    pub fn of_step(options: &TrajectoryOptions, step: f64) -> Self {
-        ContinuityBound {
-            angle: (options.angle_per_cm * step).to_radians(),
-            psi: options.psi_per_cm * step,
-        }
-    }
-
-    /// The bound of the default step ([`TrajectoryRequest::DEFAULT_STEP`])
-    /// with the default options.
-    pub fn default_step() -> Self {
-        Self::of_step(
-            &TrajectoryOptions::default(),
-            TrajectoryRequest::DEFAULT_STEP,
-        )
-    }
-
-    /// The scaled max-norm distance between two decisions over (φ1B, αB,
-    /// ψB), the angles wrapped.
-    pub fn decision_distance(&self, a: &Decision, b: &Decision) -> f64 {
-        scaled_distance(a, b, self.angle, self.psi)
-    }
-
-    /// The scaled max-norm distance between two postures over every joint:
-    /// φ1A, φ2A, θA, φ1B, φ2B, θB (wrapped) against the angle bound, ψA,
-    /// ψB against the length bound. What a branch change must keep within
-    /// 1: the two branches' postures at the same pose are then the same
-    /// posture up to one step.
-    pub fn posture_distance(&self, a: &Posture, b: &Posture) -> f64 {
-        let angles = [
-            a.phi1_a - b.phi1_a,
-            a.phi2_a - b.phi2_a,
-            a.theta_a - b.theta_a,
-            a.phi1_b - b.phi1_b,
-            a.phi2_b - b.phi2_b,
-            a.theta_b - b.theta_b,
-        ];
-        let angle = angles
-            .iter()
-            .map(|d| wrap_angle(*d).abs())
-            .fold(0.0, f64::max);
-        let psi = (a.psi_a - b.psi_a).abs().max((a.psi_b - b.psi_b).abs());
-        (angle / self.angle).max(psi / self.psi)
-    }
-}
-
-/// Max-norm distance between decisions, each coordinate divided by its bound.
-fn scaled_distance(a: &Decision, b: &Decision, angle: f64, psi: f64) -> f64 {
-    let da = wrap_angle(a.phi1_b - b.phi1_b).abs() / angle;
-    let dal = wrap_angle(a.alpha_b - b.alpha_b).abs() / angle;
-    let dp = (a.psi_b - b.psi_b).abs() / psi;
-    da.max(dal).max(dp)
-}
-
-/// The feasible decision nearest to `prev` within the bounds (angle rad, psi
-/// cm) at the problem's pose: `prev` itself when feasible, else shells of
-/// growing radius (1/64 … 1 of the bounds), then bisection towards `prev`.
-pub(crate) fn nearest_feasible(
-    problem: &NodeProblem,
-    prev: &Decision,
-    angle: f64,
-    psi: f64,
-    samples_per_shell: usize,
-    rng: &mut SmallRng,
-) -> Option<(Decision, Posture)> {
-    nearest_accepted(problem, prev, angle, psi, samples_per_shell, rng, &|dv| {
-        problem.evaluate(dv)
-    })
-}
-
-/// [`nearest_feasible`] with another acceptance test (e.g. limits only).
-fn nearest_accepted(
-    problem: &NodeProblem,
-    prev: &Decision,
-    angle: f64,
-    psi: f64,
-    samples_per_shell: usize,
-    rng: &mut SmallRng,
-    accept: &dyn Fn(&Decision) -> Option<Posture>,
-) -> Option<(Decision, Posture)> {
-    let prev = problem.normalise(*prev);
-    if let Some(q) = accept(&prev) {
-        return Some((prev, q));
-    }
-    let mut best: Option<(f64, Decision, Posture)> = None;
-    for shell in (0..=6).rev() {
-        let r = 0.5f64.powi(shell);
-        for _ in 0..samples_per_shell {
-            let phi1_b = prev.phi1_b + rng.random_range(-r..=r) * angle;
-            let alpha_b = problem
-                .fixed_alpha_b()
-                .unwrap_or_else(|| prev.alpha_b + rng.random_range(-r..=r) * angle);
-            let window = Interval::new(prev.psi_b - r * psi, prev.psi_b + r * psi)
-                .intersect(&problem.psi_b_interval(phi1_b, alpha_b));
-            if window.is_empty() {
-                continue;
-            }
-            let psi_b = window.draw(rng);
-            let dv = Decision {
-                phi1_b,
-                psi_b,
-                alpha_b,
-            };
-            if let Some(q) = accept(&dv) {
-                let dist = scaled_distance(&dv, &prev, angle, psi);
-                if best.as_ref().is_none_or(|b| dist < b.0) {
-                    best = Some((dist, dv, q));
-                }
-            }
-        }
-        if best.is_some() {
-            break;
-        }
-    }
-    let (_, mut dv, mut q) = best?;
-    // Bisection along the segment from the best sample (feasible, λ = 0)
-    // towards `prev` (infeasible, λ = 1): the feasible set ends in between.
-    let start = dv;
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..20 {
-        let mid = 0.5 * (lo + hi);
-        let cand = Decision {
-            phi1_b: start.phi1_b + mid * (prev.phi1_b - start.phi1_b),
-            psi_b: start.psi_b + mid * (prev.psi_b - start.psi_b),
-            alpha_b: start.alpha_b + mid * (prev.alpha_b - start.alpha_b),
-        };
-        match accept(&cand) {
-            Some(cq) => {
-                lo = mid;
-                dv = cand;
-                q = cq;
-            }
-            None => hi = mid,
-        }
-    }
-    Some((dv, q))
-}
-
 /// Attempts the request's motion of foot B at the slice's orientation,
-/// starting from the witness of the grid node nearest the start.
+/// starting from the witness of the grid node nearest the start: the
+/// follower ([`Follower`]) at a fixed orientation.
 pub fn attempt(
     robot: &Robot,
     ws: &Workspace,
     request: &TrajectoryRequest,
-    options: &TrajectoryOptions,
+    options: &FollowerOptions,
 ) -> Trajectory {
     let (branch, waypoints) = (request.branch, &request.waypoints);
     let points = discretise(waypoints, request.step);
-    let angle = (options.angle_per_cm * request.step).to_radians();
-    let psi = options.psi_per_cm * request.step;
-    let mut rng = rng(options.seed, 0, Stream::Trajectory);
     let mut traj = Trajectory {
         branch,
         waypoints: waypoints.to_vec(),
@@ -369,113 +177,166 @@ pub fn attempt(
         };
         return traj;
     };
-    let mut prev = witness;
-    let mut last_feasible = points[0];
     // At the orientation of the request's layer.
-    let setup = BranchSetup::new(
+    let rotation = ws.slice.layer_rotation(layer);
+    let bound = ContinuityBound::of_step(options, request.step);
+    let mut follower = Follower::new(
         robot,
-        ws.slice.layer_rotation(layer).matrix(),
-        branch,
         &ws.structure,
+        bound,
+        options.samples_per_shell,
+        rng(options.seed, 0, Stream::Trajectory),
     );
-    for (k, &p) in points.iter().enumerate() {
-        let pose = ws.slice.pose_in(&p, layer);
-        let problem = setup.node(&p);
-        // The start re-solves the witness; a larger search box is allowed there
-        // (the witness belongs to the nearest node, up to half a cell away).
-        let scale = if k == 0 { 4.0 } else { 1.0 };
-        match nearest_feasible(
-            &problem,
-            &prev,
-            angle * scale,
-            psi * scale,
-            options.samples_per_shell,
-            &mut rng,
-        ) {
-            Some((dv, q)) => {
-                let jump = if k == 0 {
-                    0.0
-                } else {
-                    scaled_distance(&dv, &problem.normalise(prev), angle, psi)
-                };
-                traj.steps.push(Step {
-                    position: p,
-                    posture: Some(q),
-                    decision: dv,
-                    jump,
-                    assessment: Some(assess_in(robot, &q, &ws.structure)),
-                    feasible: true,
-                });
-                prev = dv;
-                last_feasible = p;
-            }
-            None => {
-                // Explain the block with the nearest posture that keeps the
-                // limits (its colliding pair), else the previous decision
-                // variables at this position (the limit they break).
-                let limits_only = nearest_accepted(
-                    &problem,
-                    &prev,
-                    angle * scale,
-                    psi * scale,
-                    options.samples_per_shell,
-                    &mut rng,
-                    &|dv| problem.evaluate_limits(dv),
-                );
-                let ik = InverseKinematics::new(robot, &pose).branch(branch);
-                let prev_n = problem.normalise(prev);
-                let mut notes = Vec::new();
-                let (dv, solved) = match limits_only {
-                    Some((dv, q)) => (dv, Ok(q)),
-                    None => {
-                        if let Ok(q) = ik.solve(&prev_n)
-                            && let Some(r) = assess_in(robot, &q, &ws.structure).limit_reason()
-                        {
-                            notes.push(format!(
-                                "within the continuity bounds no posture keeps the limits ({r})"
-                            ));
-                        }
-                        match nearest_anywhere(&problem, &prev_n, angle, psi, &mut rng) {
-                            Some((dv, q, dist)) => {
-                                notes.push(format!(
-                                    "the nearest posture within limits is {dist:.1}× the continuity bound away"
-                                ));
-                                (dv, Ok(q))
-                            }
-                            None => (prev_n, ik.solve(&prev_n)),
-                        }
-                    }
-                };
-                let (posture, assessment, reason) = match solved {
-                    Ok(q) => {
-                        let a = assess_in(robot, &q, &ws.structure);
-                        let reason = blocked_reason(&a, &notes);
-                        (Some(q), Some(a), reason)
-                    }
-                    Err(e) => (None, None, e.to_string()),
-                };
-                traj.steps.push(Step {
-                    position: p,
-                    posture,
-                    decision: dv,
-                    jump: f64::INFINITY,
-                    assessment,
-                    feasible: false,
-                });
-                traj.outcome = if k == 0 {
-                    Outcome::NoStart { reason }
-                } else {
-                    Outcome::Blocked {
-                        step: k,
-                        reason,
-                        last_feasible,
-                    }
-                };
-                break;
-            }
-        }
+    let feasible = |p: Vector3<f64>, decision: Decision, q: Posture, jump: f64| Step {
+        position: p,
+        posture: Some(q),
+        decision,
+        jump,
+        assessment: Some(assess_in(robot, &q, &ws.structure)),
+        feasible: true,
+    };
+    // The start re-solves the witness in a larger box: it belongs to the
+    // nearest node, up to half a cell away.
+    let Some((start, q)) = follower.settle(&points[0], &rotation, branch, &witness, SETTLE_SCALE)
+    else {
+        let block = Block::new(
+            robot,
+            ws,
+            &rotation,
+            branch,
+            points[0],
+            witness,
+            SETTLE_SCALE,
+        );
+        let (step, reason) = block.explain(bound, options, follower.rng());
+        traj.steps.push(step);
+        traj.outcome = Outcome::NoStart { reason };
+        return traj;
+    };
+    traj.steps.push(feasible(points[0], start, q, 0.0));
+    let path = points[1..].iter().map(|p| (*p, rotation));
+    let (steps, block) = follower.follow(branch, &start, path);
+    let last = steps
+        .last()
+        .map_or((points[0], start), |s| (s.position, s.decision));
+    for s in steps {
+        traj.steps
+            .push(feasible(s.position, s.decision, s.posture, s.jump));
+    }
+    if let Some((k, _)) = block {
+        let p = points[k + 1];
+        let block = Block::new(robot, ws, &rotation, branch, p, last.1, 1.0);
+        let (step, reason) = block.explain(bound, options, follower.rng());
+        traj.steps.push(step);
+        traj.outcome = Outcome::Blocked {
+            step: k + 1,
+            reason,
+            last_feasible: last.0,
+        };
     }
     traj
+}
+
+/// A step where no posture continues the motion, to be explained.
+struct Block<'a> {
+    robot: &'a Robot,
+    ws: &'a Workspace,
+    rotation: Rotation3<f64>,
+    branch: Branch,
+    position: Vector3<f64>,
+    /// The decision of the last feasible posture (or the start's seed).
+    prev: Decision,
+    /// The search box's size in bounds.
+    scale: f64,
+}
+
+impl<'a> Block<'a> {
+    fn new(
+        robot: &'a Robot,
+        ws: &'a Workspace,
+        rotation: &Rotation3<f64>,
+        branch: Branch,
+        position: Vector3<f64>,
+        prev: Decision,
+        scale: f64,
+    ) -> Self {
+        Block {
+            robot,
+            ws,
+            rotation: *rotation,
+            branch,
+            position,
+            prev,
+            scale,
+        }
+    }
+
+    /// The blocked step and why: the nearest posture that keeps the limits
+    /// (its colliding pair), else the previous decision variables at this
+    /// position (the limit they break).
+    fn explain(
+        &self,
+        bound: ContinuityBound,
+        options: &FollowerOptions,
+        rng: &mut SmallRng,
+    ) -> (Step, String) {
+        let (robot, structure) = (self.robot, &self.ws.structure);
+        let setup = BranchSetup::new(robot, self.rotation.matrix(), self.branch, structure);
+        let problem = setup.node(&self.position);
+        let (angle, psi) = (bound.angle, bound.psi);
+        let prev = self.prev;
+        let limits_only = nearest_accepted(
+            &problem,
+            &prev,
+            angle * self.scale,
+            psi * self.scale,
+            options.samples_per_shell,
+            rng,
+            &|dv| problem.evaluate_limits(dv),
+        );
+        let pose = Pose::from_parts(self.position.into(), self.rotation);
+        let ik = InverseKinematics::new(robot, &pose).branch(self.branch);
+        let prev_n = problem.normalise(prev);
+        let mut notes = Vec::new();
+        let (dv, solved) = match limits_only {
+            Some((dv, q)) => (dv, Ok(q)),
+            None => {
+                if let Ok(q) = ik.solve(&prev_n)
+                    && let Some(r) = assess_in(robot, &q, structure).limit_reason()
+                {
+                    notes.push(format!(
+                        "within the continuity bounds no posture keeps the limits ({r})"
+                    ));
+                }
+                match nearest_anywhere(&problem, &prev_n, angle, psi, rng) {
+                    Some((dv, q, dist)) => {
+                        notes.push(format!(
+                            "the nearest posture within limits is {dist:.1}× the continuity bound away"
+                        ));
+                        (dv, Ok(q))
+                    }
+                    None => (prev_n, ik.solve(&prev_n)),
+                }
+            }
+        };
+        let (posture, assessment, reason) = match solved {
+            Ok(q) => {
+                let a = assess_in(robot, &q, structure);
+                let reason = blocked_reason(&a, &notes);
+                (Some(q), Some(a), reason)
+            }
+            Err(e) => (None, None, e.to_string()),
+        };
+        let step = Step {
+            position: self.position,
+            posture,
+            decision: dv,
+            jump: f64::INFINITY,
+            assessment,
+            feasible: false,
+        };
+        (step, reason)
+    }
 }
 
 fn blocked_reason(a: &Assessment, notes: &[String]) -> String {

@@ -11,17 +11,15 @@
 //! bodies cross when the legs' planes are parallel; [`search`] bisects the
 //! decision domain until every leaf violates a constraint (unreachable), a
 //! midpoint or a lattice point of a leaf at the width limit passes the
-//! point kernel (reachable), or some are left undecided; [`run`] certifies
-//! a branch by blocks of nodes.
+//! point kernel (reachable), or some are left undecided. The workspace
+//! engine certifies a branch by blocks of nodes (`workspace::certified`).
 
 pub mod boxes;
 pub mod crossing;
 pub mod interval;
 pub mod node;
-pub mod run;
 pub mod search;
 
 pub use interval::Iv;
 pub use node::{DecisionBox, IntervalNode, Violation};
-pub use run::{BranchProof, certify_branch};
 pub use search::{Certificate, CertifyOptions, Verdict, certify_pose};

@@ -2,10 +2,10 @@
 //! (`docs/certified.md`, "Branch and prune").
 
 use super::interval::Iv;
-use super::node::{DecisionBox, IntervalNode, Violation};
+use crate::certify::node::{DecisionBox, IntervalNode, Violation};
+use crate::feasibility::Witness;
+use crate::feasibility::kernel::NodeProblem;
 use crate::kinematics::Decision;
-use crate::workspace::kernel::NodeProblem;
-use crate::workspace::witness::Witness;
 
 /// Budgets of the proof of one (node, branch).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -236,7 +236,7 @@ pub fn certify_pose(
 ) -> (Verdict, Certificate) {
     let rotation = pose.rotation.matrix();
     let position = pose.translation.vector;
-    let setup = crate::workspace::kernel::BranchSetup::new(robot, rotation, branch, structure);
+    let setup = crate::feasibility::kernel::BranchSetup::new(robot, rotation, branch, structure);
     let point = setup.node(&position);
     let node = IntervalNode::new(robot, structure, rotation, &position, branch);
     certify(&node, Some(&point), options, keep)

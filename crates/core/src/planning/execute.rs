@@ -14,18 +14,14 @@
 //!   in steps within the bound.
 
 use nalgebra::{Rotation3, Vector3};
-use rand::rngs::SmallRng;
 
-use crate::check::{Assessment, assess_in};
-use crate::interval::Interval;
-use crate::kinematics::{Branch, Decision, Posture, wrap_angle};
-use crate::mechanism::leg_length_range;
+use crate::feasibility::{Assessment, assess_in};
+use crate::kinematics::{Branch, Decision, Posture};
+use crate::motion::{ContinuityBound, Follower, SETTLE_SCALE, StepBlock};
 use crate::random::{Stream, rng};
 use crate::robot::Robot;
-use crate::trajectory::{ContinuityBound, nearest_feasible};
 use crate::workspace::Workspace;
-use crate::workspace::branch_change::BranchChange;
-use crate::workspace::kernel::BranchSetup;
+use crate::workspace::branch_change::{self, BranchChange};
 
 /// What a step of a plan does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -79,16 +75,15 @@ pub struct Blocked {
     pub after_steps: usize,
 }
 
-/// The follower over a workspace's poses.
+/// The follower ([`Follower`]) over a workspace's poses: foot B's pose of
+/// a stack given by (position, γ).
 pub(crate) struct Executor<'a> {
     robot: &'a Robot,
     ws: &'a Workspace,
+    follower: Follower<'a>,
     pub bound: ContinuityBound,
     step: f64,
     max_turn_deg: f64,
-    samples_per_shell: usize,
-    psi_range: Interval,
-    rng: SmallRng,
 }
 
 impl<'a> Executor<'a> {
@@ -104,23 +99,17 @@ impl<'a> Executor<'a> {
         Executor {
             robot,
             ws,
+            follower: Follower::new(
+                robot,
+                &ws.structure,
+                bound,
+                samples_per_shell,
+                rng(seed, 0, Stream::Plan),
+            ),
             bound,
             step,
             max_turn_deg,
-            samples_per_shell,
-            psi_range: leg_length_range(robot),
-            rng: rng(seed, 0, Stream::Plan),
         }
-    }
-
-    fn setup(&self, gamma_deg: f64, branch: Branch) -> BranchSetup<'a> {
-        BranchSetup::with_psi_range(
-            self.robot,
-            self.ws.slice.rotation_at(gamma_deg).matrix(),
-            branch,
-            &self.ws.structure,
-            self.psi_range,
-        )
     }
 
     fn make_step(
@@ -147,7 +136,8 @@ impl<'a> Executor<'a> {
     }
 
     /// The start posture at (position, γ) on `branch`, near `seed` (a grid
-    /// node's witness up to half a cell away: a box of 4× the bound).
+    /// node's witness up to half a cell away: a box of
+    /// [`SETTLE_SCALE`] × the bound).
     pub fn start(
         &mut self,
         position: Vector3<f64>,
@@ -155,16 +145,10 @@ impl<'a> Executor<'a> {
         branch: Branch,
         seed: &Decision,
     ) -> Result<PlanStep, Blocked> {
-        let setup = self.setup(gamma_deg, branch);
-        let problem = setup.node(&position);
-        let found = nearest_feasible(
-            &problem,
-            seed,
-            4.0 * self.bound.angle,
-            4.0 * self.bound.psi,
-            self.samples_per_shell,
-            &mut self.rng,
-        );
+        let rotation = self.ws.slice.rotation_at(gamma_deg);
+        let found = self
+            .follower
+            .settle(&position, &rotation, branch, seed, SETTLE_SCALE);
         let (dv, q) = found.ok_or_else(|| Blocked {
             reason: format!(
                 "no feasible posture on {} at the start near the grid node's witness",
@@ -176,7 +160,8 @@ impl<'a> Executor<'a> {
         Ok(self.make_step(position, gamma_deg, branch, (dv, q), 0.0, StepKind::Start))
     }
 
-    /// Steps from `from` to (position, γ) on its branch.
+    /// Steps from `from` to (position, γ) on its branch: at most `step` cm
+    /// and `max_turn_deg` degrees of γ apart.
     pub fn move_to(
         &mut self,
         from: &PlanStep,
@@ -188,49 +173,44 @@ impl<'a> Executor<'a> {
         let m = ((dp.norm() / self.step).ceil())
             .max((dg.abs() / self.max_turn_deg).ceil())
             .max(1.0) as usize;
-        let mut out: Vec<PlanStep> = Vec::with_capacity(m);
-        for k in 1..=m {
-            let f = k as f64 / m as f64;
-            let p = from.position + dp * f;
-            let g = from.gamma_deg + dg * f;
-            let prev = out.last().unwrap_or(from);
-            let setup = self.setup(g, from.branch);
-            let problem = setup.node(&p);
-            let found = nearest_feasible(
-                &problem,
-                &prev.decision,
-                self.bound.angle,
-                self.bound.psi,
-                self.samples_per_shell,
-                &mut self.rng,
-            );
-            let Some((dv, q)) = found else {
-                return Err(Blocked {
-                    reason: format!(
-                        "no feasible posture on {} within the continuity bound at ({:.2}, {:.2}, {:.2}) cm, γ = {g:.1}°",
-                        from.branch.label(),
-                        p.x,
-                        p.y,
-                        p.z
-                    ),
-                    position: prev.position,
-                    after_steps: 0,
-                });
-            };
-            let jump = self.bound.decision_distance(&dv, &prev.decision);
-            if jump > 1.0 + 1e-9 {
-                return Err(Blocked {
-                    reason: format!(
-                        "turning foot B to γ = {g:.1}° moves αB by more than the continuity bound"
-                    ),
-                    position: prev.position,
-                    after_steps: 0,
-                });
+        let aims: Vec<(Vector3<f64>, f64)> = (1..=m)
+            .map(|k| {
+                let f = k as f64 / m as f64;
+                (from.position + dp * f, from.gamma_deg + dg * f)
+            })
+            .collect();
+        let slice = &self.ws.slice;
+        let poses = aims.iter().map(|(p, g)| (*p, slice.rotation_at(*g)));
+        let (steps, block) = self.follower.follow(from.branch, &from.decision, poses);
+        let out: Vec<PlanStep> = steps
+            .iter()
+            .zip(&aims)
+            .map(|(s, (p, g))| {
+                let taken = (s.decision, s.posture);
+                self.make_step(*p, *g, from.branch, taken, s.jump, StepKind::Move)
+            })
+            .collect();
+        let Some((k, why)) = block else {
+            return Ok(out);
+        };
+        let (p, g) = aims[k];
+        let reason = match why {
+            StepBlock::NoPosture => format!(
+                "no feasible posture on {} within the continuity bound at ({:.2}, {:.2}, {:.2}) cm, γ = {g:.1}°",
+                from.branch.label(),
+                p.x,
+                p.y,
+                p.z
+            ),
+            StepBlock::Jump(_) => {
+                format!("turning foot B to γ = {g:.1}° moves αB by more than the continuity bound")
             }
-            let step = self.make_step(p, g, from.branch, (dv, q), jump, StepKind::Move);
-            out.push(step);
-        }
-        Ok(out)
+        };
+        Err(Blocked {
+            reason,
+            position: out.last().unwrap_or(from).position,
+            after_steps: 0,
+        })
     }
 
     /// Steps from `from` (at the node's pose) through the branch change `c`
@@ -242,27 +222,28 @@ impl<'a> Executor<'a> {
         to_branch: Branch,
     ) -> Result<Vec<PlanStep>, Blocked> {
         let (p, g) = (from.position, from.gamma_deg);
-        let setups = [self.setup(g, from.branch), self.setup(g, to_branch)];
+        let rotation = self.ws.slice.rotation_at(g);
+        let setups = [
+            self.follower.setup_for(&rotation, from.branch),
+            self.follower.setup_for(&rotation, to_branch),
+        ];
         let problems = [setups[0].node(&p), setups[1].node(&p)];
         let mut out: Vec<PlanStep> = Vec::new();
         // At the current decision if the branches meet there, else at the
         // change's after a self-motion.
-        let target =
-            if crate::workspace::branch_change::meet(&problems, &from.decision, &self.bound)
-                .is_some()
-            {
-                from.decision
-            } else {
-                let target = problems[0].normalise(c.decision);
-                out = self.self_motion(from, target).map_err(|mut b| {
-                    b.reason += &format!(
-                        " (towards the posture where it meets {})",
-                        to_branch.label()
-                    );
-                    b
-                })?;
-                target
-            };
+        let target = if branch_change::meet(&problems, &from.decision, &self.bound).is_some() {
+            from.decision
+        } else {
+            let target = problems[0].normalise(c.decision);
+            out = self.self_motion(from, target).map_err(|mut b| {
+                b.reason += &format!(
+                    " (towards the posture where it meets {})",
+                    to_branch.label()
+                );
+                b
+            })?;
+            target
+        };
         let (Some(qa), Some(qb)) = (problems[0].evaluate(&target), problems[1].evaluate(&target))
         else {
             return Err(Blocked {
@@ -290,71 +271,37 @@ impl<'a> Executor<'a> {
         Ok(out)
     }
 
-    /// Steps of a self-motion at `from`'s pose (foot B fixed): the legs move
-    /// in the branch's decision space from `from`'s decision to `target`
-    /// (feasible there) along the straight line, each step within half the
-    /// bound of its aim and within the bound of the previous step.
+    /// Steps of a self-motion at `from`'s pose (foot B fixed) to `target`:
+    /// [`Follower::self_motion`].
     pub fn self_motion(
         &mut self,
         from: &PlanStep,
         target: Decision,
     ) -> Result<Vec<PlanStep>, Blocked> {
         let (p, g) = (from.position, from.gamma_deg);
-        let setup = self.setup(g, from.branch);
-        let problem = setup.node(&p);
-        let target = problem.normalise(target);
-        let d = self.bound.decision_distance(&from.decision, &target);
-        let n = (2.0 * d).ceil().max(1.0) as usize;
-        let mut out: Vec<PlanStep> = Vec::with_capacity(n);
-        for k in 1..=n {
-            let aim = lerp(&from.decision, &target, k as f64 / n as f64);
-            let prev = out.last().unwrap_or(from);
-            let found = match problem.evaluate(&aim) {
-                Some(q) => Some((aim, q)),
-                None if k < n => nearest_feasible(
-                    &problem,
-                    &aim,
-                    0.5 * self.bound.angle,
-                    0.5 * self.bound.psi,
-                    self.samples_per_shell,
-                    &mut self.rng,
+        let rotation = self.ws.slice.rotation_at(g);
+        let moved = self
+            .follower
+            .self_motion(&p, &rotation, from.branch, &from.decision, &target);
+        let Some(steps) = moved else {
+            return Err(Blocked {
+                reason: format!(
+                    "no continuous self-motion on {} at ({:.2}, {:.2}, {:.2}) cm",
+                    from.branch.label(),
+                    p.x,
+                    p.y,
+                    p.z
                 ),
-                None => None,
-            };
-            let jump = found.as_ref().map_or(f64::INFINITY, |(dv, _)| {
-                self.bound.decision_distance(dv, &prev.decision)
+                position: p,
+                after_steps: 0,
             });
-            match found {
-                Some((dv, q)) if jump <= 1.0 + 1e-9 => {
-                    let step =
-                        self.make_step(p, g, from.branch, (dv, q), jump, StepKind::SelfMotion);
-                    out.push(step);
-                }
-                _ => {
-                    return Err(Blocked {
-                        reason: format!(
-                            "no continuous self-motion on {} at ({:.2}, {:.2}, {:.2}) cm",
-                            from.branch.label(),
-                            p.x,
-                            p.y,
-                            p.z
-                        ),
-                        position: p,
-                        after_steps: 0,
-                    });
-                }
-            }
-        }
-        Ok(out)
-    }
-}
-
-/// The decision a fraction `f` of the way from `a` to `b`, angles the
-/// shorter way round.
-fn lerp(a: &Decision, b: &Decision, f: f64) -> Decision {
-    Decision {
-        phi1_b: a.phi1_b + f * wrap_angle(b.phi1_b - a.phi1_b),
-        psi_b: a.psi_b + f * (b.psi_b - a.psi_b),
-        alpha_b: a.alpha_b + f * wrap_angle(b.alpha_b - a.alpha_b),
+        };
+        Ok(steps
+            .iter()
+            .map(|s| {
+                let taken = (s.decision, s.posture);
+                self.make_step(p, g, from.branch, taken, s.jump, StepKind::SelfMotion)
+            })
+            .collect())
     }
 }

@@ -291,7 +291,7 @@ mod tests {
 
     use super::*;
     use crate::robot::Robot;
-    use crate::workspace::scene::Scene;
+    use crate::scene::Scene;
     use crate::workspace::stack::Sweep;
 
     fn small(scene: Scene, n: [usize; 3]) -> Workspace {

@@ -21,8 +21,9 @@ use serde_json::{Value, json};
 
 use crate::error::{Error, Result};
 use crate::kinematics::Branch;
+use crate::motion::{ContinuityBound, FollowerOptions};
 use crate::robot::Robot;
-use crate::trajectory::{ContinuityBound, TrajectoryOptions, TrajectoryRequest};
+use crate::trajectory::TrajectoryRequest;
 use crate::workspace::Workspace;
 use execute::Executor;
 pub use execute::{Blocked, PlanStep, StepKind};
@@ -76,7 +77,7 @@ pub struct PlanOptions {
     /// (unless it is a goal), not only u → v.
     pub close_blocked_nodes: bool,
     /// The follower's continuity rule and search.
-    pub follower: TrajectoryOptions,
+    pub follower: FollowerOptions,
 }
 
 impl Default for PlanOptions {
@@ -93,7 +94,7 @@ impl Default for PlanOptions {
             max_turn_deg: 1.0,
             max_replans: 200,
             close_blocked_nodes: true,
-            follower: TrajectoryOptions::default(),
+            follower: FollowerOptions::default(),
         }
     }
 }

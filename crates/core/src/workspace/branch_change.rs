@@ -24,13 +24,13 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 use rayon::prelude::*;
 
+use crate::feasibility::kernel::{BranchSetup, NodeProblem};
 use crate::kinematics::{Decision, planes_sine};
 use crate::mechanism::leg_length_range;
+use crate::motion::ContinuityBound;
 use crate::random::{Stream, rng};
 use crate::robot::Robot;
-use crate::trajectory::ContinuityBound;
 use crate::workspace::Workspace;
-use crate::workspace::kernel::{BranchSetup, NodeProblem};
 
 /// A node where the robot can change IK branch without a jump.
 #[derive(Debug, Clone, Copy, PartialEq)]

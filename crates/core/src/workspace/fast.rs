@@ -8,10 +8,10 @@ use rayon::prelude::*;
 
 use super::bitset::NodeSet;
 use super::grid::{Axis, Grid};
-use super::kernel::{BranchSetup, FrameCache};
 use super::search::{Lattice, LocalSearch, equivalent_cells, exact_anchor_cached, fast_node};
-use super::witness::{Witness, Witnesses};
 use super::{Options, Progress, Slice};
+use crate::feasibility::kernel::{BranchSetup, FrameCache};
+use crate::feasibility::{Witness, Witnesses};
 use crate::kinematics::Decision;
 use crate::random::{Stream, rng};
 

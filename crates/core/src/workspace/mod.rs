@@ -6,24 +6,19 @@
 
 pub mod bitset;
 pub mod branch_change;
+mod certified;
 pub mod classify;
 mod fast;
 pub mod grid;
-pub(crate) mod kernel;
-#[cfg(test)]
-mod kernel_tests;
 mod monte_carlo;
-mod obstacles;
 pub mod output;
 #[cfg(feature = "parquet")]
 pub mod parquet;
-pub(crate) mod sampling;
-pub mod scene;
 pub(crate) mod search;
+pub mod slice;
 pub mod stack;
 pub mod surface;
 pub mod table;
-pub mod witness;
 
 use std::time::{Duration, Instant};
 
@@ -31,15 +26,16 @@ use rayon::prelude::*;
 
 use crate::collision::Obb;
 use crate::error::{Error, Result};
+use crate::feasibility::Witnesses;
+use crate::feasibility::kernel::BranchSetup;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
 use crate::mechanism::leg_length_range;
+pub use crate::progress::{Progress, Silent};
 use crate::robot::Robot;
 use crate::structure::Structure;
 use bitset::NodeSet;
 use grid::Grid;
-use kernel::BranchSetup;
-pub use scene::Slice;
-use witness::Witnesses;
+pub use slice::Slice;
 
 /// How R_σ is tested for emptiness.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -135,24 +131,6 @@ impl Options {
         self.certify.validate()
     }
 }
-
-/// An observer of a long computation (e.g. a progress bar). The engine
-/// calls it from its worker threads.
-pub trait Progress: Sync {
-    /// Work of `total` units begins (for the workspace: (node, branch)
-    /// pairs); `what` names it (the method).
-    fn start(&self, _what: &str, _total: u64) {}
-    /// `done` more units are finished.
-    fn advance(&self, _done: u64) {}
-    /// The work ended.
-    fn finish(&self) {}
-}
-
-/// No progress reporting.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Silent;
-
-impl Progress for Silent {}
 
 /// The workspace of one branch over the grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -436,7 +414,7 @@ pub fn compute_with_progress(
     );
     progress.finish();
     let (witnesses, proofs) = if options.method == Method::Certified {
-        certify_all(robot, slice, options, &structure, witnesses, progress)
+        certified::certify_all(robot, slice, options, &structure, witnesses, progress)
     } else {
         let none = vec![None; witnesses.len()];
         (witnesses, none)
@@ -510,60 +488,13 @@ pub fn compute_with_progress(
             &ws,
             &branch_change::BranchChangeOptions {
                 samples: options.branch_change_samples,
-                bound: crate::trajectory::ContinuityBound::default_step(),
+                bound: crate::motion::ContinuityBound::default_step(),
                 seed: options.seed,
             },
         );
     }
     ws.elapsed = start.elapsed();
     Ok(ws)
-}
-
-/// The certified method's second stage: every node of every branch without
-/// a witness is proved unreachable, found reachable (its witness added) or
-/// left undecided, against `structure`.
-#[allow(clippy::type_complexity)]
-fn certify_all(
-    robot: &Robot,
-    slice: &Slice,
-    options: &Options,
-    structure: &Structure,
-    mut witnesses: Vec<Witnesses>,
-    progress: &dyn Progress,
-) -> (Vec<Witnesses>, Vec<Option<(NodeSet, ProofCounts)>>) {
-    let branches = Branch::all(slice.case().unwrap_or(false));
-    let open: usize = witnesses
-        .iter()
-        .map(|w| (0..w.len()).filter(|&i| !w.contains(i)).count())
-        .sum();
-    progress.start("certifying", open as u64);
-    let mut proofs = Vec::new();
-    for (b, &branch) in branches.iter().enumerate() {
-        let start = Instant::now();
-        let proof = crate::certify::certify_branch(
-            robot,
-            slice,
-            structure,
-            branch,
-            &witnesses[b],
-            &options.certify,
-            progress,
-        );
-        for (i, dv) in &proof.found {
-            witnesses[b].set(*i, witness::Witness::new(dv));
-        }
-        let counts = ProofCounts {
-            unreachable: proof.proved,
-            undecided: proof.undecided.count(),
-            found: proof.found.len(),
-            boxes: proof.boxes,
-            undecided_volume: proof.undecided_volume,
-            time_s: start.elapsed().as_secs_f64(),
-        };
-        proofs.push(Some((proof.undecided, counts)));
-    }
-    progress.finish();
-    (witnesses, proofs)
 }
 
 /// The witnesses of every branch of the slice against `structure`, up to

@@ -6,10 +6,10 @@ use std::f64::consts::PI;
 use rand::Rng;
 use rand::rngs::SmallRng;
 
-use super::kernel::{BranchSetup, NodeProblem};
-use super::sampling::round_decision;
-use super::witness::{Witness, Witnesses};
 use super::{Options, Progress, Slice};
+use crate::feasibility::kernel::{BranchSetup, NodeProblem};
+use crate::feasibility::sampling::round_decision;
+use crate::feasibility::{Witness, Witnesses};
 use crate::interval::Interval;
 use crate::kinematics::Decision;
 use crate::random::{Stream, rng};

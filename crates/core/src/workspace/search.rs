@@ -11,9 +11,9 @@ use std::f64::consts::PI;
 use rand::Rng;
 use rand::rngs::SmallRng;
 
-use super::kernel::{FrameCache, NodeProblem, Phi1, Phi2};
-use super::sampling::{PsiDraw, round_decision};
-use super::witness::Witness;
+use crate::feasibility::Witness;
+use crate::feasibility::kernel::{FrameCache, NodeProblem, Phi1, Phi2};
+use crate::feasibility::sampling::{PsiDraw, round_decision};
 use crate::kinematics::{Decision, wrap_angle};
 
 /// Budgets and radii of the fast method's search at one node.

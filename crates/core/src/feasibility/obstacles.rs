@@ -22,13 +22,13 @@ pub(crate) struct SlicePieces<'a> {
     /// Radius around either foot pivot that holds the hip box (cm).
     hip_reach: f64,
     /// Whether the hip box can reach a foot box at all.
-    pub(super) hip_meets_feet: bool,
+    pub(crate) hip_meets_feet: bool,
 }
 
 impl<'a> SlicePieces<'a> {
     /// The bounds of `structure` for `robot`, whose legs are never longer
     /// than `psi_max` (cm) nor shorter than `psi_min`.
-    pub(super) fn new(robot: &Robot, structure: &'a Structure, psi_min: f64, psi_max: f64) -> Self {
+    pub(crate) fn new(robot: &Robot, structure: &'a Structure, psi_min: f64, psi_max: f64) -> Self {
         let c = &robot.collision;
         let body_half = 0.5 * c.body_width.hypot(c.body_depth);
         let body_reach = psi_max.hypot(body_half);
@@ -55,7 +55,7 @@ impl<'a> SlicePieces<'a> {
 
     /// The beams foot B's box penetrates, and those its body and the hip
     /// can reach, at the node where foot B's pivot is at `position`.
-    pub(super) fn node(&self, position: &Vector3<f64>, foot_b: &Obb) -> NodePieces {
+    pub(crate) fn node(&self, position: &Vector3<f64>, foot_b: &Obb) -> NodePieces {
         let near = |r: f64| mask(self.beams, |b| b.distance_to_point(position) <= r);
         NodePieces {
             foot_b_blocked: self
@@ -83,7 +83,7 @@ impl<'a> SlicePieces<'a> {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct NodePieces {
     /// Foot B's box penetrates a beam: no posture is feasible.
-    pub(super) foot_b_blocked: bool,
+    pub(crate) foot_b_blocked: bool,
     /// Beams that body B can reach.
     body_b: u64,
     /// Beams that the hip can reach.
@@ -95,7 +95,7 @@ impl NodePieces {
     /// or a box of the robot penetrates a beam, for bodies `body_a`,
     /// `body_b`.
     #[inline]
-    pub(super) fn robot_hits(
+    pub(crate) fn robot_hits(
         &self,
         slice: &SlicePieces,
         feet: [&Obb; 2],
@@ -142,7 +142,7 @@ fn bits(mut m: u64) -> impl Iterator<Item = usize> {
 /// αA): x along the hip link, y along hip axis A, z = x × y
 /// (`docs/model.md`, "The hip as a body").
 #[inline]
-pub(super) fn hip_axes(theta: [f64; 2], alpha: [f64; 2]) -> Matrix3<f64> {
+pub(crate) fn hip_axes(theta: [f64; 2], alpha: [f64; 2]) -> Matrix3<f64> {
     let ([ct, st], [ca, sa]) = (theta, alpha);
     Matrix3::new(ct * ca, -sa, st * ca, ct * sa, ca, st * sa, -st, 0.0, ct)
 }

@@ -50,7 +50,7 @@ impl NodeProblem<'_> {
     /// of leg A are solved exactly along it: min ψ ≤ |Q| ≤ max ψ, and (when
     /// φ_max ≤ 90°) Q·y_A ≥ 0 and Q·d(αA) ≥ 0, i.e. cos φ1A ≥ 0 and
     /// cos φ2A ≥ 0.
-    pub(super) fn narrowed_psi_b(&self, f: &AngleFrame) -> Pieces {
+    pub(crate) fn narrowed_psi_b(&self, f: &AngleFrame) -> Pieces {
         let mut range = self.leg_b_and_hip(f);
         // Case 2 only: there |w_z| ≤ S ≤ PARALLEL_PLANES_TOL and the kernel
         // takes the hip height as p_z ([`NodeProblem::rest`]).

@@ -9,22 +9,24 @@
 //! the witness check.
 
 use std::ops::Range;
+use std::time::Instant;
 
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::node::DecisionBox;
-use super::node::IntervalNode;
-use super::search::{CertifyOptions, Verdict, certify_from};
+use super::{Options, ProofCounts};
+use crate::certify::node::DecisionBox;
+use crate::certify::node::IntervalNode;
+use crate::certify::search::{CertifyOptions, Verdict, certify_from};
+use crate::feasibility::kernel::BranchSetup;
+use crate::feasibility::{Witness, Witnesses};
 use crate::kinematics::{Branch, Decision};
 use crate::mechanism::leg_length_range;
+use crate::progress::Progress;
 use crate::robot::Robot;
 use crate::structure::Structure;
-use crate::workspace::Progress;
+use crate::workspace::Slice;
 use crate::workspace::bitset::NodeSet;
-use crate::workspace::kernel::BranchSetup;
-use crate::workspace::scene::Slice;
-use crate::workspace::witness::Witnesses;
 
 /// Side (nodes) of the tiles the grid is cut into for the threads.
 const TILE: usize = 32;
@@ -290,4 +292,51 @@ fn halves(block: [Range<usize>; 3]) -> ([Range<usize>; 3], [Range<usize>; 3]) {
     a[k] = r.start..mid;
     b[k] = mid..r.end;
     (a, b)
+}
+
+/// The certified method's second stage: every node of every branch without
+/// a witness is proved unreachable, found reachable (its witness added) or
+/// left undecided, against `structure`.
+#[allow(clippy::type_complexity)]
+pub(super) fn certify_all(
+    robot: &Robot,
+    slice: &Slice,
+    options: &Options,
+    structure: &Structure,
+    mut witnesses: Vec<Witnesses>,
+    progress: &dyn Progress,
+) -> (Vec<Witnesses>, Vec<Option<(NodeSet, ProofCounts)>>) {
+    let branches = Branch::all(slice.case().unwrap_or(false));
+    let open: usize = witnesses
+        .iter()
+        .map(|w| (0..w.len()).filter(|&i| !w.contains(i)).count())
+        .sum();
+    progress.start("certifying", open as u64);
+    let mut proofs = Vec::new();
+    for (b, &branch) in branches.iter().enumerate() {
+        let start = Instant::now();
+        let proof = certify_branch(
+            robot,
+            slice,
+            structure,
+            branch,
+            &witnesses[b],
+            &options.certify,
+            progress,
+        );
+        for (i, dv) in &proof.found {
+            witnesses[b].set(*i, Witness::new(dv));
+        }
+        let counts = ProofCounts {
+            unreachable: proof.proved,
+            undecided: proof.undecided.count(),
+            found: proof.found.len(),
+            boxes: proof.boxes,
+            undecided_volume: proof.undecided_volume,
+            time_s: start.elapsed().as_secs_f64(),
+        };
+        proofs.push(Some((proof.undecided, counts)));
+    }
+    progress.finish();
+    (witnesses, proofs)
 }

@@ -26,7 +26,7 @@ use crate::structure::Structure;
 /// Slack (cm) by which the necessary conditions of the narrowed ψB range
 /// and of leg A's length range are loosened, so rounding never removes a
 /// feasible ψ.
-pub(super) const NARROWING_SLACK: f64 = 1e-6;
+pub(crate) const NARROWING_SLACK: f64 = 1e-6;
 
 /// How far inside φ_max the searches sample a joint at its limit (rad).
 const FACE_INSET: f64 = 1e-6;
@@ -38,7 +38,7 @@ const FLAT_AXIS: f64 = 1e-15;
 /// Wraps an angle (rad) into (−π, π] with at most one addition in the usual
 /// case (|angle| < 3π), falling back to the general formula.
 #[inline]
-pub(super) fn wrap(angle: f64) -> f64 {
+pub(crate) fn wrap(angle: f64) -> f64 {
     if angle > PI {
         if angle - TAU <= PI {
             return angle - TAU;
@@ -56,14 +56,14 @@ pub(super) fn wrap(angle: f64) -> f64 {
 /// Leg B's body axis, the hip direction and αB's frame at one (φ1B, αB):
 /// everything of the IK that does not depend on ψB.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct AngleFrame {
+pub(crate) struct AngleFrame {
     /// sin, cos of φ1B.
     s1: f64,
     c1: f64,
     /// w = R d(φ1B): leg B's body axis in {A}.
-    pub(super) w: Vector3<f64>,
+    pub(crate) w: Vector3<f64>,
     /// (cos αA, sin αA): leg A's hip axis in {A}.
-    pub(super) hip: [f64; 2],
+    pub(crate) hip: [f64; 2],
     /// Leg B's exact ψB interval h + I(φ1B) ⊕ I(φ2B) (cm).
     leg_b: Interval,
 }
@@ -81,7 +81,7 @@ pub(crate) struct FrameCache {
 /// B's body axis w = R d(φ1B) in {A}, and the mechanism interval I(φ1B).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Phi1 {
-    pub(super) phi: f64,
+    pub(crate) phi: f64,
     s: f64,
     c: f64,
     w: Vector3<f64>,
@@ -91,7 +91,7 @@ pub(crate) struct Phi1 {
 /// One value of φ2B with its sine, cosine and mechanism interval I(φ2B).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Phi2 {
-    pub(super) phi: f64,
+    pub(crate) phi: f64,
     s: f64,
     c: f64,
     interval: Interval,
@@ -106,12 +106,12 @@ pub(crate) struct BranchSetup<'a> {
     rotation: Matrix3<f64>,
     sigma2: f64,
     /// Case 1: αB and the hip direction (cos αA, sin αA), fixed by R.
-    pub(super) fixed: Option<(f64, [f64; 2])>,
-    pub(super) phi_max: f64,
+    pub(crate) fixed: Option<(f64, [f64; 2])>,
+    pub(crate) phi_max: f64,
     cos_phi_max: f64,
     t: f64,
     /// Range of any leg length over all feasible legs (cm).
-    pub(super) psi_range: Interval,
+    pub(crate) psi_range: Interval,
     /// The squares of that range widened by [`NARROWING_SLACK`] (cm²).
     psi_range2: [f64; 2],
     foot_a: Obb,
@@ -215,8 +215,8 @@ impl<'a> BranchSetup<'a> {
 
 /// The IK of one pose on one branch, ready to test many decision points.
 pub(crate) struct NodeProblem<'a> {
-    pub(super) setup: &'a BranchSetup<'a>,
-    pub(super) position: Vector3<f64>,
+    pub(crate) setup: &'a BranchSetup<'a>,
+    pub(crate) position: Vector3<f64>,
     foot_b: Obb,
     /// Whether foot B's box alone rules out every posture: it meets foot A's
     /// box, or it penetrates a beam.
@@ -226,7 +226,7 @@ pub(crate) struct NodeProblem<'a> {
     /// Case 2: sin θA = −p_z/t, constant along ψB.
     sin_ta: f64,
     /// Case 2: t cos θA (cm), constant along ψB (the hip height is p_z).
-    pub(super) hip_offset: f64,
+    pub(crate) hip_offset: f64,
 }
 
 impl<'a> NodeProblem<'a> {
@@ -350,13 +350,13 @@ impl<'a> NodeProblem<'a> {
     /// [`NodeProblem::feasible`] at (frame, ψB) when ψB is already known to
     /// satisfy leg B's limits and the hip reach.
     #[inline]
-    pub(super) fn feasible_in(&self, f: &AngleFrame, psi_b: f64) -> bool {
+    pub(crate) fn feasible_in(&self, f: &AngleFrame, psi_b: f64) -> bool {
         !self.blocked && self.rest(f, psi_b, true)
     }
 
     /// Leg B's angles within limits: the frame of (φ1B, αB), else `None`.
     #[inline]
-    pub(super) fn angle_frame(&self, phi1_b: f64, alpha_b: f64) -> Option<AngleFrame> {
+    pub(crate) fn angle_frame(&self, phi1_b: f64, alpha_b: f64) -> Option<AngleFrame> {
         let (one, two) = self.leg_b_angles(phi1_b, alpha_b)?;
         Some(self.frame(&one, &two))
     }
@@ -364,7 +364,7 @@ impl<'a> NodeProblem<'a> {
     /// φ1B and φ2B = αB − φ1B (wrapped) with their trigonometry, when both
     /// are within leg B's limits.
     #[inline]
-    pub(super) fn leg_b_angles(&self, phi1_b: f64, alpha_b: f64) -> Option<(Phi1, Phi2)> {
+    pub(crate) fn leg_b_angles(&self, phi1_b: f64, alpha_b: f64) -> Option<(Phi1, Phi2)> {
         let phi1_b = wrap(phi1_b);
         if phi1_b.abs() > self.setup.phi_max {
             return None;
@@ -406,7 +406,7 @@ impl<'a> NodeProblem<'a> {
 
     /// The frame of (φ1B, φ2B): αB = φ1B + φ2B, u = R d(αB), the hip axis.
     #[inline]
-    pub(super) fn frame(&self, one: &Phi1, two: &Phi2) -> AngleFrame {
+    pub(crate) fn frame(&self, one: &Phi1, two: &Phi2) -> AngleFrame {
         let hip = match self.setup.fixed {
             Some((_, hip)) => hip,
             None => {
@@ -431,7 +431,7 @@ impl<'a> NodeProblem<'a> {
 
     /// Leg B's exact ψB interval intersected with the hip reach.
     #[inline]
-    pub(super) fn leg_b_and_hip(&self, f: &AngleFrame) -> Interval {
+    pub(crate) fn leg_b_and_hip(&self, f: &AngleFrame) -> Interval {
         let pz = self.position.z;
         let hip = if f.w.z.abs() < FLAT_AXIS {
             if pz.abs() <= self.setup.t {

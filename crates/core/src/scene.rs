@@ -7,20 +7,20 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 use crate::kinematics::{
-    Branch, Pose, planes_parallel, rotation_from_euler_zyx_deg, rotation_from_matrix,
+    Branch, planes_parallel, rotation_from_euler_zyx_deg, rotation_from_matrix,
 };
 use crate::structure::Beam;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::grid::{Axis, Grid};
 use crate::workspace::stack::Sweep;
-use crate::workspace::{Method, Options};
+use crate::workspace::{Method, Options, Slice};
 
 /// The paper's Example 1 (R = I, p_z = 0), embedded.
-pub const EXAMPLE1_TOML: &str = include_str!("../../../../assets/scenes/example1.toml");
+pub const EXAMPLE1_TOML: &str = include_str!("../../../assets/scenes/example1.toml");
 /// The paper's Example 2 (R = Rz(90°), p_z = 0), embedded.
-pub const EXAMPLE2_TOML: &str = include_str!("../../../../assets/scenes/example2.toml");
+pub const EXAMPLE2_TOML: &str = include_str!("../../../assets/scenes/example2.toml");
 /// Our case-1 slice with four branches (R = Rx(90°), p_z = −40), embedded.
-pub const PERPENDICULAR_TOML: &str = include_str!("../../../../assets/scenes/perpendicular.toml");
+pub const PERPENDICULAR_TOML: &str = include_str!("../../../assets/scenes/perpendicular.toml");
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -152,116 +152,6 @@ struct BeamFile {
 
 fn yes() -> bool {
     true
-}
-
-/// A slice of the workspace: fixed orientation of foot B (or a stack of
-/// orientations), a grid of positions, and the structure the robot climbs.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Slice {
-    /// Orientation ᴬR_B of foot B, the same at every node (R_0 of a stack).
-    pub rotation: Rotation3<f64>,
-    /// The orientation stack, if the slice sweeps its orientation; the
-    /// grid then has its layers (`grid.layers == sweep.n`).
-    pub sweep: Option<Sweep>,
-    /// Grid of positions of foot B in {A} (cm).
-    pub grid: Grid,
-    /// The beams of the structure; those with `collide` are obstacles.
-    pub beams: Vec<Beam>,
-}
-
-impl Slice {
-    /// The pose of foot B at position `p` (cm, in {A}) with the slice's
-    /// orientation (layer 0 of a stack).
-    pub fn pose_at(&self, p: &Vector3<f64>) -> Pose {
-        self.pose_in(p, 0)
-    }
-
-    /// The pose of foot B at position `p` (cm, in {A}) in layer `k`.
-    pub fn pose_in(&self, p: &Vector3<f64>, k: usize) -> Pose {
-        Pose::from_parts((*p).into(), self.layer_rotation(k))
-    }
-
-    /// The pose of foot B at grid node `i`.
-    pub fn node_pose(&self, i: usize) -> Pose {
-        self.pose_in(&self.grid.position(i), self.grid.layer(i))
-    }
-
-    /// The orientation of layer `k`: R_k = Rot(axis, γ_k)·R_0 (R_0 without a
-    /// sweep).
-    pub fn layer_rotation(&self, k: usize) -> Rotation3<f64> {
-        match &self.sweep {
-            Some(s) => s.rotation(&self.rotation, k),
-            None => self.rotation,
-        }
-    }
-
-    /// The orientation at γ (degrees): Rot(axis, γ)·R_0, R_0 without a
-    /// sweep.
-    pub fn rotation_at(&self, gamma_deg: f64) -> Rotation3<f64> {
-        match &self.sweep {
-            Some(s) => s.rotation_at(&self.rotation, gamma_deg),
-            None => self.rotation,
-        }
-    }
-
-    /// The change of γ (degrees) from `from` to `to`, the shorter way round
-    /// a 360° sweep.
-    pub fn gamma_change(&self, from: f64, to: f64) -> f64 {
-        self.sweep
-            .as_ref()
-            .map_or(to - from, |s| s.gamma_change(from, to))
-    }
-
-    /// γ (degrees) brought into [from, from + 360°) on a full-turn sweep;
-    /// unchanged otherwise.
-    pub fn normalise_gamma(&self, gamma_deg: f64) -> f64 {
-        match &self.sweep {
-            Some(s) if s.wraps() => s.from_deg + (gamma_deg - s.from_deg).rem_euclid(360.0),
-            _ => gamma_deg,
-        }
-    }
-
-    /// γ of layer `k` (degrees; 0 without a sweep).
-    pub fn gamma_deg(&self, k: usize) -> f64 {
-        self.sweep.as_ref().map_or(0.0, |s| s.gamma_deg(k))
-    }
-
-    /// Every layer's orientation.
-    pub fn rotations(&self) -> Vec<Rotation3<f64>> {
-        (0..self.grid.layers)
-            .map(|k| self.layer_rotation(k))
-            .collect()
-    }
-
-    /// The slice's IK case (true: case 2, the legs' planes parallel);
-    /// refuses a stack whose layers mix the cases, naming the layers.
-    pub fn case(&self) -> Result<bool> {
-        super::stack::common_case(&self.rotations(), "orientation.sweep")
-    }
-
-    /// The same slice swept as `sweep` says (`None`: a plain slice).
-    pub fn with_sweep(&self, sweep: Option<Sweep>) -> Slice {
-        let mut out = self.clone();
-        out.grid.layers = sweep.map_or(1, |s| s.n);
-        out.grid.wrap = sweep.is_some_and(|s| s.wraps() && s.n > 1);
-        out.sweep = sweep;
-        out
-    }
-
-    /// Whether some beam is an obstacle.
-    pub fn has_structure(&self) -> bool {
-        self.beams.iter().any(|b| b.collide)
-    }
-
-    /// The same slice for the robot alone: every beam drawn, none collides
-    /// (the paper's figures; `--no-structure`).
-    pub fn without_structure(&self) -> Slice {
-        let mut alone = self.clone();
-        for b in &mut alone.beams {
-            b.collide = false;
-        }
-        alone
-    }
 }
 
 /// Search options of a scene (overridable at the CLI); `None` keeps
@@ -467,7 +357,7 @@ impl SceneFile {
         let parallel = match &sweep {
             Some(sw) => {
                 let rotations: Vec<_> = (0..sw.n).map(|k| sw.rotation(&rotation, k)).collect();
-                super::stack::common_case(&rotations, "orientation.sweep")?
+                crate::workspace::stack::common_case(&rotations, "orientation.sweep")?
             }
             None => planes_parallel(rotation.matrix()),
         };
