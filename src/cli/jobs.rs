@@ -6,7 +6,7 @@ use hyrecro::decision::{DecisionGrid, PoseSolutions, pose_solutions};
 use hyrecro::inspect::{self, inspect_nodes, pick_barrier_nodes};
 use hyrecro::logging::{self, Recorder, Run};
 use hyrecro::motion::FollowerOptions;
-use hyrecro::planning::{self, Plan, PlanOptions, PlanRequest};
+use hyrecro::planning::{self, PlanOptions, PlanReport, PlanRequest, StraightLine};
 use hyrecro::script::Answer;
 use hyrecro::structure::Structure;
 use hyrecro::trajectory::{self, Outcome, Trajectory, TrajectoryRequest};
@@ -16,7 +16,7 @@ use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 use super::progress::Bar;
 use super::{
     ForwardArgs, MainArgs, MergeArgs, NodeArgs, PlanArgs, ScriptArgs, SliceArgs, SweepArgs,
-    TrajectoryArgs, WorkspaceArgs, parse_point, parse_target,
+    TrajectoryArgs, WorkspaceArgs, parse_point, parse_target, rename_fields,
 };
 
 /// `hyrecro fk` / `hyrecro ik`: answers stdin's lines on stdout.
@@ -142,7 +142,7 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
                 },
                 ..PlanOptions::default()
             };
-            Some(plan_and_attempt(&robot, &ws, &r, &options)?)
+            Some(planning::plan_and_straight_line(&robot, &ws, &r, &options)?)
         }
         _ => None,
     };
@@ -278,19 +278,19 @@ pub fn run_node(args: &NodeArgs) -> Result<()> {
     let p = parse_point(&args.at, "--at", ws.slice.grid.axes[2].min)?;
     let branches: Vec<_> = ws.branches.iter().map(|b| b.branch).collect();
     let fine = DecisionGrid::fine(ws.parallel);
-    let grid = DecisionGrid {
-        angle_step_deg: args.angle_step.unwrap_or(fine.angle_step_deg),
-        psi_levels: args.psi_levels.unwrap_or(fine.psi_levels),
-    };
-    if !(grid.angle_step_deg.is_finite()
-        && grid.angle_step_deg > 0.0
-        && grid.angle_step_deg <= 90.0)
-    {
-        bail!(
-            "invalid --angle-step {}: a step in (0°, 90°]",
-            grid.angle_step_deg
-        );
-    }
+    let grid = DecisionGrid::new(
+        args.angle_step.unwrap_or(fine.angle_step_deg),
+        args.psi_levels.unwrap_or(fine.psi_levels),
+    )
+    .map_err(|e| {
+        rename_fields(
+            e,
+            &[
+                ("angle_step_deg", "--angle-step"),
+                ("psi_levels", "--psi-levels"),
+            ],
+        )
+    })?;
     let title = format!("({:.1}, {:.1}, {:.1})", p.x, p.y, p.z);
     let solutions = pose_solutions(
         &robot,
@@ -490,49 +490,6 @@ fn plan_request(
     Ok(Some(PlanRequest::new(ws, from, to, branch, step, "--")?))
 }
 
-/// Plans `request` and attempts the straight line it is compared with (on
-/// the plan's start branch, else the requested or first branch reaching
-/// the start).
-fn plan_and_attempt(
-    robot: &Robot,
-    ws: &Workspace,
-    request: &PlanRequest,
-    options: &PlanOptions,
-) -> Result<(Plan, Trajectory)> {
-    let plan = planning::plan(robot, ws, request, options)?;
-    let branch = plan
-        .steps
-        .first()
-        .map(|s| s.branch)
-        .or(request.branch)
-        .unwrap_or_else(|| {
-            let (k, _) = planning::start_layer(ws, request);
-            let i = ws.slice.grid.nearest_in(&request.from.position, k);
-            ws.branches
-                .iter()
-                .find(|b| b.reachable.contains(i))
-                .unwrap_or(&ws.branches[0])
-                .branch
-        });
-    let straight = attempt(robot, ws, &planning::straight_line(ws, request, branch));
-    Ok((plan, straight))
-}
-
-/// The plan's JSON with the straight-line attempt beside it.
-fn plan_json(plan: &Plan, straight: &Trajectory, ws: &Workspace) -> serde_json::Value {
-    let mut v = plan.to_json();
-    v["straight_line"] = serde_json::json!({
-        "branch": {"sigma1": straight.branch.sigma1(), "sigma2": straight.branch.sigma2()},
-        "outcome": match &straight.outcome {
-            Outcome::Reached => "reached",
-            Outcome::Blocked { .. } => "blocked",
-            Outcome::NoStart { .. } => "no_start",
-        },
-        "description": straight.describe(ws),
-    });
-    v
-}
-
 /// `hyrecro plan`: compute the slice or stack, plan, execute, write the
 /// JSON and the recording.
 pub fn run_plan(args: &PlanArgs) -> Result<()> {
@@ -555,14 +512,12 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
         },
         ..PlanOptions::default()
     };
-    if !(plan_options.gamma_cost_per_deg.is_finite() && plan_options.gamma_cost_per_deg >= 0.0) {
-        bail!(
-            "invalid --gamma-cost {}: a cost ≥ 0 in cm per degree",
-            args.gamma_cost
-        );
-    }
-    let (plan, straight) = plan_and_attempt(&robot, &ws, &request, &plan_options)?;
-    let text = serde_json::to_string_pretty(&plan_json(&plan, &straight, &ws))?;
+    plan_options
+        .validate()
+        .map_err(|e| rename_fields(e, &[("gamma_cost_per_deg", "--gamma-cost")]))?;
+    let (plan, straight) = planning::plan_and_straight_line(&robot, &ws, &request, &plan_options)?;
+    let report = PlanReport::new(&plan, Some(StraightLine::new(&straight, &ws)));
+    let text = report.to_json_text();
     output::write_atomically(&args.out, |out| writeln!(out, "{text}"))?;
     let run = Run {
         trajectory: Some(&straight),

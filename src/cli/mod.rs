@@ -224,7 +224,7 @@ impl ScriptArgs {
         let robot = self.robot.load()?;
         let scene = match (&self.scene, self.example) {
             (Some(path), _) => Some(Scene::from_file(path)?),
-            (None, Some(n)) => Some(Scene::example(n)?),
+            (None, Some(n)) => Some(example(n)?),
             (None, None) => None,
         };
         let structure = match scene {
@@ -610,8 +610,8 @@ impl SceneArgs {
     pub fn load(&self) -> Result<Scene> {
         let mut scene = match (&self.scene, self.example) {
             (Some(path), _) => Scene::from_file(path)?,
-            (None, Some(n)) => Scene::example(n)?,
-            (None, None) => Scene::example(1)?,
+            (None, Some(n)) => example(n)?,
+            (None, None) => example(1)?,
         };
         if self.no_structure {
             scene.slice = scene.slice.without_structure();
@@ -661,6 +661,26 @@ fn as_flag(e: hyrecro::Error) -> hyrecro::Error {
         },
         other => other,
     }
+}
+
+/// A library error about a field (`gamma_cost_per_deg`) renamed after the
+/// flag that sets it (`--gamma-cost`), for the fields of `names`.
+pub fn rename_fields(e: hyrecro::Error, names: &[(&str, &str)]) -> hyrecro::Error {
+    match e {
+        hyrecro::Error::Invalid { field, reason } => hyrecro::Error::Invalid {
+            field: names
+                .iter()
+                .find(|(f, _)| *f == field)
+                .map_or(field, |(_, flag)| flag.to_string()),
+            reason,
+        },
+        other => other,
+    }
+}
+
+/// The scene of `--example N`.
+pub fn example(n: u8) -> hyrecro::Result<Scene> {
+    Scene::example(n).map_err(|e| rename_fields(e, &[("example", "--example")]))
 }
 
 /// Runs the parsed command line.

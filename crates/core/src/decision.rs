@@ -4,6 +4,7 @@
 //! branch iff R_σ is not empty (`docs/model.md`).
 
 use crate::collision::{Pair, Part, RobotBoxes};
+use crate::error::{Error, Result};
 use crate::interval::Interval;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, wrap_angle};
 use crate::leg::{Leg, LegLimit};
@@ -148,6 +149,27 @@ pub struct DecisionGrid {
 }
 
 impl DecisionGrid {
+    /// A validated grid: the angle step in (0°, 90°] and at least two ψB
+    /// levels; the error names the field and the value.
+    pub fn new(angle_step_deg: f64, psi_levels: usize) -> Result<DecisionGrid> {
+        if !(angle_step_deg.is_finite() && angle_step_deg > 0.0 && angle_step_deg <= 90.0) {
+            return Err(Error::invalid(
+                "angle_step_deg",
+                format!("{angle_step_deg}: a step in (0°, 90°]"),
+            ));
+        }
+        if psi_levels < 2 {
+            return Err(Error::invalid(
+                "psi_levels",
+                format!("{psi_levels}: at least 2 levels of ψB (its two ends)"),
+            ));
+        }
+        Ok(DecisionGrid {
+            angle_step_deg,
+            psi_levels,
+        })
+    }
+
     /// The grid of `hyrecro node`: in case 1 (φ1B, ψB) every 1° and at 61
     /// levels (22 000 points); in case 2 (φ1B, αB, ψB) every 4° and at 31
     /// levels (250 000 points).

@@ -73,6 +73,7 @@ pub mod decision;
 pub mod error;
 pub mod feasibility;
 pub mod files;
+pub mod formats;
 pub mod forward;
 pub mod inspect;
 pub mod interval;

@@ -305,7 +305,7 @@ impl Scene {
             3 => (PERPENDICULAR_TOML, "<embedded perpendicular.toml>"),
             _ => {
                 return Err(Error::invalid(
-                    "--example",
+                    "example",
                     format!("{n}: the examples are 1 and 2 (the paper's) and 3 (four branches)"),
                 ));
             }

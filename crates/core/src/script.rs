@@ -11,6 +11,7 @@ use serde::Deserialize;
 use serde_json::{Map, Value, json};
 
 use crate::feasibility::assess_in;
+use crate::formats::PostureRecord;
 use crate::kinematics::{
     Branch, Decision, IkFailure, InverseKinematics, Pose, Posture, forward, planes_parallel,
     rotation_from_matrix,
@@ -55,34 +56,6 @@ impl ScriptError {
 /// The answer to one line: an output object, or why there is none.
 pub type Answer = Result<Map<String, Value>, ScriptError>;
 
-/// A posture in the `fk` input format (degrees, cm).
-#[derive(Debug, Deserialize)]
-struct PostureDeg {
-    phi1_a: f64,
-    phi2_a: f64,
-    psi_a: f64,
-    theta_a: f64,
-    phi1_b: f64,
-    phi2_b: f64,
-    psi_b: f64,
-    theta_b: f64,
-}
-
-impl PostureDeg {
-    fn to_posture(&self) -> Posture {
-        Posture {
-            phi1_a: self.phi1_a.to_radians(),
-            phi2_a: self.phi2_a.to_radians(),
-            psi_a: self.psi_a,
-            theta_a: self.theta_a.to_radians(),
-            phi1_b: self.phi1_b.to_radians(),
-            phi2_b: self.phi2_b.to_radians(),
-            psi_b: self.psi_b,
-            theta_b: self.theta_b.to_radians(),
-        }
-    }
-}
-
 /// An `ik` request: pose of foot B in {A}, branch and decision variables.
 #[derive(Debug, Deserialize)]
 struct IkRequest {
@@ -97,17 +70,10 @@ struct IkRequest {
 
 /// The posture as a JSON map in the `fk` input format (degrees, cm).
 pub fn posture_json(q: &Posture) -> Map<String, Value> {
-    let mut m = Map::new();
-    let deg = |x: f64| json!(x.to_degrees());
-    m.insert("phi1_a".into(), deg(q.phi1_a));
-    m.insert("phi2_a".into(), deg(q.phi2_a));
-    m.insert("psi_a".into(), json!(q.psi_a));
-    m.insert("theta_a".into(), deg(q.theta_a));
-    m.insert("phi1_b".into(), deg(q.phi1_b));
-    m.insert("phi2_b".into(), deg(q.phi2_b));
-    m.insert("psi_b".into(), json!(q.psi_b));
-    m.insert("theta_b".into(), deg(q.theta_b));
-    m
+    match serde_json::to_value(PostureRecord::from(q)) {
+        Ok(Value::Object(m)) => m,
+        _ => unreachable!("a record of plain numbers is a JSON object"),
+    }
 }
 
 /// The `fk` output object of a posture: pose, joints, limits, interference
@@ -162,7 +128,7 @@ pub fn fk_json(robot: &Robot, structure: &Structure, q: &Posture) -> Map<String,
 
 /// Answers one `fk` line: the [`fk_json`] of the posture it gives.
 pub fn fk_line(robot: &Robot, structure: &Structure, line: &str) -> Answer {
-    let q = serde_json::from_str::<PostureDeg>(line)
+    let q = serde_json::from_str::<PostureRecord>(line)
         .map_err(|source| ScriptError::Malformed { kind: "fk", source })?;
     Ok(fk_json(robot, structure, &q.to_posture()))
 }

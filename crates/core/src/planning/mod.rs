@@ -13,11 +13,12 @@
 
 pub mod execute;
 mod graph;
+mod reasons;
+mod report;
 
 use std::collections::HashSet;
 
 use nalgebra::Vector3;
-use serde_json::{Value, json};
 
 use crate::error::{Error, Result};
 use crate::kinematics::Branch;
@@ -28,6 +29,8 @@ use crate::workspace::Workspace;
 use execute::Executor;
 pub use execute::{Blocked, PlanStep, StepKind};
 use graph::{Goal, State, StateGraph};
+use reasons::{no_route_reason, unreachable_reason};
+pub use report::{PlanReport, StepRecord, StraightLine};
 
 /// A pose of foot B to plan from or to: a position in {A} (cm) and, in an
 /// orientation stack, γ (degrees).
@@ -78,6 +81,43 @@ pub struct PlanOptions {
     pub close_blocked_nodes: bool,
     /// The follower's continuity rule and search.
     pub follower: FollowerOptions,
+}
+
+impl PlanOptions {
+    /// Checks the costs and the turn step: finite, ≥ 0 (the turn per step
+    /// > 0); the error names the field and the value.
+    pub fn validate(&self) -> Result<()> {
+        let costs = [
+            (
+                "gamma_cost_per_deg",
+                self.gamma_cost_per_deg,
+                "a cost ≥ 0 in cm per degree",
+            ),
+            (
+                "clearance_weight",
+                self.clearance_weight,
+                "a cost factor ≥ 0",
+            ),
+            (
+                "branch_change_cost",
+                self.branch_change_cost,
+                "a cost ≥ 0 in cm",
+            ),
+        ];
+        for (field, v, what) in costs {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::invalid(field, format!("{v}: {what}")));
+            }
+        }
+        let turn = self.max_turn_deg;
+        if !(turn.is_finite() && turn > 0.0) {
+            return Err(Error::invalid(
+                "max_turn_deg",
+                format!("{turn}: a positive angle in degrees"),
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for PlanOptions {
@@ -158,30 +198,6 @@ impl Plan {
             .count()
     }
 
-    /// The plan as JSON (`docs/planning.md`): status, length, rotation,
-    /// branch changes, replans and every step (cm, degrees, rotation as the
-    /// rows of ᴬR_B, the posture in `hyrecro fk`'s input fields), or
-    /// `no_path` with the reason.
-    pub fn to_json(&self) -> Value {
-        match &self.outcome {
-            PlanOutcome::Found => json!({
-                "status": "found",
-                "length_cm": self.length_cm(),
-                "rotation_deg": self.rotation_deg(),
-                "branch_changes": self.branch_changes(),
-                "replans": self.replans,
-                "blocks": self.blocks.iter().map(|b| b.reason.clone()).collect::<Vec<_>>(),
-                "steps": self.steps.iter().map(step_json).collect::<Vec<_>>(),
-            }),
-            PlanOutcome::NoPath { reason } => json!({
-                "status": "no_path",
-                "reason": reason,
-                "replans": self.replans,
-                "blocks": self.blocks.iter().map(|b| b.reason.clone()).collect::<Vec<_>>(),
-            }),
-        }
-    }
-
     /// One or two lines for a terminal.
     pub fn describe(&self) -> String {
         match &self.outcome {
@@ -196,18 +212,6 @@ impl Plan {
             PlanOutcome::NoPath { reason } => format!("plan: no path: {reason}"),
         }
     }
-}
-
-fn step_json(s: &PlanStep) -> Value {
-    let r = s.rotation.matrix();
-    json!({
-        "position": [s.position.x, s.position.y, s.position.z],
-        "gamma_deg": s.gamma_deg,
-        "rotation": (0..3).map(|i| [0, 1, 2].map(|j| r[(i, j)] + 0.0)).collect::<Vec<_>>(),
-        "branch": {"sigma1": s.branch.sigma1(), "sigma2": s.branch.sigma2()},
-        "kind": s.kind,
-        "posture": crate::script::posture_json(&s.posture),
-    })
 }
 
 impl PlanRequest {
@@ -311,6 +315,7 @@ pub fn plan(
     request: &PlanRequest,
     options: &PlanOptions,
 ) -> Result<Plan> {
+    options.validate()?;
     let grid = &ws.slice.grid;
     let mut out = Plan {
         outcome: PlanOutcome::Found,
@@ -591,116 +596,32 @@ fn move_or_recover(
     Ok(steps)
 }
 
-/// Why the start or goal node is not a state of the graph.
-fn unreachable_reason(ws: &Workspace, what: &str, i: usize, branch: Option<Branch>) -> String {
-    let p = ws.slice.grid.position(i);
-    let k = ws.slice.grid.layer(i);
-    let at = if ws.slice.sweep.is_some() {
-        format!(", γ = {}°", ws.slice.gamma_deg(k))
-    } else {
-        String::new()
-    };
-    let reached: Vec<String> = ws
-        .branches
-        .iter()
-        .filter(|b| b.reachable.contains(i))
-        .map(|b| b.branch.label())
-        .collect();
-    match branch {
-        Some(b) if !reached.is_empty() => format!(
-            "the {what}'s grid node ({:.1}, {:.1}, {:.1}) cm{at} is not reachable on {}, only on {}: choose one of those branches",
-            p.x,
-            p.y,
-            p.z,
-            b.label(),
-            reached.join(", ")
-        ),
-        _ => format!(
-            "the {what}'s grid node ({:.1}, {:.1}, {:.1}) cm{at} is not reachable on any branch",
-            p.x, p.y, p.z
-        ),
-    }
-}
-
-/// A branch's component as words: `component 1 of sigma2=+1 (23779 nodes)`.
-fn component_words(ws: &Workspace, b: usize, i: usize) -> String {
-    let bw = &ws.branches[b];
-    let c = bw.components[i];
-    format!(
-        "component {c} of {} ({} nodes)",
-        bw.branch.label(),
-        bw.component_sizes[c as usize - 1]
-    )
-}
-
-/// Why no route joins the start to the goal (before any replan): the
-/// components involved and what the branch changes offer.
-fn no_route_reason(ws: &Workspace, graph: &StateGraph, starts: &[State], goal: &Goal) -> String {
-    // Each (branch, component) once, with the layers it is met on.
-    let words = |states: &[State]| -> Vec<String> {
-        let mut seen: Vec<((usize, u32), String, usize)> = Vec::new();
-        for &s in states {
-            let (b, i) = graph.split(s);
-            let key = (b, ws.branches[b].components[i]);
-            match seen.iter_mut().find(|(k, _, _)| *k == key) {
-                Some(entry) => entry.2 += 1,
-                None => seen.push((key, component_words(ws, b, i), 1)),
-            }
-        }
-        seen.into_iter()
-            .map(|(_, w, layers)| {
-                if layers > 1 {
-                    format!("{w}, on {layers} layers")
-                } else {
-                    w
-                }
-            })
-            .collect()
-    };
-    let start_words = words(starts);
-    let mut goal_states: Vec<State> = goal.states.iter().copied().collect();
-    goal_states.sort_unstable();
-    let goal_words = words(&goal_states);
-    let start_branches: HashSet<usize> = starts.iter().map(|&s| graph.split(s).0).collect();
-    let same_branch = goal_states
-        .iter()
-        .any(|&s| start_branches.contains(&graph.split(s).0));
-    let head = if same_branch {
-        format!(
-            "the start ({}) and the goal ({}) lie in different components",
-            start_words.join("; "),
-            goal_words.join("; ")
-        )
-    } else {
-        format!(
-            "the goal is reachable only on other branches ({}) than the start ({})",
-            goal_words.join("; "),
-            start_words.join("; ")
-        )
-    };
-    // Branch changes touching the start's components.
-    let in_start: usize = ws
-        .branch_changes
-        .iter()
-        .filter(|c| {
-            starts.iter().any(|&s| {
-                let (b, i) = graph.split(s);
-                c.branches.contains(&b)
-                    && ws.branches[b].components[c.node] == ws.branches[b].components[i]
-            })
-        })
-        .count();
-    let tail = if ws.branch_changes.is_empty() {
-        "and this slice has no branch change (no node where two branches give the same posture within the continuity bound): try a 3D slice that reaches p_z = ±t or a stack whose rotation tilts leg B's plane".to_string()
-    } else if in_start == 0 {
-        format!(
-            "and none of the slice's {} branch changes lies in the start's component",
-            ws.branch_changes.len()
-        )
-    } else {
-        format!(
-            "and the {in_start} branch changes in the start's component lead to components without the goal"
-        )
-    };
-    format!("{head}, {tail}")
+/// Plans `request` ([`plan`]) and attempts the straight line it is compared
+/// with ([`straight_line`]), on the plan's start branch, else the requested
+/// one, else the first branch reaching the start's grid node; the follower
+/// of `options` for both.
+pub fn plan_and_straight_line(
+    robot: &Robot,
+    ws: &Workspace,
+    request: &PlanRequest,
+    options: &PlanOptions,
+) -> Result<(Plan, crate::trajectory::Trajectory)> {
+    let plan = plan(robot, ws, request, options)?;
+    let branch = plan
+        .steps
+        .first()
+        .map(|s| s.branch)
+        .or(request.branch)
+        .unwrap_or_else(|| {
+            let (k, _) = start_layer(ws, request);
+            let i = ws.slice.grid.nearest_in(&request.from.position, k);
+            ws.branches
+                .iter()
+                .find(|b| b.reachable.contains(i))
+                .unwrap_or(&ws.branches[0])
+                .branch
+        });
+    let line = straight_line(ws, request, branch);
+    let straight = crate::trajectory::attempt(robot, ws, &line, &options.follower);
+    Ok((plan, straight))
 }

@@ -1,0 +1,124 @@
+//! plan.json (`docs/planning.md`): a plan, its steps and the straight line
+//! it is compared with, as serde types (cm, degrees, rotations as the rows
+//! of ᴬR_B, postures in `hyrecro fk`'s input fields).
+
+use serde::Serialize;
+
+use super::{Plan, PlanOutcome, PlanStep, StepKind};
+use crate::formats::{BranchRecord, PostureRecord, rotation_rows};
+use crate::trajectory::{Outcome, Trajectory};
+use crate::workspace::Workspace;
+
+/// The whole of plan.json.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanReport {
+    /// `found` or `no_path`.
+    pub status: &'static str,
+    /// Why there is no plan (`no_path` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Distance travelled by foot B (cm; `found` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub length_cm: Option<f64>,
+    /// Total turn of foot B, Σ|Δγ| (degrees; `found` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotation_deg: Option<f64>,
+    /// Branch changes executed (`found` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub branch_changes: Option<usize>,
+    /// How often the follower blocked and the route was planned again.
+    pub replans: usize,
+    /// Why it blocked each time, in order.
+    pub blocks: Vec<String>,
+    /// Every step, the start first (`found` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps: Option<Vec<StepRecord>>,
+    /// The straight line from the start to the goal, for comparison.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub straight_line: Option<StraightLine>,
+}
+
+/// One step of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepRecord {
+    /// Foot B's position in {A} (cm).
+    pub position: [f64; 3],
+    /// γ of the orientation (degrees; 0 without a stack).
+    pub gamma_deg: f64,
+    /// ᴬR_B, rows.
+    pub rotation: [[f64; 3]; 3],
+    /// The posture's branch.
+    pub branch: BranchRecord,
+    /// What the step does.
+    pub kind: StepKind,
+    /// The posture (degrees, cm).
+    pub posture: PostureRecord,
+}
+
+/// The straight-line attempt beside a plan.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StraightLine {
+    /// The branch it kept.
+    pub branch: BranchRecord,
+    /// `reached`, `blocked` or `no_start`.
+    pub outcome: &'static str,
+    /// The attempt in words.
+    pub description: String,
+}
+
+impl From<&PlanStep> for StepRecord {
+    fn from(s: &PlanStep) -> Self {
+        StepRecord {
+            position: [s.position.x, s.position.y, s.position.z],
+            gamma_deg: s.gamma_deg,
+            rotation: rotation_rows(s.rotation.matrix()),
+            branch: s.branch.into(),
+            kind: s.kind,
+            posture: (&s.posture).into(),
+        }
+    }
+}
+
+impl StraightLine {
+    /// The attempt `t` over `ws`, described.
+    pub fn new(t: &Trajectory, ws: &Workspace) -> Self {
+        StraightLine {
+            branch: t.branch.into(),
+            outcome: match &t.outcome {
+                Outcome::Reached => "reached",
+                Outcome::Blocked { .. } => "blocked",
+                Outcome::NoStart { .. } => "no_start",
+            },
+            description: t.describe(ws),
+        }
+    }
+}
+
+impl PlanReport {
+    /// The report of `plan`, with the straight line beside it if given.
+    pub fn new(plan: &Plan, straight: Option<StraightLine>) -> Self {
+        let blocks = plan.blocks.iter().map(|b| b.reason.clone()).collect();
+        let found = plan.outcome == PlanOutcome::Found;
+        PlanReport {
+            status: if found { "found" } else { "no_path" },
+            reason: match &plan.outcome {
+                PlanOutcome::NoPath { reason } => Some(reason.clone()),
+                PlanOutcome::Found => None,
+            },
+            length_cm: found.then(|| plan.length_cm()),
+            rotation_deg: found.then(|| plan.rotation_deg()),
+            branch_changes: found.then(|| plan.branch_changes()),
+            replans: plan.replans,
+            blocks,
+            steps: found.then(|| plan.steps.iter().map(StepRecord::from).collect()),
+            straight_line: straight,
+        }
+    }
+
+    /// plan.json's text: pretty JSON, keys in alphabetical order.
+    pub fn to_json_text(&self) -> String {
+        // Through a `Value` (keys sorted), as the file has always been written.
+        let value = serde_json::to_value(self).expect("plain values serialise");
+        serde_json::to_string_pretty(&value).expect("a JSON value prints")
+    }
+}
