@@ -12,16 +12,15 @@
 
 use std::f64::consts::{PI, TAU};
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Rotation3, Vector3};
 
-use super::obstacles::{NodePieces, SlicePieces, hip_axes};
+use super::obstacles::{NodePieces, hip_axes};
+pub(crate) use super::setup::BranchSetup;
 use crate::collision::{Obb, z_rotation_sc};
 use crate::interval::Interval;
-use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, hip_direction};
+use crate::kinematics::{Decision, InverseKinematics, Pose, Posture, hip_direction};
 use crate::leg::{length_interval, length_lower_sc, length_upper_sc};
-use crate::mechanism::{leg_length_range, psi_interval_sc};
-use crate::robot::Robot;
-use crate::structure::Structure;
+use crate::mechanism::psi_interval_sc;
 
 /// Slack (cm) by which the necessary conditions of the narrowed ψB range
 /// and of leg A's length range are loosened, so rounding never removes a
@@ -97,134 +96,18 @@ pub(crate) struct Phi2 {
     interval: Interval,
 }
 
-/// Everything of the IK that depends on the orientation and the branch but
-/// not on foot B's position: shared by every node of a slice.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct BranchSetup<'a> {
-    robot: &'a Robot,
-    branch: Branch,
-    rotation: Matrix3<f64>,
-    sigma2: f64,
-    /// Case 1: αB and the hip direction (cos αA, sin αA), fixed by R.
-    pub(crate) fixed: Option<(f64, [f64; 2])>,
-    pub(crate) phi_max: f64,
-    cos_phi_max: f64,
-    t: f64,
-    /// Range of any leg length over all feasible legs (cm).
-    pub(crate) psi_range: Interval,
-    /// The squares of that range widened by [`NARROWING_SLACK`] (cm²).
-    psi_range2: [f64; 2],
-    foot_a: Obb,
-    /// Half-extents (x, z) of the body boxes (cm); y is ψ/2.
-    body_half_xz: [f64; 2],
-    /// The structure's beams and the bounds of the hip.
-    pieces: SlicePieces<'a>,
-}
-
-impl<'a> BranchSetup<'a> {
-    /// Prepares orientation `rotation` (foot B in {A}, a rotation matrix) on
-    /// `branch`, with the obstacles of `structure`.
-    pub fn new(
-        robot: &'a Robot,
-        rotation: &Matrix3<f64>,
-        branch: Branch,
-        structure: &'a Structure,
-    ) -> Self {
-        BranchSetup::with_psi_range(robot, rotation, branch, structure, leg_length_range(robot))
-    }
-
-    /// [`BranchSetup::new`] with `psi_range` = [`leg_length_range`] of the
-    /// robot already computed.
-    pub fn with_psi_range(
-        robot: &'a Robot,
-        rotation: &Matrix3<f64>,
-        branch: Branch,
-        structure: &'a Structure,
-        psi_range: Interval,
-    ) -> Self {
-        let pose = Pose::from_parts(
-            Vector3::zeros().into(),
-            Rotation3::from_matrix_unchecked(*rotation),
-        );
-        let fixed = InverseKinematics::new(robot, &pose)
-            .branch(branch)
-            .fixed_alpha_b()
-            .map(|alpha_b| {
-                let u = rotation * crate::kinematics::d(alpha_b);
-                (alpha_b, hip_direction(&u))
-            });
-        let c = &robot.collision;
-        let phi_max = robot.phi_max();
-        BranchSetup {
-            robot,
-            branch,
-            rotation: *rotation,
-            sigma2: f64::from(branch.sigma2()),
-            fixed,
-            phi_max,
-            cos_phi_max: phi_max.cos(),
-            t: robot.geometry.t,
-            psi_range,
-            psi_range2: [
-                (psi_range.lo - NARROWING_SLACK).max(0.0).powi(2),
-                (psi_range.hi + NARROWING_SLACK).powi(2),
-            ],
-            foot_a: Obb::foot(robot, &Vector3::zeros(), &Matrix3::identity()),
-            body_half_xz: [0.5 * c.body_width, 0.5 * c.body_depth],
-            pieces: SlicePieces::new(
-                robot,
-                structure,
-                psi_range.lo - NARROWING_SLACK,
-                psi_range.hi + NARROWING_SLACK,
-            ),
-        }
-    }
-
-    /// True in case 2 (parallel planes of motion): αB is a decision variable.
-    pub fn is_parallel(&self) -> bool {
-        self.fixed.is_none()
-    }
-
-    /// The robot.
-    pub fn robot(&self) -> &'a Robot {
-        self.robot
-    }
-
-    /// Range of any leg length ψ over all feasible legs (cm): Monte Carlo's
-    /// ψB range.
-    pub fn psi_range(&self) -> Interval {
-        self.psi_range
-    }
-
-    /// The problem of the node where foot B's pivot is at `position` (cm, {A}).
-    pub fn node(&'a self, position: &Vector3<f64>) -> NodeProblem<'a> {
-        let foot_b = Obb::foot(self.robot, position, &self.rotation);
-        let sin_ta = -position.z / self.t;
-        let pieces = self.pieces.node(position, &foot_b);
-        NodeProblem {
-            setup: self,
-            position: *position,
-            blocked: self.foot_a.intersects(&foot_b) || pieces.foot_b_blocked,
-            foot_b,
-            pieces,
-            sin_ta,
-            hip_offset: self.t * self.sigma2 * (1.0 - sin_ta * sin_ta).max(0.0).sqrt(),
-        }
-    }
-}
-
 /// The IK of one pose on one branch, ready to test many decision points.
 pub(crate) struct NodeProblem<'a> {
     pub(crate) setup: &'a BranchSetup<'a>,
     pub(crate) position: Vector3<f64>,
-    foot_b: Obb,
+    pub(super) foot_b: Obb,
     /// Whether foot B's box alone rules out every posture: it meets foot A's
     /// box, or it penetrates a beam.
-    blocked: bool,
+    pub(super) blocked: bool,
     /// The beams that foot B, body B and the hip can reach here.
-    pieces: NodePieces,
+    pub(super) pieces: NodePieces,
     /// Case 2: sin θA = −p_z/t, constant along ψB.
-    sin_ta: f64,
+    pub(super) sin_ta: f64,
     /// Case 2: t cos θA (cm), constant along ψB (the hip height is p_z).
     pub(crate) hip_offset: f64,
 }

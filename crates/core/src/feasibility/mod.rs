@@ -20,6 +20,7 @@ pub(crate) mod kernel;
 mod kernel_tests;
 mod obstacles;
 pub(crate) mod sampling;
+mod setup;
 mod witness;
 
 pub use assessment::{Assessment, JointCoordinates, assess, assess_in};

@@ -1,0 +1,306 @@
+//! Planning and executing a route: A* over the workspace's states, the
+//! route followed step by step, the edge where the follower blocks closed
+//! and the route planned again from where the robot is.
+
+use std::collections::HashSet;
+
+use super::execute::Executor;
+use super::graph::{Goal, State, StateGraph};
+use super::reasons::{no_route_reason, unreachable_reason};
+use super::{
+    Blocked, Plan, PlanOptions, PlanOutcome, PlanRequest, PlanStep, Target, layer_of, start_layer,
+};
+use crate::error::{Error, Result};
+use crate::motion::ContinuityBound;
+use crate::robot::Robot;
+use crate::workspace::Workspace;
+
+/// Plans and executes the motion of `request` over `ws` (see the module
+/// docs). The outcome explains a missing plan; the result is an error
+/// only when the request does not fit the workspace.
+pub fn plan(
+    robot: &Robot,
+    ws: &Workspace,
+    request: &PlanRequest,
+    options: &PlanOptions,
+) -> Result<Plan> {
+    options.validate()?;
+    let grid = &ws.slice.grid;
+    let mut out = Plan {
+        outcome: PlanOutcome::Found,
+        steps: Vec::new(),
+        route: Vec::new(),
+        replans: 0,
+        blocks: Vec::new(),
+    };
+    if let Some(b) = request.branch
+        && ws.branch_index(b).is_none()
+    {
+        return Err(Error::invalid(
+            "branch",
+            format!("{} is not a branch of this slice", b.label()),
+        ));
+    }
+    let (start_k, start_gamma) = start_layer(ws, request);
+    let start_node = grid.nearest_in(&request.from.position, start_k);
+    let mut graph = StateGraph::new(ws, options);
+    let mut starts: Vec<State> = (0..ws.branches.len())
+        .filter(|&b| request.branch.is_none_or(|r| ws.branches[b].branch == r))
+        .map(|b| graph.state(b, start_node))
+        .filter(|&s| graph.is_open(s))
+        .collect();
+    if starts.is_empty() {
+        out.outcome = PlanOutcome::NoPath {
+            reason: unreachable_reason(ws, "start", start_node, request.branch),
+        };
+        return Ok(out);
+    }
+    let goal_layers: Vec<usize> = match request.to.gamma_deg {
+        Some(g) => vec![layer_of(ws, Some(g))],
+        None => (0..grid.layers).collect(),
+    };
+    let goal = Goal {
+        states: goal_layers
+            .iter()
+            .flat_map(|&k| {
+                let i = grid.nearest_in(&request.to.position, k);
+                (0..ws.branches.len()).map(move |b| (b, i))
+            })
+            .map(|(b, i)| graph.state(b, i))
+            .filter(|&s| graph.is_open(s))
+            .collect::<HashSet<_>>(),
+        position: request.to.position,
+        gamma_deg: request.to.gamma_deg,
+    };
+    if goal.states.is_empty() {
+        let i = grid.nearest_in(&request.to.position, goal_layers[0]);
+        out.outcome = PlanOutcome::NoPath {
+            reason: unreachable_reason(ws, "goal", i, None),
+        };
+        return Ok(out);
+    }
+    let bound = ContinuityBound::of_step(&options.follower, request.step);
+    let mut exec = Executor::new(
+        robot,
+        ws,
+        bound,
+        request.step,
+        options.max_turn_deg,
+        options.follower.samples_per_shell,
+        options.follower.seed,
+    );
+    // The robot's state: where it is in the graph and its last step.
+    let mut at: Option<(State, PlanStep)> = None;
+    loop {
+        let from: Vec<State> = match &at {
+            Some((s, _)) => vec![*s],
+            None => starts.clone(),
+        };
+        let Some((route, _)) = graph.shortest(&from, &goal, true) else {
+            out.outcome = PlanOutcome::NoPath {
+                reason: if out.replans == 0 {
+                    no_route_reason(ws, &graph, &starts, &goal)
+                } else {
+                    format!(
+                        "the follower blocked on every route tried ({} replans); last block: {}",
+                        out.replans,
+                        out.blocks.last().map_or("", |b| b.reason.as_str())
+                    )
+                },
+            };
+            return Ok(out);
+        };
+        out.route = route.iter().map(|&s| graph.split(s)).collect();
+        // The start posture, on the route's first branch.
+        if at.is_none() {
+            let s0 = route[0];
+            let (b, i) = graph.split(s0);
+            let witness = ws.branches[b]
+                .witness(i)
+                .expect("open states have witnesses");
+            let start = Target {
+                position: request.from.position,
+                gamma_deg: Some(start_gamma),
+            };
+            match exec.start(start.position, start_gamma, ws.branches[b].branch, &witness) {
+                Ok(step) => {
+                    out.steps.push(step.clone());
+                    at = Some((s0, step));
+                }
+                Err(blocked) => {
+                    starts.retain(|&s| s != s0);
+                    out.blocks.push(Blocked {
+                        after_steps: out.steps.len(),
+                        ..blocked
+                    });
+                    out.replans += 1;
+                    if starts.is_empty() || out.replans > options.max_replans {
+                        out.outcome = PlanOutcome::NoPath {
+                            reason: format!(
+                                "no feasible start posture: {}",
+                                out.blocks.last().map_or("", |b| b.reason.as_str())
+                            ),
+                        };
+                        return Ok(out);
+                    }
+                    continue;
+                }
+            }
+        }
+        match follow(&mut exec, &graph, &route, &mut at, &mut out.steps) {
+            Ok(()) => {}
+            Err((u, v, blocked)) => {
+                // The follower's posture cannot enter v from u: close the
+                // edge, and v itself unless it is a goal (the posture
+                // family the robot is on does not continue there; going
+                // round it costs fewer replans than trying its every edge).
+                graph.remove_edge(u, v);
+                if options.close_blocked_nodes && !goal.states.contains(&v) {
+                    graph.close_state(v);
+                }
+                out.blocks.push(Blocked {
+                    after_steps: out.steps.len(),
+                    ..blocked
+                });
+                out.replans += 1;
+                if out.replans > options.max_replans {
+                    out.outcome = PlanOutcome::NoPath {
+                        reason: format!(
+                            "the follower blocked on every route tried ({} replans, the limit); last block: {}",
+                            options.max_replans,
+                            out.blocks.last().map_or("", |b| b.reason.as_str())
+                        ),
+                    };
+                    return Ok(out);
+                }
+                continue;
+            }
+        }
+        // At the goal node: the last step to the exact goal pose.
+        let (s, last) = at.clone().expect("the robot has started");
+        let (_, i) = graph.split(s);
+        let goal_gamma = request
+            .to
+            .gamma_deg
+            .unwrap_or_else(|| ws.slice.gamma_deg(grid.layer(i)));
+        match exec.move_to(&last, request.to.position, goal_gamma) {
+            Ok(steps) => {
+                out.steps.extend(steps);
+                return Ok(out);
+            }
+            Err(blocked) => {
+                // Approach the goal another way: close the last edge in.
+                let prev = route.len().checked_sub(2).map(|k| route[k]);
+                out.blocks.push(Blocked {
+                    after_steps: out.steps.len(),
+                    ..blocked
+                });
+                out.replans += 1;
+                match prev {
+                    Some(p) if out.replans <= options.max_replans => {
+                        graph.remove_edge(p, s);
+                    }
+                    _ => {
+                        out.outcome = PlanOutcome::NoPath {
+                            reason: format!(
+                                "the follower cannot reach the exact goal from its grid node: {}",
+                                out.blocks.last().map_or("", |b| b.reason.as_str())
+                            ),
+                        };
+                        return Ok(out);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Executes `route` from the robot's state `at` (a state on the route),
+/// appending the steps; on a block, the edge and why.
+fn follow(
+    exec: &mut Executor,
+    graph: &StateGraph,
+    route: &[State],
+    at: &mut Option<(State, PlanStep)>,
+    steps: &mut Vec<PlanStep>,
+) -> std::result::Result<(), (State, State, Blocked)> {
+    let ws = graph.ws;
+    let grid = &ws.slice.grid;
+    let (s, _) = at.as_ref().expect("started");
+    let first = route.iter().position(|r| r == s).unwrap_or(0);
+    for pair in route[first..].windows(2) {
+        let (u, v) = (pair[0], pair[1]);
+        let (_, last) = at.as_ref().expect("started");
+        let last = last.clone();
+        let (bv, j) = graph.split(v);
+        let result = match graph.change_between(u, v) {
+            Some(k) => {
+                let c = &ws.branch_changes[k];
+                let node_gamma = ws.slice.gamma_deg(grid.layer(c.node));
+                // Reach the node's pose first (the start may be off-node).
+                let mut pre = Vec::new();
+                let from = if (last.position - grid.position(c.node)).norm() > 1e-9
+                    || ws.slice.gamma_change(last.gamma_deg, node_gamma).abs() > 1e-9
+                {
+                    match exec.move_to(&last, grid.position(c.node), node_gamma) {
+                        Ok(s) => {
+                            pre = s;
+                            pre.last().cloned().unwrap_or(last)
+                        }
+                        Err(b) => return Err((u, v, b)),
+                    }
+                } else {
+                    last
+                };
+                exec.change(&from, c, ws.branches[bv].branch).map(|mut s| {
+                    pre.append(&mut s);
+                    pre
+                })
+            }
+            None => move_or_recover(exec, graph, u, &last, j),
+        };
+        match result {
+            Ok(new) => {
+                let end = new.last().cloned().expect("an edge has steps");
+                steps.extend(new);
+                *at = Some((v, end));
+            }
+            Err(b) => return Err((u, v, b)),
+        }
+    }
+    Ok(())
+}
+
+/// A move from the robot's step `last` (at state `u`) to node `j`; where
+/// the follower blocks and the robot stands on `u`'s node, a self-motion to
+/// `u`'s witness (a posture the grid found there, which its neighbours'
+/// witnesses continue) and the move again.
+fn move_or_recover(
+    exec: &mut Executor,
+    graph: &StateGraph,
+    u: State,
+    last: &PlanStep,
+    j: usize,
+) -> std::result::Result<Vec<PlanStep>, Blocked> {
+    let ws = graph.ws;
+    let grid = &ws.slice.grid;
+    let (pj, gj) = (grid.position(j), ws.slice.gamma_deg(grid.layer(j)));
+    let first = match exec.move_to(last, pj, gj) {
+        Ok(steps) => return Ok(steps),
+        Err(b) => b,
+    };
+    let (b, i) = graph.split(u);
+    let on_node = (last.position - grid.position(i)).norm() < 1e-9
+        && ws
+            .slice
+            .gamma_change(last.gamma_deg, ws.slice.gamma_deg(grid.layer(i)))
+            .abs()
+            < 1e-9;
+    let Some(witness) = ws.branches[b].witness(i).filter(|_| on_node) else {
+        return Err(first);
+    };
+    let mut steps = exec.self_motion(last, witness).map_err(|_| first.clone())?;
+    let from = steps.last().cloned().unwrap_or_else(|| last.clone());
+    steps.extend(exec.move_to(&from, pj, gj).map_err(|_| first)?);
+    Ok(steps)
+}

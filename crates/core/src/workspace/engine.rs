@@ -1,0 +1,293 @@
+//! The engine's entry point: the memory estimate, the emptiness tests of
+//! every (node, branch) by the chosen method (the robot alone first when
+//! the slice has a structure), then the classification of each branch.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::bitset::NodeSet;
+use super::grid::Grid;
+use super::{
+    BranchWorkspace, Method, Options, Progress, Silent, Slice, Workspace, branch_change, certified,
+    classify, fast, monte_carlo,
+};
+use crate::collision::Obb;
+use crate::error::{Error, Result};
+use crate::feasibility::Witnesses;
+use crate::feasibility::kernel::BranchSetup;
+use crate::kinematics::Branch;
+use crate::mechanism::leg_length_range;
+use crate::robot::Robot;
+use crate::structure::Structure;
+
+/// Bytes kept per (node, branch) by the engine: a 12-byte witness, a 4-byte
+/// component label and three bits (reachable, boundary, barrier), rounded up.
+pub const BYTES_PER_NODE_BRANCH: u64 = 17;
+
+/// Bytes per (node, branch) kept meanwhile when the slice has a structure:
+/// the witnesses of the robot alone (12 bytes), until the nodes the
+/// structure closes are known.
+pub const BYTES_PER_NODE_BRANCH_ALONE: u64 = 12;
+
+/// Bytes per node of a branch being searched (the fast method's two
+/// counters and its flags).
+pub const BYTES_PER_NODE_SEARCH: u64 = 3;
+
+/// Branches searched at the same time.
+pub const BRANCHES_AT_ONCE: usize = 2;
+
+/// Estimated peak memory (bytes) of a workspace over `grid` with `branches`
+/// branches: what every branch keeps (and, with a `structure`, the robot
+/// alone's witnesses meanwhile), what the branches searched at once use,
+/// and one byte per node for the union and rounding.
+pub fn memory_estimate(grid: &Grid, branches: usize, structure: bool) -> u64 {
+    let nodes = grid.len() as u64;
+    let at_once = branches.min(BRANCHES_AT_ONCE) as u64;
+    let alone = if structure {
+        BYTES_PER_NODE_BRANCH_ALONE
+    } else {
+        0
+    };
+    nodes
+        * (branches as u64 * (BYTES_PER_NODE_BRANCH + alone) + at_once * BYTES_PER_NODE_SEARCH + 1)
+}
+
+/// Computes the workspace of `slice` for `robot`: every (node, branch)
+/// tested with `options.method`, then boundaries, barriers and components.
+/// With a structure (colliding beams) the robot alone is computed first,
+/// with the same method and seed; its witnesses that clear the structure
+/// are witnesses with it, and the nodes it reaches that the structure
+/// leaves unreachable are the branch's `closed_by_structure`.
+///
+/// Errors before any work when the options or the structure are invalid
+/// (foot A inside a beam) or the grid would need more than
+/// `options.max_memory` bytes ([`Error::Memory`]).
+pub fn compute(robot: &Robot, slice: &Slice, options: &Options) -> Result<Workspace> {
+    compute_with_progress(robot, slice, options, &Silent)
+}
+
+/// [`compute`], reporting the (node, branch) pairs decided to `progress`.
+pub fn compute_with_progress(
+    robot: &Robot,
+    slice: &Slice,
+    options: &Options,
+    progress: &dyn Progress,
+) -> Result<Workspace> {
+    options.validate()?;
+    let structure = Structure::new(
+        &slice.beams,
+        &Obb::foot(
+            robot,
+            &nalgebra::Vector3::zeros(),
+            &nalgebra::Matrix3::identity(),
+        ),
+    )?;
+    let grid = slice.grid;
+    let parallel = slice.case()?;
+    let branches = Branch::all(parallel);
+    let needed = memory_estimate(&grid, branches.len(), !structure.is_empty());
+    if needed > options.max_memory {
+        return Err(Error::Memory {
+            nodes: grid.len(),
+            branches: branches.len(),
+            needed,
+            limit: options.max_memory,
+        });
+    }
+    let start = Instant::now();
+    let runs = if structure.is_empty() { 1 } else { 2 };
+    progress.start(
+        options.method.name(),
+        (runs * grid.len() * branches.len()) as u64,
+    );
+    let alone = (!structure.is_empty())
+        .then(|| search(robot, slice, options, &Structure::none(), None, progress));
+    let witnesses = search(
+        robot,
+        slice,
+        options,
+        &structure,
+        alone.as_deref(),
+        progress,
+    );
+    progress.finish();
+    let (witnesses, proofs) = if options.method == Method::Certified {
+        certified::certify_all(robot, slice, options, &structure, witnesses, progress)
+    } else {
+        let none = vec![None; witnesses.len()];
+        (witnesses, none)
+    };
+    let reachable: Vec<NodeSet> = witnesses
+        .iter()
+        .map(|w| NodeSet::from_fn_par(grid.len(), |i| w.contains(i)))
+        .collect();
+    let union = reachable
+        .iter()
+        .fold(NodeSet::new(grid.len()), |acc, r| acc.union(r));
+    let mut alone = alone.map(Vec::into_iter);
+    let branches = branches
+        .iter()
+        .zip(witnesses)
+        .zip(reachable)
+        .zip(proofs)
+        .map(|(((&branch, witnesses), reachable), proof)| {
+            // The robot alone's witnesses where the structure closes the node.
+            let mut closed = alone
+                .as_mut()
+                .and_then(Iterator::next)
+                .unwrap_or_else(|| Witnesses::new(0));
+            closed.remove_where(|i| reachable.contains(i));
+            (branch, witnesses, reachable, closed, proof)
+        })
+        .collect::<Vec<_>>()
+        .into_par_iter()
+        .map(|(branch, witnesses, reachable, closed, proof)| {
+            let boundary = classify::boundary(&grid, &reachable);
+            let barrier = classify::barrier(&grid, &boundary, &union);
+            let (undecided, proof) = match proof {
+                Some((set, counts)) => (set, Some(counts)),
+                None => (NodeSet::new(grid.len()), None),
+            };
+            let uncertain_barrier = classify::uncertain(&grid, &barrier, &undecided);
+            let (components, component_sizes) = classify::components(&grid, &reachable);
+            BranchWorkspace {
+                branch,
+                witnesses,
+                reachable,
+                boundary,
+                barrier,
+                components,
+                component_sizes,
+                closed_by_structure: NodeSet::from_fn_par(grid.len(), |i| {
+                    i < closed.len() && closed.contains(i)
+                }),
+                closed,
+                undecided,
+                uncertain_barrier,
+                proof,
+            }
+        })
+        .collect();
+    let mut ws = Workspace {
+        slice: slice.clone(),
+        structure,
+        method: options.method,
+        samples: options.samples,
+        seed: options.seed,
+        elapsed: start.elapsed(),
+        parallel,
+        branches,
+        union,
+        branch_changes: Vec::new(),
+    };
+    if options.branch_change_samples > 0 {
+        ws.branch_changes = branch_change::find(
+            robot,
+            &ws,
+            &branch_change::BranchChangeOptions {
+                samples: options.branch_change_samples,
+                bound: crate::motion::ContinuityBound::default_step(),
+                seed: options.seed,
+            },
+        );
+    }
+    ws.elapsed = start.elapsed();
+    Ok(ws)
+}
+
+/// The witnesses of every branch of the slice against `structure`, up to
+/// [`BRANCHES_AT_ONCE`] branches at once (the small rounds of one fill the
+/// other's idle threads). `initial` witnesses (of the robot alone) that
+/// clear the structure are kept as they are.
+fn search(
+    robot: &Robot,
+    slice: &Slice,
+    options: &Options,
+    structure: &Structure,
+    initial: Option<&[Witnesses]>,
+    progress: &dyn Progress,
+) -> Vec<Witnesses> {
+    let branches = Branch::all(slice.case().unwrap_or(false));
+    let psi_range = leg_length_range(robot);
+    let rotations = slice.rotations();
+    let search_branch = |b: usize, branch: Branch| {
+        let setups: Vec<BranchSetup> = rotations
+            .iter()
+            .map(|r| BranchSetup::with_psi_range(robot, r.matrix(), branch, structure, psi_range))
+            .collect();
+        let initial = initial.map(|w| &w[b]);
+        match options.method {
+            Method::MonteCarlo => {
+                monte_carlo::monte_carlo_branch(&setups, slice, b, options, initial, progress)
+            }
+            Method::Fast | Method::Certified if slice.grid.layers > 1 => {
+                fast_by_layer(&setups, slice, b, options, initial, progress)
+            }
+            Method::Fast | Method::Certified => {
+                fast::fast_branch(&setups, slice, b, options, initial, progress)
+            }
+        }
+    };
+    (0..branches.len())
+        .step_by(BRANCHES_AT_ONCE)
+        .flat_map(|first| {
+            let group = first..(first + BRANCHES_AT_ONCE).min(branches.len());
+            group
+                .into_par_iter()
+                .map(|b| search_branch(b, branches[b]))
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// The fast method over a stack, layer by layer: each layer is searched as
+/// the plain slice at its orientation (so layer k of a stack is exactly the
+/// slice at R_k), and the stack's classification then joins the layers.
+/// Searching the layers together, continuing witnesses across them, took
+/// twice as long for the same nodes give or take the fringe (the
+/// continuation retries nodes whenever a neighbour in another layer is
+/// found).
+fn fast_by_layer(
+    setups: &[BranchSetup],
+    slice: &Slice,
+    b: usize,
+    options: &Options,
+    initial: Option<&Witnesses>,
+    progress: &dyn Progress,
+) -> Witnesses {
+    let grid = slice.grid;
+    let n = grid.layer_len();
+    let mut out = Witnesses::new(grid.len());
+    for k in 0..grid.layers {
+        let layer = Slice {
+            rotation: slice.layer_rotation(k),
+            sweep: None,
+            grid: Grid::new(grid.axes),
+            beams: slice.beams.clone(),
+        };
+        let initial = initial.map(|w| {
+            let mut part = Witnesses::new(n);
+            for i in 0..n {
+                if let Some(x) = w.get(k * n + i) {
+                    part.set(i, x);
+                }
+            }
+            part
+        });
+        let found = fast::fast_branch(
+            &setups[k..=k],
+            &layer,
+            b,
+            options,
+            initial.as_ref(),
+            progress,
+        );
+        for i in 0..n {
+            if let Some(x) = found.get(i) {
+                out.set(k * n + i, x);
+            }
+        }
+    }
+    out
+}
