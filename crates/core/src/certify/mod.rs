@@ -2,9 +2,12 @@
 //! branch) called unreachable, by interval branch and prune over its
 //! decision variables.
 //!
-//! [`interval`] is interval arithmetic with outward rounding; [`node`]
-//! encloses the closed-form IK and every constraint over a box of decision
-//! variables (its interference tests in `node/interference.rs`); [`boxes`]
+//! [`interval`] is interval arithmetic with outward rounding, and `real.rs`
+//! makes it a number of the IK chain (`kinematics::Real`); [`node`]
+//! encloses the closed-form IK (`kinematics::chain` in intervals) and every
+//! constraint over a box of decision variables (its centred forms in
+//! `node/centred.rs`, its interference tests in `node/interference.rs`,
+//! its containment test against the float chain in `node/tests.rs`); [`boxes`]
 //! proves that two of the robot's boxes (or a box and a beam) meet for
 //! every configuration of a box — a common point, the overlap on every
 //! separating axis, an axis through a beam — and [`crossing`] that the two
@@ -18,6 +21,7 @@ pub mod boxes;
 pub mod crossing;
 pub mod interval;
 pub mod node;
+mod real;
 pub mod search;
 
 pub use interval::Iv;

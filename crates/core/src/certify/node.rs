@@ -10,11 +10,15 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+mod centred;
 mod interference;
+#[cfg(test)]
+mod tests;
 
 use super::interval::Iv;
 use crate::collision::Pair;
-use crate::kinematics::{Branch, planes_parallel};
+use crate::kinematics::chain;
+use crate::kinematics::{Branch, Real, planes_parallel};
 use crate::robot::Robot;
 use crate::structure::Structure;
 
@@ -118,7 +122,8 @@ pub struct IntervalNode<'a> {
     /// Case 1 (`None`: case 2, the planes parallel): αB as an interval (its float computation enclosed) and αA.
     fixed: Option<(Iv, Iv)>,
     phi_max: f64,
-    t: Iv,
+    /// t, the hip link's length (cm).
+    t: f64,
     /// ∂αA/∂αB in the planar case (see [`planar_sign`]).
     planar: Option<f64>,
     /// R's third row and column are exactly (0, 0, ±1): both bodies are
@@ -174,10 +179,7 @@ fn hip_angle(r: &Matrix3<f64>, alpha: &Iv) -> Iv {
             Iv::point(std::f64::consts::PI).add(&gamma).sub(alpha)
         };
     }
-    let (s, c) = (alpha.sin(), alpha.cos());
-    let ux = s.scale(-r[(0, 0)]).add(&c.scale(r[(0, 1)]));
-    let uy = s.scale(-r[(1, 0)]).add(&c.scale(r[(1, 1)]));
-    Iv::atan2(&ux.neg(), &uy)
+    chain::hip_angle(&chain::rotated_d(r, &alpha.sin(), &alpha.cos()))
 }
 
 /// Whether R's third row and third column are exactly (0, 0, ±1) in its
@@ -205,34 +207,40 @@ fn planar_sign(r: &Matrix3<f64>) -> Option<f64> {
     }
 }
 
-/// The centred (mean-value) forms of φ1A, φ2A and ψA over a box, in the
-/// planar case: f(X) ⊆ f(m) + Σ ∂f/∂x_i(X)·(X_i − m_i) over the variables
-/// (φ1B, φ2B, ψB, p_x, p_y), with q = p + ψB w(φ1B) − t cos θA (cos αA,
-/// sin αA), cos θA fixed, αA = s·(φ1B + φ2B) + const. Much tighter than the
-/// natural forms on small boxes, where q's box is a skewed sliver.
-struct Centred {
-    phi1_a: Iv,
-    phi2_a: Iv,
+/// The chain's natural interval forms over a box ([`IntervalNode::chain`]),
+/// before leg A's tests; frame {A}, cm and rad.
+#[derive(Debug)]
+struct ChainBox {
+    /// (sin, cos) of φ1B.
+    phi1_b: [Iv; 2],
+    /// w = R d(φ1B), leg B's body axis.
+    w: [Iv; 3],
+    /// ψB (cm), narrowed to leg B's length range.
+    psi_b: Iv,
+    /// sin θA, within [−1, 1].
+    sin_ta: Iv,
+    /// cos θA.
+    cos_ta: Iv,
+    /// αA (rad).
+    alpha_a: Iv,
+    /// (sin, cos) of αA.
+    alpha_trig: [Iv; 2],
+    /// Hip pivot A, (Q_x, Q_y) (cm).
+    q: [Iv; 2],
+    /// ψA = |Q| (cm).
     psi_a: Iv,
-}
-
-/// The variables of a box at its middle and their deviations X − m.
-fn deviations(x: &Iv) -> (Iv, Iv) {
-    let m = x.mid();
-    (Iv::point(m), x.sub(&Iv::point(m)))
-}
-
-/// d(φ1A) and d(ψA) from dq over the box (Q: q's enclosure).
-fn polar_derivatives(q: &[Iv; 2], norm2: &Iv, norm: &Iv, dq: &[Iv; 2]) -> (Iv, Iv) {
-    let d_phi = q[0].mul(&dq[1]).sub(&q[1].mul(&dq[0])).div(norm2);
-    let d_psi = q[0].mul(&dq[0]).add(&q[1].mul(&dq[1])).div(norm);
-    (d_phi, d_psi)
+    /// φ1A (rad, modulo 2π).
+    phi1_a: Iv,
+    /// φ2A = αA − φ1A (rad, modulo 2π).
+    phi2_a: Iv,
 }
 
 /// The enclosed posture of a box: what the box tests need.
 pub struct IvPosture {
-    /// φ1A (rad).
+    /// φ1A (rad; modulo 2π: it may extend past π).
     pub phi1_a: Iv,
+    /// φ2A = αA − φ1A (rad; modulo 2π).
+    pub phi2_a: Iv,
     /// ψA (cm).
     pub psi_a: Iv,
     /// φ1B (rad).
@@ -288,12 +296,9 @@ impl<'a> IntervalNode<'a> {
     ) -> Self {
         let parallel = planes_parallel(rotation);
         let fixed = (!parallel).then(|| {
-            // αB = atan2(−σ1 r32, −σ1 r31), as the IK computes it.
+            // αB as the IK computes it.
             let s1 = if branch.sigma1() < 0 { -1.0 } else { 1.0 };
-            let alpha = Iv::atan2(
-                &Iv::point(-s1 * rotation[(2, 1)]),
-                &Iv::point(-s1 * rotation[(2, 0)]),
-            );
+            let alpha = chain::case1_alpha_b(rotation, s1);
             (alpha, hip_angle(rotation, &alpha))
         });
         let phi_max = robot.phi_max();
@@ -305,7 +310,7 @@ impl<'a> IntervalNode<'a> {
             sigma2: f64::from(branch.sigma2()),
             fixed,
             phi_max,
-            t: Iv::point(robot.geometry.t),
+            t: robot.geometry.t,
             planar: if parallel {
                 planar_sign(rotation)
             } else {
@@ -358,86 +363,95 @@ impl<'a> IntervalNode<'a> {
         }
     }
 
-    /// Leg B's limits, the hip reach, leg A's limits, then the enclosed
-    /// posture.
-    pub fn posture(&self, b: &DecisionBox) -> Result<IvPosture, Violation> {
-        let robot = self.robot;
+    /// The IK chain over a box in its natural interval forms
+    /// (`kinematics::chain` in [`Iv`]): leg B's limits (φ2B, then ψB
+    /// narrowed to leg B's length range), the hip reach, then hip pivot A,
+    /// ψA, φ1A and φ2A. The first certainly violated constraint otherwise.
+    fn chain(&self, b: &DecisionBox) -> Result<ChainBox, Violation> {
         let r = &self.rotation;
-        let [px, py, pz] = self.position;
-        let (s1, c1) = (b.phi1_b.sin(), b.phi1_b.cos());
+        let [px, py, pz] = &self.position;
+        let phi1_b = [b.phi1_b.sin(), b.phi1_b.cos()];
         // φ2B and αA.
         let (phi2_b, alpha_a) = match &self.fixed {
-            Some((alpha_b, alpha_a)) => (alpha_b.sub(&b.phi1_b), *alpha_a),
+            Some((alpha_b, alpha_a)) => (chain::second_revolute(alpha_b, &b.phi1_b), *alpha_a),
             None => (b.phi2_b, hip_angle(r, &b.phi1_b.add(&b.phi2_b))),
         };
         if phi2_b.wrapped_abs_exceeds(self.phi_max) {
             return Err(Violation::Phi2B);
         }
-        let (s2, c2) = (phi2_b.sin(), phi2_b.cos());
-        let Some(psi_b) =
-            leg_range(robot, [&s1, &c1], [&s2, &c2]).and_then(|range| range.intersect(&b.psi_b))
-        else {
+        let phi2_b = [phi2_b.sin(), phi2_b.cos()];
+        let Some(psi_b) = leg_range(
+            self.robot,
+            [&phi1_b[0], &phi1_b[1]],
+            [&phi2_b[0], &phi2_b[1]],
+        )
+        .and_then(|range| range.intersect(&b.psi_b)) else {
             return Err(Violation::LegB);
         };
-        // w = R d(φ1B).
-        let w = [0, 1, 2].map(|i| s1.scale(-r[(i, 0)]).add(&c1.scale(r[(i, 1)])));
-        // sin θA = −(p_z + ψB w_z)/t.
-        let sin_ta = pz.add(&psi_b.mul(&w[2])).neg().div(&self.t);
-        if sin_ta.lo > 1.0 || sin_ta.hi < -1.0 {
+        let w = chain::rotated_d(r, &phi1_b[0], &phi1_b[1]);
+        let Some(sin_ta) = chain::sin_theta_a(pz, &psi_b, &w, self.t).unit_part() else {
             return Err(Violation::HipReach);
-        }
-        let sin_ta = sin_ta.clamp_unit();
-        let cos_abs = Iv::point(1.0)
-            .sub(&sin_ta.sqr())
-            .sqrt()
-            .unwrap_or(Iv::point(0.0));
-        let cos_ta = if self.sigma2 < 0.0 {
-            cos_abs.neg()
-        } else {
-            cos_abs
         };
-        let offset = self.t.mul(&cos_ta);
-        let (sin_aa, cos_aa) = (alpha_a.sin(), alpha_a.cos());
-        let qx = px.add(&psi_b.mul(&w[0])).sub(&offset.mul(&cos_aa));
-        let qy = py.add(&psi_b.mul(&w[1])).sub(&offset.mul(&sin_aa));
-        let mut psi_a = qx.sqr().add(&qy.sqr()).sqrt().expect("a sum of squares");
-        // d(φ1A) = (−sin φ1A, cos φ1A) = (q_x, q_y)/ψA; φ2A = αA − φ1A.
-        let mut phi1_a = Iv::atan2(&qx.neg(), &qy);
-        let mut phi2_a = alpha_a.sub(&phi1_a);
-        // Leg A by the natural forms, then (when they prove nothing) by the
-        // centred ones, whose result also serves the box tests.
-        let mut leg_a = self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
-        if let Some(c) = self.centred(
-            b,
+        let cos_ta = chain::cos_theta_a(&sin_ta, self.sigma2);
+        let alpha_trig = [alpha_a.sin(), alpha_a.cos()];
+        let q = chain::hip_pivot_a(
+            [px, py],
             &psi_b,
+            &w,
             &cos_ta,
-            [&s1, &c1],
-            [&sin_aa, &cos_aa],
-            [&qx, &qy],
-        ) {
-            // Both enclose (the angles modulo 2π): keep the narrower.
-            if c.phi1_a.width() < phi1_a.width() {
-                phi1_a = c.phi1_a;
-            }
-            if c.phi2_a.width() < phi2_a.width() {
-                phi2_a = c.phi2_a;
-            }
-            psi_a = psi_a.intersect(&c.psi_a).unwrap_or(psi_a);
-            leg_a = self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
-        }
-        Ok(IvPosture {
-            phi1_a,
-            psi_a,
-            phi1_b: b.phi1_b,
+            self.t,
+            &[alpha_trig[1], alpha_trig[0]],
+        );
+        let (psi_a, phi1_a) = chain::leg_a_polar(&q);
+        Ok(ChainBox {
+            phi1_b,
+            w,
             psi_b,
-            q: [qx, qy],
             sin_ta,
             cos_ta,
             alpha_a,
+            alpha_trig,
+            q,
+            psi_a,
+            phi2_a: chain::second_revolute(&alpha_a, &phi1_a),
+            phi1_a,
+        })
+    }
+
+    /// Leg B's limits, the hip reach, leg A's limits, then the enclosed
+    /// posture.
+    pub fn posture(&self, b: &DecisionBox) -> Result<IvPosture, Violation> {
+        let c = self.chain(b)?;
+        let (mut phi1_a, mut phi2_a, mut psi_a) = (c.phi1_a, c.phi2_a, c.psi_a);
+        // Leg A by the natural forms, then (when they prove nothing) by the
+        // centred ones, whose result also serves the box tests.
+        let mut leg_a = self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
+        if let Some(centred) = self.centred(b, &c) {
+            // Both enclose (the angles modulo 2π): keep the narrower.
+            if centred.phi1_a.width() < phi1_a.width() {
+                phi1_a = centred.phi1_a;
+            }
+            if centred.phi2_a.width() < phi2_a.width() {
+                phi2_a = centred.phi2_a;
+            }
+            psi_a = psi_a.intersect(&centred.psi_a).unwrap_or(psi_a);
+            leg_a = self.leg_a_violation(&phi1_a, &phi2_a, &psi_a)?;
+        }
+        let [sin_aa, cos_aa] = c.alpha_trig;
+        Ok(IvPosture {
+            phi1_a,
+            phi2_a,
+            psi_a,
+            phi1_b: b.phi1_b,
+            psi_b: c.psi_b,
+            q: c.q,
+            sin_ta: c.sin_ta,
+            cos_ta: c.cos_ta,
+            alpha_a: c.alpha_a,
             trig: PostureTrig {
                 phi1_a: leg_a.0,
                 cos_phi2_a: leg_a.1,
-                phi1_b: [s1, c1],
+                phi1_b: c.phi1_b,
                 alpha_a: [sin_aa, cos_aa],
             },
         })
@@ -464,81 +478,5 @@ impl<'a> IntervalNode<'a> {
             Some(_) => Ok(([s1a, c1a], c2a)),
             None => Err(Violation::LegA),
         }
-    }
-
-    /// [`Centred`] forms in the planar case (`None` otherwise, or when q's
-    /// enclosure meets the origin).
-    /// `phi1_b` and `alpha_a` are the enclosures of (sin, cos) of φ1B and
-    /// αA over the box, as the posture computed them.
-    fn centred(
-        &self,
-        b: &DecisionBox,
-        psi_b: &Iv,
-        cos_ta: &Iv,
-        phi1_b: [&Iv; 2],
-        alpha_a: [&Iv; 2],
-        q: [&Iv; 2],
-    ) -> Option<Centred> {
-        let s = self.planar?;
-        if self.position[2].lo != self.position[2].hi {
-            // A block across p_z: θA varies, cos θA is not a constant.
-            return None;
-        }
-        let r = &self.rotation;
-        let q = [*q[0], *q[1]];
-        let norm2 = q[0].sqr().add(&q[1].sqr());
-        if norm2.lo <= 0.0 {
-            return None;
-        }
-        let norm = norm2.sqrt()?;
-        let (m1, d1) = deviations(&b.phi1_b);
-        let (m2, d2) = deviations(&b.phi2_b);
-        let (mpsi, dpsi) = deviations(psi_b);
-        let (mpx, dpx) = deviations(&self.position[0]);
-        let (mpy, dpy) = deviations(&self.position[1]);
-        let offset = self.t.mul(cos_ta);
-        // At the middle (point intervals, tight).
-        let (sm, cm) = (m1.sin(), m1.cos());
-        let wm = [0, 1].map(|i| sm.scale(-r[(i, 0)]).add(&cm.scale(r[(i, 1)])));
-        let am = hip_angle(r, &m1.add(&m2));
-        let qm = [
-            mpx.add(&mpsi.mul(&wm[0])).sub(&offset.mul(&am.cos())),
-            mpy.add(&mpsi.mul(&wm[1])).sub(&offset.mul(&am.sin())),
-        ];
-        let phi1_m = Iv::atan2(&qm[0].neg(), &qm[1]);
-        let psi_m = qm[0].sqr().add(&qm[1].sqr()).sqrt()?;
-        // Derivatives of q over the box.
-        let [sx, cx] = phi1_b;
-        let w = [0, 1].map(|i| sx.scale(-r[(i, 0)]).add(&cx.scale(r[(i, 1)])));
-        let w_prime = [0, 1].map(|i| cx.scale(-r[(i, 0)]).sub(&sx.scale(r[(i, 1)])));
-        // ∂/∂αA of (cos αA, sin αA), times −t cos θA · s.
-        let k = offset.scale(-s);
-        let h_prime = [alpha_a[0].neg(), *alpha_a[1]];
-        let dq_phi2 = [k.mul(&h_prime[0]), k.mul(&h_prime[1])];
-        let dq_phi1 = [
-            psi_b.mul(&w_prime[0]).add(&dq_phi2[0]),
-            psi_b.mul(&w_prime[1]).add(&dq_phi2[1]),
-        ];
-        let one = Iv::point(1.0);
-        let zero = Iv::point(0.0);
-        let terms = [
-            (dq_phi1, d1, s),
-            (dq_phi2, d2, s),
-            (w, dpsi, 0.0),
-            ([one, zero], dpx, 0.0),
-            ([zero, one], dpy, 0.0),
-        ];
-        let (mut phi1_a, mut psi_a, mut phi2_a) = (phi1_m, psi_m, am.sub(&phi1_m));
-        for (dq, dx, d_alpha) in terms {
-            let (d_phi, d_psi) = polar_derivatives(&q, &norm2, &norm, &dq);
-            phi1_a = phi1_a.add(&d_phi.mul(&dx));
-            psi_a = psi_a.add(&d_psi.mul(&dx));
-            phi2_a = phi2_a.add(&Iv::point(d_alpha).sub(&d_phi).mul(&dx));
-        }
-        Some(Centred {
-            phi1_a,
-            phi2_a,
-            psi_a,
-        })
     }
 }

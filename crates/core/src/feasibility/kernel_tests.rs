@@ -1,16 +1,20 @@
 //! The workspace engine's feasibility kernel (`kernel`, trig-free, cheapest
 //! rejections first) against the reference path: the inverse kinematics of
-//! `kinematics`, the exact limits of `leg`, and the boxes of
+//! `kinematics` (its verdicts, and the chain's intermediate values that the
+//! kernel exposes), the exact limits of `leg`, and the boxes of
 //! `collision::RobotBoxes`.
+
+use std::f64::consts::PI;
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::kernel::{BranchSetup, wrap};
 use crate::collision::{Obb, RobotBoxes};
-use crate::kinematics::{Decision, InverseKinematics, wrap_angle};
+use crate::kinematics::wrap_angle;
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, chain, planes_parallel};
 use crate::structure::Structure;
 use crate::{Robot, Scene};
 
@@ -115,4 +119,142 @@ fn the_fast_wrap_is_wrap_angle() {
         assert!((wrap(a) - wrap_angle(a)).abs() < 1e-12, "{a}");
         assert!(wrap(a) > -std::f64::consts::PI && wrap(a) <= std::f64::consts::PI);
     }
+}
+
+/// A random orientation: generic (case 1), an exact turn about z or a
+/// half-turn flip (case 2, planar), composed through Ry(π) (case 2,
+/// S ≈ 1e-16), or an embedded scene's.
+fn orientation(rng: &mut SmallRng) -> Matrix3<f64> {
+    let turn = |rng: &mut SmallRng| rng.random_range(-PI..PI);
+    let (s, c) = turn(rng).sin_cos();
+    match rng.random_range(0..6) {
+        0 | 1 => {
+            let q = [0; 4].map(|_| rng.random_range(-1.0..1.0));
+            let q = nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]);
+            *UnitQuaternion::from_quaternion(q)
+                .to_rotation_matrix()
+                .matrix()
+        }
+        2 => Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+        3 => Matrix3::new(c, s, 0.0, s, -c, 0.0, 0.0, 0.0, -1.0),
+        4 => *(Rotation3::from_axis_angle(&Vector3::z_axis(), turn(rng))
+            * Rotation3::from_axis_angle(&Vector3::y_axis(), PI)
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), turn(rng)))
+        .matrix(),
+        _ => *Scene::example(rng.random_range(1..=3))
+            .unwrap()
+            .slice
+            .rotation
+            .matrix(),
+    }
+}
+
+/// The kernel's trig-free intermediate values against the float chain
+/// (`kinematics::chain` through `BranchIk`), wherever the kernel exposes
+/// them (its Q, ψA, φ1A and φ2A stay inside `rest`: the verdict tests above
+/// compare what they decide): αB and the hip direction fixed in case 1 (the
+/// same bits: the kernel calls the chain), leg B's body axis w (equal),
+/// the hip direction (cos αA, sin αA) of case 2 from the angle-addition
+/// formulas (within 1e-12), t cos θA of case 2 (within 1e-9), and the ψB
+/// interval of leg B's limits and the hip reach (|sin θA| ≤ 1 by the
+/// chain, leg B's limits by `LegCoords`), away from its ends.
+#[test]
+fn kernel_intermediate_values_agree_with_the_chain() {
+    let robot = Robot::default();
+    let none = Structure::none();
+    let t = robot.geometry.t;
+    let mut rng = SmallRng::seed_from_u64(9);
+    let (mut frames, mut inside, mut outside) = (0, 0, 0);
+    for _ in 0..300 {
+        let r = orientation(&mut rng);
+        let parallel = planes_parallel(&r);
+        for &branch in Branch::all(parallel) {
+            let setup = BranchSetup::new(&robot, &r, branch, &none);
+            for _ in 0..20 {
+                let p = Vector3::new(
+                    rng.random_range(-90.0..90.0),
+                    rng.random_range(-90.0..90.0),
+                    rng.random_range(-1.2 * t..1.2 * t),
+                );
+                let pose =
+                    Pose::from_parts(Translation3::from(p), Rotation3::from_matrix_unchecked(r));
+                let ik = InverseKinematics::new(&robot, &pose).branch(branch);
+                assert_eq!(setup.is_parallel(), ik.fixed_alpha_b().is_none());
+                if let (Some((alpha_b, hip)), Some(ours)) = (setup.fixed, ik.fixed_alpha_b()) {
+                    assert_eq!(alpha_b.to_bits(), ours.to_bits());
+                    let s1 = f64::from(branch.sigma1());
+                    assert_eq!(
+                        alpha_b.to_bits(),
+                        chain::case1_alpha_b::<f64>(&r, s1).to_bits()
+                    );
+                    let (s, c) = alpha_b.sin_cos();
+                    let u = chain::rotated_d(&r, &s, &c);
+                    assert_eq!(
+                        hip.map(f64::to_bits),
+                        chain::hip_direction(&u).map(f64::to_bits)
+                    );
+                }
+                let problem = setup.node(&p);
+                for _ in 0..20 {
+                    let dv = problem.normalise(Decision {
+                        phi1_b: rng.random_range(-1.2..1.2),
+                        alpha_b: rng.random_range(-2.4..2.4),
+                        psi_b: 0.0,
+                    });
+                    let Some(f) = problem.angle_frame(dv.phi1_b, dv.alpha_b) else {
+                        continue;
+                    };
+                    frames += 1;
+                    let phi1_b = wrap(dv.phi1_b);
+                    let (s, c) = phi1_b.sin_cos();
+                    let w = chain::rotated_d(&r, &s, &c);
+                    assert_eq!([f.w.x, f.w.y, f.w.z], w, "w at {dv:?}, R {r}");
+                    assert_eq!(problem.leg_b_axis_z(phi1_b), w[2]);
+                    let range = problem.psi_b_interval(dv.phi1_b, dv.alpha_b);
+                    for k in 0..8 {
+                        let psi_b = match k {
+                            0 => range.lo - 1e-7,
+                            1 => range.lo + 1e-7,
+                            2 => range.hi - 1e-7,
+                            3 => range.hi + 1e-7,
+                            _ => rng.random_range(20.0..90.0),
+                        };
+                        if !psi_b.is_finite()
+                            || (psi_b - range.lo).abs() < 1e-8
+                            || (psi_b - range.hi).abs() < 1e-8
+                        {
+                            continue;
+                        }
+                        let dv = Decision { psi_b, ..dv };
+                        let point = ik.chain_point(&dv);
+                        let legal = ik
+                            .solve(&dv)
+                            .is_ok_and(|q| q.leg_b().check_limits(&robot).is_ok());
+                        assert_eq!(range.contains(psi_b), legal, "ψB {psi_b} {range:?} {dv:?}");
+                        let Ok(point) = point else {
+                            outside += 1;
+                            continue;
+                        };
+                        if legal {
+                            inside += 1;
+                        } else {
+                            outside += 1;
+                        }
+                        let hip = [point.alpha_a.cos(), point.alpha_a.sin()];
+                        for i in 0..2 {
+                            assert!((f.hip[i] - hip[i]).abs() < 1e-12, "{:?} {hip:?}", f.hip);
+                        }
+                        if parallel {
+                            let offset = t * point.cos_ta;
+                            assert!((problem.hip_offset - offset).abs() < 1e-9, "{offset}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        frames > 20_000 && inside > 20_000 && outside > 20_000,
+        "{frames} {inside} {outside}"
+    );
 }

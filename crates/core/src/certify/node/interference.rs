@@ -64,7 +64,7 @@ impl IntervalNode<'_> {
             cos_phi2_a: q.trig.cos_phi2_a,
             phi1_b: [&q.trig.phi1_b[0], &q.trig.phi1_b[1]],
             alpha_a: [&q.trig.alpha_a[0], &q.trig.alpha_a[1]],
-            k: self.t.mul(&q.cos_ta),
+            k: q.cos_ta.scale(self.t),
         };
         bodies_cross(&self.rotation, &legs, 0.5 * c.body_width, c.body_depth)
     }
@@ -113,11 +113,11 @@ impl IntervalNode<'_> {
         // Hip pivot B = hip pivot A + t·x_H, x_H = (cos θA cos αA,
         // cos θA sin αA, −sin θA).
         let [sin_aa, cos_aa] = &q.trig.alpha_a;
-        let k = self.t.mul(&q.cos_ta);
+        let k = q.cos_ta.scale(self.t);
         let hip_b = [
             hip_a[0].add(&k.mul(cos_aa)),
             hip_a[1].add(&k.mul(sin_aa)),
-            self.t.mul(&q.sin_ta).neg(),
+            q.sin_ta.scale(self.t).neg(),
         ];
         let body = 0.5 * c.body_width.min(c.body_depth);
         let hip = 0.5 * c.hip_height.min(c.hip_depth);

@@ -4,6 +4,12 @@
 //! Every pose is of foot B in frame {A} of foot A: origin at foot A's pivot,
 //! y along the foot normal (away from the climbed surface), x in leg A's plane
 //! of motion, z = x × y. Lengths in cm, angles in radians.
+//!
+//! Here: postures, decision variables, branches, the forward kinematics and
+//! the link frames. The inverse kinematics is written once, generic over
+//! the number type ([`Real`], `real.rs`), in [`chain`]; `inverse.rs` holds
+//! its float solver ([`InverseKinematics`], [`BranchIk`]), the certified
+//! method evaluates it in intervals (`certify/node.rs`).
 
 use std::f64::consts::{PI, TAU};
 
@@ -13,6 +19,18 @@ use crate::error::{Error, Result};
 use crate::leg::{Leg, LegCoords, LimitViolation};
 use crate::mechanism::{Actuator, body_anchor, platform_anchor};
 use crate::robot::Robot;
+
+pub mod chain;
+mod inverse;
+#[cfg(test)]
+mod legacy;
+#[cfg(test)]
+mod legacy_tests;
+mod real;
+
+pub(crate) use inverse::hip_direction;
+pub use inverse::{BranchIk, ChainPoint, IkFailure, InverseKinematics};
+pub use real::Real;
 
 /// A rigid pose: rotation matrix and translation (cm), foot B in frame {A}.
 pub type Pose = IsometryMatrix3<f64>;
@@ -385,150 +403,5 @@ impl LinkFrames {
             body_b,
             foot_b,
         }
-    }
-}
-
-/// Why a pose has no posture on a branch for given decision variables.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-pub enum IkFailure {
-    /// |sin θA| > 1: the hip cannot span the height difference (value given).
-    #[error(
-        "|sin theta_a| = {:.6} > 1: the hip cannot reach foot B with these decision variables",
-        .0.abs()
-    )]
-    HipOutOfReach(f64),
-}
-
-/// (cos αA, sin αA), the direction of hip axis A in the plane of leg A,
-/// from u = R d(αB), hip axis B seen in {A}: αA = atan2(−u_x, u_y). The one
-/// home of this formula: the IK and the workspace kernel both call it.
-#[inline]
-pub(crate) fn hip_direction(u: &Vector3<f64>) -> [f64; 2] {
-    let inv = 1.0 / (u.x * u.x + u.y * u.y).sqrt();
-    [u.y * inv, -u.x * inv]
-}
-
-/// The inverse kinematics of one pose: everything that depends on (R, p)
-/// only, computed once so that many decision points are cheap to solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct InverseKinematics {
-    rotation: Matrix3<f64>,
-    position: Vector3<f64>,
-    t: f64,
-    /// True in case 2 (z_A ∥ z_B, S ≤ [`PARALLEL_PLANES_TOL`]).
-    parallel: bool,
-    /// S = hypot(r31, r32) = |sin Δ|.
-    s: f64,
-}
-
-impl InverseKinematics {
-    /// Prepares the IK of pose `pose` (R must already be a rotation).
-    pub fn new(robot: &Robot, pose: &Pose) -> Self {
-        let rotation = *pose.rotation.matrix();
-        InverseKinematics {
-            rotation,
-            position: pose.translation.vector,
-            t: robot.geometry.t,
-            parallel: planes_parallel(&rotation),
-            s: planes_sine(&rotation),
-        }
-    }
-
-    /// True in case 2 (the legs' planes of motion are parallel).
-    pub fn is_parallel(&self) -> bool {
-        self.parallel
-    }
-
-    /// The branches of this pose, in the order of `docs/model.md`.
-    pub fn branches(&self) -> &'static [Branch] {
-        Branch::all(self.parallel)
-    }
-
-    /// Specialises to a branch (σ1 is ignored in case 2).
-    pub fn branch(&self, branch: Branch) -> BranchIk {
-        let r = &self.rotation;
-        let (delta, fixed_alpha_b) = if self.parallel {
-            (if r[(2, 2)] > 0.0 { 0.0 } else { PI }, None)
-        } else {
-            let s1 = if branch.sigma1 < 0 { -1.0 } else { 1.0 };
-            let sin_delta = s1 * self.s;
-            let delta = sin_delta.atan2(r[(2, 2)]);
-            let alpha_b = (-s1 * r[(2, 1)]).atan2(-s1 * r[(2, 0)]);
-            (delta, Some(alpha_b))
-        };
-        let mut ik = BranchIk {
-            rotation: self.rotation,
-            position: self.position,
-            t: self.t,
-            sigma2: if branch.sigma2 < 0 { -1.0 } else { 1.0 },
-            delta,
-            fixed_alpha_b,
-            alpha_a: 0.0,
-            hip_dir: [1.0, 0.0],
-        };
-        if let Some(alpha_b) = fixed_alpha_b {
-            (ik.alpha_a, ik.hip_dir) = ik.hip_of(alpha_b);
-        }
-        ik
-    }
-}
-
-/// The inverse kinematics of one pose on one branch (paper Eqs. 2–15).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BranchIk {
-    rotation: Matrix3<f64>,
-    position: Vector3<f64>,
-    t: f64,
-    sigma2: f64,
-    /// Δ = θA − θB (rad).
-    delta: f64,
-    /// αB fixed by R in case 1; `None` in case 2 (αB is a decision variable).
-    fixed_alpha_b: Option<f64>,
-    alpha_a: f64,
-    hip_dir: [f64; 2],
-}
-
-impl BranchIk {
-    /// αB fixed by the orientation in case 1, `None` in case 2.
-    pub fn fixed_alpha_b(&self) -> Option<f64> {
-        self.fixed_alpha_b
-    }
-
-    /// αA and (cos αA, sin αA) for a given αB: the hip axis in foot A's frame.
-    fn hip_of(&self, alpha_b: f64) -> (f64, [f64; 2]) {
-        let hip = hip_direction(&(self.rotation * d(alpha_b)));
-        (hip[1].atan2(hip[0]), hip)
-    }
-
-    /// Solves the posture for decision variables `dv` (αB ignored in case 1).
-    pub fn solve(&self, dv: &Decision) -> std::result::Result<Posture, IkFailure> {
-        let (alpha_b, alpha_a, hip_dir) = match self.fixed_alpha_b {
-            Some(alpha_b) => (alpha_b, self.alpha_a, self.hip_dir),
-            None => {
-                let (alpha_a, hip_dir) = self.hip_of(dv.alpha_b);
-                (dv.alpha_b, alpha_a, hip_dir)
-            }
-        };
-        let w = self.rotation * d(dv.phi1_b);
-        let p = &self.position;
-        let sin_ta = -(p.z + dv.psi_b * w.z) / self.t;
-        if sin_ta.abs() > 1.0 {
-            return Err(IkFailure::HipOutOfReach(sin_ta));
-        }
-        let cos_ta = self.sigma2 * (1.0 - sin_ta * sin_ta).sqrt();
-        let theta_a = sin_ta.atan2(cos_ta);
-        let qx = p.x + dv.psi_b * w.x - self.t * cos_ta * hip_dir[0];
-        let qy = p.y + dv.psi_b * w.y - self.t * cos_ta * hip_dir[1];
-        let phi1_a = (-qx).atan2(qy);
-        Ok(Posture {
-            phi1_a,
-            phi2_a: wrap_angle(alpha_a - phi1_a),
-            psi_a: qx.hypot(qy),
-            theta_a,
-            phi1_b: wrap_angle(dv.phi1_b),
-            phi2_b: wrap_angle(alpha_b - dv.phi1_b),
-            psi_b: dv.psi_b,
-            theta_b: wrap_angle(theta_a - self.delta),
-        })
     }
 }
