@@ -151,10 +151,7 @@ fn embedded_scenes_are_valid() {
         let s = Scene::example(n).unwrap();
         assert!(s.slice.grid.len() == 200 * 200, "{}", s.name);
     }
-    assert!(
-        Scene::example(4)
-            .unwrap_err()
-            .to_string()
-            .contains("--example")
-    );
+    // The library names the value (the command line names its flag).
+    let e = Scene::example(4).unwrap_err().to_string();
+    assert!(e.contains("`example`") && e.contains('4'), "{e}");
 }
