@@ -291,6 +291,13 @@ impl Iv {
     /// in (0, 2π)), so that it stays one interval.
     #[inline]
     pub fn atan2(y: &Iv, x: &Iv) -> Iv {
+        // The ends as reals: −0 is 0 (libm's atan2(−0, x) is −π for x < 0,
+        // the angle of (x, 0) is π; an end −0 would lose the angles near π).
+        let unsigned = |i: &Iv| Iv {
+            lo: i.lo + 0.0,
+            hi: i.hi + 0.0,
+        };
+        let (y, x) = (&unsigned(y), &unsigned(x));
         if x.lo <= 0.0 && x.hi >= 0.0 && y.lo <= 0.0 && y.hi >= 0.0 {
             return Iv::new(-PI, PI).widen(LIBM_SLACK);
         }
