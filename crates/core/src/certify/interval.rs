@@ -11,6 +11,13 @@
 //! atan2). Extrema inside an angle interval are added whenever the interval
 //! comes within [`ANGLE_SLACK`] of one, so the rounding of π never loses
 //! one.
+//!
+//! The tests (`interval/tests.rs`, `interval/tests/angles.rs`) check every
+//! operation at points of random intervals against the exact result:
+//! decided by error-free transformations for +, −, ×, ÷, x² and √, and by a
+//! double-double reference (≈ 1e-30) for sin, cos and atan2
+//! (`interval/reference.rs`, itself tested against integer arithmetic,
+//! mpmath values and identities).
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -360,77 +367,6 @@ impl Iv {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::rngs::SmallRng;
-    use rand::{Rng, SeedableRng};
-
-    /// 10⁵ random boxes and points in them: every point evaluation lies in
-    /// the interval evaluation, for every function.
-    #[test]
-    fn point_evaluations_lie_in_the_interval_evaluations() {
-        let mut rng = SmallRng::seed_from_u64(1);
-        let draw_iv = |rng: &mut SmallRng, scale: f64| {
-            let c: f64 = rng.random_range(-scale..scale);
-            let w: f64 = scale * rng.random::<f64>().powi(3);
-            Iv::new(c - w, c + w)
-        };
-        let pick = |rng: &mut SmallRng, i: &Iv| {
-            if rng.random_bool(0.1) {
-                if rng.random_bool(0.5) { i.lo } else { i.hi }
-            } else {
-                i.lo + (i.hi - i.lo) * rng.random::<f64>()
-            }
-        };
-        for n in 0..100_000 {
-            let scale = [1.0, 10.0, 100.0, 4.0][n % 4];
-            let (a, b) = (draw_iv(&mut rng, scale), draw_iv(&mut rng, scale));
-            let (x, y) = (pick(&mut rng, &a), pick(&mut rng, &b));
-            let check = |name: &str, iv: Iv, v: f64| {
-                assert!(
-                    iv.contains(v),
-                    "{name}: {v} ∉ [{}, {}] for {a:?}, {b:?}, x={x}, y={y}",
-                    iv.lo,
-                    iv.hi
-                );
-            };
-            check("add", a.add(&b), x + y);
-            check("sub", a.sub(&b), x - y);
-            check("mul", a.mul(&b), x * y);
-            if !b.contains(0.0) {
-                check("div", a.div(&b), x / y);
-            }
-            check("sqr", a.sqr(), x * x);
-            check("abs", a.abs(), x.abs());
-            if x >= 0.0 {
-                check("sqrt", a.sqrt().unwrap(), x.sqrt());
-            }
-            check("sin", a.sin(), x.sin());
-            check("cos", a.cos(), x.cos());
-            let t = Iv::atan2(&a, &b);
-            let v = x.atan2(y);
-            let in_range = t.contains(v) || t.contains(v + TAU) || t.contains(v - TAU);
-            assert!(in_range, "atan2: {v} ∉ {t:?} for y ∈ {a:?}, x ∈ {b:?}");
-            check("min", a.min(&b), x.min(y));
-            check("max", a.max(&b), x.max(y));
-            let limit = 1.2;
-            if a.wrapped_abs_exceeds(limit) {
-                let w = (x + PI).rem_euclid(TAU) - PI;
-                assert!(w.abs() > limit - 1e-12, "wrap: {x} → {w} within {limit}");
-            }
-        }
-    }
-
-    #[test]
-    fn extrema_inside_are_included() {
-        let i = Iv::new(1.0, 2.0);
-        assert_eq!(i.sin().hi, 1.0);
-        let j = Iv::new(-0.1, 0.1);
-        assert_eq!(j.cos().hi, 1.0);
-        let k = Iv::new(3.0, 3.3);
-        assert_eq!(k.cos().lo, -1.0);
-        assert!(Iv::new(0.5, 0.6).wrapped_abs_exceeds(0.4));
-        assert!(!Iv::new(0.3, 0.6).wrapped_abs_exceeds(0.4));
-        assert!(!Iv::new(6.0, 6.1).wrapped_abs_exceeds(0.4));
-    }
-}
+mod reference;
+#[cfg(test)]
+mod tests;
