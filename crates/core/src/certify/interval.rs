@@ -356,6 +356,8 @@ impl Iv {
         let k = ((self.lo - limit) / TAU).ceil();
         // Windows [2kπ − limit, 2kπ + limit] that could meet the interval.
         for kk in [k - 1.0, k, k + 1.0] {
+            // Contains kk·2π too: TAU = 2π(1 − 3.9e-17), so kk·(2π − TAU)
+            // is below half an ulp of kk·TAU, within the outward step.
             let centre = Iv::point(kk).mul(&Iv::point(TAU));
             let window = centre.widen(limit);
             if window.hi >= self.lo - ANGLE_SLACK && window.lo <= self.hi + ANGLE_SLACK {
