@@ -386,7 +386,7 @@ fn claimed_interference_is_confirmed_by_the_reference() {
                 rng.random_range(-40.0..60.0),
                 z,
             );
-            let branches = hyrecro::Branch::all(parallel);
+            let branches = hyrecro::Branch::all(hyrecro::kinematics::Case::of_rotation(rotation));
             let branch = branches[rng.random_range(0..branches.len())];
             let node = IntervalNode::new(&robot, &structure, rotation, &p, branch);
             let half: f64 = rng.random_range(0.25..4.0);

@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 use hyrecro::Robot;
 use hyrecro::kinematics::{
-    Branch, Decision, InverseKinematics, LinkFrames, Pose, Posture, forward, wrap_angle,
+    Branch, Case, Decision, InverseKinematics, LinkFrames, Pose, Posture, forward, wrap_angle,
 };
 use hyrecro::leg::LegCoords;
 use hyrecro::mechanism::{leg_length_range, psi_interval, within_limits};
@@ -48,7 +48,7 @@ fn case1_posture(branch: Branch, legs: [f64; 6], theta: f64, delta: f64) -> Post
     } else {
         PI - theta
     };
-    let delta = if (delta.sin() >= 0.0) == (branch.sigma1() > 0) {
+    let delta = if (delta.sin() >= 0.0) == (branch.sigma1() == Some(1)) {
         delta
     } else {
         -delta
@@ -93,8 +93,8 @@ proptest! {
         prop_assume!(q.theta_a.cos().abs() > 1e-6);
         let pose = forward(&robot, &q);
         let ik = InverseKinematics::new(&robot, &pose);
-        prop_assert!(!ik.is_parallel());
-        let reported = Branch::of_posture(&q, false);
+        prop_assert_eq!(ik.case(), Case::One);
+        let reported = Branch::of_posture(&q, Case::One);
         prop_assert_eq!(reported, branch);
         let back = ik.branch(reported).solve(&Decision { phi1_b: q.phi1_b, psi_b: q.psi_b, alpha_b: 0.0 }).unwrap();
         prop_assert!(postures_close(&q, &back, 1e-9), "{:?}\n{:?}", q, back);
@@ -114,9 +114,9 @@ proptest! {
         };
         let pose = forward(&robot, &q);
         let ik = InverseKinematics::new(&robot, &pose);
-        prop_assert!(ik.is_parallel());
-        let branch = Branch::of_posture(&q, true);
-        prop_assert_eq!(branch, Branch::from_signs(None, i64::from(sigma2), true, "").unwrap());
+        prop_assert_eq!(ik.case(), Case::Two);
+        let branch = Branch::of_posture(&q, Case::Two);
+        prop_assert_eq!(branch, Branch::from_signs(None, i64::from(sigma2), Case::Two, "").unwrap());
         let dv = q.decision();
         let back = ik.branch(branch).solve(&dv).unwrap();
         prop_assert!(postures_close(&q, &back, 1e-9), "{:?}\n{:?}", q, back);
@@ -157,8 +157,8 @@ proptest! {
         let frames = LinkFrames::new(&robot, &q);
         prop_assert!(poses_close(&frames.foot_b, &pose, 1e-9));
         let s = pose.rotation.matrix()[(2, 0)].hypot(pose.rotation.matrix()[(2, 1)]);
-        if s > 1e-6 || ik.is_parallel() {
-            prop_assert_eq!(Branch::of_posture(&q, ik.is_parallel()), branch);
+        if s > 1e-6 || ik.case() == Case::Two {
+            prop_assert_eq!(Branch::of_posture(&q, ik.case()), branch);
         }
     }
 
@@ -262,30 +262,30 @@ fn interval_empty_beyond_phi_max() {
 #[test]
 fn branches_are_validated_once_for_their_case() {
     assert_eq!(
-        Branch::from_signs(Some(-1), 1, false, "").unwrap(),
+        Branch::from_signs(Some(-1), 1, Case::One, "").unwrap(),
         Branch::CASE1[2]
     );
     assert_eq!(
-        Branch::from_signs(None, -1, true, "").unwrap(),
+        Branch::from_signs(None, -1, Case::Two, "").unwrap(),
         Branch::CASE2[1]
     );
     // In case 2 a given σ1 does not exist and is ignored.
     assert_eq!(
-        Branch::from_signs(Some(1), 1, true, "").unwrap(),
+        Branch::from_signs(Some(1), 1, Case::Two, "").unwrap(),
         Branch::CASE2[0]
     );
-    let e = Branch::from_signs(Some(0), 1, false, "--")
+    let e = Branch::from_signs(Some(0), 1, Case::One, "--")
         .unwrap_err()
         .to_string();
     assert!(
         e.contains("`--sigma1`") && e.contains("must be 1 or -1"),
         "{e}"
     );
-    let e = Branch::from_signs(None, 1, false, "")
+    let e = Branch::from_signs(None, 1, Case::One, "")
         .unwrap_err()
         .to_string();
     assert!(e.contains("`sigma1`") && e.contains("required"), "{e}");
-    let e = Branch::from_signs(None, 2, true, "trajectory.")
+    let e = Branch::from_signs(None, 2, Case::Two, "trajectory.")
         .unwrap_err()
         .to_string();
     assert!(e.contains("`trajectory.sigma2`"), "{e}");

@@ -92,7 +92,7 @@ fn check_plan(ws: &Workspace, plan: &Plan, goal: &Vector3<f64>) {
         // A posture with cos θA = 0 is on both branches of a pair.
         if s.posture.theta_a.cos().abs() > 1e-9 {
             assert_eq!(
-                Branch::of_posture(&s.posture, ws.parallel),
+                Branch::of_posture(&s.posture, ws.case),
                 s.branch,
                 "step {k}"
             );
@@ -123,7 +123,7 @@ fn interior(ws: &Workspace, b: usize) -> Vec<usize> {
     let bw = &ws.branches[b];
     bw.reachable
         .iter()
-        .filter(|&i| bw.components[i] == 1 && !bw.boundary.contains(i))
+        .filter(|&i| bw.component(i) == Some(1) && !bw.boundary.contains(i))
         .collect()
 }
 
@@ -280,7 +280,7 @@ fn check_branch_changes(ws: &Workspace) -> usize {
             assert!(q.check_limits(&robot).is_ok());
             assert!(assess_in(&robot, &q, &ws.structure).is_feasible());
             if q.theta_a.cos().abs() > 1e-9 {
-                assert_eq!(Branch::of_posture(&q, ws.parallel), ws.branches[b].branch);
+                assert_eq!(Branch::of_posture(&q, ws.case), ws.branches[b].branch);
             }
         }
         assert!(joint_jump(&qa, &qb) <= 1.0 + 1e-9);

@@ -41,7 +41,10 @@ fn check_continuous_and_valid(traj: &trajectory::Trajectory, ws: &Workspace) {
         );
         assert!(step.assessment.as_ref().unwrap().is_feasible(), "step {k}");
         assert!(step.jump <= 1.0 + 1e-12, "step {k} jumps {}", step.jump);
-        assert_eq!(Branch::of_posture(&q, true), traj.branch);
+        assert_eq!(
+            Branch::of_posture(&q, hyrecro::kinematics::Case::Two),
+            traj.branch
+        );
     }
 }
 

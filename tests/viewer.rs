@@ -245,7 +245,7 @@ fn node_shows_r_sigma_per_branch_empty_where_the_node_is_unreachable() {
             .slice
             .pose_at(&nalgebra::Vector3::new(p[0], p[1], 0.0));
         let mut total = 0;
-        for &branch in hyrecro::Branch::all(true) {
+        for &branch in hyrecro::Branch::all(hyrecro::kinematics::Case::Two) {
             let space = decision_space(&robot, &structure, &pose, branch, grid);
             let expected = space.feasible().count();
             let path = format!("decision/0/{}/feasible", branch.path());

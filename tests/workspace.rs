@@ -58,7 +58,7 @@ fn assert_witnesses_valid(ws: &Workspace) {
                 "node {i}: {:?}",
                 a.interference
             );
-            assert_eq!(Branch::of_posture(&q, ws.parallel), bw.branch);
+            assert_eq!(Branch::of_posture(&q, ws.case), bw.branch);
         }
     }
 }
@@ -162,7 +162,7 @@ fn example2_matches_the_paper() {
     // The small component lies near the corner (80, 80).
     let grid = &ws.slice.grid;
     let small: Vec<_> = (0..grid.len())
-        .filter(|&i| minus.components[i] == 2)
+        .filter(|&i| minus.component(i) == Some(2))
         .map(|i| grid.position(i))
         .collect();
     assert!(small.iter().all(|p| p.x > 50.0 && p.y > 50.0), "{small:?}");
@@ -171,7 +171,7 @@ fn example2_matches_the_paper() {
 #[test]
 fn perpendicular_scene_has_four_branches() {
     let ws = compute(&scene(3, 41, 41), Method::Fast, 1);
-    assert!(!ws.parallel);
+    assert_eq!(ws.case, hyrecro::kinematics::Case::One);
     assert_eq!(ws.branches.len(), 4);
     for bw in &ws.branches {
         assert!(bw.reachable.count() > 0, "{}", bw.branch.label());
@@ -224,10 +224,11 @@ fn classification_on_a_hand_made_set() {
     });
     let (labels, sizes) = classify::components(&grid, &c);
     assert_eq!(sizes, vec![3, 2]);
-    assert_eq!(labels[grid.index([4, 0, 0])], 1);
-    assert_eq!(labels[grid.index([0, 0, 0])], 2);
-    assert_eq!(labels[grid.index([1, 1, 0])], 2);
-    assert_eq!(labels[grid.index([2, 2, 0])], 0);
+    let label = |c| labels[grid.index(c)].map(std::num::NonZeroU32::get);
+    assert_eq!(label([4, 0, 0]), Some(1));
+    assert_eq!(label([0, 0, 0]), Some(2));
+    assert_eq!(label([1, 1, 0]), Some(2));
+    assert_eq!(label([2, 2, 0]), None);
 }
 
 #[test]

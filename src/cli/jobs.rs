@@ -97,11 +97,12 @@ fn trajectory_request(
     let branch = match (sigma1, sigma2, spec) {
         (None, None, Some(s)) => s.branch,
         _ => {
-            let from_scene = |f: fn(Branch) -> i8| spec.map(|s| i64::from(f(s.branch)));
+            let scene_sigma1 = spec.and_then(|s| s.branch.sigma1()).map(i64::from);
+            let scene_sigma2 = spec.map(|s| i64::from(s.branch.sigma2()));
             Branch::from_signs(
-                sigma1.or(from_scene(|b| b.sigma1()).filter(|&s| s != 0)),
-                sigma2.or(from_scene(|b| b.sigma2())).unwrap_or(1),
-                ws.parallel,
+                sigma1.or(scene_sigma1),
+                sigma2.or(scene_sigma2).unwrap_or(1),
+                ws.case,
                 "--",
             )?
         }
@@ -277,7 +278,7 @@ pub fn run_node(args: &NodeArgs) -> Result<()> {
     let (robot, ws) = compute(&args.slice, &scene)?;
     let p = parse_point(&args.at, "--at", ws.slice.grid.axes[2].min)?;
     let branches: Vec<_> = ws.branches.iter().map(|b| b.branch).collect();
-    let fine = DecisionGrid::fine(ws.parallel);
+    let fine = DecisionGrid::fine(ws.case);
     let grid = DecisionGrid::new(
         args.angle_step.unwrap_or(fine.angle_step_deg),
         args.psi_levels.unwrap_or(fine.psi_levels),
@@ -480,7 +481,7 @@ fn plan_request(
     let (sigma1, sigma2) = (args.and_then(|a| a.sigma1), args.and_then(|a| a.sigma2));
     let branch = match (sigma1, sigma2) {
         (None, None) => spec.and_then(|s| s.branch),
-        (_, Some(s2)) => Some(Branch::from_signs(sigma1, s2, ws.parallel, "--")?),
+        (_, Some(s2)) => Some(Branch::from_signs(sigma1, s2, ws.case, "--")?),
         (Some(_), None) => bail!("invalid --sigma1: give --sigma2 with it"),
     };
     let step = args

@@ -178,8 +178,8 @@ fn on_path(program: &str) -> bool {
 /// the paper's figures for σ2 = +1 / −1, then green and orange.
 pub fn branch_color(branch: Branch) -> [u8; 3] {
     match (branch.sigma1(), branch.sigma2()) {
-        (0 | 1, 1) => [40, 110, 230],
-        (0 | 1, _) => [220, 50, 50],
+        (None | Some(1), 1) => [40, 110, 230],
+        (None | Some(1), _) => [220, 50, 50],
         (_, 1) => [40, 170, 80],
         _ => [240, 150, 30],
     }

@@ -314,7 +314,7 @@ pub(crate) fn log_slices(
                     .with_class_ids(
                         reachable
                             .iter()
-                            .map(|&i| bw.components[i].min(u32::from(u16::MAX)) as u16),
+                            .map(|&i| bw.component(i).unwrap_or(0).min(u32::from(u16::MAX)) as u16),
                     )
                     .with_radii([radius]),
             )?;

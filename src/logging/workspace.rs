@@ -124,7 +124,7 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
             .with_class_ids(
                 reachable
                     .iter()
-                    .map(|&i| bw.components[i].min(u32::from(u16::MAX)) as u16),
+                    .map(|&i| bw.component(i).unwrap_or(0).min(u32::from(u16::MAX)) as u16),
             )
             .with_radii([radius]);
         rec.log_static(format!("{base}/reachable"), &points)?;

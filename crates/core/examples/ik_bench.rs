@@ -67,7 +67,7 @@ fn main() {
                     &r,
                     &p,
                     robot.geometry.t,
-                    branch.sigma1(),
+                    branch.sigma1_or_zero(),
                     branch.sigma2(),
                 );
                 (ik.branch(branch), old)

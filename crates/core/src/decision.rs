@@ -6,7 +6,7 @@
 use crate::collision::{Pair, Part, RobotBoxes};
 use crate::error::{Error, Result};
 use crate::interval::Interval;
-use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, wrap_angle};
+use crate::kinematics::{Branch, Case, Decision, InverseKinematics, Pose, Posture, wrap_angle};
 use crate::leg::{Leg, LegLimit};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
@@ -173,8 +173,8 @@ impl DecisionGrid {
     /// The grid of `hyrecro node`: in case 1 (φ1B, ψB) every 1° and at 61
     /// levels (22 000 points); in case 2 (φ1B, αB, ψB) every 4° and at 31
     /// levels (250 000 points).
-    pub fn fine(parallel: bool) -> DecisionGrid {
-        if parallel {
+    pub fn fine(case: Case) -> DecisionGrid {
+        if case == Case::Two {
             DecisionGrid {
                 angle_step_deg: 4.0,
                 psi_levels: 31,
@@ -229,7 +229,7 @@ pub fn decision_space(
 ) -> DecisionSpace {
     use rayon::prelude::*;
     let ik = InverseKinematics::new(robot, pose);
-    let parallel = ik.is_parallel();
+    let parallel = ik.case() == Case::Two;
     let fixed = ik.branch(branch).fixed_alpha_b();
     let psi_range = leg_length_range(robot);
     let steps = (360.0 / grid.angle_step_deg).round() as usize;
@@ -394,7 +394,7 @@ mod tests {
                 psi_levels: 16,
             };
             let mut feasible_somewhere = false;
-            for &branch in Branch::all(scene.is_parallel()) {
+            for &branch in Branch::all(scene.case().unwrap()) {
                 let space = decision_space(&robot, &structure, &pose, branch, grid);
                 let setup =
                     BranchSetup::new(&robot, scene.slice.rotation.matrix(), branch, &structure);
@@ -415,7 +415,7 @@ mod tests {
                 .slice
                 .pose_at(&Vector3::new(0.0, 0.0, scene.slice.grid.axes[2].min));
             if example == 1 {
-                for &branch in Branch::all(true) {
+                for &branch in Branch::all(Case::Two) {
                     let space = decision_space(&robot, &structure, &void, branch, grid);
                     assert_eq!(space.feasible().count(), 0);
                 }

@@ -74,7 +74,7 @@ pub struct BranchRecord {
 impl From<Branch> for BranchRecord {
     fn from(b: Branch) -> Self {
         BranchRecord {
-            sigma1: b.sigma1(),
+            sigma1: b.sigma1_or_zero(),
             sigma2: b.sigma2(),
         }
     }

@@ -6,9 +6,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::kinematics::{
-    Branch, planes_parallel, rotation_from_euler_zyx_deg, rotation_from_matrix,
-};
+use crate::kinematics::{Branch, Case, rotation_from_euler_zyx_deg, rotation_from_matrix};
 use crate::structure::Beam;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::grid::{Axis, Grid};
@@ -199,7 +197,7 @@ pub struct ScenePlan {
 
 impl PlanFile {
     /// The plan, its numbers finite and its branch valid for the case.
-    fn validate(self, parallel: bool) -> Result<ScenePlan> {
+    fn validate(self, case: Case) -> Result<ScenePlan> {
         for (name, v) in [("from", self.from), ("to", self.to)] {
             for x in v {
                 finite(&format!("plan.{name}"), x)?;
@@ -211,7 +209,7 @@ impl PlanFile {
             }
         }
         let branch = match self.sigma2 {
-            Some(s2) => Some(Branch::from_signs(self.sigma1, s2, parallel, "plan.")?),
+            Some(s2) => Some(Branch::from_signs(self.sigma1, s2, case, "plan.")?),
             None if self.sigma1.is_some() => {
                 return Err(Error::invalid("plan.sigma2", "required with plan.sigma1"));
             }
@@ -354,15 +352,15 @@ impl SceneFile {
             .map(SweepFile::validate)
             .transpose()?;
         // The case of every layer (a stack's are checked to agree).
-        let parallel = match &sweep {
+        let case = match &sweep {
             Some(sw) => {
                 let rotations: Vec<_> = (0..sw.n).map(|k| sw.rotation(&rotation, k)).collect();
                 crate::workspace::stack::common_case(&rotations, "orientation.sweep")?
             }
-            None => planes_parallel(rotation.matrix()),
+            None => Case::of_rotation(rotation.matrix()),
         };
-        let trajectory = self.trajectory.map(|t| t.validate(parallel)).transpose()?;
-        let plan = self.plan.map(|p| p.validate(parallel)).transpose()?;
+        let trajectory = self.trajectory.map(|t| t.validate(case)).transpose()?;
+        let plan = self.plan.map(|p| p.validate(case)).transpose()?;
         let beams = self
             .beams
             .into_iter()
@@ -399,9 +397,9 @@ impl SceneFile {
 }
 
 impl TrajectoryFile {
-    /// The request, its branch validated for the slice's case (`parallel`).
-    fn validate(self, parallel: bool) -> Result<TrajectoryRequest> {
-        let branch = Branch::from_signs(self.sigma1, self.sigma2, parallel, "trajectory.")?;
+    /// The request, its branch validated for the slice's case.
+    fn validate(self, case: Case) -> Result<TrajectoryRequest> {
+        let branch = Branch::from_signs(self.sigma1, self.sigma2, case, "trajectory.")?;
         TrajectoryRequest::new(
             self.waypoints.iter().map(|w| Vector3::from(*w)).collect(),
             branch,
@@ -465,9 +463,8 @@ impl Scene {
         }
     }
 
-    /// Whether the slice is in case 2 (the legs' planes parallel: two
-    /// branches, αB free) rather than case 1 (four branches).
-    pub fn is_parallel(&self) -> bool {
-        self.slice.case().unwrap_or(false)
+    /// The IK case of the scene's slice (validated when the scene was read).
+    pub fn case(&self) -> Result<Case> {
+        self.slice.case()
     }
 }

@@ -13,7 +13,7 @@ use serde_json::{Map, Value, json};
 use crate::feasibility::assess_in;
 use crate::formats::PostureRecord;
 use crate::kinematics::{
-    Branch, Decision, IkFailure, InverseKinematics, Pose, Posture, forward, planes_parallel,
+    Branch, Case, Decision, IkFailure, InverseKinematics, Pose, Posture, forward,
     rotation_from_matrix,
 };
 use crate::robot::Robot;
@@ -82,7 +82,7 @@ pub fn posture_json(q: &Posture) -> Map<String, Value> {
 pub fn fk_json(robot: &Robot, structure: &Structure, q: &Posture) -> Map<String, Value> {
     let pose = forward(robot, q);
     let r = pose.rotation.matrix();
-    let branch = Branch::of_posture(q, planes_parallel(r));
+    let branch = Branch::of_posture(q, Case::of_rotation(r));
     let a = assess_in(robot, q, structure);
     let mut m = Map::new();
     let rows: Vec<Value> = (0..3)
@@ -121,7 +121,7 @@ pub fn fk_json(robot: &Robot, structure: &Structure, q: &Posture) -> Map<String,
         "nearest_pair".into(),
         json!(a.interference.nearest_pair.name()),
     );
-    m.insert("sigma1".into(), json!(branch.sigma1()));
+    m.insert("sigma1".into(), json!(branch.sigma1_or_zero()));
     m.insert("sigma2".into(), json!(branch.sigma2()));
     m
 }
@@ -157,8 +157,8 @@ pub fn ik_line(robot: &Robot, structure: &Structure, line: &str) -> Answer {
     }
     let pose = Pose::from_parts(position.into(), rotation);
     let ik = InverseKinematics::new(robot, &pose);
-    let branch = Branch::from_signs(req.sigma1, req.sigma2, ik.is_parallel(), "")?;
-    let alpha_b = if ik.is_parallel() {
+    let branch = Branch::from_signs(req.sigma1, req.sigma2, ik.case(), "")?;
+    let alpha_b = if ik.case() == Case::Two {
         let alpha_b = req.alpha_b.ok_or_else(|| {
             crate::Error::invalid(
                 "alpha_b",
@@ -167,7 +167,9 @@ pub fn ik_line(robot: &Robot, structure: &Structure, line: &str) -> Answer {
         })?;
         finite("alpha_b", alpha_b)?.to_radians()
     } else {
-        0.0
+        ik.branch(branch)
+            .fixed_alpha_b()
+            .expect("case 1 fixes αB by the orientation")
     };
     let dv = Decision {
         phi1_b: finite("phi1_b", req.phi1_b)?.to_radians(),

@@ -249,7 +249,7 @@ pub fn metrics(robot: &Robot, scene: &Scene, ws: &Workspace) -> Vec<([i8; 2], Me
             let boundary = b.boundary.count();
             let barrier = b.barrier.count();
             (
-                [b.branch.sigma1(), b.branch.sigma2()],
+                [b.branch.sigma1_or_zero(), b.branch.sigma2()],
                 Metrics {
                     reachable,
                     area_cm2: reachable as f64 * cell,

@@ -297,7 +297,11 @@ impl<'a> IntervalNode<'a> {
         let parallel = planes_parallel(rotation);
         let fixed = (!parallel).then(|| {
             // αB as the IK computes it.
-            let s1 = if branch.sigma1() < 0 { -1.0 } else { 1.0 };
+            let s1 = if branch.sigma1() == Some(-1) {
+                -1.0
+            } else {
+                1.0
+            };
             let alpha = chain::case1_alpha_b(rotation, s1);
             (alpha, hip_angle(rotation, &alpha))
         });

@@ -80,17 +80,15 @@ pub enum Verdict {
 /// (kept only when asked for, for re-checking).
 pub type Certificate = Vec<(DecisionBox, Violation)>;
 
-/// The decision variables at the middle of a box.
-pub fn midpoint(b: &DecisionBox, parallel: bool) -> Decision {
+/// The decision variables at the middle of a box: αB is the one the
+/// orientation fixes in case 1 (`fixed_alpha_b`), φ1B + φ2B at the
+/// middle in case 2.
+pub fn midpoint(b: &DecisionBox, fixed_alpha_b: Option<f64>) -> Decision {
     let phi1_b = b.phi1_b.mid();
     Decision {
         phi1_b,
         psi_b: b.psi_b.mid(),
-        alpha_b: if parallel {
-            phi1_b + b.phi2_b.mid()
-        } else {
-            0.0
-        },
+        alpha_b: fixed_alpha_b.unwrap_or(phi1_b + b.phi2_b.mid()),
     }
 }
 
@@ -260,7 +258,7 @@ fn witness_in(
     point: &NodeProblem,
     at_limit: bool,
 ) -> Option<Decision> {
-    let mid = Witness::new(&point.normalise(midpoint(b, parallel))).decision();
+    let mid = Witness::new(&midpoint(b, point.fixed_alpha_b())).decision();
     if point.feasible(&mid) {
         return Some(mid);
     }
@@ -278,13 +276,9 @@ fn probe_leaf(b: &DecisionBox, parallel: bool, point: &NodeProblem) -> Option<De
                 let dv = Decision {
                     phi1_b,
                     psi_b: at(&b.psi_b, k),
-                    alpha_b: if parallel {
-                        phi1_b + at(&b.phi2_b, j)
-                    } else {
-                        0.0
-                    },
+                    alpha_b: point.fixed_alpha_b().unwrap_or(phi1_b + at(&b.phi2_b, j)),
                 };
-                let stored = Witness::new(&point.normalise(dv)).decision();
+                let stored = Witness::new(&dv).decision();
                 if point.feasible(&stored) {
                     return Some(stored);
                 }

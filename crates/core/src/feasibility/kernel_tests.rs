@@ -168,7 +168,7 @@ fn kernel_intermediate_values_agree_with_the_chain() {
     for _ in 0..300 {
         let r = orientation(&mut rng);
         let parallel = planes_parallel(&r);
-        for &branch in Branch::all(parallel) {
+        for &branch in Branch::all(crate::kinematics::Case::of_rotation(&r)) {
             let setup = BranchSetup::new(&robot, &r, branch, &none);
             for _ in 0..20 {
                 let p = Vector3::new(
@@ -182,7 +182,7 @@ fn kernel_intermediate_values_agree_with_the_chain() {
                 assert_eq!(setup.is_parallel(), ik.fixed_alpha_b().is_none());
                 if let (Some((alpha_b, hip)), Some(ours)) = (setup.fixed, ik.fixed_alpha_b()) {
                     assert_eq!(alpha_b.to_bits(), ours.to_bits());
-                    let s1 = f64::from(branch.sigma1());
+                    let s1 = f64::from(branch.sigma1_or_zero());
                     assert_eq!(
                         alpha_b.to_bits(),
                         chain::case1_alpha_b::<f64>(&r, s1).to_bits()

@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
 use super::chain;
-use super::{Branch, Decision, Pose, Posture, planes_parallel, planes_sine};
+use super::{Branch, Case, Decision, Pose, Posture, planes_sine};
 use super::{Real, wrap_angle};
 use crate::robot::Robot;
 
@@ -38,8 +38,8 @@ pub struct InverseKinematics {
     rotation: Matrix3<f64>,
     position: Vector3<f64>,
     t: f64,
-    /// True in case 2 (z_A ∥ z_B, S ≤ [`super::PARALLEL_PLANES_TOL`]).
-    parallel: bool,
+    /// Case 2 when z_A ∥ z_B (S ≤ [`super::PARALLEL_PLANES_TOL`]).
+    case: Case,
     /// S = hypot(r31, r32) = |sin Δ|.
     s: f64,
 }
@@ -52,28 +52,32 @@ impl InverseKinematics {
             rotation,
             position: pose.translation.vector,
             t: robot.geometry.t,
-            parallel: planes_parallel(&rotation),
+            case: Case::of_rotation(&rotation),
             s: planes_sine(&rotation),
         }
     }
 
-    /// True in case 2 (the legs' planes of motion are parallel).
-    pub fn is_parallel(&self) -> bool {
-        self.parallel
+    /// The IK case of the pose's orientation.
+    pub fn case(&self) -> Case {
+        self.case
     }
 
     /// The branches of this pose, in the order of `docs/model.md`.
     pub fn branches(&self) -> &'static [Branch] {
-        Branch::all(self.parallel)
+        Branch::all(self.case)
     }
 
     /// Specialises to a branch (σ1 is ignored in case 2).
     pub fn branch(&self, branch: Branch) -> BranchIk {
         let r = &self.rotation;
-        let (delta, fixed_alpha_b) = if self.parallel {
+        let (delta, fixed_alpha_b) = if self.case == Case::Two {
             (if r[(2, 2)] > 0.0 { 0.0 } else { PI }, None)
         } else {
-            let s1 = if branch.sigma1() < 0 { -1.0 } else { 1.0 };
+            let s1 = if branch.sigma1() == Some(-1) {
+                -1.0
+            } else {
+                1.0
+            };
             let sin_delta = s1 * self.s;
             let delta = sin_delta.atan2(r[(2, 2)]);
             (delta, Some(chain::case1_alpha_b(r, s1)))

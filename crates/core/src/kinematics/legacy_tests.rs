@@ -87,11 +87,18 @@ fn the_generic_chain_solves_as_the_old_code_bit_for_bit() {
             Rotation3::from_matrix_unchecked(rotation),
         );
         let ik = InverseKinematics::new(&robot, &pose);
-        assert_eq!(ik.is_parallel(), planes_parallel(&rotation));
-        parallel_count += usize::from(ik.is_parallel());
+        let parallel = ik.case() == super::Case::Two;
+        assert_eq!(parallel, planes_parallel(&rotation));
+        parallel_count += usize::from(parallel);
         for &branch in ik.branches() {
             let new = ik.branch(branch);
-            let old = LegacyIk::new(&rotation, &position, t, branch.sigma1(), branch.sigma2());
+            let old = LegacyIk::new(
+                &rotation,
+                &position,
+                t,
+                branch.sigma1_or_zero(),
+                branch.sigma2(),
+            );
             assert_eq!(
                 new.fixed_alpha_b().map(f64::to_bits),
                 old.fixed_alpha_b().map(f64::to_bits)

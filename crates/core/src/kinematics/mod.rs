@@ -20,6 +20,7 @@ use crate::leg::{Leg, LegCoords, LimitViolation};
 use crate::mechanism::{Actuator, body_anchor, platform_anchor};
 use crate::robot::Robot;
 
+mod branch;
 pub mod chain;
 mod inverse;
 #[cfg(test)]
@@ -28,6 +29,7 @@ mod legacy;
 mod legacy_tests;
 mod real;
 
+pub use branch::{Branch, Case};
 pub(crate) use inverse::hip_direction;
 pub use inverse::{BranchIk, ChainPoint, IkFailure, InverseKinematics};
 pub use real::Real;
@@ -177,125 +179,16 @@ fn leg_segments(
 
 /// Decision variables of the inverse kinematics: the coordinates whose values
 /// the redundancy leaves free (paper: φ1B, ψB, and φ2B in case 2).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decision {
     /// φ1B (rad).
     pub phi1_b: f64,
     /// ψB (cm).
     pub psi_b: f64,
-    /// αB = φ1B + φ2B, the hip axis direction in foot B's frame (rad); a
-    /// decision variable only in case 2, computed from R in case 1.
+    /// αB = φ1B + φ2B, the hip axis direction in foot B's frame (rad): a
+    /// decision variable in case 2; in case 1 the value R fixes (the
+    /// solvers put it there, [`BranchIk::fixed_alpha_b`]).
     pub alpha_b: f64,
-}
-
-/// An IK branch (σ1, σ2). In case 2 (parallel planes) σ1 is 0.
-///
-/// Constructed only as one of [`Branch::CASE1`] / [`Branch::CASE2`], by
-/// [`Branch::of_posture`], or validated by [`Branch::from_signs`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Branch {
-    sigma1: i8,
-    sigma2: i8,
-}
-
-impl Branch {
-    /// The four branches of case 1 in the order of `docs/model.md`:
-    /// (1,1), (1,−1), (−1,1), (−1,−1).
-    pub const CASE1: [Branch; 4] = [
-        Branch::raw(1, 1),
-        Branch::raw(1, -1),
-        Branch::raw(-1, 1),
-        Branch::raw(-1, -1),
-    ];
-    /// The two branches of case 2: σ2 = +1, then −1.
-    pub const CASE2: [Branch; 2] = [Branch::raw(0, 1), Branch::raw(0, -1)];
-
-    const fn raw(sigma1: i8, sigma2: i8) -> Self {
-        Branch { sigma1, sigma2 }
-    }
-
-    /// The branches of a slice, in the order of `docs/model.md`: four in
-    /// case 1, two in case 2 (`parallel`).
-    pub fn all(parallel: bool) -> &'static [Branch] {
-        if parallel {
-            &Branch::CASE2
-        } else {
-            &Branch::CASE1
-        }
-    }
-
-    /// The branch given by its signs, validated for the slice's case: σ2
-    /// must be 1 or −1; in case 1 σ1 too (it is required); in case 2 (where
-    /// σ1 does not exist) a given σ1 is ignored. `prefix` is put before
-    /// `sigma1`/`sigma2` in the error's field name (`"--"`, `"trajectory."`).
-    pub fn from_signs(
-        sigma1: Option<i64>,
-        sigma2: i64,
-        parallel: bool,
-        prefix: &str,
-    ) -> Result<Branch> {
-        let sign = |v: i64, name: &str| match v {
-            1 => Ok(1),
-            -1 => Ok(-1),
-            _ => Err(Error::invalid(
-                format!("{prefix}{name}"),
-                format!("{v} must be 1 or -1"),
-            )),
-        };
-        let sigma2 = sign(sigma2, "sigma2")?;
-        if parallel {
-            return Ok(Branch::raw(0, sigma2));
-        }
-        match sigma1 {
-            Some(v) => Ok(Branch::raw(sign(v, "sigma1")?, sigma2)),
-            None => Err(Error::invalid(
-                format!("{prefix}sigma1"),
-                "required: the legs' planes are not parallel (case 1, four branches)",
-            )),
-        }
-    }
-
-    /// σ1 = sign sin(θA − θB) ∈ {−1, 1}; 0 in case 2.
-    pub fn sigma1(&self) -> i8 {
-        self.sigma1
-    }
-
-    /// σ2 = sign cos θA ∈ {−1, 1}.
-    pub fn sigma2(&self) -> i8 {
-        self.sigma2
-    }
-
-    /// The branch a posture lies on: σ1 = sign sin Δ, σ2 = sign cos θA (+1 on
-    /// a tie); σ1 = 0 when the posture is in case 2 (`parallel`).
-    pub fn of_posture(posture: &Posture, parallel: bool) -> Branch {
-        let sign = |x: f64| if x < 0.0 { -1 } else { 1 };
-        let sigma1 = if parallel {
-            0
-        } else {
-            sign((posture.theta_a - posture.theta_b).sin())
-        };
-        Branch::raw(sigma1, sign(posture.theta_a.cos()))
-    }
-
-    /// Short label such as `sigma1=+1 sigma2=-1` or `sigma2=+1`.
-    pub fn label(&self) -> String {
-        let s = |x: i8| if x > 0 { "+1" } else { "-1" };
-        if self.sigma1 == 0 {
-            format!("sigma2={}", s(self.sigma2))
-        } else {
-            format!("sigma1={} sigma2={}", s(self.sigma1), s(self.sigma2))
-        }
-    }
-
-    /// Entity-path segment, e.g. `sigma2_pos` or `sigma1_neg_sigma2_pos`.
-    pub fn path(&self) -> String {
-        let s = |x: i8| if x > 0 { "pos" } else { "neg" };
-        if self.sigma1 == 0 {
-            format!("sigma2_{}", s(self.sigma2))
-        } else {
-            format!("sigma1_{}_sigma2_{}", s(self.sigma1), s(self.sigma2))
-        }
-    }
 }
 
 /// Wraps an angle (rad) into (−π, π].

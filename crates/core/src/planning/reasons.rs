@@ -47,12 +47,14 @@ pub(super) fn unreachable_reason(
 /// A branch's component as words: `component 1 of sigma2=+1 (23779 nodes)`.
 fn component_words(ws: &Workspace, b: usize, i: usize) -> String {
     let bw = &ws.branches[b];
-    let c = bw.components[i];
-    format!(
-        "component {c} of {} ({} nodes)",
-        bw.branch.label(),
-        bw.component_sizes[c as usize - 1]
-    )
+    match bw.component(i) {
+        Some(c) => format!(
+            "component {c} of {} ({} nodes)",
+            bw.branch.label(),
+            bw.component_sizes[c as usize - 1]
+        ),
+        None => format!("no component of {} (unreachable)", bw.branch.label()),
+    }
 }
 
 /// Why no route joins the start to the goal (before any replan): the
@@ -65,10 +67,10 @@ pub(super) fn no_route_reason(
 ) -> String {
     // Each (branch, component) once, with the layers it is met on.
     let words = |states: &[State]| -> Vec<String> {
-        let mut seen: Vec<((usize, u32), String, usize)> = Vec::new();
+        let mut seen: Vec<((usize, Option<u32>), String, usize)> = Vec::new();
         for &s in states {
             let (b, i) = graph.split(s);
-            let key = (b, ws.branches[b].components[i]);
+            let key = (b, ws.branches[b].component(i));
             match seen.iter_mut().find(|(k, _, _)| *k == key) {
                 Some(entry) => entry.2 += 1,
                 None => seen.push((key, component_words(ws, b, i), 1)),

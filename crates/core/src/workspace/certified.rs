@@ -20,7 +20,7 @@ use crate::certify::node::IntervalNode;
 use crate::certify::search::{CertifyOptions, Verdict, certify_from};
 use crate::feasibility::kernel::BranchSetup;
 use crate::feasibility::{Witness, Witnesses};
-use crate::kinematics::{Branch, Decision};
+use crate::kinematics::{Branch, Case, Decision};
 use crate::mechanism::leg_length_range;
 use crate::progress::Progress;
 use crate::robot::Robot;
@@ -301,12 +301,13 @@ fn halves(block: [Range<usize>; 3]) -> ([Range<usize>; 3], [Range<usize>; 3]) {
 pub(super) fn certify_all(
     robot: &Robot,
     slice: &Slice,
+    case: Case,
     options: &Options,
     structure: &Structure,
     mut witnesses: Vec<Witnesses>,
     progress: &dyn Progress,
 ) -> (Vec<Witnesses>, Vec<Option<(NodeSet, ProofCounts)>>) {
-    let branches = Branch::all(slice.case().unwrap_or(false));
+    let branches = Branch::all(case);
     let open: usize = witnesses
         .iter()
         .map(|w| (0..w.len()).filter(|&i| !w.contains(i)).count())

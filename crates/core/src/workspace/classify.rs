@@ -2,6 +2,7 @@
 //! (`docs/model.md`, "Workspace by inverse kinematics").
 
 use std::collections::VecDeque;
+use std::num::NonZeroU32;
 
 use crate::workspace::bitset::NodeSet;
 use crate::workspace::grid::Grid;
@@ -50,23 +51,24 @@ pub fn uncertain(grid: &Grid, barrier: &NodeSet, undecided: &NodeSet) -> NodeSet
 
 /// Connected components of a branch's reachable nodes (8-connectivity in
 /// 2D, 26 in 3D), numbered 1 = largest (ties: lowest first node first).
-/// Returns the label of every node (0 = unreachable) and the sizes, largest first.
-pub fn components(grid: &Grid, reachable: &NodeSet) -> (Vec<u32>, Vec<usize>) {
-    let mut labels = vec![0u32; grid.len()];
+/// Returns the label of every node (`None`: unreachable; 1 = the largest
+/// component) and the sizes, largest first.
+pub fn components(grid: &Grid, reachable: &NodeSet) -> (Vec<Option<NonZeroU32>>, Vec<usize>) {
+    let mut labels: Vec<Option<NonZeroU32>> = vec![None; grid.len()];
     let mut sizes = Vec::new();
     let mut queue = VecDeque::new();
     for start in reachable.iter() {
-        if labels[start] != 0 {
+        if labels[start].is_some() {
             continue;
         }
-        let label = sizes.len() as u32 + 1;
+        let label = NonZeroU32::new(sizes.len() as u32 + 1);
         labels[start] = label;
         queue.push_back(start);
         let mut size = 0;
         while let Some(i) = queue.pop_front() {
             size += 1;
             grid.for_each_neighbour(i, false, |n| {
-                if labels[n] == 0 && reachable.contains(n) {
+                if labels[n].is_none() && reachable.contains(n) {
                     labels[n] = label;
                     queue.push_back(n);
                 }
@@ -82,7 +84,7 @@ pub fn components(grid: &Grid, reachable: &NodeSet) -> (Vec<u32>, Vec<usize>) {
         new_label[k + 1] = rank as u32 + 1;
     }
     for l in labels.iter_mut() {
-        *l = new_label[*l as usize];
+        *l = l.and_then(|v| NonZeroU32::new(new_label[v.get() as usize]));
     }
     let sizes = order.iter().map(|&k| sizes[k]).collect();
     (labels, sizes)

@@ -16,7 +16,7 @@ use crate::collision::Obb;
 use crate::error::{Error, Result};
 use crate::feasibility::Witnesses;
 use crate::feasibility::kernel::BranchSetup;
-use crate::kinematics::Branch;
+use crate::kinematics::{Branch, Case};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
 use crate::structure::Structure;
@@ -84,8 +84,8 @@ pub fn compute_with_progress(
         ),
     )?;
     let grid = slice.grid;
-    let parallel = slice.case()?;
-    let branches = Branch::all(parallel);
+    let case = slice.case()?;
+    let branches = Branch::all(case);
     let needed = memory_estimate(&grid, branches.len(), !structure.is_empty());
     if needed > options.max_memory {
         return Err(Error::Memory {
@@ -101,11 +101,21 @@ pub fn compute_with_progress(
         options.method.name(),
         (runs * grid.len() * branches.len()) as u64,
     );
-    let alone = (!structure.is_empty())
-        .then(|| search(robot, slice, options, &Structure::none(), None, progress));
+    let alone = (!structure.is_empty()).then(|| {
+        search(
+            robot,
+            slice,
+            case,
+            options,
+            &Structure::none(),
+            None,
+            progress,
+        )
+    });
     let witnesses = search(
         robot,
         slice,
+        case,
         options,
         &structure,
         alone.as_deref(),
@@ -113,7 +123,7 @@ pub fn compute_with_progress(
     );
     progress.finish();
     let (witnesses, proofs) = if options.method == Method::Certified {
-        certified::certify_all(robot, slice, options, &structure, witnesses, progress)
+        certified::certify_all(robot, slice, case, options, &structure, witnesses, progress)
     } else {
         let none = vec![None; witnesses.len()];
         (witnesses, none)
@@ -133,11 +143,10 @@ pub fn compute_with_progress(
         .zip(proofs)
         .map(|(((&branch, witnesses), reachable), proof)| {
             // The robot alone's witnesses where the structure closes the node.
-            let mut closed = alone
-                .as_mut()
-                .and_then(Iterator::next)
-                .unwrap_or_else(|| Witnesses::new(0));
-            closed.remove_where(|i| reachable.contains(i));
+            let closed = alone.as_mut().and_then(Iterator::next).map(|mut w| {
+                w.remove_where(|i| reachable.contains(i));
+                w
+            });
             (branch, witnesses, reachable, closed, proof)
         })
         .collect::<Vec<_>>()
@@ -160,7 +169,7 @@ pub fn compute_with_progress(
                 components,
                 component_sizes,
                 closed_by_structure: NodeSet::from_fn_par(grid.len(), |i| {
-                    i < closed.len() && closed.contains(i)
+                    closed.as_ref().is_some_and(|w| w.contains(i))
                 }),
                 closed,
                 undecided,
@@ -176,7 +185,7 @@ pub fn compute_with_progress(
         samples: options.samples,
         seed: options.seed,
         elapsed: start.elapsed(),
-        parallel,
+        case,
         branches,
         union,
         branch_changes: Vec::new(),
@@ -203,12 +212,13 @@ pub fn compute_with_progress(
 fn search(
     robot: &Robot,
     slice: &Slice,
+    case: Case,
     options: &Options,
     structure: &Structure,
     initial: Option<&[Witnesses]>,
     progress: &dyn Progress,
 ) -> Vec<Witnesses> {
-    let branches = Branch::all(slice.case().unwrap_or(false));
+    let branches = Branch::all(case);
     let psi_range = leg_length_range(robot);
     let rotations = slice.rotations();
     let search_branch = |b: usize, branch: Branch| {

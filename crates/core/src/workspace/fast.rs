@@ -356,7 +356,13 @@ fn with_anchors<T>(
     i: usize,
     f: impl FnOnce(&[Decision]) -> T,
 ) -> T {
-    let mut buffer = [Decision::default(); 26];
+    // Filler: only the first `count` entries are read.
+    let unused = Decision {
+        phi1_b: 0.0,
+        psi_b: 0.0,
+        alpha_b: 0.0,
+    };
+    let mut buffer = [unused; 26];
     let mut count = 0;
     grid.for_each_neighbour(i, false, |n| {
         if let Some(w) = witnesses.get(n) {

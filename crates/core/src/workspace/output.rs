@@ -37,7 +37,7 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
             let boundary = b.boundary.count();
             let barrier = b.barrier.count();
             json!({
-                "sigma1": b.branch.sigma1(),
+                "sigma1": b.branch.sigma1_or_zero(),
                 "sigma2": b.branch.sigma2(),
                 "reachable": b.reachable.count(),
                 "boundary": boundary,
@@ -64,7 +64,7 @@ pub fn summary_json(ws: &Workspace, robot: &Robot, scene_name: &str) -> Value {
         "slice": {
             // `+ 0.0` writes a negative zero as 0.0.
             "rotation": (0..3).map(|i| [0, 1, 2].map(|j| r[(i, j)] + 0.0)).collect::<Vec<_>>(),
-            "case": if ws.parallel { 2 } else { 1 },
+            "case": ws.case.number(),
             "grid": axes,
         },
         "method": ws.method.name(),
@@ -102,8 +102,8 @@ fn branch_changes_json(ws: &Workspace) -> Value {
                 .filter(|c| c.branches == pair)
                 .count();
             json!({
-                "from": {"sigma1": ws.branches[pair[0]].branch.sigma1(), "sigma2": ws.branches[pair[0]].branch.sigma2()},
-                "to": {"sigma1": ws.branches[pair[1]].branch.sigma1(), "sigma2": ws.branches[pair[1]].branch.sigma2()},
+                "from": {"sigma1": ws.branches[pair[0]].branch.sigma1_or_zero(), "sigma2": ws.branches[pair[0]].branch.sigma2()},
+                "to": {"sigma1": ws.branches[pair[1]].branch.sigma1_or_zero(), "sigma2": ws.branches[pair[1]].branch.sigma2()},
                 "nodes": nodes,
             })
         })
@@ -125,7 +125,7 @@ pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<(
     }
     out.write_all(&(ws.branches.len() as u32).to_le_bytes())?;
     for b in &ws.branches {
-        out.write_all(&[b.branch.sigma1() as u8, b.branch.sigma2() as u8])?;
+        out.write_all(&[b.branch.sigma1_or_zero() as u8, b.branch.sigma2() as u8])?;
         for i in 0..ws.slice.grid.len() {
             let flags = u8::from(b.reachable.contains(i))
                 | u8::from(b.boundary.contains(i)) << 1

@@ -2,13 +2,14 @@
 //! reachable, boundary and barrier nodes, the components, what the structure
 //! closes and what the proofs did; and the slice's union and branch changes.
 
+use std::num::NonZeroU32;
 use std::time::Duration;
 
 use super::bitset::NodeSet;
 use super::branch_change;
 use super::{Method, Slice};
 use crate::feasibility::Witnesses;
-use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
+use crate::kinematics::{Branch, Case, Decision, InverseKinematics, Pose, Posture};
 use crate::robot::Robot;
 use crate::structure::Structure;
 
@@ -25,16 +26,17 @@ pub struct BranchWorkspace {
     pub boundary: NodeSet,
     /// Boundary nodes whose face neighbours are all reachable by some branch.
     pub barrier: NodeSet,
-    /// Component label per node, 1 = largest, 0 = unreachable.
-    pub components: Vec<u32>,
+    /// Component label per node (8-connectivity, 26 in 3D): 1 = the
+    /// largest; `None` where unreachable.
+    pub components: Vec<Option<NonZeroU32>>,
     /// Component sizes (nodes), largest first.
     pub component_sizes: Vec<usize>,
     /// Nodes the robot alone reaches on this branch and the structure
     /// closes (empty without a structure).
     pub closed_by_structure: NodeSet,
     /// The robot alone's witness at each node of `closed_by_structure` (a
-    /// posture that the structure forbids); no nodes without a structure.
-    pub closed: Witnesses,
+    /// posture that the structure forbids); `None` without a structure.
+    pub closed: Option<Witnesses>,
     /// Certified method: nodes neither proved unreachable nor found
     /// reachable (empty for the other methods).
     pub undecided: NodeSet,
@@ -69,12 +71,14 @@ impl BranchWorkspace {
         self.witnesses.get(i).map(|w| w.decision())
     }
 
+    /// The component label of node `i` (1 = the largest), if reachable.
+    pub fn component(&self, i: usize) -> Option<u32> {
+        self.components[i].map(NonZeroU32::get)
+    }
+
     /// The robot alone's witness at a node the structure closes.
     pub fn closed_witness(&self, i: usize) -> Option<Decision> {
-        (i < self.closed.len())
-            .then(|| self.closed.get(i))
-            .flatten()
-            .map(|w| w.decision())
+        self.closed.as_ref()?.get(i).map(|w| w.decision())
     }
 }
 
@@ -93,8 +97,8 @@ pub struct Workspace {
     pub seed: u64,
     /// Wall time of the emptiness tests and the classification.
     pub elapsed: Duration,
-    /// True in case 2 (parallel planes: two branches).
-    pub parallel: bool,
+    /// The IK case of the slice (two branches in case 2, four in case 1).
+    pub case: Case,
     /// One entry per branch, in the order of `docs/model.md`.
     pub branches: Vec<BranchWorkspace>,
     /// Nodes reached by at least one branch.
@@ -122,12 +126,6 @@ impl Workspace {
         self.branches.iter().position(|b| b.branch == branch)
     }
 
-    /// The IK case of the slice: 1 (four branches) or 2 (parallel planes,
-    /// two branches).
-    pub fn case(&self) -> u8 {
-        if self.parallel { 2 } else { 1 }
-    }
-
     /// A few lines for a terminal: grid, case, method, time, and per branch
     /// the reachable, boundary and barrier node counts and the largest
     /// component sizes.
@@ -153,7 +151,7 @@ impl Workspace {
         let mut s = format!(
             "{scene_name}: {} grid{stack}, case {}, method {}, {:.2} s\n",
             dims.join("×"),
-            self.case(),
+            self.case.number(),
             self.method.name(),
             self.elapsed.as_secs_f64()
         );

@@ -6,7 +6,7 @@
 use nalgebra::{Rotation3, Vector3};
 
 use crate::error::Result;
-use crate::kinematics::Pose;
+use crate::kinematics::{Case, Pose};
 use crate::structure::Beam;
 use crate::workspace::grid::Grid;
 use crate::workspace::stack::Sweep;
@@ -90,9 +90,9 @@ impl Slice {
             .collect()
     }
 
-    /// The slice's IK case (true: case 2, the legs' planes parallel);
-    /// refuses a stack whose layers mix the cases, naming the layers.
-    pub fn case(&self) -> Result<bool> {
+    /// The slice's IK case; refuses a stack whose layers mix the cases,
+    /// naming the layers.
+    pub fn case(&self) -> Result<Case> {
         crate::workspace::stack::common_case(&self.rotations(), "orientation.sweep")
     }
 

@@ -5,7 +5,7 @@
 use nalgebra::{Rotation3, Unit, Vector3};
 
 use crate::error::{Error, Result};
-use crate::kinematics::planes_parallel;
+use crate::kinematics::{Case, planes_parallel};
 
 /// A sweep of foot B's orientation: γ from `from_deg` to `to_deg` in `n`
 /// layers about `axis` (frame {A}).
@@ -154,14 +154,14 @@ impl Sweep {
 
 /// Checks that every layer of `rotations` is in the same IK case; returns
 /// it (true: case 2). The error names the layers in the minority case.
-pub fn common_case(rotations: &[Rotation3<f64>], field: &str) -> Result<bool> {
+pub fn common_case(rotations: &[Rotation3<f64>], field: &str) -> Result<Case> {
     let cases: Vec<bool> = rotations
         .iter()
         .map(|r| planes_parallel(r.matrix()))
         .collect();
     let parallel = cases.iter().filter(|&&c| c).count();
     if parallel == 0 || parallel == cases.len() {
-        return Ok(parallel > 0);
+        return Ok(if parallel > 0 { Case::Two } else { Case::One });
     }
     let minority = parallel * 2 <= cases.len();
     let layers: Vec<String> = cases

@@ -115,13 +115,13 @@ pub fn for_each_row<E>(
             f(&NodeRow {
                 index: grid.coords(i),
                 position: [p.x, p.y, p.z],
-                sigma: [b.branch.sigma1(), b.branch.sigma2()],
+                sigma: [b.branch.sigma1_or_zero(), b.branch.sigma2()],
                 classes: [
                     b.reachable.contains(i),
                     b.boundary.contains(i),
                     b.barrier.contains(i),
                 ],
-                component: witness.map(|_| b.components[i]),
+                component: b.component(i),
                 witness: witness.map(|dv| {
                     let alpha_b = fixed_alpha_b[iw].unwrap_or(dv.alpha_b);
                     [dv.phi1_b.to_degrees(), dv.psi_b, alpha_b.to_degrees()]

@@ -171,7 +171,7 @@ fn the_interval_chain_encloses_the_float_chain() {
         let kind = n % 5;
         let (r, p, posture) = scene(&robot, &pool, &mut rng, kind);
         let parallel = planes_parallel(&r);
-        let branch = Branch::of_posture(&posture, parallel);
+        let branch = Branch::of_posture(&posture, crate::kinematics::Case::of_rotation(&r));
         let block = rng.random_bool(0.25);
         let half = if block {
             let h = 10f64.powf(rng.random_range(-3.0..0.0));
