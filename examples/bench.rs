@@ -16,7 +16,7 @@
 use std::time::Instant;
 
 use clap::Parser;
-use hyrecro::workspace::grid::Axis;
+use hyrecro::workspace::Axis;
 use hyrecro::workspace::memory_estimate;
 use hyrecro::{Method, Options, Robot, Scene, Workspace, compute};
 
@@ -49,7 +49,7 @@ struct Args {
 /// `layers` layers, the robot alone then with the beam, medians of three
 /// runs each, with the engine's estimate and the peak resident memory.
 fn stack_cost(robot: &Robot, args: &Args, layers: usize) {
-    use hyrecro::workspace::stack::Sweep;
+    use hyrecro::workspace::Sweep;
     let n = args.grid;
     let scene = Scene::example(1).expect("embedded scene");
     let sweep =

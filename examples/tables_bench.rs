@@ -9,7 +9,7 @@
 use std::process::Command;
 use std::time::Instant;
 
-use hyrecro::workspace::output::{write_nodes_csv, write_nodes_parquet};
+use hyrecro::workspace::{write_nodes_csv, write_nodes_parquet};
 use hyrecro::{Robot, Scene, compute};
 
 fn median(mut v: Vec<f64>) -> f64 {

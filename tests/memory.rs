@@ -5,7 +5,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use hyrecro::workspace::grid::Axis;
+use hyrecro::workspace::Axis;
 use hyrecro::workspace::memory_estimate;
 use hyrecro::{Method, Options, Robot, Scene, compute};
 

@@ -5,7 +5,7 @@
 use hyrecro::feasibility::assess_in;
 use hyrecro::kinematics::wrap_angle;
 use hyrecro::planning::{self, Plan, PlanOptions, PlanOutcome, PlanRequest, StepKind, Target};
-use hyrecro::workspace::stack::Sweep;
+use hyrecro::workspace::Sweep;
 use hyrecro::{Branch, InverseKinematics, Posture, Robot, Scene, Workspace, compute, forward};
 use nalgebra::Vector3;
 use rand::rngs::SmallRng;

@@ -2,7 +2,7 @@
 
 use hyrecro::collision::{Obb, Part, RobotBoxes};
 use hyrecro::structure::{PENETRATION_DEPTH, Structure};
-use hyrecro::workspace::bitset::NodeSet;
+use hyrecro::workspace::NodeSet;
 use hyrecro::{Robot, Scene, Workspace, compute};
 use nalgebra::{Matrix3, Vector3};
 

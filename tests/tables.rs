@@ -7,8 +7,8 @@ use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, Int8Type, UInt32Type};
 use arrow_array::{Array, RecordBatch};
 use arrow_schema::DataType;
-use hyrecro::workspace::output::{write_nodes_csv, write_nodes_parquet};
-use hyrecro::workspace::table::COLUMNS;
+use hyrecro::workspace::COLUMNS;
+use hyrecro::workspace::{write_nodes_csv, write_nodes_parquet};
 use hyrecro::{Method, Options, Robot, Scene, compute};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 

@@ -1,8 +1,8 @@
 //! The workspace engine: witnesses, fast ⊇ Monte Carlo, the paper's findings.
 
-use hyrecro::workspace::bitset::NodeSet;
-use hyrecro::workspace::classify;
-use hyrecro::workspace::grid::{Axis, Grid};
+use hyrecro::workspace as classify;
+use hyrecro::workspace::NodeSet;
+use hyrecro::workspace::{Axis, Grid};
 use hyrecro::{
     Branch, Method, Options, Robot, Scene, Workspace, assess, compute as engine, forward,
 };
@@ -18,8 +18,8 @@ fn scene(example: u8, nx: usize, ny: usize) -> Scene {
 }
 
 /// The node table as CSV only.
-fn csv_only() -> hyrecro::workspace::output::Tables {
-    hyrecro::workspace::output::Tables {
+fn csv_only() -> hyrecro::workspace::Tables {
+    hyrecro::workspace::Tables {
         parquet: false,
         csv: true,
         bin: false,
@@ -266,8 +266,7 @@ fn outputs_are_complete_and_atomic() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let files =
-        hyrecro::workspace::output::write_all(&out, &ws, &Robot::default(), &s.name, csv_only())
-            .unwrap();
+        hyrecro::workspace::write_all(&out, &ws, &Robot::default(), &s.name, csv_only()).unwrap();
     assert_eq!(files.len(), 2);
     let names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
@@ -316,7 +315,7 @@ fn outputs_are_complete_and_atomic() {
 /// orientation, and the outputs carry the layer and γ.
 #[test]
 fn a_full_turn_stack_holds_its_slices_and_wraps() {
-    use hyrecro::workspace::stack::Sweep;
+    use hyrecro::workspace::Sweep;
     let plain = scene(1, 21, 11);
     let ws_plain = compute(&plain, Method::Fast, 1);
     let mut stacked = plain.clone();
@@ -350,8 +349,7 @@ fn a_full_turn_stack_holds_its_slices_and_wraps() {
     assert!(layers.contains(&7) && layers.contains(&1), "{layers:?}");
     assert_witnesses_valid(&ws);
     let dir = tempfile::tempdir().unwrap();
-    hyrecro::workspace::output::write_all(dir.path(), &ws, &Robot::default(), "stack", csv_only())
-        .unwrap();
+    hyrecro::workspace::write_all(dir.path(), &ws, &Robot::default(), "stack", csv_only()).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("nodes.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()

@@ -10,7 +10,13 @@ use hyrecro::planning::{self, PlanOptions, PlanReport, PlanRequest, StraightLine
 use hyrecro::script::Answer;
 use hyrecro::structure::Structure;
 use hyrecro::trajectory::{self, Outcome, Trajectory, TrajectoryRequest};
-use hyrecro::workspace::{self, output};
+use hyrecro::workspace;
+
+/// The file helpers and the workspace's writers the jobs use.
+mod output {
+    pub use hyrecro::files::{create_dir, write_atomically};
+    pub use hyrecro::workspace::{Tables, write_all};
+}
 use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 
 use super::progress::Bar;

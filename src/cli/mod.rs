@@ -555,17 +555,17 @@ pub fn parse_grid(text: &str) -> Result<Vec<usize>> {
 }
 
 /// Parses "AXIS:FROM:TO:N".
-pub fn parse_sweep(text: &str) -> Result<hyrecro::workspace::stack::Sweep> {
+pub fn parse_sweep(text: &str) -> Result<hyrecro::workspace::Sweep> {
     let bad =
         || anyhow::anyhow!("invalid --sweep `{text}`: expected AXIS:FROM:TO:N, e.g. z:-180:180:72");
     let parts: Vec<&str> = text.split(':').collect();
     let [axis, from, to, n] = parts.as_slice() else {
         return Err(bad());
     };
-    let axis = hyrecro::workspace::stack::Sweep::named_axis(axis.trim()).ok_or_else(bad)?;
+    let axis = hyrecro::workspace::Sweep::named_axis(axis.trim()).ok_or_else(bad)?;
     let num = |s: &str| s.trim().parse::<f64>().map_err(|_| bad());
     let n: usize = n.trim().parse().map_err(|_| bad())?;
-    Ok(hyrecro::workspace::stack::Sweep::new(
+    Ok(hyrecro::workspace::Sweep::new(
         axis,
         num(from)?,
         num(to)?,

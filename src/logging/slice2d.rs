@@ -18,8 +18,8 @@ use crate::kinematics::Branch;
 use crate::planning::Plan;
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
+use crate::workspace::Grid;
 use crate::workspace::Workspace;
-use crate::workspace::grid::Grid;
 
 /// Names of the position coordinates, as the axes are labelled.
 pub(crate) const AXIS_NAMES: [&str; 3] = ["p_x", "p_y", "p_z"];
@@ -293,7 +293,7 @@ pub(crate) fn log_slices(
         for bw in &ws.branches {
             let base = plane_path(bw.branch);
             let color = branch_color(bw.branch);
-            let nodes = |set: &crate::workspace::bitset::NodeSet| -> Vec<usize> {
+            let nodes = |set: &crate::workspace::NodeSet| -> Vec<usize> {
                 set.iter().filter(|&i| in_layer(i)).collect()
             };
             let reachable = nodes(&bw.reachable);

@@ -10,10 +10,10 @@ use super::slice2d::Plane;
 use super::{branch_color, colors, quat, shade, vec3};
 use crate::forward::ForwardCloud;
 use crate::structure::Beam;
+use crate::workspace::NodeSet;
 use crate::workspace::Workspace;
-use crate::workspace::bitset::NodeSet;
-use crate::workspace::grid::{Axis, Grid};
-use crate::workspace::surface::surfaces;
+use crate::workspace::surfaces;
+use crate::workspace::{Axis, Grid};
 
 /// Logs the static parts: view coordinates, the beams and the summary text.
 pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result<()> {
@@ -338,7 +338,7 @@ fn log_meshes(
     base: &str,
     ws: &Workspace,
     b: usize,
-    s: &crate::workspace::surface::BranchSurfaces,
+    s: &crate::workspace::BranchSurfaces,
 ) -> Result<()> {
     let bw = &ws.branches[b];
     let c = branch_color(bw.branch);

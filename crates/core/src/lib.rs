@@ -42,29 +42,43 @@
 //! ```
 //!
 //! Then follow a motion with [`trajectory::attempt`] (a
-//! [`TrajectoryRequest`]), solve single poses with [`InverseKinematics`] and
+//! [`TrajectoryRequest`]), plan one around the barriers with
+//! [`planning::plan`], solve single poses with [`InverseKinematics`] and
 //! [`forward()`], and check a posture with [`assess`]. The `hyrecro` crate
 //! logs all of it to the Rerun viewer.
 //!
 //! ## Modules
 //!
-//! They mirror the model:
+//! They mirror the model, bottom layer first; a module imports only those
+//! above it in this list (`docs/architecture.md`):
+//! - [`error`], [`files`], [`progress`], [`interval`], [`cache`]: errors
+//!   that name the field, files written atomically, progress observers, the
+//!   real intervals the model is written with, a checksummed result cache;
 //! - [`robot`]: design parameters and our reconstruction choices;
 //! - [`mechanism`]: one 2RPR-PR parallel mechanism, the exact interval I(φ);
 //! - [`leg`]: two mechanisms in series, the Minkowski-sum feasibility rule;
-//! - [`kinematics`]: forward and inverse kinematics, branches;
+//! - [`kinematics`]: postures, branches and cases, forward kinematics, the
+//!   inverse kinematics written once over a number type;
 //! - [`collision`]: the boxes of the robot and their interference;
 //! - [`structure`]: the climbed structure's beams as obstacles;
-//! - [`check`]: limits + joints + interference of one posture;
-//! - [`workspace`]: grids, scenes, the emptiness tests, classification, outputs;
-//! - [`decision`]: the decision space of one pose, R_σ per branch;
-//! - [`forward`](mod@forward): what sampling the joint space shows (paper Fig. 1a);
+//! - [`formats`]: postures, poses and branches as files write them;
+//! - [`feasibility`]: is a posture possible — the reference test, the
+//!   engine's kernel, witnesses;
+//! - [`motion`]: the continuity bound, the nearest feasible posture, the
+//!   one follower;
+//! - [`certify`]: interval proofs that a pose has no posture on a branch;
+//! - [`workspace`]: slices, grids and stacks, the emptiness tests of every
+//!   (node, branch), boundaries, barriers, components, branch changes, the
+//!   node table;
 //! - [`trajectory`]: motions at constant orientation and where they block;
+//! - [`decision`]: the decision space of one pose, R_σ per branch;
+//! - [`inspect`]: closest-to-collision postures at barrier nodes;
+//! - [`forward`](mod@forward): what sampling the joint space shows (paper Fig. 1a);
 //! - [`planning`]: routes around barriers over slices and orientation
 //!   stacks, with branch changes, executed by the follower;
-//! - [`inspect`]: closest-to-collision postures at barrier nodes;
+//! - [`scene`]: scene files (a slice, its beams, a trajectory, a plan);
 //! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
-//! - [`interval`]: the real intervals the model is written with.
+//! - [`sweep`]: design sweeps, shards and their merge.
 
 pub mod cache;
 pub mod certify;

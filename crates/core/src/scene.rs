@@ -9,8 +9,8 @@ use crate::error::{Error, Result};
 use crate::kinematics::{Branch, Case, rotation_from_euler_zyx_deg, rotation_from_matrix};
 use crate::structure::Beam;
 use crate::trajectory::TrajectoryRequest;
-use crate::workspace::grid::{Axis, Grid};
-use crate::workspace::stack::Sweep;
+use crate::workspace::Sweep;
+use crate::workspace::{Axis, Grid};
 use crate::workspace::{Method, Options, Slice};
 
 /// The paper's Example 1 (R = I, p_z = 0), embedded.
@@ -355,7 +355,7 @@ impl SceneFile {
         let case = match &sweep {
             Some(sw) => {
                 let rotations: Vec<_> = (0..sw.n).map(|k| sw.rotation(&rotation, k)).collect();
-                crate::workspace::stack::common_case(&rotations, "orientation.sweep")?
+                crate::workspace::common_case(&rotations, "orientation.sweep")?
             }
             None => Case::of_rotation(rotation.matrix()),
         };

@@ -292,7 +292,7 @@ mod tests {
     use super::*;
     use crate::robot::Robot;
     use crate::scene::Scene;
-    use crate::workspace::stack::Sweep;
+    use crate::workspace::Sweep;
 
     fn small(scene: Scene, n: [usize; 3]) -> Workspace {
         let mut slice = scene.slice.clone();

@@ -4,32 +4,43 @@
 //!
 //! [`compute`] is the entry point; [`Workspace`] holds the result.
 
-pub mod bitset;
-pub mod branch_change;
+mod bitset;
+pub(crate) mod branch_change;
 mod certified;
-pub mod classify;
+mod classify;
 mod engine;
 mod fast;
-pub mod grid;
+mod grid;
 mod monte_carlo;
-pub mod output;
+mod output;
 #[cfg(feature = "parquet")]
-pub mod parquet;
+mod parquet;
 mod result;
 pub(crate) mod search;
-pub mod slice;
-pub mod stack;
-pub mod surface;
-pub mod table;
+mod slice;
+mod stack;
+mod surface;
+mod table;
 
-use crate::error::{Error, Result};
-pub use crate::progress::{Progress, Silent};
+pub use bitset::NodeSet;
+pub use branch_change::{BranchChange, BranchChangeOptions, meeting_pairs};
+pub use classify::{barrier, boundary, components, uncertain};
 pub use engine::{
     BRANCHES_AT_ONCE, BYTES_PER_NODE_BRANCH, BYTES_PER_NODE_BRANCH_ALONE, BYTES_PER_NODE_SEARCH,
     compute, compute_with_progress, memory_estimate,
 };
+pub use grid::{Axis, Grid};
+pub use output::{Tables, summary_json, write_all, write_nodes_bin};
+#[cfg(feature = "parquet")]
+pub use parquet::{record_batches, schema, write_nodes_parquet};
 pub use result::{BranchWorkspace, ProofCounts, Workspace};
 pub use slice::Slice;
+pub use stack::{Sweep, common_case};
+pub use surface::{BranchSurfaces, Mesh, surfaces};
+pub use table::{COLUMNS, NodeRow, for_each_row, status, write_nodes_csv};
+
+use crate::error::{Error, Result};
+pub use crate::progress::{Progress, Silent};
 
 /// How R_σ is tested for emptiness.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -5,8 +5,8 @@
 use std::num::NonZeroU32;
 use std::time::Duration;
 
+use super::BranchChange;
 use super::bitset::NodeSet;
-use super::branch_change;
 use super::{Method, Slice};
 use crate::feasibility::Witnesses;
 use crate::kinematics::{Branch, Case, Decision, InverseKinematics, Pose, Posture};
@@ -103,9 +103,9 @@ pub struct Workspace {
     pub branches: Vec<BranchWorkspace>,
     /// Nodes reached by at least one branch.
     pub union: NodeSet,
-    /// Where two branches meet within the continuity bound
-    /// ([`branch_change`]), in grid order per pair of branches.
-    pub branch_changes: Vec<branch_change::BranchChange>,
+    /// Where two branches meet within the continuity bound, in grid order
+    /// per pair of branches.
+    pub branch_changes: Vec<BranchChange>,
 }
 
 impl Workspace {
