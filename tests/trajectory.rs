@@ -3,6 +3,10 @@
 use hyrecro::motion::FollowerOptions;
 use hyrecro::trajectory::{self, Outcome, blocked_at_barrier};
 use hyrecro::{Branch, Robot, Scene, TrajectoryRequest, Workspace, compute, forward};
+use std::f64::consts::PI;
+
+use hyrecro::feasibility::assess_in;
+use hyrecro::kinematics::{Case, Posture};
 use nalgebra::Vector3;
 
 fn example1() -> Workspace {
@@ -24,8 +28,19 @@ fn request(from: (f64, f64), to: (f64, f64)) -> TrajectoryRequest {
     .unwrap()
 }
 
+/// Every feasible step re-checked from its posture alone (not from what the
+/// follower stored): FK gives the step's pose, the reference test finds the
+/// posture within limits, free of interference and of the beams, on the
+/// trajectory's branch; and consecutive postures are within the continuity
+/// bound (20° per cm of φ1B and αB = φ1B + φ2B, 2 cm per cm of ψB), the jump
+/// recomputed from the two postures.
 fn check_continuous_and_valid(traj: &trajectory::Trajectory, ws: &Workspace) {
     let robot = Robot::default();
+    let step_cm = TrajectoryRequest::DEFAULT_STEP;
+    let (angle, psi) = ((20.0 * step_cm).to_radians(), 2.0 * step_cm);
+    let wrap = |a: f64| (a + PI).rem_euclid(2.0 * PI) - PI;
+    let mut prev: Option<Posture> = None;
+    let mut checked = 0;
     for (k, step) in traj.steps.iter().enumerate().filter(|(_, s)| s.feasible) {
         let q = step.posture.unwrap();
         let pose = forward(&robot, &q);
@@ -39,13 +54,19 @@ fn check_continuous_and_valid(traj: &trajectory::Trajectory, ws: &Workspace) {
                 .max()
                 < 1e-9
         );
-        assert!(step.assessment.as_ref().unwrap().is_feasible(), "step {k}");
-        assert!(step.jump <= 1.0 + 1e-12, "step {k} jumps {}", step.jump);
-        assert_eq!(
-            Branch::of_posture(&q, hyrecro::kinematics::Case::Two),
-            traj.branch
-        );
+        let a = assess_in(&robot, &q, &ws.structure);
+        assert!(a.is_feasible(), "step {k}: {:?}", a.collisions());
+        assert_eq!(Branch::of_posture(&q, Case::Two), traj.branch);
+        if let Some(p) = prev {
+            let jump = (wrap(q.phi1_b - p.phi1_b).abs() / angle)
+                .max(wrap(q.phi1_b + q.phi2_b - p.phi1_b - p.phi2_b).abs() / angle)
+                .max((q.psi_b - p.psi_b).abs() / psi);
+            assert!(jump <= 1.0 + 1e-9, "step {k} jumps {jump}");
+        }
+        prev = Some(q);
+        checked += 1;
     }
+    assert!(checked > 10, "only {checked} feasible steps");
 }
 
 #[test]

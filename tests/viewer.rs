@@ -9,7 +9,7 @@ use std::process::Command;
 
 use common::{RecordingSummary, read_recording};
 use hyrecro::decision::{DecisionGrid, decision_space};
-use hyrecro::workspace::surfaces;
+use hyrecro::logging::surface::surfaces;
 use hyrecro::{Robot, Scene, compute};
 
 fn run(args: &[&str], out: &Path) -> RecordingSummary {

@@ -325,23 +325,33 @@ fn a_full_turn_stack_holds_its_slices_and_wraps() {
     let grid = ws.slice.grid;
     assert_eq!((grid.layers, grid.wrap), (8, true));
     assert_eq!(ws.slice.gamma_deg(4), 0.0);
-    // Layer 4 (γ = 0) is Example 1: the same nodes reachable (continuation
-    // across layers may find a few more, never fewer than Monte Carlo finds).
-    for (a, b) in ws_plain.branches.iter().zip(&ws.branches) {
-        let in_layer: Vec<usize> = b
-            .reachable
-            .iter()
-            .filter(|&i| grid.layer(i) == 4)
-            .map(|i| i - 4 * grid.layer_len())
-            .collect();
-        let plain_nodes: Vec<usize> = a.reachable.iter().collect();
-        let missing = plain_nodes.iter().filter(|i| !in_layer.contains(i)).count();
-        assert!(
-            missing <= 2,
-            "{} nodes of the slice missing from its layer",
-            missing
-        );
-        assert!(in_layer.len() + 2 >= plain_nodes.len());
+    // Each layer is searched as the plain slice at its orientation: the
+    // same nodes reachable, the same witnesses bit for bit (layer 4, γ = 0,
+    // is Example 1 itself; layers 0 and 7 against slices at R_0 and R_7).
+    let n = grid.layer_len();
+    for k in [4, 0, 7] {
+        let plain_k = if k == 4 {
+            ws_plain.clone()
+        } else {
+            let mut at_k = plain.clone();
+            at_k.slice.rotation = ws.slice.layer_rotation(k);
+            compute(&at_k, Method::Fast, 1)
+        };
+        for (a, b) in plain_k.branches.iter().zip(&ws.branches) {
+            for i in 0..n {
+                assert_eq!(
+                    a.reachable.contains(i),
+                    b.reachable.contains(k * n + i),
+                    "layer {k}, node {i}, {}",
+                    a.branch.label()
+                );
+                assert_eq!(
+                    a.witnesses.get(i),
+                    b.witnesses.get(k * n + i),
+                    "layer {k}, node {i}"
+                );
+            }
+        }
     }
     // Layer 0 neighbours layer 7.
     let mut layers = Vec::new();

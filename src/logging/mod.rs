@@ -30,6 +30,7 @@ mod layout;
 mod plan;
 mod robot;
 mod slice2d;
+pub mod surface;
 pub mod sweep;
 mod trajectory;
 mod workspace;

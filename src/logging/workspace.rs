@@ -7,12 +7,12 @@ use rerun::{
 
 use super::error::Result;
 use super::slice2d::Plane;
+use super::surface::surfaces;
 use super::{branch_color, colors, quat, shade, vec3};
 use crate::forward::ForwardCloud;
 use crate::structure::Beam;
 use crate::workspace::NodeSet;
 use crate::workspace::Workspace;
-use crate::workspace::surfaces;
 use crate::workspace::{Axis, Grid};
 
 /// Logs the static parts: view coordinates, the beams and the summary text.
@@ -338,7 +338,7 @@ fn log_meshes(
     base: &str,
     ws: &Workspace,
     b: usize,
-    s: &crate::workspace::BranchSurfaces,
+    s: &super::surface::BranchSurfaces,
 ) -> Result<()> {
     let bw = &ws.branches[b];
     let c = branch_color(bw.branch);

@@ -19,7 +19,6 @@ mod result;
 pub(crate) mod search;
 mod slice;
 mod stack;
-mod surface;
 mod table;
 
 pub use bitset::NodeSet;
@@ -36,7 +35,6 @@ pub use parquet::{record_batches, schema, write_nodes_parquet};
 pub use result::{BranchWorkspace, ProofCounts, Workspace};
 pub use slice::Slice;
 pub use stack::{Sweep, common_case};
-pub use surface::{BranchSurfaces, Mesh, surfaces};
 pub use table::{COLUMNS, NodeRow, for_each_row, status, write_nodes_csv};
 
 use crate::error::{Error, Result};

@@ -13,8 +13,8 @@
 use fast_surface_nets::ndshape::{RuntimeShape, Shape};
 use fast_surface_nets::{SurfaceNetsBuffer, surface_nets};
 
-use super::bitset::NodeSet;
-use super::grid::Grid;
+use hyrecro_core::workspace::Grid;
+use hyrecro_core::workspace::NodeSet;
 
 /// A triangle mesh in frame {A} (cm).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -170,7 +170,7 @@ mod tests {
     use std::collections::HashMap;
 
     use super::*;
-    use crate::workspace::grid::Axis;
+    use crate::workspace::Axis;
 
     fn cube_grid(n: usize, half: f64) -> Grid {
         Grid::new(
@@ -215,7 +215,7 @@ mod tests {
         );
         // Every vertex lies in a cell of the grid that has a boundary node
         // of the set as a corner.
-        let boundary = crate::workspace::classify::boundary(&grid, &reachable);
+        let boundary = crate::workspace::boundary(&grid, &reachable);
         for p in &mesh.positions {
             let cell = [0, 1, 2].map(|k| ((f64::from(p[k]) + 20.0).floor() as usize).min(39));
             let mut corner_on_boundary = false;
