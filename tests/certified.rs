@@ -141,6 +141,7 @@ fn rank(c: &Constraint) -> u8 {
         Constraint::LegALength => 5,
         Constraint::Collision(_) => 6,
         Constraint::Beam(..) => 7,
+        other => panic!("a constraint this test does not rank: {other:?}"),
     }
 }
 
@@ -153,6 +154,7 @@ fn claimed_rank(v: &Violation) -> u8 {
         Violation::LegA => 5,
         Violation::Pair(_) => 6,
         Violation::Beam(_) | Violation::Feet => 7,
+        other => panic!("a violation this test does not rank: {other:?}"),
     }
 }
 

@@ -34,6 +34,7 @@ fn constraint_color(c: &Constraint, branch: [u8; 3]) -> [u8; 3] {
         Constraint::LegALength => [170, 110, 190],
         Constraint::Collision(_) => [230, 40, 40],
         Constraint::Beam(..) => [130, 90, 40],
+        _ => [90, 90, 90],
     }
 }
 

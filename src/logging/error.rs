@@ -3,6 +3,7 @@
 /// Everything that can go wrong while logging: a core error (a file that
 /// cannot be written, say), or the Rerun SDK's.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// An error of the core crate (inputs, files).
     #[error(transparent)]

@@ -57,6 +57,7 @@ use crate::workspace::Workspace;
 
 /// Where a recording goes.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Sink {
     /// Save to an `.rrd` file (written to a temporary file, renamed by [`Recorder::finish`]).
     Save(PathBuf),
@@ -370,6 +371,7 @@ pub fn summary_markdown(run: &Run) -> String {
             Outcome::Reached => "goal reached.".to_string(),
             Outcome::Blocked { step, reason, .. } => format!("blocked at step {step}: {reason}."),
             Outcome::NoStart { reason } => format!("no start: {reason}."),
+            other => format!("{other:?}."),
         };
     }
     s

@@ -144,7 +144,7 @@ pub fn log_plan(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plan: &Pla
     rec.set_time_sequence("step", plan.steps.len().saturating_sub(1) as i64);
     let (level, text) = match &plan.outcome {
         PlanOutcome::Found => (TextLogLevel::INFO, plan.describe()),
-        PlanOutcome::NoPath { .. } => (TextLogLevel::WARN, plan.describe()),
+        _ => (TextLogLevel::WARN, plan.describe()),
     };
     rec.log("events", &TextLog::new(text).with_level(level))?;
     rec.reset_time();

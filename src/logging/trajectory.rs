@@ -91,6 +91,7 @@ pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -
             ),
         ),
         Outcome::NoStart { reason } => (TextLogLevel::ERROR, format!("no start: {reason}")),
+        other => (TextLogLevel::WARN, format!("{other:?}")),
     };
     if let Some(last) = traj.steps.len().checked_sub(1) {
         rec.set_time_sequence("step", last as i64);
@@ -232,6 +233,7 @@ pub fn log_attempt_static(rec: &RecordingStream, robot: &Robot, traj: &Trajector
             last_feasible.z
         ),
         Outcome::NoStart { reason } => format!("straight line: no start: {reason}"),
+        other => format!("straight line: {other:?}"),
     };
     rec.log_static(
         "events/straight_line",

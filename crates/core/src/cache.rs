@@ -44,6 +44,7 @@ pub fn key(parts: &[&str]) -> String {
 
 /// How a lookup ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Lookup {
     /// A sound entry: its content.
     Hit(Vec<u8>),

@@ -16,6 +16,7 @@ use crate::structure::{PENETRATION_DEPTH, Structure};
 /// leg B's angles, leg B's length, the hip's reach, leg A's angles and
 /// length, the robot's own pairs, the beams.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
 pub enum Constraint {
     /// Every constraint holds: the point is in R_σ.
     Feasible,

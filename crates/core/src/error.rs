@@ -12,6 +12,7 @@ use std::path::PathBuf;
 /// [`source`](std::error::Error::source), not part of the message: print
 /// the chain (as the `hyrecro` binary does) to see both.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A field of a robot or scene description (or an option) has an
     /// invalid value.

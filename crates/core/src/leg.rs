@@ -58,6 +58,7 @@ pub struct LegJoints {
 
 /// Which limit a leg violates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum LegLimit {
     /// |φ1j| > φ_max.
     #[error("|phi1| exceeds phi_max")]

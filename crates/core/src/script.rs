@@ -21,6 +21,7 @@ use crate::structure::Structure;
 
 /// Why a line of `fk` or `ik` input has no answer.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ScriptError {
     /// The line is not the expected JSON object.
     #[error("malformed {kind} line")]

@@ -101,6 +101,7 @@ pub struct Step {
 
 /// How an attempt ended.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Outcome {
     /// Foot B reached the goal.
     Reached,

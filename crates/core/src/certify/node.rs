@@ -25,6 +25,7 @@ use crate::structure::Structure;
 /// A constraint that fails on a whole box: what a certificate's leaf says.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Violation {
     /// |φ2B| > φ_max (case 1, αB fixed).
     Phi2B,

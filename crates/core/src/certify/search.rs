@@ -55,6 +55,7 @@ impl CertifyOptions {
 
 /// How the proof of one (node, branch) ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Verdict {
     /// A box's midpoint passed the kernel: a witness.
     Reachable(Decision),

@@ -14,6 +14,7 @@ use crate::robot::Robot;
 
 /// Why a pose has no posture on a branch for given decision variables.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum IkFailure {
     /// |sin θA| > 1: the hip cannot span the height difference (value given).
     #[error(

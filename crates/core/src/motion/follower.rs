@@ -42,6 +42,7 @@ pub struct FollowedStep {
 
 /// Why the follower stopped at a pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum StepBlock {
     /// No feasible posture on the branch within the bound of the previous
     /// one.

@@ -26,6 +26,7 @@ use crate::workspace::branch_change::{self, BranchChange};
 /// What a step of a plan does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum StepKind {
     /// The start posture.
     Start,

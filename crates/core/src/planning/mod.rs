@@ -138,6 +138,7 @@ impl Default for PlanOptions {
 
 /// How a plan ended.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum PlanOutcome {
     /// Foot B reached the goal; every step is valid and continuous.
     Found,

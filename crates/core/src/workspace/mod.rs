@@ -43,6 +43,7 @@ pub use crate::progress::{Progress, Silent};
 /// How R_σ is tested for emptiness.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Method {
     /// Ours: witness continuation from neighbouring nodes over the grid, a
     /// local search around their witnesses where it fails, and a stratified
