@@ -2,7 +2,11 @@
 //! this machine (`examples/slurm/local-cluster.sh`), `sbatch --array=0-3`
 //! of `examples/slurm/sweep.sbatch`, the merge job with
 //! `--dependency=afterok`, and the merged tables byte-identical to a
-//! single-process sweep; the daemons are stopped by their pid files.
+//! single-process sweep. Then the recovery: one task of a second array
+//! cancelled (`scancel JOB_2`), the merge job fails naming the missing
+//! shard and printing the `sbatch --array=2 …` line, the test runs that
+//! line as printed, and the merge after it is byte-identical too. The
+//! daemons are stopped by their pid files.
 //!
 //! Needs root and Debian's `slurm-wlm` and `munge` (`.ci/run` installs them
 //! and sets `HYRECRO_REQUIRE_SLURM=1`, so that CI never skips it); without
@@ -141,6 +145,7 @@ fn a_job_array_and_its_merge_equal_the_single_run() {
         .collect();
     assert_eq!(shards.len(), 4, "{shards:?}");
     files_equal(&d.join("single"), &out.join("merged"));
+    recover_a_cancelled_task(d, &conf, bin);
     drop(cluster);
     for pid in ["slurmctld.pid", "slurmd.pid"] {
         let pid = std::fs::read_to_string(state.join(pid)).unwrap_or_default();
@@ -160,4 +165,81 @@ fn a_job_array_and_its_merge_equal_the_single_run() {
             assert!(gone, "daemon {pid} still running");
         }
     }
+}
+
+/// A second array, held until one of its tasks is cancelled; the merge job
+/// (after the array, whatever became of it) fails, naming shard 2/4 and
+/// printing the line that re-runs it; that line, run as printed from where
+/// the array was submitted, and a merge job after it give the single run.
+fn recover_a_cancelled_task(d: &Path, conf: &Path, bin: &str) {
+    let out = d.join("recovery");
+    std::fs::create_dir_all(&out).unwrap();
+    // The printed line names examples/slurm/sweep.sbatch as the user
+    // submitted it, from a checkout: here, one beside the outputs.
+    std::os::unix::fs::symlink(manifest().join("examples"), out.join("examples")).unwrap();
+    let env = |c: &mut Command| {
+        c.env("SLURM_CONF", conf)
+            .env("HYRECRO", bin)
+            .current_dir(&out);
+    };
+    let cmd = |program: &str| {
+        let mut c = Command::new(program);
+        env(&mut c);
+        c
+    };
+    let array = run(cmd("sbatch")
+        .args(["--parsable", "--hold", "--array=0-3"])
+        .arg("examples/slurm/sweep.sbatch")
+        .arg(&out)
+        .args(SWEEP));
+    let job = array.split(';').next().unwrap().to_string();
+    run(cmd("scancel").arg(format!("{job}_2")));
+    run(cmd("scontrol").args(["release", &job]));
+    let merge = cmd("sbatch")
+        .args([
+            "--parsable",
+            "--wait",
+            &format!("--dependency=afterany:{job}"),
+        ])
+        .arg("examples/slurm/merge.sbatch")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let merge_job = String::from_utf8_lossy(&merge.stdout).trim().to_string();
+    assert!(
+        !merge.status.success(),
+        "the merge must fail with a shard missing"
+    );
+    let log = std::fs::read_to_string(out.join(format!("hyrecro-merge-{merge_job}.out")))
+        .unwrap_or_else(|e| panic!("the merge job's log: {e}"));
+    eprintln!("the merge job's log:\n{log}");
+    assert!(log.contains("missing shard(s) 2/4"), "{log}");
+    assert!(!out.join("merged").exists(), "nothing merged");
+    let line = log
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with("sbatch --array="))
+        .unwrap_or_else(|| panic!("no sbatch line in: {log}"));
+    assert!(
+        line.starts_with(
+            "sbatch --array=2 --export=ALL,HYRECRO_SHARDS=4 examples/slurm/sweep.sbatch "
+        ),
+        "{line}"
+    );
+    let submitted = run(cmd("sh").args(["-c", line]));
+    let rerun = submitted
+        .rsplit(' ')
+        .next()
+        .filter(|id| id.bytes().all(|b| b.is_ascii_digit()))
+        .unwrap_or_else(|| panic!("not a job id: {submitted}"))
+        .to_string();
+    run(cmd("sbatch")
+        .args([
+            "--parsable",
+            "--wait",
+            &format!("--dependency=afterok:{rerun}"),
+        ])
+        .arg("examples/slurm/merge.sbatch")
+        .arg(&out));
+    files_equal(&d.join("single"), &out.join("merged"));
 }

@@ -26,8 +26,9 @@ fn ranges_lists_and_errors() {
         "geometry.t=a,b",
         "geometry.t=1:2:x",
     ] {
+        // The library names the value (`vary`), the command line the flag.
         let e = Vary::parse(bad).unwrap_err().to_string();
-        assert!(e.contains("--vary") && e.contains(bad), "{bad}: {e}");
+        assert!(e.contains("`vary`") && e.contains(bad), "{bad}: {e}");
     }
 }
 
@@ -70,7 +71,11 @@ fn a_design_is_the_base_robot_with_its_keys_set() {
         &unknown,
         &sweep::factorial(&unknown)[0],
     );
-    assert!(e.unwrap_err().to_string().contains("wheels"));
+    let e = e.unwrap_err().to_string();
+    assert!(
+        e.contains("`wheels.count`") && e.contains("no section"),
+        "{e}"
+    );
 }
 
 /// The metrics follow from the workspace: areas are node counts × the
@@ -229,20 +234,43 @@ fn shards_merge_into_the_single_run() {
         let b = std::fs::read(d.join("merged").join(file)).unwrap();
         assert!(a == b, "{file} differs after the merge");
     }
-    let refused = |args: &[&str], what: &str| {
+    // The shards' directory, as a job-array user passes it.
+    ok(hyrecro(&["merge", "from-dir", "shards", "--quiet"], d));
+    for file in ["sweep.csv", "sweep.parquet"] {
+        let a = std::fs::read(d.join("single").join(file)).unwrap();
+        let b = std::fs::read(d.join("from-dir").join(file)).unwrap();
+        assert!(a == b, "{file} differs after the merge of the directory");
+    }
+    let refused = |args: &[&str], what: &[&str]| {
         let out = hyrecro(args, d);
-        assert!(!out.status.success());
+        assert_eq!(out.status.code(), Some(1), "an error, not a panic");
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(what), "{err}");
+        for w in what {
+            assert!(err.contains(w), "{w:?} not in: {err}");
+        }
         assert!(!d.join("bad").exists(), "nothing written");
+        err.to_string()
     };
-    refused(
+    let err = refused(
         &["merge", "bad", &shard(0), &shard(2)],
-        "missing shard(s) 1/3",
+        &[
+            "missing shard(s) 1/3",
+            "sbatch --array=1 --export=ALL,HYRECRO_SHARDS=3 examples/slurm/sweep.sbatch . ",
+        ],
+    );
+    // The line carries the sweep's own arguments, not --shard/--out/--quiet.
+    let line = err.lines().find(|l| l.contains("sbatch --array")).unwrap();
+    assert!(
+        line.ends_with("--vary limits.phi_max_deg=60:90:4"),
+        "{line}"
+    );
+    assert!(
+        !line.contains("--quiet") && !line.contains("--out"),
+        "{line}"
     );
     refused(
         &["merge", "bad", &shard(0), &shard(1), &shard(1), &shard(2)],
-        "given twice",
+        &["given twice"],
     );
     let other = [
         "sweep",
@@ -267,9 +295,88 @@ fn shards_merge_into_the_single_run() {
             "other/shard-1-of-3.json",
             &shard(2),
         ],
-        "another sweep",
+        &["another sweep"],
     );
-    refused(&["merge", "bad", &shard(0), "nothing.json"], "nothing.json");
+    refused(
+        &["merge", "bad", &shard(0), "nothing.json"],
+        &["nothing.json"],
+    );
+    // Bad shard files: an index ≥ of, of = 0, garbage, a row dropped.
+    let text = std::fs::read_to_string(d.join(shard(0))).unwrap();
+    let write = |name: &str, text: &str| std::fs::write(d.join(name), text).unwrap();
+    let with_shard = |index: u64, of: u64| {
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["shard"] = serde_json::json!({"index": index, "of": of});
+        v.to_string()
+    };
+    write("seven.json", &with_shard(7, 2));
+    refused(
+        &["merge", "bad", "seven.json"],
+        &["seven.json", "`7/2`", "0 ≤ K < N"],
+    );
+    write("zero.json", &with_shard(0, 0));
+    refused(&["merge", "bad", "zero.json"], &["zero.json", "`0/0`"]);
+    write("garbage.json", "{\"sweep\": [1, 2");
+    refused(
+        &["merge", "bad", "garbage.json"],
+        &["garbage.json", "not a shard file"],
+    );
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["rows"].as_array_mut().unwrap().remove(1);
+    write("dropped.json", &v.to_string());
+    refused(
+        &["merge", "bad", "dropped.json", &shard(1), &shard(2)],
+        &["dropped.json", "expected one per branch"],
+    );
+    std::fs::create_dir_all(d.join("empty")).unwrap();
+    refused(&["merge", "bad", "empty"], &["holds no shard files"]);
+}
+
+/// The definition hash covers every scene's options: shards of two sweeps
+/// that differ only in a later scene's `[search]` seed do not merge.
+#[test]
+fn shards_of_sweeps_differing_in_a_later_scene_do_not_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/example2.toml"),
+    )
+    .unwrap();
+    assert!(scene.contains("seed = 1"));
+    std::fs::write(d.join("a.toml"), &scene).unwrap();
+    std::fs::write(d.join("b.toml"), scene.replace("seed = 1", "seed = 2")).unwrap();
+    let shard = |file: &str, k: usize| {
+        let shard = format!("{k}/2");
+        let out = hyrecro(
+            &[
+                "sweep",
+                "--example",
+                "1",
+                "--scene",
+                file,
+                "--grid",
+                "21x13",
+                "--quiet",
+                "--vary",
+                "geometry.t=12:18:2",
+                "--shard",
+                &shard,
+                "--out",
+                "shards",
+            ],
+            d,
+        );
+        common::assert_success(&out);
+    };
+    shard("a.toml", 0);
+    shard("b.toml", 1);
+    let out = hyrecro(&["merge", "bad", "shards"], d);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("another sweep"), "{err}");
+    assert!(!d.join("bad").exists());
+    shard("a.toml", 1);
+    common::assert_success(&hyrecro(&["merge", "good", "shards", "--quiet"], d));
 }
 
 /// `--cache`: a repeated workspace and a repeated sweep are read back
@@ -386,14 +493,56 @@ fn the_recording_has_plots_over_each_key_and_heat_maps() {
         d,
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rec = std::fs::read(d.join("out/sweep.rrd")).unwrap();
-    let text = String::from_utf8_lossy(&rec);
-    for needle in [
-        "geometry.t",
-        "limits.phi_max_deg",
-        "sweep/area_cm2/example_1/sigma1_0_sigma2_1",
-        "sweep/heatmap/example_1",
+    let rec = common::read_recording(&d.join("out/sweep.rrd"));
+    let store = &rec.store;
+    // Example 1 is case 2: two branches; 4 × 2 designs, all valid.
+    let branches = ["sigma1_0_sigma2_1", "sigma1_0_sigma2_neg1"];
+    for metric in [
+        "area_cm2",
+        "components",
+        "largest_area_cm2",
+        "boundary_length_cm",
+        "barrier_length_cm",
+        "union_area_cm2",
+        "trajectory_blocked",
     ] {
-        assert!(text.contains(needle), "{needle} missing from the recording");
+        for branch in branches {
+            let path = format!("sweep/{metric}/example_1/{branch}");
+            let e = store
+                .entities
+                .get(&path)
+                .unwrap_or_else(|| panic!("{path} missing from the recording"));
+            assert_eq!(e.temporal_rows, 8, "{path}: one scalar per design");
+            assert_eq!(e.instances.get("Scalars:scalars"), Some(&1), "{path}");
+            // Besides the SDK's own `log_time`.
+            let timelines: Vec<&str> = e
+                .timelines
+                .iter()
+                .map(String::as_str)
+                .filter(|t| !t.starts_with("log_"))
+                .collect();
+            assert_eq!(
+                timelines,
+                ["design", "geometry.t", "limits.phi_max_deg"],
+                "{path}"
+            );
+        }
     }
+    // One timeline per key, counting thousandths of the key's unit.
+    let times = |name: &str| store.timelines[name].iter().copied().collect::<Vec<i64>>();
+    assert_eq!(times("geometry.t"), [12_000, 14_000, 16_000, 18_000]);
+    assert_eq!(times("limits.phi_max_deg"), [60_000, 90_000]);
+    assert_eq!(times("design"), (0..8).collect::<Vec<i64>>());
+    // The heat map: an image of 4 × 2 pixels and its legend.
+    let map = &store.entities["sweep/heatmap/example_1"];
+    assert_eq!(map.static_rows, 1);
+    assert!(map.instances.contains_key("Image:buffer"), "{map:?}");
+    let legend = &store.entities["sweep/heatmap/example_1/legend"].texts;
+    assert_eq!(legend.len(), 1);
+    assert!(
+        legend[0].contains("x: geometry.t from 12 to 18 (4 values); y: limits.phi_max_deg from 60"),
+        "{}",
+        legend[0]
+    );
+    assert!(rec.blueprint_messages > 0, "the layout is sent");
 }

@@ -15,8 +15,8 @@ use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 
 use super::progress::Bar;
 use super::{
-    ForwardArgs, MainArgs, MergeArgs, NodeArgs, PlanArgs, ScriptArgs, SliceArgs, SweepArgs,
-    TrajectoryArgs, WorkspaceArgs, parse_point, parse_target,
+    ForwardArgs, MainArgs, NodeArgs, PlanArgs, ScriptArgs, SliceArgs, TrajectoryArgs,
+    WorkspaceArgs, parse_point, parse_target,
 };
 
 /// `hyrecro fk` / `hyrecro ik`: answers stdin's lines on stdout.
@@ -392,7 +392,8 @@ pub fn run_forward(args: &ForwardArgs) -> Result<()> {
     Ok(())
 }
 
-/// `hyrecro workspace`: compute the slice and write its files.
+/// `hyrecro workspace`: compute the slice and write its files (through the
+/// library's cache with `--cache`).
 pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
     let scene = args.slice.scene.load()?;
     let (robot, options) = prepare(&args.slice, &scene)?;
@@ -403,57 +404,47 @@ pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
         bin: args.bin,
     };
     let quiet = args.slice.scene.quiet;
-    let cache = args
-        .cache
-        .as_deref()
-        .map(hyrecro::cache::Cache::open)
-        .transpose()?;
-    let key = hyrecro::cache::key(&[
-        "workspace",
-        &format!("{robot:?}"),
-        &format!("{:?}", (&scene.name, &scene.slice)),
-        &format!("{options:?}"),
-        &format!("{tables:?}"),
-    ]);
-    if let Some(cache) = &cache {
-        match cache.get(&key) {
-            hyrecro::cache::Lookup::Hit(bytes) => match hyrecro::cache::unbundle(&bytes) {
-                Ok(files) => {
-                    for (name, content) in &files {
-                        let path = args.out.join(name);
-                        output::write_atomically(&path, |out| out.write_all(content))?;
-                        if !quiet {
-                            eprintln!("wrote {} (from the cache)", path.display());
-                        }
-                    }
-                    return Ok(());
+    let bar = Bar::new(!quiet);
+    let compute = || workspace::compute_with_progress(&robot, &scene.slice, &options, &bar);
+    let written = match &args.cache {
+        Some(dir) => output::write_all_cached(
+            &args.out,
+            &hyrecro::cache::Cache::open(dir)?,
+            &robot,
+            &scene.name,
+            &scene.slice,
+            &options,
+            tables,
+            compute,
+            |why| {
+                if !quiet {
+                    eprintln!("cache: recomputing a bad entry ({why})")
                 }
-                Err(e) if !quiet => eprintln!("cache: recomputing a bad entry ({e})"),
-                Err(_) => {}
             },
-            hyrecro::cache::Lookup::Corrupt(why) if !quiet => {
-                eprintln!("cache: recomputing a bad entry ({why})")
+        )
+        .map_err(memory_hint)?,
+        None => {
+            let ws = compute().map_err(memory_hint)?;
+            let files = output::write_all(&args.out, &ws, &robot, &scene.name, tables)?;
+            output::Written {
+                files,
+                workspace: Some(ws),
             }
-            _ => {}
         }
-    }
-    let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
-    let files = output::write_all(&args.out, &ws, &robot, &scene.name, tables)?;
-    if let Some(cache) = &cache {
-        let mut entry = Vec::new();
-        for f in &files {
-            let name = f.file_name().expect("a file").to_string_lossy().to_string();
-            entry.push((
-                name,
-                std::fs::read(f).map_err(|e| hyrecro::Error::io(f, e))?,
-            ));
-        }
-        cache.put(&key, &hyrecro::cache::bundle(&entry))?;
-    }
+    };
     if !quiet {
-        eprintln!("{}", ws.report(&scene.name));
-        for f in files {
-            eprintln!("wrote {}", f.display());
+        match &written.workspace {
+            Some(ws) => {
+                eprintln!("{}", ws.report(&scene.name));
+                for f in &written.files {
+                    eprintln!("wrote {}", f.display());
+                }
+            }
+            None => {
+                for f in &written.files {
+                    eprintln!("wrote {} (from the cache)", f.display());
+                }
+            }
         }
     }
     Ok(())
@@ -590,200 +581,4 @@ fn output_dir(path: &std::path::Path) -> std::path::PathBuf {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => ".".into(),
     }
-}
-
-/// `hyrecro sweep`: every design over every scene, one table.
-pub fn run_sweep(args: &SweepArgs) -> Result<()> {
-    use hyrecro::sweep;
-    let start = std::time::Instant::now();
-    let mut scenes = Vec::new();
-    for &n in &args.examples {
-        scenes.push(Scene::example(n)?);
-    }
-    for path in &args.scenes {
-        scenes.push(Scene::from_file(path)?);
-    }
-    if scenes.is_empty() {
-        bail!("invalid `--example`/`--scene`: give at least one scene to sweep over");
-    }
-    for scene in &mut scenes {
-        if args.no_structure {
-            scene.slice = scene.slice.without_structure();
-        }
-        if let Some(text) = &args.grid {
-            super::apply_grid(scene, text)?;
-        }
-        if scene.slice.grid.dimension() != 2 || scene.slice.grid.layers > 1 {
-            bail!(
-                "invalid scene `{}` for a sweep: it is not a 2D slice (sweeps report areas and lengths in the plane)",
-                scene.name
-            );
-        }
-    }
-    let varies = args
-        .vary
-        .iter()
-        .map(|v| sweep::Vary::parse(v))
-        .collect::<hyrecro::error::Result<Vec<_>>>()?;
-    let base = match &args.robot.robot {
-        Some(path) => std::fs::read_to_string(path).map_err(|e| hyrecro::Error::io(path, e))?,
-        None => hyrecro::robot::DEFAULT_ROBOT_TOML.to_string(),
-    };
-    // The base design itself must be valid: a typo there is not a design.
-    let origin = args
-        .robot
-        .robot
-        .as_ref()
-        .map_or("the default robot".to_string(), |p| p.display().to_string());
-    Robot::from_toml_str(&base, &origin)?;
-    let options = |scene: &Scene| -> hyrecro::Options {
-        args.engine
-            .options(scene)
-            .expect("options checked before the sweep")
-    };
-    args.engine.options(&scenes[0])?;
-    let designs = match args.random_designs {
-        Some(n) => sweep::random_designs(&varies, n, args.engine.seed.unwrap_or(1)),
-        None => sweep::factorial(&varies),
-    };
-    let shard = args.shard.as_deref().map(sweep::Shard::parse).transpose()?;
-    // What makes two runs the same sweep: everything that decides the rows.
-    let definition = format!(
-        "{}\n{:?}\n{:?}\n{:?}\n{:?}\n{base}",
-        env!("CARGO_PKG_VERSION"),
-        varies,
-        designs,
-        scenes
-            .iter()
-            .map(|s| (&s.name, &s.slice, &s.trajectory))
-            .collect::<Vec<_>>(),
-        options(&scenes[0]),
-    );
-    let hash = sweep::definition_hash(&definition);
-    let cache = args
-        .cache
-        .as_deref()
-        .map(hyrecro::cache::Cache::open)
-        .transpose()?;
-    let quiet = args.quiet;
-    let on_corrupt = |why: &str| {
-        if !quiet {
-            eprintln!("cache: recomputing a bad entry ({why})");
-        }
-    };
-    let mut rows = Vec::new();
-    let mut hits = 0;
-    for (k, design) in designs.iter().enumerate() {
-        if shard.is_some_and(|s| !s.holds(design.index)) {
-            continue;
-        }
-        if !args.quiet {
-            let values: Vec<String> = varies
-                .iter()
-                .zip(&design.values)
-                .map(|(v, x)| format!("{} = {x}", v.key))
-                .collect();
-            eprintln!("design {}/{}: {}", k + 1, designs.len(), values.join(", "));
-        }
-        let (design_rows, design_hits) = sweep::run_design(
-            &base,
-            &varies,
-            design,
-            &scenes,
-            &options,
-            cache.as_ref(),
-            &on_corrupt,
-        )?;
-        rows.extend(design_rows);
-        hits += design_hits;
-    }
-    output::create_dir(&args.out)?;
-    if let Some(shard) = shard {
-        let file = sweep::ShardFile {
-            sweep: hash,
-            shard,
-            designs: designs.len(),
-            keys: varies.iter().map(|v| v.key.clone()).collect(),
-            rows,
-        };
-        let path = args.out.join(shard.file_name());
-        let text = serde_json::to_string(&file).expect("plain values");
-        output::write_atomically(&path, |out| out.write_all(text.as_bytes()))?;
-        if !args.quiet {
-            eprintln!(
-                "wrote {} ({:.2} s)",
-                path.display(),
-                start.elapsed().as_secs_f64()
-            );
-        }
-        return Ok(());
-    }
-    let written = write_sweep_outputs(&args.out, &varies, &rows)?;
-    if !args.quiet {
-        let invalid = designs.len()
-            - designs
-                .iter()
-                .filter(|d| {
-                    rows.iter()
-                        .any(|r| r.design.index == d.index && r.error.is_none())
-                })
-                .count();
-        eprintln!(
-            "{} designs × {} scenes in {:.2} s ({invalid} invalid{})",
-            designs.len(),
-            scenes.len(),
-            start.elapsed().as_secs_f64(),
-            if cache.is_some() {
-                format!(", {hits} from the cache")
-            } else {
-                String::new()
-            }
-        );
-        for f in written {
-            eprintln!("wrote {}", f.display());
-        }
-    }
-    Ok(())
-}
-
-/// Writes a sweep's DIR/sweep.parquet, DIR/sweep.csv and DIR/sweep.rrd
-/// (the metrics over each key, the heat maps); returns their paths.
-fn write_sweep_outputs(
-    dir: &std::path::Path,
-    varies: &[hyrecro::sweep::Vary],
-    rows: &[hyrecro::sweep::SweepRow],
-) -> Result<[std::path::PathBuf; 3]> {
-    use hyrecro::sweep;
-    let parquet = dir.join("sweep.parquet");
-    output::write_atomically(&parquet, |out| sweep::write_parquet(out, varies, rows))?;
-    let csv = dir.join("sweep.csv");
-    output::write_atomically(&csv, |out| sweep::write_csv(out, varies, rows))?;
-    let rrd = dir.join("sweep.rrd");
-    let recorder = Recorder::new(&hyrecro::logging::Sink::Save(rrd.clone()))?;
-    logging::sweep::log_sweep(&recorder.rec, varies, rows)?;
-    recorder.finish()?;
-    Ok([parquet, csv, rrd])
-}
-
-/// `hyrecro merge`: the shards of a sweep into its tables.
-pub fn run_merge(args: &MergeArgs) -> Result<()> {
-    use hyrecro::sweep;
-    let mut files = Vec::new();
-    for path in &args.shards {
-        let text = std::fs::read_to_string(path).map_err(|e| hyrecro::Error::io(path, e))?;
-        let file: sweep::ShardFile = serde_json::from_str(&text)
-            .map_err(|e| anyhow::anyhow!("invalid shard file {}: {e}", path.display()))?;
-        files.push((path.display().to_string(), file));
-    }
-    let (keys, rows) = sweep::merge(&files)?;
-    let columns = sweep::keys_as_columns(&keys);
-    output::create_dir(&args.out)?;
-    let written = write_sweep_outputs(&args.out, &columns, &rows)?;
-    if !args.quiet {
-        eprintln!("merged {} shards, {} rows", files.len(), rows.len());
-        for f in written {
-            eprintln!("wrote {}", f.display());
-        }
-    }
-    Ok(())
 }

@@ -2,6 +2,9 @@
 
 mod jobs;
 mod progress;
+mod sweep;
+
+pub use sweep::{MergeArgs, SweepArgs};
 
 use std::path::PathBuf;
 
@@ -74,72 +77,10 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Assemble the shards of a sweep (`hyrecro sweep --shard K/N`) into
     /// OUT/sweep.parquet, OUT/sweep.csv (byte-identical to a single-process
-    /// sweep) and OUT/sweep.rrd; refuses missing or duplicated shards and shards of
-    /// another sweep.
+    /// sweep) and OUT/sweep.rrd; refuses missing or duplicated shards,
+    /// unsound shard files and shards of another sweep, writing nothing, and
+    /// names missing shards with the command that re-runs just those.
     Merge(MergeArgs),
-}
-
-/// Options of `merge`.
-#[derive(Debug, Clone, Args)]
-pub struct MergeArgs {
-    /// Output directory (created).
-    #[arg(value_name = "OUT")]
-    pub out: PathBuf,
-    /// The shard files (shard-K-of-N.json).
-    #[arg(value_name = "SHARDS", required = true)]
-    pub shards: Vec<PathBuf>,
-    /// No report on the terminal.
-    #[arg(long, short)]
-    pub quiet: bool,
-}
-
-/// Options of `sweep`.
-#[derive(Debug, Clone, Args)]
-pub struct SweepArgs {
-    /// A scene of the paper (1, 2) or ours (3); repeat for several.
-    #[arg(long = "example", value_name = "N")]
-    pub examples: Vec<u8>,
-    /// A scene file (TOML); repeat for several.
-    #[arg(long = "scene", value_name = "FILE")]
-    pub scenes: Vec<PathBuf>,
-    /// A varied key of the robot file: KEY=FROM:TO:COUNT (COUNT values,
-    /// ends included) or KEY=A,B,C, e.g. geometry.t=12:20:9 or
-    /// limits.phi_max_deg=60,75,90; repeat for several keys.
-    #[arg(long = "vary", value_name = "KEY=RANGE", required = true)]
-    pub vary: Vec<String>,
-    /// Instead of the full factorial, N designs drawn uniformly within
-    /// each key's range (seeded by --seed).
-    #[arg(long, value_name = "N")]
-    pub random_designs: Option<usize>,
-    /// Compute only shard K of N (designs k with k mod N = K, the same
-    /// designs and seeds as a single run) and write DIR/shard-K-of-N.json
-    /// for `hyrecro merge` (e.g. one Slurm array task each).
-    #[arg(long, value_name = "K/N")]
-    pub shard: Option<String>,
-    /// Grid NXxNY of every scene [default: each scene's].
-    #[arg(long, value_name = "NXxNY")]
-    pub grid: Option<String>,
-    /// The robot alone: the scenes' beams are not obstacles.
-    #[arg(long)]
-    pub no_structure: bool,
-    /// The method and its budgets.
-    #[command(flatten)]
-    pub engine: EngineArgs,
-    /// Output directory (created): sweep.parquet, sweep.csv, sweep.rrd (or,
-    /// with --shard, shard-K-of-N.json).
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-    /// Result cache: a (design, scene) computed before with the same
-    /// robot, scene, method, grid, seed, options and crate version is read
-    /// back (entries are checksummed; a corrupt one is recomputed).
-    #[arg(long, value_name = "DIR")]
-    pub cache: Option<PathBuf>,
-    /// No per-design lines and no report on the terminal.
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// The base robot description.
-    #[command(flatten)]
-    pub robot: RobotArgs,
 }
 
 /// Options of `plan`.
@@ -674,8 +615,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Forward(args)) => jobs::run_forward(&args),
         Some(Command::Node(args)) => jobs::run_node(&args),
         Some(Command::Plan(args)) => jobs::run_plan(&args),
-        Some(Command::Sweep(args)) => jobs::run_sweep(&args),
-        Some(Command::Merge(args)) => jobs::run_merge(&args),
+        Some(Command::Sweep(args)) => sweep::run_sweep(&args),
+        Some(Command::Merge(args)) => sweep::run_merge(&args),
         None => jobs::run_main(&cli.main),
     }
 }

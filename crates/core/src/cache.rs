@@ -7,6 +7,15 @@
 //! content's length and FNV-1a 64 checksum (hex) on the next line, then the
 //! content. Entries are written to a temporary file and renamed, so a
 //! crashed writer leaves no entry at all.
+//!
+//! Keys ([`key`]) are a digest of the inputs' serde JSON (field names and
+//! values, floats written exactly) with the kind of result and the crate's
+//! version: stable across runs, machines and builds, unlike `Debug` text.
+//! The digest, [`digest`], is two FNV-1a 64 hashes (plain and salted, 32
+//! hex digits): a guard against mixing results, not a security measure. A
+//! cache directory is shared scratch space: its content is only as
+//! trustworthy as whoever can write it, but nothing read from it decides
+//! where a file is written ([`unbundle`] accepts plain file names only).
 
 use std::path::{Path, PathBuf};
 
@@ -25,21 +34,35 @@ pub(crate) fn fnv64(bytes: &[u8]) -> u64 {
     h
 }
 
-/// The key of a result: a hash of its description parts and the crate's
-/// version (32 hex digits: two FNV-1a 64 hashes of the parts, forwards and
-/// with a salt).
-pub fn key(parts: &[&str]) -> String {
-    let mut text = String::from(env!("CARGO_PKG_VERSION"));
-    for p in parts {
-        text.push('\u{1f}');
-        text.push_str(p);
-    }
+/// A 128-bit digest of `text` as 32 hex digits: FNV-1a 64 of the text and
+/// of the text after a salt (stable across runs and machines).
+pub fn digest(text: &str) -> String {
     let salted = format!("salt\u{1f}{text}");
     format!(
         "{:016x}{:016x}",
         fnv64(text.as_bytes()),
         fnv64(salted.as_bytes())
     )
+}
+
+/// The key of a result of kind `kind` (e.g. `"workspace"`) computed from
+/// `inputs`: the [`digest`] of the serde JSON of the kind, the crate's
+/// version and the inputs. Errors only if the inputs do not serialise
+/// (they are plain values).
+pub fn key<T: serde::Serialize + ?Sized>(kind: &str, inputs: &T) -> Result<String> {
+    #[derive(serde::Serialize)]
+    struct Keyed<'a, T: ?Sized> {
+        kind: &'a str,
+        version: &'a str,
+        inputs: &'a T,
+    }
+    let text = serde_json::to_string(&Keyed {
+        kind,
+        version: env!("CARGO_PKG_VERSION"),
+        inputs,
+    })
+    .map_err(|e| Error::invalid("cache", format!("the key's inputs: {e}")))?;
+    Ok(digest(&text))
 }
 
 /// How a lookup ended.
@@ -69,13 +92,16 @@ impl Cache {
         })
     }
 
-    /// The entry file of `key`.
+    /// The entry file of `key` (a key of [`key`]: hex digits only).
     pub fn path(&self, key: &str) -> PathBuf {
         self.dir.join(format!("{key}.entry"))
     }
 
     /// The entry of `key`, checked.
     pub fn get(&self, key: &str) -> Lookup {
+        if !is_file_name(key) {
+            return Lookup::Corrupt(format!("`{key}` is not a cache key"));
+        }
         let path = self.path(key);
         let bytes = match std::fs::read(&path) {
             Ok(b) => b,
@@ -90,6 +116,12 @@ impl Cache {
 
     /// Stores `content` under `key` (atomically).
     pub fn put(&self, key: &str, content: &[u8]) -> Result<()> {
+        if !is_file_name(key) {
+            return Err(Error::invalid(
+                "cache",
+                format!("`{key}` is not a cache key"),
+            ));
+        }
         let path = self.path(key);
         write_atomically(&path, |out| {
             writeln!(out, "{MAGIC}")?;
@@ -98,23 +130,29 @@ impl Cache {
         })
     }
 
-    /// The content of `key`, computed by `compute` (and stored) unless a
-    /// sound entry exists; `on_corrupt` hears about an entry that failed its
-    /// checks. Returns the content and whether it came from the cache.
-    pub fn get_or_compute(
+    /// The result of `key`: decoded by `decode` from a sound entry, else
+    /// computed by `compute` (the result and the content to store) and
+    /// stored. An entry that fails its checks, or whose content `decode`
+    /// refuses, is reported to `on_corrupt`, recomputed and overwritten:
+    /// never trusted. Returns the result and whether it came from the cache.
+    pub fn get_or_compute<T>(
         &self,
         key: &str,
-        compute: impl FnOnce() -> Result<Vec<u8>>,
+        decode: impl FnOnce(&[u8]) -> std::result::Result<T, String>,
+        compute: impl FnOnce() -> Result<(T, Vec<u8>)>,
         on_corrupt: impl FnOnce(&str),
-    ) -> Result<(Vec<u8>, bool)> {
+    ) -> Result<(T, bool)> {
         match self.get(key) {
-            Lookup::Hit(content) => return Ok((content, true)),
+            Lookup::Hit(content) => match decode(&content) {
+                Ok(value) => return Ok((value, true)),
+                Err(why) => on_corrupt(&format!("{}: {why}", self.path(key).display())),
+            },
             Lookup::Corrupt(why) => on_corrupt(&why),
             Lookup::Miss => {}
         }
-        let content = compute()?;
+        let (value, content) = compute()?;
         self.put(key, &content)?;
-        Ok((content, false))
+        Ok((value, false))
     }
 }
 
@@ -145,39 +183,162 @@ fn parse(bytes: &[u8]) -> std::result::Result<&[u8], String> {
     Ok(content)
 }
 
+/// Whether `name` is a plain file name: not empty, not `.` or `..`, no
+/// path separator (`/`, `\`), no control character (NUL, newline, …), at
+/// most 255 bytes. Only such names are joined onto an output directory.
+pub fn is_file_name(name: &str) -> bool {
+    !name.is_empty()
+        && name != "."
+        && name != ".."
+        && name.len() <= 255
+        && !name
+            .chars()
+            .any(|c| c == '/' || c == '\\' || c.is_control())
+        && Path::new(name).file_name() == Some(std::ffi::OsStr::new(name))
+}
+
 /// Packs named files into one cache content (name, length, bytes each).
-pub fn bundle(files: &[(String, Vec<u8>)]) -> Vec<u8> {
+/// The names must be plain file names ([`is_file_name`]).
+pub fn bundle(files: &[(String, Vec<u8>)]) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     for (name, bytes) in files {
+        if !is_file_name(name) {
+            return Err(Error::invalid(
+                "cache",
+                format!("{name:?} is not a plain file name"),
+            ));
+        }
         out.extend_from_slice(format!("{name}\n{}\n", bytes.len()).as_bytes());
         out.extend_from_slice(bytes);
     }
-    out
+    Ok(out)
 }
 
-/// The files of a [`bundle`]; an error if it does not parse (then the entry
-/// is treated as corrupt).
-pub fn unbundle(mut bytes: &[u8]) -> Result<Vec<(String, Vec<u8>)>> {
-    let bad = || Error::invalid("cache", "an entry's bundle does not parse");
-    let mut files = Vec::new();
+/// The files of a [`bundle`], or why the content is not one (then the
+/// entry is treated as corrupt): it does not parse, or a name is not a
+/// plain file name ([`is_file_name`]) or comes twice.
+pub fn unbundle(mut bytes: &[u8]) -> std::result::Result<Vec<(String, Vec<u8>)>, String> {
+    let line = |b: &[u8]| -> std::result::Result<(String, usize), String> {
+        let end = b
+            .iter()
+            .position(|c| *c == b'\n')
+            .ok_or("a bundle's line has no end")?;
+        let text = std::str::from_utf8(&b[..end]).map_err(|_| "a bundle's line is not UTF-8")?;
+        Ok((text.to_string(), end + 1))
+    };
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     while !bytes.is_empty() {
-        let line = |b: &[u8]| -> Result<(String, usize)> {
-            let end = b.iter().position(|c| *c == b'\n').ok_or_else(bad)?;
-            Ok((
-                String::from_utf8(b[..end].to_vec()).map_err(|_| bad())?,
-                end + 1,
-            ))
-        };
         let (name, used) = line(bytes)?;
         bytes = &bytes[used..];
+        if !is_file_name(&name) {
+            return Err(format!("the bundle names {name:?}, not a plain file name"));
+        }
+        if files.iter().any(|(n, _)| *n == name) {
+            return Err(format!("the bundle names {name:?} twice"));
+        }
         let (len, used) = line(bytes)?;
         bytes = &bytes[used..];
-        let len: usize = len.parse().map_err(|_| bad())?;
+        let len: usize = len
+            .parse()
+            .map_err(|_| format!("{name:?}: unreadable length"))?;
         if len > bytes.len() {
-            return Err(bad());
+            return Err(format!(
+                "{name:?}: {len} bytes announced, {} left",
+                bytes.len()
+            ));
         }
         files.push((name, bytes[..len].to_vec()));
         bytes = &bytes[len..];
     }
     Ok(files)
+}
+
+/// Stable serialisations of inputs whose types have no serde derive (their
+/// rotations and vectors are nalgebra's): plain arrays, every field by
+/// name. Each destructures its type whole, so a field added to it cannot
+/// be left out of the keys and definition hashes built from these.
+pub mod inputs {
+    use nalgebra::{Matrix3, Vector3};
+    use serde_json::{Value, json};
+
+    use crate::structure::Beam;
+    use crate::trajectory::TrajectoryRequest;
+    use crate::workspace::Slice;
+    use crate::workspace::stack::Sweep;
+
+    /// A matrix as its rows.
+    fn matrix(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+        [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]))
+    }
+
+    /// A vector as its components.
+    fn vector(v: &Vector3<f64>) -> [f64; 3] {
+        [v.x, v.y, v.z]
+    }
+
+    /// A slice: its orientation (and stack), grid and beams.
+    pub fn slice(slice: &Slice) -> Value {
+        let Slice {
+            rotation,
+            sweep,
+            grid,
+            beams,
+        } = slice;
+        json!({
+            "rotation": matrix(rotation.matrix()),
+            "sweep": sweep.as_ref().map(stack),
+            "grid": grid,
+            "beams": beams.iter().map(beam).collect::<Vec<_>>(),
+        })
+    }
+
+    /// An orientation stack.
+    fn stack(sweep: &Sweep) -> Value {
+        let Sweep {
+            axis,
+            from_deg,
+            to_deg,
+            n,
+        } = sweep;
+        json!({"axis": vector(axis), "from_deg": from_deg, "to_deg": to_deg, "n": n})
+    }
+
+    /// A beam of the structure.
+    fn beam(beam: &Beam) -> Value {
+        let Beam {
+            name,
+            centre,
+            size,
+            rotation,
+            collide,
+            support,
+        } = beam;
+        json!({
+            "name": name,
+            "centre": vector(centre),
+            "size": vector(size),
+            "rotation": matrix(rotation.matrix()),
+            "collide": collide,
+            "support": support,
+        })
+    }
+
+    /// A scene's trajectory, if any.
+    pub fn trajectory(request: Option<&TrajectoryRequest>) -> Value {
+        let Some(TrajectoryRequest {
+            waypoints,
+            branch,
+            step,
+            layer,
+        }) = request
+        else {
+            return Value::Null;
+        };
+        json!({
+            "waypoints": waypoints.iter().map(vector).collect::<Vec<_>>(),
+            "branch": [branch.sigma1(), branch.sigma2()],
+            "step": step,
+            "layer": layer,
+        })
+    }
 }

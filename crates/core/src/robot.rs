@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 pub const DEFAULT_ROBOT_TOML: &str = include_str!("../../../assets/robot/icinco2016.toml");
 
 /// Geometric design parameters of the paper (cm).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Geometry {
     /// Width of the central body of a leg; its actuator anchors sit at ±b/2 (cm).
@@ -26,7 +26,7 @@ pub struct Geometry {
 }
 
 /// Limits of the eight linear actuators (cm).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Actuators {
     /// Minimum actuator length p0 (cm).
@@ -36,7 +36,7 @@ pub struct Actuators {
 }
 
 /// Limits of the passive revolute joints (our reconstruction).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
     /// |φij| ≤ φ_max for the four passive revolutes φ1A, φ2A, φ1B, φ2B (degrees).
@@ -44,7 +44,7 @@ pub struct Limits {
 }
 
 /// Sizes of the collision cuboids (our reconstruction, cm).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CollisionSizes {
     /// Foot box height, along the foot normal y (cm).
@@ -75,7 +75,7 @@ fn default_hip_size() -> f64 {
 /// [`Robot::default`] (the paper's design); the constructors validate every
 /// field, so the kinematics can rely on the invariants of `docs/model.md`
 /// (positive lengths, `p0 ≥ (b + p)/2`, `0 < φ_max ≤ 180°`).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Robot {
     /// Free-form name shown in summaries.

@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 
 /// One axis of the grid (cm).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Axis {
     /// First node (cm).
     pub min: f64,
@@ -62,7 +62,7 @@ impl Axis {
 /// A regular grid over p_x, p_y, p_z and, for an orientation stack, over
 /// its layers (γ); nodes are numbered x fastest, then y, then z, then the
 /// layer.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Grid {
     /// The three axes, for p_x, p_y, p_z.
     pub axes: [Axis; 3],

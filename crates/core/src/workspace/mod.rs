@@ -67,7 +67,7 @@ impl Method {
 }
 
 /// Options of a workspace computation.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Options {
     /// Emptiness test.
     pub method: Method,

@@ -144,7 +144,7 @@ pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<(
 }
 
 /// Which node tables [`write_all`] writes beside summary.json.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct Tables {
     /// `nodes.parquet` (the default).
     pub parquet: bool,
@@ -216,4 +216,120 @@ fn write_parquet_table(path: &Path, _: &Workspace, _: &Robot) -> Result<()> {
             path.display()
         ),
     ))
+}
+
+/// The names of the files [`write_all`] writes for `tables`, in its order.
+pub fn file_names(tables: Tables) -> Vec<&'static str> {
+    let mut names = vec!["summary.json"];
+    for (on, name) in [
+        (tables.parquet, "nodes.parquet"),
+        (tables.csv, "nodes.csv"),
+        (tables.bin, "nodes.bin"),
+    ] {
+        if on {
+            names.push(name);
+        }
+    }
+    names
+}
+
+/// The cache key of the files of the workspace of `robot` on `slice`
+/// (scene `scene_name`) with `options` and `tables`.
+pub fn job_key(
+    robot: &Robot,
+    scene_name: &str,
+    slice: &crate::workspace::Slice,
+    options: &crate::workspace::Options,
+    tables: Tables,
+) -> Result<String> {
+    // What decides the files: the robot, the scene, the options, the tables.
+    crate::cache::key(
+        "workspace",
+        &json!({
+            "robot": robot,
+            "scene": scene_name,
+            "slice": crate::cache::inputs::slice(slice),
+            "options": options,
+            "tables": tables,
+        }),
+    )
+}
+
+/// The files of a workspace job ([`write_all_cached`]).
+#[derive(Debug)]
+pub struct Written {
+    /// The files written, in [`write_all`]'s order.
+    pub files: Vec<PathBuf>,
+    /// The workspace when it was computed; `None` when the files came
+    /// from the cache (as first written: `time_s` is the first run's).
+    pub workspace: Option<Workspace>,
+}
+
+/// How a cached job's files were had.
+enum Got {
+    Cached(Vec<(String, Vec<u8>)>),
+    Computed(Box<Workspace>, Vec<PathBuf>),
+}
+
+/// [`write_all`] through `cache`: with a sound entry for this job (key
+/// [`job_key`]) its files are written into `dir` as stored; otherwise
+/// `compute` gives the workspace, its files are written and stored. An
+/// entry that fails its checks — including one whose bundle names other
+/// files than [`file_names`], or a name that is not a plain file name
+/// ([`crate::cache::unbundle`]) — goes to `on_corrupt` and is recomputed:
+/// nothing read from the cache is written outside `dir`.
+#[allow(clippy::too_many_arguments)]
+pub fn write_all_cached(
+    dir: &Path,
+    cache: &crate::cache::Cache,
+    robot: &Robot,
+    scene_name: &str,
+    slice: &crate::workspace::Slice,
+    options: &crate::workspace::Options,
+    tables: Tables,
+    compute: impl FnOnce() -> Result<Workspace>,
+    on_corrupt: impl FnOnce(&str),
+) -> Result<Written> {
+    create_dir(dir)?;
+    let key = job_key(robot, scene_name, slice, options, tables)?;
+    let expected = file_names(tables);
+    let decode = |bytes: &[u8]| {
+        let files = crate::cache::unbundle(bytes)?;
+        let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+        if names != expected {
+            return Err(format!(
+                "the entry holds {names:?}, not the job's files {expected:?}"
+            ));
+        }
+        Ok(Got::Cached(files))
+    };
+    let fresh = || {
+        let ws = compute()?;
+        let files = write_all(dir, &ws, robot, scene_name, tables)?;
+        let mut entry = Vec::new();
+        for (path, name) in files.iter().zip(&expected) {
+            let bytes = std::fs::read(path).map_err(|e| crate::error::Error::io(path, e))?;
+            entry.push((name.to_string(), bytes));
+        }
+        let content = crate::cache::bundle(&entry)?;
+        Ok((Got::Computed(Box::new(ws), files), content))
+    };
+    match cache.get_or_compute(&key, decode, fresh, on_corrupt)?.0 {
+        Got::Computed(ws, files) => Ok(Written {
+            files,
+            workspace: Some(*ws),
+        }),
+        Got::Cached(entry) => {
+            let mut files = Vec::new();
+            for (name, bytes) in &entry {
+                let path = dir.join(name);
+                write_atomically(&path, |out| out.write_all(bytes))?;
+                files.push(path);
+            }
+            Ok(Written {
+                files,
+                workspace: None,
+            })
+        }
+    }
 }
