@@ -33,6 +33,16 @@ fn crafted_name() -> impl Strategy<Value = String> {
     ]
 }
 
+/// Crafted names for entries that are written out: the absolute ones point
+/// into the test's own directory (`<ROOT>` is replaced by it), so that even
+/// a broken build writes nothing elsewhere.
+fn writable_name() -> impl Strategy<Value = String> {
+    prop_oneof![
+        crafted_name().prop_filter("relative", |n| !n.starts_with(['/', '\\'])),
+        "[a-z]{1,6}".prop_map(|n| format!("<ROOT>/{n}")),
+    ]
+}
+
 /// A bundle's bytes as an attacker writes them (no check on the names);
 /// a name with a newline is split by the format itself.
 fn raw_bundle(files: &[(String, Vec<u8>)]) -> Vec<u8> {
@@ -104,6 +114,24 @@ proptest! {
         }
         prop_assert_eq!(cache::bundle(&files).is_ok(), plain);
     }
+
+    /// A bundle whose announced length runs past its end: an error, never
+    /// a panic (and a sound one reads back).
+    #[test]
+    fn wrong_lengths_are_refused(
+        name in "[a-z]{1,5}",
+        len in 0usize..40,
+        content in prop::collection::vec(any::<u8>(), 0..30),
+    ) {
+        let mut bytes = format!("{name}\n{len}\n").into_bytes();
+        bytes.extend_from_slice(&content);
+        let result = unbundle(&bytes);
+        if len > content.len() {
+            prop_assert!(result.is_err());
+        } else if len == content.len() {
+            prop_assert_eq!(result, Ok(vec![(name, content)]));
+        }
+    }
 }
 
 /// A cached workspace job whose entry names crafted files: recomputed
@@ -119,7 +147,7 @@ fn crafted_workspace_entries_are_recomputed_and_write_nothing_outside_out() {
     });
     let strategy = (
         prop::collection::vec(
-            (crafted_name(), prop::collection::vec(any::<u8>(), 0..16)),
+            (writable_name(), prop::collection::vec(any::<u8>(), 0..16)),
             1..4,
         ),
         any::<bool>(),
@@ -127,6 +155,11 @@ fn crafted_workspace_entries_are_recomputed_and_write_nothing_outside_out() {
     runner
         .run(&strategy, |(files, raw)| {
             let root = tempfile::tempdir().unwrap();
+            let here = root.path().display().to_string();
+            let files: Vec<(String, Vec<u8>)> = files
+                .into_iter()
+                .map(|(n, c)| (n.replace("<ROOT>", &here), c))
+                .collect();
             let out = root.path().join("a/b/out");
             let cache = Cache::open(&root.path().join("cache")).unwrap();
             let entry = if raw {
@@ -225,14 +258,15 @@ fn the_binary_ignores_an_entry_that_escapes_out() {
         .to_string_lossy()
         .to_string();
     let cache = Cache::open(&d.join("cache")).unwrap();
-    for name in ["../escape.txt", "/tmp/hyrecro-escape.txt", "sub/x", ".."] {
+    let absolute = d.join("absolute-escape.txt").display().to_string();
+    for name in ["../escape.txt", absolute.as_str(), "sub/x", ".."] {
         cache
             .put(&key, &raw_bundle(&[(name.to_string(), b"owned".to_vec())]))
             .unwrap();
         let err = ws("second/out");
         assert!(err.contains("recomputing a bad entry"), "{name}: {err}");
         assert!(!d.join("second/escape.txt").exists() && !d.join("escape.txt").exists());
-        assert!(!Path::new("/tmp/hyrecro-escape.txt").exists());
+        assert!(!Path::new(&absolute).exists());
         assert!(!d.join("second/out/sub").exists());
         let mut files: Vec<String> = std::fs::read_dir(d.join("second/out"))
             .unwrap()

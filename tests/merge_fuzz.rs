@@ -27,8 +27,8 @@ fn metrics(k: usize, b: usize) -> Metrics {
         barrier: b,
         barrier_length_cm: x / 7.0,
         union_area_cm2: x * 4.0,
-        blocked: (b % 2 == 0).then_some(k % 2 == 0),
-        blocked_at: (k % 2 == 0).then_some([x, -x, 0.0]),
+        blocked: b.is_multiple_of(2).then_some(k.is_multiple_of(2)),
+        blocked_at: k.is_multiple_of(2).then_some([x, -x, 0.0]),
     }
 }
 
@@ -116,6 +116,8 @@ enum Mutation {
     DuplicateRow(usize, usize),
     /// Set a field of row `r` of file `f`.
     RowField(usize, usize, &'static str, Value),
+    /// Give every row of design `k` in file `f` these values.
+    DesignValues(usize, usize, Vec<f64>),
     /// Move row `r` of file `f` into file `g`.
     MoveRow(usize, usize, usize),
     /// Drop file `f`.
@@ -182,6 +184,12 @@ fn mutation() -> impl Strategy<Value = Mutation> {
             "design",
             json!({"index": d, "values": [12.0, 60.0]})
         )),
+        (
+            f.clone(),
+            0..DESIGNS,
+            prop::collection::vec(-100.0f64..100.0, 0..4)
+        )
+            .prop_map(|(f, k, v)| Mutation::DesignValues(f, k, v)),
         (f.clone(), r, f.clone()).prop_map(|(f, r, g)| Mutation::MoveRow(f, r, g)),
         f.clone().prop_map(Mutation::DropFile),
         f.prop_map(Mutation::DuplicateFile),
@@ -233,6 +241,13 @@ fn apply(files: &mut Vec<(String, Value)>, m: &Mutation) {
             files[f % n].1["rows"] = Value::Array(from);
             if let Some(to) = files[g % n].1.get_mut("rows").and_then(Value::as_array_mut) {
                 to.push(row);
+            }
+        }
+        Mutation::DesignValues(f, k, values) => {
+            if let Some(list) = files[f % n].1.get_mut("rows").and_then(Value::as_array_mut) {
+                for row in list.iter_mut().filter(|r| r["design"]["index"] == json!(k)) {
+                    row["design"]["values"] = json!(values);
+                }
             }
         }
         Mutation::DropFile(f) => {

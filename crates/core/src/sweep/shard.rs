@@ -59,9 +59,10 @@ impl Shard {
         self.of != 0 && design % self.of == self.index
     }
 
-    /// How many of `designs` designs (indices 0…designs−1) it holds.
+    /// How many of `designs` designs (indices 0…designs−1) it holds (none
+    /// for an invalid shard).
     pub fn count(&self, designs: usize) -> usize {
-        if self.of == 0 || self.index >= designs {
+        if self.of == 0 || self.index >= self.of || self.index >= designs {
             0
         } else {
             (designs - 1 - self.index) / self.of + 1
@@ -116,7 +117,7 @@ pub struct ShardFile {
     pub scenes: Vec<ShardScene>,
     /// The arguments of the `hyrecro sweep` that wrote it, without
     /// `--shard`, `--out` and `--quiet` (empty when unknown): what
-    /// [`super::merge`] prints to re-run a missing shard. Not part of the
+    /// [`super::merge()`] prints to re-run a missing shard. Not part of the
     /// definition (one sweep can be spelled in several ways).
     #[serde(default)]
     pub command: Vec<String>,

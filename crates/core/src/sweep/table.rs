@@ -216,7 +216,7 @@ pub fn keys_as_columns(keys: &[String]) -> Vec<Vary> {
 
 /// Writes `DIR/sweep.parquet` (with the `parquet` feature) and
 /// `DIR/sweep.csv`, each atomically; returns their paths. The rows must
-/// have a value per key (as [`super::run`] and [`super::merge`] give them).
+/// have a value per key (as [`super::run()`] and [`super::merge()`] give them).
 pub fn write_tables(dir: &Path, varies: &[Vary], rows: &[SweepRow]) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     #[cfg(feature = "parquet")]
