@@ -140,3 +140,29 @@ impl Structure {
         hits
     }
 }
+
+impl Beam {
+    /// The beam as plain JSON (name, centre, size, rotation rows, collide,
+    /// support): its identity in cache keys and sweep hashes (every field,
+    /// by destructuring).
+    pub fn identity(&self) -> serde_json::Value {
+        let Beam {
+            name,
+            centre,
+            size,
+            rotation,
+            collide,
+            support,
+        } = self;
+        let (centre, size): ([f64; 3], [f64; 3]) = ((*centre).into(), (*size).into());
+        let rows: [[f64; 3]; 3] = rotation.matrix().transpose().into();
+        serde_json::json!({
+            "name": name,
+            "centre": centre,
+            "size": size,
+            "rotation": rows,
+            "collide": collide,
+            "support": support,
+        })
+    }
+}

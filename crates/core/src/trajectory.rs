@@ -440,3 +440,24 @@ impl Trajectory {
         }
     }
 }
+
+impl TrajectoryRequest {
+    /// The request as plain JSON (waypoints, branch, step, layer): its
+    /// identity in cache keys and sweep hashes (every field, by
+    /// destructuring).
+    pub fn identity(&self) -> serde_json::Value {
+        let TrajectoryRequest {
+            waypoints,
+            branch,
+            step,
+            layer,
+        } = self;
+        let waypoints: Vec<[f64; 3]> = waypoints.iter().map(|w| (*w).into()).collect();
+        serde_json::json!({
+            "waypoints": waypoints,
+            "branch": [branch.sigma1_or_zero(), branch.sigma2()],
+            "step": step,
+            "layer": layer,
+        })
+    }
+}

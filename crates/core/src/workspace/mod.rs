@@ -29,7 +29,10 @@ pub use engine::{
     compute, compute_with_progress, memory_estimate,
 };
 pub use grid::{Axis, Grid};
-pub use output::{Tables, summary_json, write_all, write_nodes_bin};
+pub use output::{
+    Tables, Written, file_names, job_key, summary_json, write_all, write_all_cached,
+    write_nodes_bin,
+};
 #[cfg(feature = "parquet")]
 pub use parquet::{record_batches, schema, write_nodes_parquet};
 pub use result::{BranchWorkspace, ProofCounts, Workspace};
@@ -71,7 +74,7 @@ impl Method {
 }
 
 /// Options of a workspace computation.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Options {
     /// Emptiness test.
     pub method: Method,

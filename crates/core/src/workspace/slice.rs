@@ -120,3 +120,24 @@ impl Slice {
         alone
     }
 }
+
+impl Slice {
+    /// The slice as plain JSON (rotation rows, stack, grid, beams), every
+    /// field by name: its identity in cache keys and sweep hashes. Written
+    /// by destructuring, so a field added to the slice cannot be left out.
+    pub fn identity(&self) -> serde_json::Value {
+        let Slice {
+            rotation,
+            sweep,
+            grid,
+            beams,
+        } = self;
+        let rows: [[f64; 3]; 3] = rotation.matrix().transpose().into();
+        serde_json::json!({
+            "rotation": rows,
+            "sweep": sweep.as_ref().map(Sweep::identity),
+            "grid": grid,
+            "beams": beams.iter().map(Beam::identity).collect::<Vec<_>>(),
+        })
+    }
+}

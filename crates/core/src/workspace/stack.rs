@@ -181,3 +181,18 @@ pub fn common_case(rotations: &[Rotation3<f64>], field: &str) -> Result<Case> {
         ),
     ))
 }
+
+impl Sweep {
+    /// The stack as plain JSON (axis, from, to, n): its identity in cache
+    /// keys and sweep hashes (every field, by destructuring).
+    pub fn identity(&self) -> serde_json::Value {
+        let Sweep {
+            axis,
+            from_deg,
+            to_deg,
+            n,
+        } = self;
+        let axis: [f64; 3] = axis.into_inner().into();
+        serde_json::json!({"axis": axis, "from_deg": from_deg, "to_deg": to_deg, "n": n})
+    }
+}
