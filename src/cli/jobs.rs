@@ -6,23 +6,20 @@ use hyrecro::decision::{DecisionGrid, PoseSolutions, pose_solutions};
 use hyrecro::inspect::{self, inspect_nodes, pick_barrier_nodes};
 use hyrecro::logging::{self, Recorder, Run};
 use hyrecro::motion::FollowerOptions;
-use hyrecro::planning::{self, PlanOptions, PlanReport, PlanRequest, StraightLine};
+use hyrecro::planning::{self, PlanOptions};
 use hyrecro::script::Answer;
 use hyrecro::structure::Structure;
 use hyrecro::trajectory::{self, Outcome, Trajectory, TrajectoryRequest};
 use hyrecro::workspace;
 
-/// The file helpers and the workspace's writers the jobs use.
-mod output {
-    pub use hyrecro::files::{create_dir, write_atomically};
-    pub use hyrecro::workspace::{Tables, Written, write_all, write_all_cached};
-}
+use hyrecro::files::create_dir;
+use hyrecro::workspace::{Tables, Written, write_all, write_all_cached};
 use hyrecro::{Branch, Options, Robot, Scene, Workspace};
 
 use super::progress::Bar;
 use super::{
-    ForwardArgs, MainArgs, NodeArgs, PlanArgs, ScriptArgs, SliceArgs, TrajectoryArgs,
-    WorkspaceArgs, parse_point, parse_target, rename_fields,
+    ForwardArgs, MainArgs, NodeArgs, ScriptArgs, SliceArgs, TrajectoryArgs, WorkspaceArgs,
+    parse_point, rename_fields,
 };
 
 /// `hyrecro fk` / `hyrecro ik`: answers stdin's lines on stdout.
@@ -37,7 +34,7 @@ pub fn run_script(args: &ScriptArgs, answer: fn(&Robot, &Structure, &str) -> Ans
 
 /// The default recording's file name: the scene's name in lower case,
 /// letters and digits only (`example1.rrd`).
-fn default_rrd(scene: &Scene) -> String {
+pub(super) fn default_rrd(scene: &Scene) -> String {
     format!(
         "{}.rrd",
         scene
@@ -48,12 +45,12 @@ fn default_rrd(scene: &Scene) -> String {
 }
 
 /// The robot and the engine's options of a slice's arguments (validated).
-fn prepare(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Options)> {
+pub(super) fn prepare(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Options)> {
     Ok((args.scene.robot.load()?, args.engine.options(scene)?))
 }
 
 /// The workspace of the scene's slice, with a progress bar unless `--quiet`.
-fn compute_ws(
+pub(super) fn compute_ws(
     args: &SliceArgs,
     scene: &Scene,
     robot: &Robot,
@@ -64,7 +61,7 @@ fn compute_ws(
 }
 
 /// [`prepare`] then [`compute_ws`].
-fn compute(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Workspace)> {
+pub(super) fn compute(args: &SliceArgs, scene: &Scene) -> Result<(Robot, Workspace)> {
     let (robot, options) = prepare(args, scene)?;
     let ws = compute_ws(args, scene, &robot, &options)?;
     Ok((robot, ws))
@@ -140,7 +137,7 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
     };
     let traj = request.as_ref().map(|r| attempt(&robot, &ws, r));
     // The scene's [plan]: its route, or why there is none.
-    let plan = match plan_request(&scene, &ws, None)? {
+    let plan = match super::plan::plan_request(&scene, &ws, None)? {
         Some(r) if !args.no_plan => {
             let options = PlanOptions {
                 follower: FollowerOptions {
@@ -404,8 +401,8 @@ pub fn run_forward(args: &ForwardArgs) -> Result<()> {
 pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
     let scene = args.slice.scene.load()?;
     let (robot, options) = prepare(&args.slice, &scene)?;
-    output::create_dir(&args.out)?;
-    let tables = output::Tables {
+    create_dir(&args.out)?;
+    let tables = Tables {
         parquet: true,
         csv: args.csv,
         bin: args.bin,
@@ -414,7 +411,7 @@ pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
     let bar = Bar::new(!quiet);
     let compute = || workspace::compute_with_progress(&robot, &scene.slice, &options, &bar);
     let written = match &args.cache {
-        Some(dir) => output::write_all_cached(
+        Some(dir) => write_all_cached(
             &args.out,
             &hyrecro::cache::Cache::open(dir)?,
             &robot,
@@ -432,8 +429,8 @@ pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
         .map_err(memory_hint)?,
         None => {
             let ws = compute().map_err(memory_hint)?;
-            let files = output::write_all(&args.out, &ws, &robot, &scene.name, tables)?;
-            output::Written {
+            let files = write_all(&args.out, &ws, &robot, &scene.name, tables)?;
+            Written {
                 files,
                 workspace: Some(ws),
             }
@@ -455,92 +452,4 @@ pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// The motion to plan: `--from`/`--to`/`--sigma1`/`--sigma2`/`--step` over
-/// the scene's `[plan]`; `None` when neither gives one.
-fn plan_request(
-    scene: &Scene,
-    ws: &Workspace,
-    args: Option<&PlanArgs>,
-) -> Result<Option<PlanRequest>> {
-    let spec = scene.plan.as_ref();
-    let z = ws.slice.grid.axes[2].min;
-    let flag = |f: fn(&PlanArgs) -> Option<&String>| args.and_then(f);
-    let (from, to) = match (flag(|a| a.from.as_ref()), flag(|a| a.to.as_ref())) {
-        (Some(f), Some(t)) => (parse_target(f, "--from", z)?, parse_target(t, "--to", z)?),
-        (None, None) => match spec {
-            Some(s) => (s.from, s.to),
-            None => return Ok(None),
-        },
-        _ => bail!("give both --from and --to (or neither, for the scene's [plan])"),
-    };
-    let (sigma1, sigma2) = (args.and_then(|a| a.sigma1), args.and_then(|a| a.sigma2));
-    let branch = match (sigma1, sigma2) {
-        (None, None) => spec.and_then(|s| s.branch),
-        (_, Some(s2)) => Some(Branch::from_signs(sigma1, s2, ws.case, "--")?),
-        (Some(_), None) => bail!("invalid --sigma1: give --sigma2 with it"),
-    };
-    let step = args
-        .and_then(|a| a.step)
-        .or(spec.map(|s| s.step))
-        .unwrap_or(TrajectoryRequest::DEFAULT_STEP);
-    Ok(Some(PlanRequest::new(ws, from, to, branch, step, "--")?))
-}
-
-/// `hyrecro plan`: compute the slice or stack, plan, execute, write the
-/// JSON and the recording.
-pub fn run_plan(args: &PlanArgs) -> Result<()> {
-    let scene = args.slice.scene.load()?;
-    let (robot, options) = prepare(&args.slice, &scene)?;
-    // Check where the outputs go before the work.
-    output::create_dir(&output_dir(&args.out))?;
-    let recorder = Recorder::new(&args.sink.sink(&format!("plan-{}", default_rrd(&scene))))?;
-    let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
-    let Some(request) = plan_request(&scene, &ws, Some(args))? else {
-        bail!("the scene has no [plan]: give --from X,Y[,Z][@γ] and --to X,Y[,Z][@γ]");
-    };
-    let plan_options = PlanOptions {
-        gamma_cost_per_deg: args.gamma_cost,
-        clearance_nodes: args.clearance,
-        max_replans: args.max_replans,
-        follower: FollowerOptions {
-            seed: ws.seed,
-            ..FollowerOptions::default()
-        },
-        ..PlanOptions::default()
-    };
-    plan_options
-        .validate()
-        .map_err(|e| rename_fields(e, &[("gamma_cost_per_deg", "--gamma-cost")]))?;
-    let (plan, straight) = planning::plan_and_straight_line(&robot, &ws, &request, &plan_options)?;
-    let report = PlanReport::new(&plan, Some(StraightLine::new(&straight, &ws)));
-    let text = report.to_json_text();
-    output::write_atomically(&args.out, |out| writeln!(out, "{text}"))?;
-    let run = Run {
-        trajectory: Some(&straight),
-        plan: Some(&plan),
-        interior_points: args.sink.points,
-        ..Run::new(&scene, &robot, &ws)
-    };
-    logging::log_run(&recorder.rec, &run)?;
-    let saved = recorder.finish()?;
-    if !args.slice.scene.quiet {
-        println!("{}", ws.report(&scene.name));
-        println!("straight line: {}", straight.describe(&ws));
-        println!("{}", plan.describe());
-        println!("wrote {}", args.out.display());
-        if let Some(path) = saved {
-            println!("wrote {}", path.display());
-        }
-    }
-    Ok(())
-}
-
-/// The directory a file goes to.
-fn output_dir(path: &std::path::Path) -> std::path::PathBuf {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => ".".into(),
-    }
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
-use hyrecro::files as output;
+use hyrecro::files::create_dir;
 use hyrecro::logging::{self, Recorder};
 use hyrecro::sweep::{self, Design, DesignSet, SweepRow, SweepScene, SweepSpec, Vary};
 use hyrecro::{Error, Scene};
@@ -217,7 +217,7 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         varies: &spec.varies,
     };
     let run = sweep::run(&spec, &report).map_err(as_sweep_flag)?;
-    output::create_dir(&args.out)?;
+    create_dir(&args.out)?;
     if let Some(mut file) = run.shard_file(&spec) {
         file.command = rerun_args();
         let path = file.write(&args.out)?;
@@ -269,7 +269,7 @@ fn write_sweep_outputs(dir: &Path, varies: &[Vary], rows: &[SweepRow]) -> Result
 pub fn run_merge(args: &MergeArgs) -> Result<()> {
     let merged = sweep::merge_paths(&args.shards)?;
     let columns = sweep::keys_as_columns(&merged.keys);
-    output::create_dir(&args.out)?;
+    create_dir(&args.out)?;
     let written = write_sweep_outputs(&args.out, &columns, &merged.rows)?;
     if !args.quiet {
         eprintln!(

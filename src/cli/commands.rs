@@ -1,0 +1,176 @@
+//! The options of each subcommand (beside the shared groups of `args`).
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::args::{SceneArgs, SinkArgs, SliceArgs};
+
+/// Options of `plan`.
+#[derive(Debug, Clone, Args)]
+pub struct PlanArgs {
+    /// The slice or stack, the method and its budgets.
+    #[command(flatten)]
+    pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Start of foot B "x,y[,z][@γ]": cm, and γ in degrees on a stack
+    /// [default: the scene's [plan]; without @γ the layer nearest γ = 0].
+    #[arg(long, value_name = "X,Y[,Z][@γ]", allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// Goal of foot B "x,y[,z][@γ]" [default: the scene's [plan]; without
+    /// @γ any orientation of the stack].
+    #[arg(long, value_name = "X,Y[,Z][@γ]", allow_hyphen_values = true)]
+    pub to: Option<String>,
+    /// Start branch σ1 (case 1) [default: the scene's, else any branch the
+    /// start is reachable on].
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma1: Option<i64>,
+    /// Start branch σ2 [default: the scene's, else any].
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma2: Option<i64>,
+    /// Largest step of foot B (cm); the continuity bound is 20°·step and
+    /// 2·step cm [default: the scene's, else 0.5].
+    #[arg(long, value_name = "CM")]
+    pub step: Option<f64>,
+    /// The plan as JSON (written to a temporary file, renamed at the end).
+    #[arg(long, value_name = "FILE.json", default_value = "plan.json")]
+    pub out: PathBuf,
+    /// Cost of turning foot B by one degree of γ, in cm of travel.
+    #[arg(long, value_name = "CM", default_value_t = hyrecro::planning::PlanOptions::default().gamma_cost_per_deg)]
+    pub gamma_cost: f64,
+    /// Clearance margin: nodes closer than this many steps to a boundary or
+    /// barrier node cost more to enter (0: none).
+    #[arg(long, value_name = "NODES", default_value_t = hyrecro::planning::PlanOptions::default().clearance_nodes)]
+    pub clearance: usize,
+    /// Replans allowed after the follower blocks on an edge.
+    #[arg(long, value_name = "N", default_value_t = hyrecro::planning::PlanOptions::default().max_replans)]
+    pub max_replans: usize,
+}
+
+/// Options of `workspace`.
+#[derive(Debug, Clone, Args)]
+pub struct WorkspaceArgs {
+    /// The slice, the method and its budgets.
+    #[command(flatten)]
+    pub slice: SliceArgs,
+    /// Output directory (created): summary.json and nodes.parquet, the
+    /// node table (columns and types in docs/tables.md).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Also write the node table as nodes.csv (the same columns; slower to
+    /// write and read, and large for 3D slices).
+    #[arg(long)]
+    pub csv: bool,
+    /// Also write nodes.bin, the compact binary form (flags and f32
+    /// witnesses; format in hyrecro::workspace::output).
+    #[arg(long)]
+    pub bin: bool,
+    /// Result cache: the same workspace (robot, scene, method, grid, seed,
+    /// options, tables, crate version) computed before is read back
+    /// instead of recomputed (entries are checksummed; a corrupt or partial
+    /// one is recomputed).
+    #[arg(long, value_name = "DIR")]
+    pub cache: Option<PathBuf>,
+}
+
+/// Options of `trajectory`.
+#[derive(Debug, Clone, Args)]
+pub struct TrajectoryArgs {
+    /// The slice, the method and its budgets.
+    #[command(flatten)]
+    pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Start position of foot B "x,y[,z]" in cm (default: the scene's).
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// Goal position of foot B "x,y[,z]" in cm (default: the scene's).
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true)]
+    pub to: Option<String>,
+    /// Branch σ1 (case 1 only; required there unless the scene gives it).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma1: Option<i64>,
+    /// Branch σ2 [default: the scene's, else 1].
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma2: Option<i64>,
+    /// Largest step along the path (cm) [default: the scene's, else 0.5].
+    #[arg(long, value_name = "CM")]
+    pub step: Option<f64>,
+}
+
+/// Options of `node`.
+#[derive(Debug, Clone, Args)]
+pub struct NodeArgs {
+    /// The slice (its orientation, structure and the robot; the workspace
+    /// is computed for the 2D views).
+    #[command(flatten)]
+    pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Position of foot B "x,y[,z]" in cm (z: the slice's, when omitted).
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true)]
+    pub at: String,
+    /// Step of φ1B (and αB in case 2) over [−180°, 180°) (degrees)
+    /// [default: 1° in case 1, 4° in case 2].
+    #[arg(long, value_name = "DEG")]
+    pub angle_step: Option<f64>,
+    /// Levels of ψB over the range of any leg length [default: 61 in case
+    /// 1, 31 in case 2].
+    #[arg(long, value_name = "N")]
+    pub psi_levels: Option<usize>,
+    /// Feasible postures shown per branch (timeline `solution`).
+    #[arg(long, value_name = "N", default_value_t = 24)]
+    pub solutions: usize,
+}
+
+/// Options of `forward`.
+#[derive(Debug, Clone, Args)]
+pub struct ForwardArgs {
+    /// The scene whose IK workspace (fast method, the scene's budget) is
+    /// shown beside the cloud, and whose structure the postures must miss.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Seed of the joint-space samples and of the IK workspace [default:
+    /// the scene's, else 1].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Joint-space samples (the seed is --seed).
+    #[arg(long, value_name = "N", default_value_t = 200_000)]
+    pub samples: usize,
+}
+
+/// Options of the main job (`hyrecro` or `hyrecro run`).
+#[derive(Debug, Clone, Args)]
+pub struct MainArgs {
+    /// The slice, the method and its budgets.
+    #[command(flatten)]
+    pub slice: SliceArgs,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// Barrier nodes whose closest-to-collision posture is logged (0: none).
+    #[arg(long, value_name = "N", default_value_t = 12)]
+    pub inspect_barriers: usize,
+    /// Skip the trajectory attempt.
+    #[arg(long)]
+    pub no_trajectory: bool,
+    /// Skip the scene's [plan] (a route around the barriers, or why there
+    /// is none).
+    #[arg(long)]
+    pub no_plan: bool,
+    /// Per branch, postures of the robot alone that the structure forbids
+    /// (timeline `structure`; those where the hip hits a beam first).
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub closed_postures: usize,
+    /// Skip the decision spaces R_σ of the blocked step and of a barrier
+    /// node (timeline `solution`).
+    #[arg(long)]
+    pub no_decision_spaces: bool,
+}

@@ -1,0 +1,102 @@
+//! `hyrecro plan`: the motion from the flags over the scene's `[plan]`, the
+//! plan and its straight line, plan.json and the recording.
+
+use anyhow::{Result, bail};
+use hyrecro::logging::{self, Recorder, Run};
+use hyrecro::motion::FollowerOptions;
+use hyrecro::planning::{self, PlanOptions, PlanReport, PlanRequest, StraightLine};
+use hyrecro::trajectory::TrajectoryRequest;
+use hyrecro::{Branch, Scene, Workspace};
+
+use super::jobs::{compute_ws, default_rrd, prepare};
+use super::{PlanArgs, parse_target, rename_fields};
+
+use hyrecro::files::{create_dir, write_atomically};
+
+/// The motion to plan: `--from`/`--to`/`--sigma1`/`--sigma2`/`--step` over
+/// the scene's `[plan]`; `None` when neither gives one.
+pub(super) fn plan_request(
+    scene: &Scene,
+    ws: &Workspace,
+    args: Option<&PlanArgs>,
+) -> Result<Option<PlanRequest>> {
+    let spec = scene.plan.as_ref();
+    let z = ws.slice.grid.axes[2].min;
+    let flag = |f: fn(&PlanArgs) -> Option<&String>| args.and_then(f);
+    let (from, to) = match (flag(|a| a.from.as_ref()), flag(|a| a.to.as_ref())) {
+        (Some(f), Some(t)) => (parse_target(f, "--from", z)?, parse_target(t, "--to", z)?),
+        (None, None) => match spec {
+            Some(s) => (s.from, s.to),
+            None => return Ok(None),
+        },
+        _ => bail!("give both --from and --to (or neither, for the scene's [plan])"),
+    };
+    let (sigma1, sigma2) = (args.and_then(|a| a.sigma1), args.and_then(|a| a.sigma2));
+    let branch = match (sigma1, sigma2) {
+        (None, None) => spec.and_then(|s| s.branch),
+        (_, Some(s2)) => Some(Branch::from_signs(sigma1, s2, ws.case, "--")?),
+        (Some(_), None) => bail!("invalid --sigma1: give --sigma2 with it"),
+    };
+    let step = args
+        .and_then(|a| a.step)
+        .or(spec.map(|s| s.step))
+        .unwrap_or(TrajectoryRequest::DEFAULT_STEP);
+    Ok(Some(PlanRequest::new(ws, from, to, branch, step, "--")?))
+}
+
+/// `hyrecro plan`: compute the slice or stack, plan, execute, write the
+/// JSON and the recording.
+pub fn run_plan(args: &PlanArgs) -> Result<()> {
+    let scene = args.slice.scene.load()?;
+    let (robot, options) = prepare(&args.slice, &scene)?;
+    // Check where the outputs go before the work.
+    create_dir(&output_dir(&args.out))?;
+    let recorder = Recorder::new(&args.sink.sink(&format!("plan-{}", default_rrd(&scene))))?;
+    let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
+    let Some(request) = plan_request(&scene, &ws, Some(args))? else {
+        bail!("the scene has no [plan]: give --from X,Y[,Z][@γ] and --to X,Y[,Z][@γ]");
+    };
+    let plan_options = PlanOptions {
+        gamma_cost_per_deg: args.gamma_cost,
+        clearance_nodes: args.clearance,
+        max_replans: args.max_replans,
+        follower: FollowerOptions {
+            seed: ws.seed,
+            ..FollowerOptions::default()
+        },
+        ..PlanOptions::default()
+    };
+    plan_options
+        .validate()
+        .map_err(|e| rename_fields(e, &[("gamma_cost_per_deg", "--gamma-cost")]))?;
+    let (plan, straight) = planning::plan_and_straight_line(&robot, &ws, &request, &plan_options)?;
+    let report = PlanReport::new(&plan, Some(StraightLine::new(&straight, &ws)));
+    let text = report.to_json_text();
+    write_atomically(&args.out, |out| writeln!(out, "{text}"))?;
+    let run = Run {
+        trajectory: Some(&straight),
+        plan: Some(&plan),
+        interior_points: args.sink.points,
+        ..Run::new(&scene, &robot, &ws)
+    };
+    logging::log_run(&recorder.rec, &run)?;
+    let saved = recorder.finish()?;
+    if !args.slice.scene.quiet {
+        println!("{}", ws.report(&scene.name));
+        println!("straight line: {}", straight.describe(&ws));
+        println!("{}", plan.describe());
+        println!("wrote {}", args.out.display());
+        if let Some(path) = saved {
+            println!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// The directory a file goes to.
+fn output_dir(path: &std::path::Path) -> std::path::PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => ".".into(),
+    }
+}
