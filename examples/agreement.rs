@@ -45,11 +45,12 @@ fn main() {
     );
     let (mut missed, mut extra, mut seeds_with_miss) = (0, 0, 0);
     for seed in 1..=args.seeds {
-        let options = |method| Options {
-            method,
-            seed,
-            local_samples: args.local_samples,
-            ..defaults.clone()
+        let options = |method| {
+            let mut o = defaults.clone();
+            o.method = method;
+            o.seed = seed;
+            o.local_samples = args.local_samples;
+            o
         };
         let mc = compute(&robot, &scene.slice, &options(Method::MonteCarlo)).expect("workspace");
         let fast = compute(&robot, &scene.slice, &options(Method::Fast)).expect("workspace");

@@ -72,23 +72,21 @@ fn stack_cost(robot: &Robot, args: &Args, layers: usize) {
         let mut without_changes = Vec::new();
         let mut last = None;
         for _ in 0..3 {
-            let options = Options {
-                seed: args.seed,
-                local_samples: args.local_samples,
-                ..Options::default()
+            let options = {
+                let mut o = Options::default();
+                o.seed = args.seed;
+                o.local_samples = args.local_samples;
+                o
             };
             let start = Instant::now();
             let ws = compute(robot, &slice, &options).expect("stack");
             times.push(start.elapsed().as_secs_f64());
             let start = Instant::now();
-            compute(
-                robot,
-                &slice,
-                &Options {
-                    branch_change_samples: 0,
-                    ..options
-                },
-            )
+            compute(robot, &slice, &{
+                let mut o = options;
+                o.branch_change_samples = 0;
+                o
+            })
             .expect("stack");
             without_changes.push(start.elapsed().as_secs_f64());
             last = Some(ws);
@@ -122,12 +120,13 @@ fn peak_rss_mib() -> Option<f64> {
 }
 
 fn run(robot: &Robot, scene: &Scene, method: Method, args: &Args) -> (Workspace, f64) {
-    let options = Options {
-        method,
-        samples: args.samples,
-        seed: args.seed,
-        local_samples: args.local_samples,
-        ..Options::default()
+    let options = {
+        let mut o = Options::default();
+        o.method = method;
+        o.samples = args.samples;
+        o.seed = args.seed;
+        o.local_samples = args.local_samples;
+        o
     };
     let start = Instant::now();
     let ws = compute(robot, &scene.slice, &options).expect("workspace");

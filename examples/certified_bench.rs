@@ -15,7 +15,6 @@
 use std::time::Instant;
 
 use clap::Parser;
-use hyrecro::certify::CertifyOptions;
 use hyrecro::{Method, Options, Robot, Scene, Workspace, compute};
 
 /// Monte Carlo, fast and certified in the same run.
@@ -66,35 +65,27 @@ fn main() {
         scene.slice = scene.slice.without_structure();
         scene.slice.grid.axes[0].n = dims[0];
         scene.slice.grid.axes[1].n = dims[1];
-        let base = Options {
-            samples: args.samples,
-            branch_change_samples: 0,
-            ..Options::default()
+        let base = {
+            let mut o = Options::default();
+            o.samples = args.samples;
+            o.branch_change_samples = 0;
+            o
         };
-        let (mc, t_mc) = timed(
-            &robot,
-            &scene,
-            &Options {
-                method: Method::MonteCarlo,
-                ..base.clone()
-            },
-        );
-        let (fast, t_fast) = timed(
-            &robot,
-            &scene,
-            &Options {
-                method: Method::Fast,
-                ..base.clone()
-            },
-        );
-        let (cert, t_cert) = timed(
-            &robot,
-            &scene,
-            &Options {
-                method: Method::Certified,
-                ..base.clone()
-            },
-        );
+        let (mc, t_mc) = timed(&robot, &scene, &{
+            let mut o = base.clone();
+            o.method = Method::MonteCarlo;
+            o
+        });
+        let (fast, t_fast) = timed(&robot, &scene, &{
+            let mut o = base.clone();
+            o.method = Method::Fast;
+            o
+        });
+        let (cert, t_cert) = timed(&robot, &scene, &{
+            let mut o = base.clone();
+            o.method = Method::Certified;
+            o
+        });
         let grid = &cert.slice.grid;
         let pairs = grid.len() * cert.branches.len();
         for (k, c) in cert.branches.iter().enumerate() {
@@ -138,14 +129,12 @@ fn main() {
     println!("|---|---|---|---|---|---|");
     for scene in &scenes {
         for &w in &args.widths {
-            let options = Options {
-                method: Method::Certified,
-                branch_change_samples: 0,
-                certify: CertifyOptions {
-                    min_width: w,
-                    ..CertifyOptions::default()
-                },
-                ..Options::default()
+            let options = {
+                let mut o = Options::default();
+                o.method = Method::Certified;
+                o.branch_change_samples = 0;
+                o.certify.min_width = w;
+                o
             };
             let (ws, t) = timed(&robot, scene, &options);
             let undecided: usize = ws.branches.iter().map(|b| b.undecided.count()).sum();

@@ -26,12 +26,13 @@ fn scene(example: u8, nx: usize, ny: usize) -> Scene {
 }
 
 fn run(robot: &Robot, scene: &Scene, method: Method, samples: usize, seed: u64) -> Workspace {
-    let options = Options {
-        method,
-        samples,
-        seed,
-        branch_change_samples: 0,
-        ..Options::default()
+    let options = {
+        let mut o = Options::default();
+        o.method = method;
+        o.samples = samples;
+        o.seed = seed;
+        o.branch_change_samples = 0;
+        o
     };
     compute(robot, &scene.slice, &options).unwrap()
 }

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hyrecro::workspace::Axis;
 use hyrecro::workspace::memory_estimate;
-use hyrecro::{Method, Options, Robot, Scene, compute};
+use hyrecro::{Method, Robot, Scene, compute};
 
 /// The system allocator, counting live bytes and their peak.
 struct Counting;
@@ -60,15 +60,17 @@ fn the_estimate_bounds_the_engines_peak_and_is_not_far_above_it() {
         (Method::MonteCarlo, &alone),
         (Method::Fast, &scene.slice),
     ] {
-        let options = Options {
-            method,
-            samples: 20,
-            ..scene.options()
+        let options = {
+            let mut o = scene.options();
+            o.method = method;
+            o.samples = 20;
+            o
         };
         // Warm up rayon's pool, so its threads are not counted.
-        let warm_up = Options {
-            samples: 1,
-            ..options.clone()
+        let warm_up = {
+            let mut o = options.clone();
+            o.samples = 1;
+            o
         };
         let _ = compute(&robot, slice, &warm_up);
         let (ws, peak) = peak_during(|| compute(&robot, slice, &options).unwrap());

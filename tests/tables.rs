@@ -9,7 +9,7 @@ use arrow_array::{Array, RecordBatch};
 use arrow_schema::DataType;
 use hyrecro::workspace::COLUMNS;
 use hyrecro::workspace::{write_nodes_csv, write_nodes_parquet};
-use hyrecro::{Method, Options, Robot, Scene, compute};
+use hyrecro::{Method, Robot, Scene, compute};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 /// One cell as the CSV writes it.
@@ -34,9 +34,10 @@ fn cell(batch: &RecordBatch, col: usize, row: usize) -> String {
 
 fn assert_parquet_equals_csv(scene: &Scene, method: Method) {
     let robot = Robot::default();
-    let options = Options {
-        method,
-        ..scene.options()
+    let options = {
+        let mut o = scene.options();
+        o.method = method;
+        o
     };
     let ws = compute(&robot, &scene.slice, &options).unwrap();
     let dir = tempfile::tempdir().unwrap();

@@ -220,10 +220,7 @@ fn node_shows_r_sigma_per_branch_empty_where_the_node_is_unreachable() {
         &nalgebra::Matrix3::identity(),
     );
     let structure = hyrecro::structure::Structure::new(&scene.slice.beams, &foot_a).unwrap();
-    let grid = DecisionGrid {
-        angle_step_deg: 8.0,
-        psi_levels: 16,
-    };
+    let grid = DecisionGrid::new(8.0, 16).unwrap();
     let args = |at: &str| {
         vec![
             "node".to_string(),

@@ -19,18 +19,17 @@ fn scene(example: u8, nx: usize, ny: usize) -> Scene {
 
 /// The node table as CSV only.
 fn csv_only() -> hyrecro::workspace::Tables {
-    hyrecro::workspace::Tables {
-        parquet: false,
-        csv: true,
-        bin: false,
-    }
+    let mut tables = hyrecro::workspace::Tables::default();
+    (tables.parquet, tables.csv) = (false, true);
+    tables
 }
 
 fn compute(scene: &Scene, method: Method, seed: u64) -> Workspace {
-    let options = Options {
-        method,
-        seed,
-        ..Options::default()
+    let options = {
+        let mut o = Options::default();
+        o.method = method;
+        o.seed = seed;
+        o
     };
     engine(&Robot::default(), &scene.slice, &options).unwrap()
 }
@@ -241,9 +240,10 @@ fn a_grid_over_the_memory_limit_is_refused_before_work() {
             n: 2000,
         }; 3],
     );
-    let options = Options {
-        max_memory: 1 << 30,
-        ..Options::default()
+    let options = {
+        let mut o = Options::default();
+        o.max_memory = 1 << 30;
+        o
     };
     let err = engine(&Robot::default(), &s.slice, &options).unwrap_err();
     let hyrecro::Error::Memory {

@@ -239,22 +239,19 @@ impl SceneArgs {
 impl EngineArgs {
     /// Engine options: the flags over the scene's defaults.
     pub fn options(&self, scene: &Scene) -> Result<Options> {
-        let defaults = scene.options();
-        let options = Options {
-            method: self.method.map_or(defaults.method, Method::from),
-            samples: self.samples.unwrap_or(defaults.samples),
-            seed: self.seed.unwrap_or(defaults.seed),
-            max_memory: self.max_memory.saturating_mul(1 << 20),
-            seed_spacing: self.seed_spacing,
-            local_samples: self.local_samples,
-            seed_samples: self.seed_samples,
-            branch_change_samples: self.branch_change_samples,
-            certify: hyrecro::certify::CertifyOptions {
-                min_width: self.certify_width,
-                max_boxes: self.certify_boxes,
-                ..Default::default()
-            },
-        };
+        let mut options = scene.options();
+        if let Some(method) = self.method {
+            options.method = Method::from(method);
+        }
+        options.samples = self.samples.unwrap_or(options.samples);
+        options.seed = self.seed.unwrap_or(options.seed);
+        options.max_memory = self.max_memory.saturating_mul(1 << 20);
+        options.seed_spacing = self.seed_spacing;
+        options.local_samples = self.local_samples;
+        options.seed_samples = self.seed_samples;
+        options.branch_change_samples = self.branch_change_samples;
+        options.certify.min_width = self.certify_width;
+        options.certify.max_boxes = self.certify_boxes;
         options.validate().map_err(as_flag)?;
         Ok(options)
     }

@@ -118,10 +118,8 @@ fn trajectory_request(
 }
 
 fn attempt(robot: &Robot, ws: &Workspace, request: &TrajectoryRequest) -> Trajectory {
-    let options = FollowerOptions {
-        seed: ws.seed,
-        ..FollowerOptions::default()
-    };
+    let mut options = FollowerOptions::default();
+    options.seed = ws.seed;
     trajectory::attempt(robot, ws, request, &options)
 }
 
@@ -139,13 +137,8 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
     // The scene's [plan]: its route, or why there is none.
     let plan = match super::plan::plan_request(&scene, &ws, None)? {
         Some(r) if !args.no_plan => {
-            let options = PlanOptions {
-                follower: FollowerOptions {
-                    seed: ws.seed,
-                    ..FollowerOptions::default()
-                },
-                ..PlanOptions::default()
-            };
+            let mut options = PlanOptions::default();
+            options.follower.seed = ws.seed;
             Some(planning::plan_and_straight_line(&robot, &ws, &r, &options)?)
         }
         _ => None,
@@ -363,11 +356,8 @@ pub fn run_forward(args: &ForwardArgs) -> Result<()> {
     let scene = args.scene.load()?;
     let recorder = Recorder::new(&args.sink.sink(&format!("forward-{}", default_rrd(&scene))))?;
     let robot = args.scene.robot.load()?;
-    let defaults = scene.options();
-    let options = Options {
-        seed: args.seed.unwrap_or(defaults.seed),
-        ..defaults
-    };
+    let mut options = scene.options();
+    options.seed = args.seed.unwrap_or(options.seed);
     let bar = Bar::new(!args.scene.quiet);
     let ws = workspace::compute_with_progress(&robot, &scene.slice, &options, &bar)
         .map_err(memory_hint)?;
@@ -402,11 +392,9 @@ pub fn run_workspace(args: &WorkspaceArgs) -> Result<()> {
     let scene = args.slice.scene.load()?;
     let (robot, options) = prepare(&args.slice, &scene)?;
     create_dir(&args.out)?;
-    let tables = Tables {
-        parquet: true,
-        csv: args.csv,
-        bin: args.bin,
-    };
+    let mut tables = Tables::default(); // nodes.parquet
+    tables.csv = args.csv;
+    tables.bin = args.bin;
     let quiet = args.slice.scene.quiet;
     let bar = Bar::new(!quiet);
     let compute = || workspace::compute_with_progress(&robot, &scene.slice, &options, &bar);

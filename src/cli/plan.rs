@@ -3,7 +3,6 @@
 
 use anyhow::{Result, bail};
 use hyrecro::logging::{self, Recorder, Run};
-use hyrecro::motion::FollowerOptions;
 use hyrecro::planning::{self, PlanOptions, PlanReport, PlanRequest, StraightLine};
 use hyrecro::trajectory::TrajectoryRequest;
 use hyrecro::{Branch, Scene, Workspace};
@@ -56,16 +55,11 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
     let Some(request) = plan_request(&scene, &ws, Some(args))? else {
         bail!("the scene has no [plan]: give --from X,Y[,Z][@γ] and --to X,Y[,Z][@γ]");
     };
-    let plan_options = PlanOptions {
-        gamma_cost_per_deg: args.gamma_cost,
-        clearance_nodes: args.clearance,
-        max_replans: args.max_replans,
-        follower: FollowerOptions {
-            seed: ws.seed,
-            ..FollowerOptions::default()
-        },
-        ..PlanOptions::default()
-    };
+    let mut plan_options = PlanOptions::default();
+    plan_options.gamma_cost_per_deg = args.gamma_cost;
+    plan_options.clearance_nodes = args.clearance;
+    plan_options.max_replans = args.max_replans;
+    plan_options.follower.seed = ws.seed;
     plan_options
         .validate()
         .map_err(|e| rename_fields(e, &[("gamma_cost_per_deg", "--gamma-cost")]))?;

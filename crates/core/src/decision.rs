@@ -142,6 +142,7 @@ fn boxes_constraint(robot: &Robot, structure: &Structure, pose: &Pose, q: &Postu
 
 /// How finely the decision space is sampled.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct DecisionGrid {
     /// Step of φ1B and αB over [−180°, 180°) (degrees).
     pub angle_step_deg: f64,

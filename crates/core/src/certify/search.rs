@@ -9,6 +9,7 @@ use crate::kinematics::Decision;
 
 /// Budgets of the proof of one (node, branch).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[non_exhaustive]
 pub struct CertifyOptions {
     /// Boxes narrower than this in every dimension (degrees for the angles,
     /// cm for ψB) are not bisected further: left undecided.

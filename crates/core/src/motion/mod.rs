@@ -23,6 +23,7 @@ pub const DEFAULT_STEP: f64 = 0.5;
 /// How the follower searches: continuity bounds per cm of path, budgets and
 /// the seed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct FollowerOptions {
     /// Largest change of φ1B and αB per cm of path (degrees per cm).
     pub angle_per_cm: f64,

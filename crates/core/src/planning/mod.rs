@@ -57,6 +57,7 @@ pub struct PlanRequest {
 /// How plans are searched and executed. The defaults are stated in
 /// `docs/planning.md`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct PlanOptions {
     /// The cost of turning foot B by one degree of γ, in cm of travel.
     pub gamma_cost_per_deg: f64,
@@ -256,7 +257,7 @@ fn check_gamma(ws: &Workspace, g: f64, field: &str) -> Result<()> {
         return Err(Error::invalid(
             field,
             format!(
-                "@{g}: γ needs an orientation stack (a scene with [orientation.sweep], or --sweep)"
+                "@{g}: γ needs an orientation stack (a slice that sweeps foot B's orientation)"
             ),
         ));
     };

@@ -49,6 +49,7 @@ pub struct BranchChange {
 
 /// How branch changes are searched.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct BranchChangeOptions {
     /// Candidate decisions per (node, pair of branches) after the two
     /// witnesses (0: no search).

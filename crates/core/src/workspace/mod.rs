@@ -75,6 +75,7 @@ impl Method {
 
 /// Options of a workspace computation.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[non_exhaustive]
 pub struct Options {
     /// Emptiness test.
     pub method: Method,

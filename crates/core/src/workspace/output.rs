@@ -145,6 +145,7 @@ pub fn write_nodes_bin(out: &mut dyn Write, ws: &Workspace) -> std::io::Result<(
 
 /// Which node tables [`write_all`] writes beside summary.json.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[non_exhaustive]
 pub struct Tables {
     /// `nodes.parquet` (the default).
     pub parquet: bool,
