@@ -4,14 +4,14 @@
 //! [`plan`] searches the graph of (node, layer, branch) states of a computed
 //! [`Workspace`] — a slice or an orientation stack — by A* (`planning::graph`), then
 //! *executes* the route with the trajectory follower's continuity rule
-//! extended to orientation steps and branch changes ([`execute`]): every
+//! extended to orientation steps and branch changes (`execute.rs`): every
 //! step of a found plan is a valid posture (limits, no interference, the
 //! structure when the scene has one) within the continuity bound of the
 //! previous one. Where the follower blocks on an edge the graph thought
 //! open, the edge is removed and the route planned again from where the
 //! robot is, at most [`PlanOptions::max_replans`] times.
 
-pub mod execute;
+mod execute;
 mod graph;
 mod reasons;
 mod report;
@@ -256,9 +256,7 @@ fn check_gamma(ws: &Workspace, g: f64, field: &str) -> Result<()> {
     let Some(sw) = &ws.slice.sweep else {
         return Err(Error::invalid(
             field,
-            format!(
-                "@{g}: γ needs an orientation stack (a slice that sweeps foot B's orientation)"
-            ),
+            format!("@{g}: γ needs an orientation stack (a scene with [orientation.sweep])"),
         ));
     };
     let half = 0.5 * sw.step_deg();

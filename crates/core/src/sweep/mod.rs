@@ -3,19 +3,19 @@
 //! a list, full factorial or a seeded random set — over one or more scenes,
 //! summarised per (design, scene, branch) in a table.
 //!
-//! - [`design`]: the varied keys, the designs, a design's robot;
-//! - [`row`]: the metrics of a workspace, the rows of one design (cached);
-//! - [`table`]: the table's columns, CSV and Parquet;
-//! - [`shard`]: shards and their files, each checked on its own;
-//! - [`merge`](mod@merge): shard files into the rows of the whole sweep;
-//! - [`run`](mod@run): the sweep as a library job, [`SweepSpec`] → [`run()`].
+//! - `design.rs`: the varied keys ([`Vary`]), the designs, a design's robot;
+//! - `row.rs`: the [`Metrics`] of a workspace, the rows of one design (cached);
+//! - `table.rs`: the table's columns, CSV and Parquet;
+//! - `shard.rs`: shards and their files ([`ShardFile`]), each checked on its own;
+//! - `merge.rs`: shard files into the rows of the whole sweep ([`merge()`]);
+//! - `run.rs`: the sweep as a library job, [`SweepSpec`] → [`run()`].
 
-pub mod design;
-pub mod merge;
-pub mod row;
-pub mod run;
-pub mod shard;
-pub mod table;
+mod design;
+mod merge;
+mod row;
+mod run;
+mod shard;
+mod table;
 
 pub use design::{Design, Vary, factorial, random_designs, robot_for};
 pub use merge::{Merged, merge, merge_paths, read_shards};
