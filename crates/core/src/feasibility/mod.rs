@@ -5,6 +5,8 @@
 //! - [`assess`] / [`assess_in`]: the reference test of one posture — both
 //!   legs within their limits, the joint coordinates, interference of the
 //!   robot with itself and with the structure's beams — and why it fails;
+//! - [`posture_is_feasible`]: the same verdict as [`assess_in`] without
+//!   its reports, for the joint-space planner's many postures;
 //! - `kernel`: the same test at one pose of foot B for many decision
 //!   points, trig-free and cheapest rejections first (the engine's, the
 //!   follower's and the certified method's point test), tested against
@@ -15,6 +17,7 @@
 //!   posture per grid node.
 
 mod assessment;
+mod fast;
 pub(crate) mod kernel;
 #[cfg(test)]
 mod kernel_tests;
@@ -24,4 +27,5 @@ mod setup;
 mod witness;
 
 pub use assessment::{Assessment, JointCoordinates, assess, assess_in};
+pub use fast::posture_is_feasible;
 pub use witness::{Witness, Witnesses};

@@ -5,16 +5,46 @@
 //! Trajectories, branch changes, planning and the certified method's
 //! witnesses sit on it (`docs/architecture.md`).
 //!
+//! Planning in the joint space of one stance (foot A fixed): a generic
+//! bidirectional RRT-Connect ([`rrt_connect`] over a [`Space`], with
+//! shortcutting and densification), the stance's configuration space of
+//! postures ([`StanceSpace`]), the postures of a pose of foot B on every
+//! branch ([`pose_postures`], a goal set) and the planner from a start to
+//! a goal pose ([`plan_postures`]).
+//!
 //! Lengths in cm, angles in radians (the bounds per cm of path in degrees).
 
 mod follower;
+mod goal;
+mod joint_plan;
+#[cfg(test)]
+mod joint_plan_tests;
 mod nearest;
+mod rrt;
+#[cfg(test)]
+mod rrt_tests;
+mod shortcut;
+mod stance;
+#[cfg(test)]
+mod stance_tests;
 
 use nalgebra::Vector3;
 
 use crate::kinematics::{Decision, Posture, wrap_angle};
 pub use follower::{FollowedStep, Follower, SETTLE_SCALE, StepBlock};
+pub use goal::{
+    Blocker, NoPosture, PosePosture, PoseSetError, PoseSetOptions, first_blocker, pose_postures,
+};
+pub use joint_plan::{
+    DEFAULT_SWEEP, JointOutcome, JointPath, JointPlan, JointPlanOptions, JointStep, NoJointPath,
+    Start, plan_postures,
+};
 pub(crate) use nearest::{nearest_accepted, nearest_feasible};
+pub use rrt::{
+    Budget, Connection, RrtOptions, Search, SearchFailure, SearchStats, Space, edge_pieces,
+    rrt_connect, straight_motion_is_valid,
+};
+pub use stance::StanceSpace;
 
 /// The default step s of foot B along a path (cm): `docs/model.md`,
 /// "Trajectories at constant orientation".
