@@ -13,15 +13,19 @@
 //! - `random postures`: a random feasible start posture to the pose (by
 //!   forward kinematics) of another random feasible posture.
 //!
-//! Prints a table per set: success rate, median and p95 planning time
+//! Prints a row per set: success rate, median and p95 planning time
 //! (pose sets, search, shortcutting), path length in joint space (the sum
 //! of the stance's max-norm distances, in continuity steps of 10° / 1 cm),
-//! iterations, and the share of the nearest-neighbour scans in the time;
+//! postures returned, iterations, and the share of the nearest-neighbour
+//! scans in the time;
 //! with `-v`, one line per query.
 //!
 //! ```text
-//! cargo run --release -p hyrecro-core --example joint_plan_bench -- [N] [SEED] [-v]
+//! cargo run --release -p hyrecro-core --example joint_plan_bench -- [N] [SEED] [-v] [--no-sweep]
 //! ```
+//!
+//! `--no-sweep`: edges checked at the continuity steps alone (`sweep =
+//! None`), for comparison.
 //!
 //! N (default 20) queries per set whose poses have a feasible posture
 //! (others are drawn again and counted). Budget per query: the planner's
@@ -115,6 +119,7 @@ struct Tally {
     redrawn: usize,
     times: Vec<f64>,
     lengths: Vec<f64>,
+    postures: Vec<f64>,
     iterations: Vec<f64>,
     total_time: f64,
     scanned: u64,
@@ -132,8 +137,8 @@ fn run_set(
     rng: &mut SmallRng,
     verbose: bool,
     draw: &Draw,
+    options: JointPlanOptions,
 ) -> Tally {
-    let options = JointPlanOptions::default();
     let space = StanceSpace::new(robot, structure, options.bound);
     let probe = PoseSetOptions {
         size: 1,
@@ -173,6 +178,7 @@ fn run_set(
                 tally.found += 1;
                 tally.times.push(t);
                 tally.lengths.push(path.length);
+                tally.postures.push(path.steps.len() as f64);
                 tally.iterations.push(plan.stats.iterations as f64);
                 if verbose {
                     println!(
@@ -187,7 +193,12 @@ fn run_set(
         }
         k += 1;
     }
-    for v in [&mut tally.times, &mut tally.lengths, &mut tally.iterations] {
+    for v in [
+        &mut tally.times,
+        &mut tally.lengths,
+        &mut tally.postures,
+        &mut tally.iterations,
+    ] {
         v.sort_by(f64::total_cmp);
     }
     tally
@@ -213,6 +224,10 @@ fn seconds_per_distance(space: &StanceSpace) -> f64 {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let verbose = args.iter().any(|a| a == "-v");
+    let mut options = JointPlanOptions::default();
+    if args.iter().any(|a| a == "--no-sweep") {
+        options.sweep = None;
+    }
     let numbers: Vec<u64> = args.iter().filter_map(|a| a.parse().ok()).collect();
     let n = numbers.first().map_or(20, |&v| v as usize);
     let seed = numbers.get(1).copied().unwrap_or(1);
@@ -272,27 +287,27 @@ fn main() {
             println!("{name}:");
         }
         let mut rng = SmallRng::seed_from_u64(seed);
-        let t = run_set(&robot, structure, n, &mut rng, verbose, draw);
+        let t = run_set(&robot, structure, n, &mut rng, verbose, draw, options);
         rows.push((name, t));
     }
-    let o = JointPlanOptions::default();
     println!(
-        "Example 2's structure; budget per query: {} iterations, no time limit; N = {n} per set, seed {seed}",
-        o.budget.max_iterations
+        "Example 2's structure; budget per query: {} iterations, no time limit; sweep {:?} cm; N = {n} per set, seed {seed}",
+        options.budget.max_iterations, options.sweep
     );
     println!(
-        "| queries | found | median time (s) | p95 time (s) | median length (steps) | p95 length | median iterations | p95 iterations | nearest-neighbour share | redrawn |"
+        "| queries | found | median time (s) | p95 time (s) | median length (steps) | p95 length | median postures | median iterations | p95 iterations | nearest-neighbour share | redrawn |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, t) in &rows {
         let share = t.scanned as f64 * per_distance / t.total_time.max(1e-12);
         println!(
-            "| {name} | {}/{n} | {:.3} | {:.3} | {:.1} | {:.1} | {:.0} | {:.0} | {:.2} % | {} |",
+            "| {name} | {}/{n} | {:.3} | {:.3} | {:.1} | {:.1} | {:.0} | {:.0} | {:.0} | {:.2} % | {} |",
             t.found,
             quantile(&t.times, 0.5),
             quantile(&t.times, 0.95),
             quantile(&t.lengths, 0.5),
             quantile(&t.lengths, 0.95),
+            quantile(&t.postures, 0.5),
             quantile(&t.iterations, 0.5),
             quantile(&t.iterations, 0.95),
             100.0 * share,

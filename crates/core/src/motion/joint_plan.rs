@@ -43,7 +43,9 @@ pub enum Start {
 pub struct JointPlanOptions {
     /// Seed of the search, the shortcuts and the pose sets.
     pub seed: u64,
-    /// Iterations (≥ 1) and an optional wall-time limit of the search.
+    /// Iterations (≥ 1) and an optional wall-time limit of the search
+    /// (the pose sets and shortcutting have fixed budgets of draws and
+    /// attempts: a plan found is the same on any machine).
     pub budget: Budget,
     /// The continuity bound: one step of the distance (angles rad, ψ cm).
     pub bound: ContinuityBound,
@@ -284,6 +286,28 @@ fn check_postures(robot: &Robot, structure: &Structure, postures: &[Posture]) ->
 /// a pose, or given start postures that are infeasible (the error names
 /// the field); a pose without a feasible posture and an exhausted budget
 /// are [`JointOutcome::NotFound`].
+///
+/// ```
+/// use hyrecro_core::collision::Obb;
+/// use hyrecro_core::motion::{JointOutcome, JointPlanOptions, Start, plan_postures};
+/// use hyrecro_core::structure::Structure;
+/// use hyrecro_core::{Pose, Robot, Scene};
+/// use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
+///
+/// let robot = Robot::default();
+/// let foot_a = Obb::foot(&robot, &Vector3::zeros(), &Matrix3::identity());
+/// let structure = Structure::new(&Scene::example(2)?.slice.beams, &foot_a)?;
+/// // Foot B from beam 1's top (R = I) to beam 2's face (R = Rz(90°)).
+/// let start = Pose::from_parts(Translation3::new(40.0, 0.5, 0.0), Rotation3::identity());
+/// let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), 90f64.to_radians());
+/// let goal = Pose::from_parts(Translation3::new(63.0, 40.0, 0.0), turn);
+/// let options = JointPlanOptions::default();
+/// let plan = plan_postures(&robot, &structure, &Start::Pose(start), &goal, &options)?;
+/// let JointOutcome::Found(path) = &plan.outcome else { panic!("{:?}", plan.outcome) };
+/// let last = path.steps.last().unwrap();
+/// assert!((last.pose.translation.vector - goal.translation.vector).norm() < 1e-9);
+/// # Ok::<(), hyrecro_core::Error>(())
+/// ```
 pub fn plan_postures(
     robot: &Robot,
     structure: &Structure,
