@@ -99,13 +99,15 @@ fn check_plan(ws: &Workspace, plan: &Plan, goal: &Vector3<f64>) {
         }
         if k > 0 {
             let prev = &plan.steps[k - 1];
-            let jump = if s.kind == StepKind::BranchChange {
+            // Every joint, whatever the step (the follower bounds only the
+            // decision variables; a plan bounds all eight coordinates).
+            if s.kind == StepKind::BranchChange {
                 assert!((s.position - prev.position).norm() < 1e-12);
-                joint_jump(&prev.posture, &s.posture)
             } else {
                 assert_eq!(s.branch, prev.branch, "step {k}: branch kept");
-                decision_jump(&prev.posture, &s.posture)
-            };
+                assert!(decision_jump(&prev.posture, &s.posture) <= 1.0 + 1e-9);
+            }
+            let jump = joint_jump(&prev.posture, &s.posture);
             assert!(jump <= 1.0 + 1e-9, "step {k} jumps {jump}");
             assert!(
                 (s.position - prev.position).norm() <= 0.5 + 1e-9,

@@ -15,13 +15,18 @@ pub struct PlanArgs {
     /// Where the recording goes (file, spawned viewer, or connection).
     #[command(flatten)]
     pub sink: SinkArgs,
-    /// Start of foot B "x,y[,z][@γ]": cm, and γ in degrees on a stack
-    /// [default: the scene's [plan]; without @γ the layer nearest γ = 0].
-    #[arg(long, value_name = "X,Y[,Z][@γ]", allow_hyphen_values = true)]
+    /// Start pose of foot B "x,y[,z][@…]" (cm) [default: the scene's
+    /// [plan]]. After @: γ in degrees on a stack (without it, the layer
+    /// nearest γ = 0), or a rotation ᴬR_B — "rx=A,ry=B,rz=C" (degrees, R
+    /// the product in the written order, e.g. @rz=90) or "m=R11,…,R33"
+    /// (rows, orthonormal). A pose that no layer of the slice holds is
+    /// planned in the joint space, between the two poses, with approach
+    /// and retreat along the normal of a beam face foot B stands on.
+    #[arg(long, value_name = "X,Y[,Z][@…]", allow_hyphen_values = true)]
     pub from: Option<String>,
-    /// Goal of foot B "x,y[,z][@γ]" [default: the scene's [plan]; without
-    /// @γ any orientation of the stack].
-    #[arg(long, value_name = "X,Y[,Z][@γ]", allow_hyphen_values = true)]
+    /// Goal pose of foot B "x,y[,z][@…]", as --from [default: the scene's
+    /// [plan]; without @ any orientation of the stack].
+    #[arg(long, value_name = "X,Y[,Z][@…]", allow_hyphen_values = true)]
     pub to: Option<String>,
     /// Start branch σ1 (case 1) [default: the scene's, else any branch the
     /// start is reachable on].
@@ -47,6 +52,15 @@ pub struct PlanArgs {
     /// Replans allowed after the follower blocks on an edge.
     #[arg(long, value_name = "N", default_value_t = hyrecro::planning::PlanOptions::default().max_replans)]
     pub max_replans: usize,
+    /// Joint-space planner: RRT-Connect iterations of each connection on
+    /// the slice where the follower blocks, or of the whole search between
+    /// two poses no slice holds [default: 1500, and 20000 between poses].
+    #[arg(long, value_name = "N")]
+    pub iterations: Option<usize>,
+    /// Between poses: how far foot B leaves and approaches a beam face
+    /// along its normal (cm; 0: no approach and retreat).
+    #[arg(long, value_name = "CM", default_value_t = 1.0)]
+    pub approach: f64,
 }
 
 /// Options of `workspace`.

@@ -7,12 +7,15 @@ mod commands;
 mod jobs;
 mod parse;
 mod plan;
+mod pose_plan;
 mod progress;
 mod sweep;
 
 pub use args::{EngineArgs, RobotArgs, ScriptArgs, SliceArgs};
 pub use commands::{ForwardArgs, MainArgs, NodeArgs, PlanArgs, TrajectoryArgs, WorkspaceArgs};
-pub use parse::{apply_grid, parse_point, parse_target, rename_fields};
+pub use parse::{
+    Orientation, PoseArg, apply_grid, parse_point, parse_pose, parse_target, rename_fields,
+};
 pub use sweep::{MergeArgs, SweepArgs};
 
 use anyhow::Result;

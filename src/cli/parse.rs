@@ -66,21 +66,109 @@ pub fn parse_sweep(text: &str) -> Result<hyrecro::workspace::Sweep> {
     )?)
 }
 
-/// Parses "x,y[,z][@γ]" (cm, degrees); a missing z is `default_z`.
-pub fn parse_target(text: &str, field: &str, default_z: f64) -> Result<hyrecro::planning::Target> {
-    let (point, gamma) = match text.split_once('@') {
-        Some((p, g)) => {
-            let g: f64 = g.trim().parse().with_context(|| {
-                format!("invalid {field} `{text}`: γ after @ must be a number of degrees")
-            })?;
-            (p, Some(g))
-        }
+/// What follows `@` in a pose: γ of a stack, or a rotation ᴬR_B.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Orientation {
+    /// γ (degrees) of the scene's orientation stack.
+    Gamma(f64),
+    /// A rotation of foot B in {A}.
+    Rotation(nalgebra::Rotation3<f64>),
+}
+
+/// A pose of foot B as the command line gives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseArg {
+    /// Position in {A} (cm).
+    pub position: nalgebra::Vector3<f64>,
+    /// `None`: the slice's orientation (at the start, the layer nearest
+    /// γ = 0; at the goal, any layer).
+    pub orientation: Option<Orientation>,
+}
+
+/// The form of a pose, for error messages.
+const POSE_FORM: &str = "X,Y[,Z][@γ | @rx=A,ry=B,rz=C (degrees, R = the product in the written order) | @m=R11,R12,…,R33 (rows)]";
+
+/// Parses "x,y[,z][@…]" (cm, degrees; [`POSE_FORM`]); a missing z is
+/// `default_z`.
+pub fn parse_pose(text: &str, field: &str, default_z: f64) -> Result<PoseArg> {
+    let (point, spec) = match text.split_once('@') {
+        Some((p, s)) => (p, Some(s.trim())),
         None => (text, None),
     };
-    Ok(hyrecro::planning::Target {
-        position: parse_point(point, field, default_z)?,
-        gamma_deg: gamma,
+    let position = parse_point(point, field, default_z)?;
+    let orientation = match spec {
+        None => None,
+        Some(s) => Some(parse_orientation(s, field, text)?),
+    };
+    Ok(PoseArg {
+        position,
+        orientation,
     })
+}
+
+/// Parses what follows `@`.
+fn parse_orientation(spec: &str, field: &str, text: &str) -> Result<Orientation> {
+    let bad = |why: &str| anyhow::anyhow!("invalid {field} `{text}`: {why}; expected {POSE_FORM}");
+    if let Ok(g) = spec.parse::<f64>() {
+        return Ok(Orientation::Gamma(g));
+    }
+    let number = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| bad(&format!("`{v}` is not a finite number")))
+    };
+    if let Some(rows) = spec.strip_prefix("m=") {
+        let v: Vec<f64> = rows.split(',').map(number).collect::<Result<_>>()?;
+        let [a, b, c, d, e, f, g, h, i] = v.as_slice() else {
+            return Err(bad(&format!("m= takes 9 numbers, got {}", v.len())));
+        };
+        let m = nalgebra::Matrix3::new(*a, *b, *c, *d, *e, *f, *g, *h, *i);
+        let r = hyrecro::kinematics::rotation_from_matrix(&m, field)?;
+        return Ok(Orientation::Rotation(r));
+    }
+    let mut r = nalgebra::Rotation3::identity();
+    for term in spec.split(',') {
+        let (axis, angle) = term
+            .split_once('=')
+            .ok_or_else(|| bad(&format!("`{term}` is not AXIS=DEGREES")))?;
+        let axis = match axis.trim() {
+            "rx" => nalgebra::Vector3::x_axis(),
+            "ry" => nalgebra::Vector3::y_axis(),
+            "rz" => nalgebra::Vector3::z_axis(),
+            other => return Err(bad(&format!("`{other}` is not rx, ry or rz"))),
+        };
+        let a = number(angle)?.to_radians();
+        r *= nalgebra::Rotation3::from_axis_angle(&axis, a);
+    }
+    Ok(Orientation::Rotation(r))
+}
+
+/// Parses "x,y[,z][@γ]" (cm, degrees) as a target of `slice`; a missing z
+/// is `default_z`; a rotation must be one the slice (or a layer of its
+/// stack) holds.
+pub fn parse_target(
+    text: &str,
+    field: &str,
+    default_z: f64,
+    slice: &hyrecro::workspace::Slice,
+) -> Result<hyrecro::planning::Target> {
+    let pose = parse_pose(text, field, default_z)?;
+    match pose.orientation {
+        None => Ok(hyrecro::planning::Target {
+            position: pose.position,
+            gamma_deg: None,
+        }),
+        Some(Orientation::Gamma(g)) => Ok(hyrecro::planning::Target {
+            position: pose.position,
+            gamma_deg: Some(g),
+        }),
+        Some(Orientation::Rotation(r)) => hyrecro::planning::target_on(slice, &pose.position, &r)
+            .with_context(|| {
+                format!("invalid {field} `{text}`: the slice does not hold this pose")
+            }),
+    }
 }
 
 /// Parses "x,y" or "x,y,z" (cm); a missing z is `default_z`.

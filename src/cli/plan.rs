@@ -8,7 +8,7 @@ use hyrecro::trajectory::TrajectoryRequest;
 use hyrecro::{Branch, Scene, Workspace};
 
 use super::jobs::{compute_ws, default_rrd, prepare};
-use super::{PlanArgs, parse_target, rename_fields};
+use super::{Orientation, PlanArgs, parse_pose, parse_target, rename_fields};
 
 use hyrecro::files::{create_dir, write_atomically};
 
@@ -23,7 +23,10 @@ pub(super) fn plan_request(
     let z = ws.slice.grid.axes[2].min;
     let flag = |f: fn(&PlanArgs) -> Option<&String>| args.and_then(f);
     let (from, to) = match (flag(|a| a.from.as_ref()), flag(|a| a.to.as_ref())) {
-        (Some(f), Some(t)) => (parse_target(f, "--from", z)?, parse_target(t, "--to", z)?),
+        (Some(f), Some(t)) => (
+            parse_target(f, "--from", z, &ws.slice)?,
+            parse_target(t, "--to", z, &ws.slice)?,
+        ),
         (None, None) => match spec {
             Some(s) => (s.from, s.to),
             None => return Ok(None),
@@ -50,6 +53,9 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
     let (robot, options) = prepare(&args.slice, &scene)?;
     // Check where the outputs go before the work.
     create_dir(&output_dir(&args.out))?;
+    if let Some((from, to)) = off_slice_poses(&scene, args)? {
+        return super::pose_plan::run_pose_plan(args, &scene, &robot, &from, &to);
+    }
     let recorder = Recorder::new(&args.sink.sink(&format!("plan-{}", default_rrd(&scene))))?;
     let ws = compute_ws(&args.slice, &scene, &robot, &options)?;
     let Some(request) = plan_request(&scene, &ws, Some(args))? else {
@@ -60,6 +66,9 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
     plan_options.clearance_nodes = args.clearance;
     plan_options.max_replans = args.max_replans;
     plan_options.follower.seed = ws.seed;
+    if let Some(n) = args.iterations {
+        plan_options.joint_iterations = checked_iterations(n)?;
+    }
     plan_options
         .validate()
         .map_err(|e| rename_fields(e, &[("gamma_cost_per_deg", "--gamma-cost")]))?;
@@ -93,4 +102,47 @@ fn output_dir(path: &std::path::Path) -> std::path::PathBuf {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => ".".into(),
     }
+}
+
+/// The poses of `--from` and `--to` when either has a rotation that the
+/// scene's slice (or a layer of its stack) does not hold, or a position
+/// off it: those are planned in the joint space. A pose without a rotation
+/// takes the slice's orientation R_0.
+fn off_slice_poses(
+    scene: &Scene,
+    args: &PlanArgs,
+) -> Result<Option<(hyrecro::Pose, hyrecro::Pose)>> {
+    let (Some(f), Some(t)) = (&args.from, &args.to) else {
+        return Ok(None);
+    };
+    let slice = &scene.slice;
+    let z = slice.grid.axes[2].min;
+    let (from, to) = (parse_pose(f, "--from", z)?, parse_pose(t, "--to", z)?);
+    let rotated = |p: &super::PoseArg| matches!(p.orientation, Some(Orientation::Rotation(_)));
+    if !rotated(&from) && !rotated(&to) {
+        return Ok(None);
+    }
+    let pose = |p: &super::PoseArg| {
+        let r = match p.orientation {
+            Some(Orientation::Rotation(r)) => r,
+            Some(Orientation::Gamma(g)) => slice.rotation_at(g),
+            None => slice.rotation,
+        };
+        hyrecro::Pose::from_parts(p.position.into(), r)
+    };
+    let (a, b) = (pose(&from), pose(&to));
+    let held = |p: &hyrecro::Pose| {
+        planning::target_on(slice, &p.translation.vector, &p.rotation).is_some()
+    };
+    Ok((!held(&a) || !held(&b)).then_some((a, b)))
+}
+
+/// `--iterations`, refused at zero.
+pub(super) fn checked_iterations(n: usize) -> Result<usize> {
+    if n == 0 {
+        bail!(
+            "invalid --iterations: 0: the joint-space planner needs a budget of at least one iteration"
+        );
+    }
+    Ok(n)
 }

@@ -309,7 +309,7 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
 
 /// A camera on a plan's route: obliquely from the front, far enough to see
 /// the route's box and the robot over it.
-fn route_eye(plan: &crate::planning::Plan) -> Eye {
+pub(crate) fn route_eye(plan: &crate::planning::Plan) -> Eye {
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for s in &plan.steps {
         for k in 0..3 {

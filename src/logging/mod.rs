@@ -28,6 +28,7 @@ mod decision;
 mod error;
 mod layout;
 mod plan;
+mod pose_plan;
 mod robot;
 mod slice2d;
 pub mod surface;
@@ -41,7 +42,8 @@ use std::time::Duration;
 use rerun::{Color, Quaternion, RecordingStream};
 
 pub use self::error::{Error, Result};
-pub use self::plan::log_plan;
+pub use self::plan::{log_plan, log_plan_in};
+pub use self::pose_plan::log_pose_plan;
 pub use self::robot::{log_robot, log_robot_as};
 pub use self::trajectory::{log_attempt_static, log_closed, log_inspections, log_trajectory};
 pub use self::workspace::{log_forward, log_scene, log_workspace};

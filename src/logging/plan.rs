@@ -9,7 +9,7 @@ use super::slice2d::Plane;
 use super::workspace::STACK_CM_PER_DEG;
 use super::{branch_color, colors, log_robot, shade, vec3};
 use crate::kinematics::{ACTUATOR_NAMES, Branch};
-use crate::planning::{Plan, PlanOutcome, PlanStep, StepKind};
+use crate::planning::{Plan, PlanOutcome, PlanStep, Planner, StepKind};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 
@@ -35,10 +35,63 @@ fn runs(steps: &[PlanStep]) -> Vec<(Branch, &[PlanStep])> {
     out
 }
 
+/// The runs of consecutive joint-space steps, each with the step before
+/// it (where it leaves the grid's route).
+fn joint_runs(steps: &[PlanStep]) -> Vec<&[PlanStep]> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < steps.len() {
+        if steps[k].planner != Planner::Joint {
+            k += 1;
+            continue;
+        }
+        let start = k.saturating_sub(1);
+        while k < steps.len() && steps[k].planner == Planner::Joint {
+            k += 1;
+        }
+        out.push(&steps[start..k]);
+    }
+    out
+}
+
+/// Logs the joint-space segments of a plan over its route (static).
+fn log_joint_segments(rec: &RecordingStream, plan: &Plan) -> Result<()> {
+    let runs = joint_runs(&plan.steps);
+    if runs.is_empty() {
+        return Ok(());
+    }
+    rec.log_static(
+        "world/plan/joint",
+        &LineStrips3D::new(
+            runs.iter()
+                .map(|r| r.iter().map(|s| vec3(&s.position)).collect::<Vec<_>>()),
+        )
+        .with_colors([Color::from_rgb(255, 80, 220)])
+        .with_radii([0.5])
+        .with_labels(
+            runs.iter()
+                .map(|r| format!("joint-space planner: {} steps", r.len().saturating_sub(1))),
+        ),
+    )?;
+    Ok(())
+}
+
 /// Logs a plan: the executed route (static, one colour per branch) in the
 /// world and in the stack's space, then the robot on timeline `step`.
 pub fn log_plan(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plan: &Plan) -> Result<()> {
-    let stack = ws.slice.grid.layers > 1;
+    log_plan_in(rec, robot, Some(ws), plan)
+}
+
+/// [`log_plan`] over a workspace, or without one (a plan between two
+/// poses: foot B's trace in 3D, the joint-space segments, the robot).
+pub fn log_plan_in(
+    rec: &RecordingStream,
+    robot: &Robot,
+    ws: Option<&Workspace>,
+    plan: &Plan,
+) -> Result<()> {
+    let stack_ws = ws.filter(|w| w.slice.grid.layers > 1);
+    let stack = stack_ws.is_some();
     let runs = runs(&plan.steps);
     let strips = |map: &dyn Fn(&PlanStep) -> [f32; 3]| {
         LineStrips3D::new(
@@ -51,7 +104,10 @@ pub fn log_plan(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plan: &Pla
     };
     if !plan.steps.is_empty() {
         rec.log_static("world/plan/route", &strips(&|s| vec3(&s.position)))?;
-        if stack && Plane::of(&ws.slice.grid).middle_of.is_none() {
+        log_joint_segments(rec, plan)?;
+        if let Some(ws) = stack_ws
+            && Plane::of(&ws.slice.grid).middle_of.is_none()
+        {
             rec.log_static("stack/plan/route", &strips(&|s| in_stack(ws, s)))?;
         }
         let changes: Vec<&PlanStep> = plan
@@ -106,7 +162,7 @@ pub fn log_plan(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plan: &Pla
                 .with_colors([Color::from_rgb(r, g, b)])
                 .with_radii([0.8]),
         )?;
-        if stack {
+        if let Some(ws) = stack_ws {
             rec.log(
                 "stack/plan/foot_b",
                 &Points3D::new([in_stack(ws, s)])
@@ -133,6 +189,29 @@ pub fn log_plan(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plan: &Pla
                 s.posture.theta_a.to_degrees(),
                 100.0 * s.jump
             )),
+            StepKind::Retreat if k > 0 && plan.steps[k - 1].kind != StepKind::Retreat => {
+                Some(format!(
+                    "foot B leaves the beam face along its normal ({:.1}, {:.1}, {:.1})",
+                    s.position.x - plan.steps[k - 1].position.x,
+                    s.position.y - plan.steps[k - 1].position.y,
+                    s.position.z - plan.steps[k - 1].position.z
+                ))
+            }
+            StepKind::Approach if k > 0 && plan.steps[k - 1].kind != StepKind::Approach => {
+                Some("foot B comes onto the beam face along its normal".to_string())
+            }
+            _ if k > 0
+                && s.planner == Planner::Joint
+                && plan.steps[k - 1].planner != Planner::Joint =>
+            {
+                Some(format!(
+                    "joint-space planner from ({:.1}, {:.1}, {:.1}) cm on {}",
+                    s.position.x,
+                    s.position.y,
+                    s.position.z,
+                    s.branch.label()
+                ))
+            }
             _ => None,
         };
         if let Some(text) = event {
@@ -151,8 +230,8 @@ pub fn log_plan(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plan: &Pla
     Ok(())
 }
 
-fn gamma_words(ws: &Workspace, s: &PlanStep) -> String {
-    if ws.slice.sweep.is_some() {
+fn gamma_words(ws: Option<&Workspace>, s: &PlanStep) -> String {
+    if ws.is_some_and(|w| w.slice.sweep.is_some()) {
         format!(", γ = {:.1}°", s.gamma_deg)
     } else {
         String::new()

@@ -34,6 +34,9 @@ pub(crate) enum Stream {
     },
     /// The planner's executions (the "node" is the attempt).
     Plan,
+    /// The planner's joint-space connections (the "node" is the
+    /// connection's number).
+    JointPlan,
     /// A sweep's random designs.
     Sweep,
 }
@@ -50,6 +53,8 @@ const FORWARD_ID: usize = 2000;
 const BRANCH_CHANGE_BASE: usize = 3000;
 /// The planner's stream id.
 const PLAN_ID: usize = 4000;
+/// The stream id of the planner's joint-space connections.
+const JOINT_PLAN_ID: usize = 4001;
 /// The stream id of a sweep's random designs.
 const SWEEP_ID: usize = 5000;
 
@@ -62,6 +67,7 @@ impl Stream {
             Stream::Forward => FORWARD_ID,
             Stream::BranchChange { pair } => BRANCH_CHANGE_BASE + pair,
             Stream::Plan => PLAN_ID,
+            Stream::JointPlan => JOINT_PLAN_ID,
             Stream::Sweep => SWEEP_ID,
         }
     }
@@ -70,11 +76,17 @@ impl Stream {
 /// The generator of `stream` at `node`, seeded by (seed, node, stream)
 /// only (splitmix64 of the three).
 pub(crate) fn rng(seed: u64, node: usize, stream: Stream) -> SmallRng {
+    SmallRng::seed_from_u64(seed_for(seed, node, stream))
+}
+
+/// The seed of `stream` at `node` under the user's `seed` (splitmix64 of
+/// the three): what [`rng`] seeds its generator with.
+pub(crate) fn seed_for(seed: u64, node: usize, stream: Stream) -> u64 {
     let mut z = seed
         ^ (node as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
         ^ (stream.id() as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
     // splitmix64 finaliser
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    SmallRng::seed_from_u64(z ^ (z >> 31))
+    z ^ (z >> 31)
 }

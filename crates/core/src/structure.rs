@@ -141,6 +141,52 @@ impl Structure {
     }
 }
 
+/// Where a foot stands flush on a beam: its sole on one of the beam's faces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Footing {
+    /// Index of the beam in [`Structure::beams`].
+    pub beam: usize,
+    /// The face's outward unit normal in {A}: the foot's y axis, the
+    /// direction it leaves the face along.
+    pub normal: Vector3<f64>,
+}
+
+/// How far (cm) a sole may be from a face's plane, and how far its
+/// normal's direction cosine from 1, to count as flush on it.
+const FLUSH_TOLERANCE: f64 = 1e-6;
+
+impl Structure {
+    /// The beam face that the foot box `foot` (an [`Obb::foot`]: its sole
+    /// is its −y face) stands flush on: the foot's y axis is the face's
+    /// outward normal, the sole lies in the face's plane (within 1e-6 cm)
+    /// and the sole's centre on the face. `None` when it stands on none.
+    pub fn footing(&self, foot: &Obb) -> Option<Footing> {
+        let normal: Vector3<f64> = foot.axes.column(1).into();
+        let sole = foot.centre - foot.half_extents.y * normal;
+        self.beams.iter().enumerate().find_map(|(k, (_, beam))| {
+            (0..3).find_map(|i| {
+                let axis: Vector3<f64> = beam.axes.column(i).into();
+                let side = axis.dot(&normal);
+                if (side.abs() - 1.0).abs() > FLUSH_TOLERANCE {
+                    return None;
+                }
+                let outward = axis * side.signum();
+                let face = beam.centre + outward * beam.half_extents[i];
+                let offset = sole - face;
+                let on_plane = offset.dot(&outward).abs() <= FLUSH_TOLERANCE;
+                let inside = (0..3).filter(|&j| j != i).all(|j| {
+                    let a: Vector3<f64> = beam.axes.column(j).into();
+                    offset.dot(&a).abs() <= beam.half_extents[j] + FLUSH_TOLERANCE
+                });
+                (on_plane && inside).then_some(Footing {
+                    beam: k,
+                    normal: outward,
+                })
+            })
+        })
+    }
+}
+
 impl Beam {
     /// The beam as plain JSON (name, centre, size, rotation rows, collide,
     /// support): its identity in cache keys and sweep hashes (every field,

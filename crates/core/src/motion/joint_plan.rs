@@ -230,7 +230,7 @@ pub struct JointPlan {
 }
 
 /// Checks that `pose` is a pose (finite, R a rotation); the error names `field`.
-fn check_pose(pose: &Pose, field: &str) -> Result<()> {
+pub fn check_pose(pose: &Pose, field: &str) -> Result<()> {
     let r = pose.rotation.matrix();
     let finite = pose
         .translation
@@ -252,16 +252,21 @@ fn check_pose(pose: &Pose, field: &str) -> Result<()> {
 
 /// Checks given start postures: at least one, each finite and feasible
 /// (else the error names `start[k]` and why, as [`assess_in`] says).
-fn check_postures(robot: &Robot, structure: &Structure, postures: &[Posture]) -> Result<()> {
+fn check_postures(
+    robot: &Robot,
+    structure: &Structure,
+    postures: &[Posture],
+    field: &str,
+) -> Result<()> {
     if postures.is_empty() {
-        return Err(Error::invalid("start", "no posture given"));
+        return Err(Error::invalid(field, "no posture given"));
     }
     for (k, q) in postures.iter().enumerate() {
         let v = [
             q.phi1_a, q.phi2_a, q.psi_a, q.theta_a, q.phi1_b, q.phi2_b, q.psi_b, q.theta_b,
         ];
         if v.iter().any(|x| !x.is_finite()) {
-            return Err(Error::invalid(format!("start[{k}]"), "not finite"));
+            return Err(Error::invalid(format!("{field}[{k}]"), "not finite"));
         }
         if !posture_is_feasible(robot, structure, q) {
             let a = assess_in(robot, q, structure);
@@ -269,7 +274,7 @@ fn check_postures(robot: &Robot, structure: &Structure, postures: &[Posture]) ->
                 .limit_reason()
                 .unwrap_or_else(|| format!("collides: {}", a.collisions().join(", ")));
             return Err(Error::invalid(
-                format!("start[{k}]"),
+                format!("{field}[{k}]"),
                 format!("infeasible: {why}"),
             ));
         }
@@ -315,11 +320,24 @@ pub fn plan_postures(
     goal: &Pose,
     options: &JointPlanOptions,
 ) -> Result<JointPlan> {
+    plan_between(robot, structure, start, &Start::Pose(*goal), options)
+}
+
+/// [`plan_postures`] to a goal that is a pose or given postures (each
+/// feasible: the goal tree's roots, [`JointPlan::goal_set`] then empty).
+pub fn plan_between(
+    robot: &Robot,
+    structure: &Structure,
+    start: &Start,
+    goal: &Start,
+    options: &JointPlanOptions,
+) -> Result<JointPlan> {
     options.validate()?;
-    check_pose(goal, "goal")?;
-    match start {
-        Start::Postures(p) => check_postures(robot, structure, p)?,
-        Start::Pose(p) => check_pose(p, "start")?,
+    for (end, field) in [(goal, "goal"), (start, "start")] {
+        match end {
+            Start::Postures(p) => check_postures(robot, structure, p, field)?,
+            Start::Pose(p) => check_pose(p, field)?,
+        }
     }
     let clock = Instant::now();
     let space = StanceSpace::new(robot, structure, options.bound).with_sweep(options.sweep);
@@ -362,9 +380,11 @@ pub fn plan_postures(
     if let Start::Pose(_) = start {
         plan.start_set = starts.clone();
     }
-    plan.goal_set = goal_set;
+    let goal_postures: Vec<Posture> = goal_set.iter().map(|p| p.posture).collect();
+    if let Start::Pose(_) = goal {
+        plan.goal_set = goal_set;
+    }
     let start_postures: Vec<Posture> = starts.iter().map(|p| p.posture).collect();
-    let goal_postures: Vec<Posture> = plan.goal_set.iter().map(|p| p.posture).collect();
     let search = rrt_connect(&space, &start_postures, &goal_postures, &options.rrt())?;
     plan.stats = search.stats;
     let (start_nodes, goal_nodes) = (search.stats.start_nodes, search.stats.goal_nodes);
@@ -399,19 +419,25 @@ pub fn plan_postures(
 fn pose_sets(
     space: &StanceSpace,
     start: &Start,
-    goal: &Pose,
+    goal: &Start,
     options: &JointPlanOptions,
 ) -> std::result::Result<(Vec<PosePosture>, Vec<PosePosture>), PoseSetError> {
     // The goal's draws and the start's come from different seeds.
-    let goal_set = pose_postures(space, goal, &options.pose_set, options.seed, "goal")?;
-    let starts = match start {
-        Start::Pose(p) => pose_postures(
-            space,
-            p,
-            &options.pose_set,
-            options.seed.wrapping_add(1),
-            "start",
-        )?,
+    let goal_set = end_set(space, goal, options, options.seed, "goal")?;
+    let starts = end_set(space, start, options, options.seed.wrapping_add(1), "start")?;
+    Ok((starts, goal_set))
+}
+
+/// The postures of one end: a pose's set, or the given postures.
+fn end_set(
+    space: &StanceSpace,
+    end: &Start,
+    options: &JointPlanOptions,
+    seed: u64,
+    role: &'static str,
+) -> std::result::Result<Vec<PosePosture>, PoseSetError> {
+    Ok(match end {
+        Start::Pose(p) => pose_postures(space, p, &options.pose_set, seed, role)?,
         Start::Postures(list) => list
             .iter()
             .map(|q| {
@@ -423,8 +449,7 @@ fn pose_sets(
                 }
             })
             .collect(),
-    };
-    Ok((starts, goal_set))
+    })
 }
 
 /// A step: the posture with its pose, case and branch.

@@ -10,7 +10,9 @@
 //! shortcutting and densification), the stance's configuration space of
 //! postures ([`StanceSpace`]), the postures of a pose of foot B on every
 //! branch ([`pose_postures`], a goal set) and the planner from a start to
-//! a goal pose ([`plan_postures`]).
+//! a goal pose ([`plan_postures`]); the IK manifold of a slice's
+//! orientation and branch ([`PlaneSpace`]), where foot B stays on the
+//! slice.
 //!
 //! Lengths in cm, angles in radians (the bounds per cm of path in degrees).
 
@@ -20,6 +22,7 @@ mod joint_plan;
 #[cfg(test)]
 mod joint_plan_tests;
 mod nearest;
+mod plane;
 mod rrt;
 #[cfg(test)]
 mod rrt_tests;
@@ -37,9 +40,10 @@ pub use goal::{
 };
 pub use joint_plan::{
     DEFAULT_SWEEP, JointOutcome, JointPath, JointPlan, JointPlanOptions, JointStep, NoJointPath,
-    Start, plan_postures,
+    Start, check_pose, plan_between, plan_postures,
 };
 pub(crate) use nearest::{nearest_accepted, nearest_feasible};
+pub use plane::{PlanePoint, PlaneSpace};
 pub use rrt::{
     Budget, Connection, RrtOptions, Search, SearchFailure, SearchStats, Space, edge_pieces,
     rrt_connect, straight_motion_is_valid,

@@ -61,6 +61,16 @@ pub trait Space {
     fn cost(&self, a: &Self::Config, b: &Self::Config) -> f64 {
         self.distance(a, b)
     }
+
+    /// Whether the motion between two consecutive checked configurations
+    /// `a` and `b` of an edge (both valid) is continuous in what the space
+    /// maps them to — e.g. the postures of two points of the IK manifold
+    /// within the continuity bound in every joint. Always, unless the
+    /// space says otherwise (a configuration that is the posture itself).
+    fn continuous(&self, a: &Self::Config, b: &Self::Config) -> bool {
+        let _ = (a, b);
+        true
+    }
 }
 
 /// Edges are cut into pieces of at most (1 − this) × the resolution, so

@@ -72,7 +72,8 @@ impl<'s, S: Space> Checker<'s, S> {
     /// first, then the points k/n coarse to fine (k an odd multiple of
     /// 2^m, m from the largest down: the middle first, then the quarters,
     /// …, each once), which finds a collision in the middle of a long edge
-    /// sooner; stops at the first invalid point.
+    /// sooner; stops at the first invalid point. Then each consecutive
+    /// pair, in order, must be [`Space::continuous`].
     pub(crate) fn motion_is_valid(&mut self, a: &S::Config, b: &S::Config) -> bool {
         self.checks += 1;
         if !self.space.is_valid(b) {
@@ -92,6 +93,14 @@ impl<'s, S: Space> Checker<'s, S> {
                 }
             }
             stride /= 2;
+        }
+        // Every point is valid: the consecutive ones, in order, continuous.
+        let mut prev = a.clone();
+        for q in self.edge_points(a, b) {
+            if !self.space.continuous(&prev, &q) {
+                return false;
+            }
+            prev = q;
         }
         true
     }

@@ -18,10 +18,15 @@ use nalgebra::{Rotation3, Vector3};
 use crate::feasibility::{Assessment, assess_in};
 use crate::kinematics::{Branch, Decision, Posture};
 use crate::motion::{ContinuityBound, Follower, SETTLE_SCALE, StepBlock};
-use crate::random::{Stream, rng};
+use crate::random::{Stream, rng, seed_for};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 use crate::workspace::branch_change::{self, BranchChange};
+
+use super::joint::{self, Connect, Connected};
+
+/// Tolerance on a jump's distance (in bounds) before it counts as a jump.
+const JUMP_TOLERANCE: f64 = 1e-9;
 
 /// What a step of a plan does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -37,6 +42,23 @@ pub enum StepKind {
     SelfMotion,
     /// The robot passes to the other branch at the same pose.
     BranchChange,
+    /// Foot B leaves the beam face it starts on, along the face's normal.
+    Retreat,
+    /// Foot B comes onto the beam face it ends on, along the face's normal.
+    Approach,
+}
+
+/// Which planner made a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Planner {
+    /// The follower along the grid's route.
+    Grid,
+    /// RRT-Connect in the joint space: on the slice's IK manifold where
+    /// the follower blocked, or in the stance's posture space between two
+    /// poses no slice holds.
+    Joint,
 }
 
 /// One step of an executed plan.
@@ -54,14 +76,15 @@ pub struct PlanStep {
     pub decision: Decision,
     /// The posture.
     pub posture: Posture,
-    /// Distance from the previous step as a fraction of the continuity
-    /// bound: over the decision variables, or over every joint at a branch
-    /// change (≤ 1; 0 at the start).
+    /// Distance from the previous step's posture as a fraction of the
+    /// continuity bound, over every joint (≤ 1; 0 at the start).
     pub jump: f64,
     /// Limits, joints, interference and structure of the posture.
     pub assessment: Assessment,
     /// What the step does.
     pub kind: StepKind,
+    /// Which planner made it.
+    pub planner: Planner,
 }
 
 /// Why an edge could not be executed.
@@ -85,6 +108,12 @@ pub(crate) struct Executor<'a> {
     pub bound: ContinuityBound,
     step: f64,
     max_turn_deg: f64,
+    /// Iterations of one joint-space connection (0: none).
+    joint_iterations: usize,
+    /// The plan's seed, and the connections made so far (each its own
+    /// stream).
+    seed: u64,
+    connections: u64,
 }
 
 impl<'a> Executor<'a> {
@@ -110,6 +139,50 @@ impl<'a> Executor<'a> {
             bound,
             step,
             max_turn_deg,
+            joint_iterations: 0,
+            seed,
+            connections: 0,
+        }
+    }
+
+    /// Lets the executor connect on the slice's IK manifold
+    /// ([`Executor::connect`]) with `iterations` per connection (0: never).
+    pub fn with_joint(mut self, iterations: usize) -> Self {
+        self.joint_iterations = iterations;
+        self
+    }
+
+    /// Joins `from` to a posture at one of `targets` (positions on the
+    /// slice with known feasible decisions there) on `from`'s branch and
+    /// orientation, in the joint space (`joint.rs`), with `scale` times the
+    /// iterations of one connection; `why` is the block it answers,
+    /// returned (with what the search did) when it fails too.
+    pub fn connect(
+        &mut self,
+        from: &PlanStep,
+        targets: &[(Vector3<f64>, Vec<Decision>)],
+        scale: usize,
+        why: Blocked,
+    ) -> Result<Vec<PlanStep>, Blocked> {
+        if self.joint_iterations == 0 {
+            return Err(why);
+        }
+        self.connections += 1;
+        let budget = Connect {
+            iterations: self.joint_iterations * scale.max(1),
+            seed: seed_for(self.seed, self.connections as usize, Stream::JointPlan),
+        };
+        let (robot, ws) = (self.robot, self.ws);
+        match joint::connect(robot, ws, from, targets, self.step, self.bound, budget) {
+            Connected::Found(steps) => Ok(steps),
+            Connected::NoGoal => Err(why),
+            Connected::Budget { iterations } => Err(Blocked {
+                reason: format!(
+                    "{}; the joint-space search on the slice found no way round in {iterations} iterations (its budget)",
+                    why.reason
+                ),
+                ..why
+            }),
         }
     }
 
@@ -133,6 +206,7 @@ impl<'a> Executor<'a> {
             jump,
             assessment: assess_in(self.robot, &posture, &self.ws.structure),
             kind,
+            planner: Planner::Grid,
         }
     }
 
@@ -182,15 +256,19 @@ impl<'a> Executor<'a> {
             .collect();
         let slice = &self.ws.slice;
         let poses = aims.iter().map(|(p, g)| (*p, slice.rotation_at(*g)));
-        let (steps, block) = self.follower.follow(from.branch, &from.decision, poses);
-        let out: Vec<PlanStep> = steps
-            .iter()
-            .zip(&aims)
-            .map(|(s, (p, g))| {
-                let taken = (s.decision, s.posture);
-                self.make_step(*p, *g, from.branch, taken, s.jump, StepKind::Move)
-            })
-            .collect();
+        let (steps, mut block) = self.follower.follow(from.branch, &from.decision, poses);
+        let mut out: Vec<PlanStep> = Vec::with_capacity(steps.len());
+        for (k, (s, (p, g))) in steps.iter().zip(&aims).enumerate() {
+            // The follower bounds the decision; a plan bounds every joint.
+            let prev = out.last().map_or(&from.posture, |s: &PlanStep| &s.posture);
+            let jump = self.bound.posture_distance(prev, &s.posture);
+            if jump > 1.0 + JUMP_TOLERANCE {
+                block = Some((k, StepBlock::Jump(jump)));
+                break;
+            }
+            let taken = (s.decision, s.posture);
+            out.push(self.make_step(*p, *g, from.branch, taken, jump, StepKind::Move));
+        }
         let Some((k, why)) = block else {
             return Ok(out);
         };
@@ -203,9 +281,13 @@ impl<'a> Executor<'a> {
                 p.y,
                 p.z
             ),
-            StepBlock::Jump(_) => {
-                format!("turning foot B to γ = {g:.1}° moves αB by more than the continuity bound")
-            }
+            StepBlock::Jump(j) => format!(
+                "the nearest feasible posture on {} at ({:.2}, {:.2}, {:.2}) cm, γ = {g:.1}° is {j:.2}× the continuity bound away in some joint",
+                from.branch.label(),
+                p.x,
+                p.y,
+                p.z
+            ),
         };
         Err(Blocked {
             reason,
@@ -284,25 +366,28 @@ impl<'a> Executor<'a> {
         let moved = self
             .follower
             .self_motion(&p, &rotation, from.branch, &from.decision, &target);
-        let Some(steps) = moved else {
-            return Err(Blocked {
-                reason: format!(
-                    "no continuous self-motion on {} at ({:.2}, {:.2}, {:.2}) cm",
-                    from.branch.label(),
-                    p.x,
-                    p.y,
-                    p.z
-                ),
-                position: p,
-                after_steps: 0,
-            });
+        let blocked = || Blocked {
+            reason: format!(
+                "no continuous self-motion on {} at ({:.2}, {:.2}, {:.2}) cm",
+                from.branch.label(),
+                p.x,
+                p.y,
+                p.z
+            ),
+            position: p,
+            after_steps: 0,
         };
-        Ok(steps
-            .iter()
-            .map(|s| {
-                let taken = (s.decision, s.posture);
-                self.make_step(p, g, from.branch, taken, s.jump, StepKind::SelfMotion)
-            })
-            .collect())
+        let steps = moved.ok_or_else(blocked)?;
+        let mut out: Vec<PlanStep> = Vec::with_capacity(steps.len());
+        for s in &steps {
+            let prev = out.last().map_or(&from.posture, |s| &s.posture);
+            let jump = self.bound.posture_distance(prev, &s.posture);
+            if jump > 1.0 + JUMP_TOLERANCE {
+                return Err(blocked());
+            }
+            let taken = (s.decision, s.posture);
+            out.push(self.make_step(p, g, from.branch, taken, jump, StepKind::SelfMotion));
+        }
+        Ok(out)
     }
 }

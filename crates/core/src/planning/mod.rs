@@ -13,6 +13,8 @@
 
 mod execute;
 mod graph;
+mod joint;
+mod poses;
 mod reasons;
 mod report;
 mod route;
@@ -25,8 +27,9 @@ use crate::motion::FollowerOptions;
 use crate::robot::Robot;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::Workspace;
-pub use execute::{Blocked, PlanStep, StepKind};
-pub use report::{PlanReport, StepRecord, StraightLine};
+pub use execute::{Blocked, PlanStep, Planner, StepKind};
+pub use poses::{PosePlan, PosePlanOptions, footing_normal, plan_poses};
+pub use report::{PlanReport, Segment, StepRecord, StraightLine, segments};
 pub use route::plan;
 
 /// A pose of foot B to plan from or to: a position in {A} (cm) and, in an
@@ -79,6 +82,11 @@ pub struct PlanOptions {
     pub close_blocked_nodes: bool,
     /// The follower's continuity rule and search.
     pub follower: FollowerOptions,
+    /// Iterations of RRT-Connect on the slice's IK manifold each time the
+    /// follower blocks on an edge (4× for the last connection to the goal
+    /// once the grid has no route left); 0: no joint-space planning, the
+    /// edge is closed and the route planned again.
+    pub joint_iterations: usize,
 }
 
 impl PlanOptions {
@@ -122,7 +130,8 @@ impl Default for PlanOptions {
     /// 0.25 cm per degree of γ (a half turn costs as much as 45 cm of
     /// travel), a clearance margin of 2 nodes with weight 2 (a boundary
     /// node costs 3× to enter), 1 cm per branch change, 1° of γ per step,
-    /// 200 replans, the follower's default bounds.
+    /// 200 replans, the follower's default bounds, 1500 iterations per
+    /// joint-space connection.
     fn default() -> Self {
         PlanOptions {
             gamma_cost_per_deg: 0.25,
@@ -133,6 +142,7 @@ impl Default for PlanOptions {
             max_replans: 200,
             close_blocked_nodes: true,
             follower: FollowerOptions::default(),
+            joint_iterations: 1500,
         }
     }
 }
@@ -180,12 +190,17 @@ impl Plan {
             .sum()
     }
 
-    /// Total turn of foot B, Σ|Δγ| (degrees; a step turns by at most a
-    /// few degrees, so a difference past 180° is a step across ±180°).
+    /// Total turn of foot B: the sum of the rotation angles between
+    /// consecutive orientations (degrees; Σ|Δγ| in a stack).
     pub fn rotation_deg(&self) -> f64 {
         self.steps
             .windows(2)
-            .map(|w| ((w[1].gamma_deg - w[0].gamma_deg + 180.0).rem_euclid(360.0) - 180.0).abs())
+            .map(|w| {
+                w[0].rotation
+                    .rotation_to(&w[1].rotation)
+                    .angle()
+                    .to_degrees()
+            })
             .sum()
     }
 
@@ -249,6 +264,42 @@ impl PlanRequest {
             step,
         })
     }
+}
+
+/// How close (matrix entries, cm) a pose must be to a slice's orientation
+/// and plane to lie on it.
+const ON_SLICE_TOLERANCE: f64 = 1e-6;
+
+/// The target of `slice` at foot B's pose (position in {A}, cm; rotation
+/// ᴬR_B) when the slice holds it: the position in the grid's box (its
+/// fixed coordinates within 1e-6 cm), the rotation the slice's own, or a
+/// layer's of its stack (then γ is that layer's). `None` when no slice
+/// layer holds the pose: plan it in the joint space ([`plan_poses`]).
+pub fn target_on(
+    slice: &crate::workspace::Slice,
+    position: &Vector3<f64>,
+    rotation: &nalgebra::Rotation3<f64>,
+) -> Option<Target> {
+    let inside = slice.grid.axes.iter().enumerate().all(|(k, a)| {
+        position[k] >= a.min - ON_SLICE_TOLERANCE && position[k] <= a.max + ON_SLICE_TOLERANCE
+    });
+    if !inside {
+        return None;
+    }
+    let same = |r: &nalgebra::Rotation3<f64>| {
+        (r.matrix() - rotation.matrix()).abs().max() <= ON_SLICE_TOLERANCE
+    };
+    let gamma_deg = match &slice.sweep {
+        None => same(&slice.rotation).then_some(None)?,
+        Some(_) => {
+            let k = (0..slice.grid.layers).find(|&k| same(&slice.layer_rotation(k)))?;
+            Some(slice.gamma_deg(k))
+        }
+    };
+    Some(Target {
+        position: *position,
+        gamma_deg,
+    })
 }
 
 /// Checks that γ (degrees) names an orientation of `ws`'s stack.

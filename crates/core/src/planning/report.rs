@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use super::{Plan, PlanOutcome, PlanStep, StepKind};
+use super::{Plan, PlanOutcome, PlanStep, Planner, StepKind};
 use crate::formats::{BranchRecord, PostureRecord, rotation_rows};
 use crate::trajectory::{Outcome, Trajectory};
 use crate::workspace::Workspace;
@@ -33,6 +33,10 @@ pub struct PlanReport {
     /// Every step, the start first (`found` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub steps: Option<Vec<StepRecord>>,
+    /// The runs of consecutive steps made by one planner, in order
+    /// (`found` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub segments: Option<Vec<Segment>>,
     /// The straight line from the start to the goal, for comparison.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub straight_line: Option<StraightLine>,
@@ -53,6 +57,36 @@ pub struct StepRecord {
     pub kind: StepKind,
     /// The posture (degrees, cm).
     pub posture: PostureRecord,
+    /// Which planner made the step: `grid` or `joint`.
+    pub planner: Planner,
+}
+
+/// A run of consecutive steps made by one planner.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Segment {
+    /// `grid` (the follower along the grid's route) or `joint` (the
+    /// joint-space planner).
+    pub planner: Planner,
+    /// Index of its first step.
+    pub first_step: usize,
+    /// Index of its last step.
+    pub last_step: usize,
+}
+
+/// The segments of `steps` (the start step is the follower's: `grid`).
+pub fn segments(steps: &[PlanStep]) -> Vec<Segment> {
+    let mut out: Vec<Segment> = Vec::new();
+    for (k, s) in steps.iter().enumerate() {
+        match out.last_mut() {
+            Some(g) if g.planner == s.planner => g.last_step = k,
+            _ => out.push(Segment {
+                planner: s.planner,
+                first_step: k,
+                last_step: k,
+            }),
+        }
+    }
+    out
 }
 
 /// The straight-line attempt beside a plan.
@@ -75,6 +109,7 @@ impl From<&PlanStep> for StepRecord {
             branch: s.branch.into(),
             kind: s.kind,
             posture: (&s.posture).into(),
+            planner: s.planner,
         }
     }
 }
@@ -111,6 +146,7 @@ impl PlanReport {
             replans: plan.replans,
             blocks,
             steps: found.then(|| plan.steps.iter().map(StepRecord::from).collect()),
+            segments: found.then(|| segments(&plan.steps)),
             straight_line: straight,
         }
     }

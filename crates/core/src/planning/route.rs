@@ -88,7 +88,8 @@ pub fn plan(
         options.max_turn_deg,
         options.follower.samples_per_shell,
         options.follower.seed,
-    );
+    )
+    .with_joint(options.joint_iterations);
     // The robot's state: where it is in the graph and its last step.
     let mut at: Option<(State, PlanStep)> = None;
     loop {
@@ -97,6 +98,25 @@ pub fn plan(
             None => starts.clone(),
         };
         let Some((route, _)) = graph.shortest(&from, &goal, true) else {
+            // The grid has no route left where the follower went: the
+            // joint space straight to the goal, with a larger budget.
+            if let Some((_, last)) = &at {
+                let why = out.blocks.last().cloned().unwrap_or_else(|| Blocked {
+                    reason: "no grid route from where the robot is".into(),
+                    position: last.position,
+                    after_steps: out.steps.len(),
+                });
+                match connect_to_pose(&mut exec, ws, last, &request.to, FINAL_SCALE, why) {
+                    Ok(steps) => {
+                        out.steps.extend(steps);
+                        return Ok(out);
+                    }
+                    Err(b) => out.blocks.push(Blocked {
+                        after_steps: out.steps.len(),
+                        ..b
+                    }),
+                }
+            }
             out.outcome = PlanOutcome::NoPath {
                 reason: if out.replans == 0 {
                     no_route_reason(ws, &graph, &starts, &goal)
@@ -183,7 +203,10 @@ pub fn plan(
             .to
             .gamma_deg
             .unwrap_or_else(|| ws.slice.gamma_deg(grid.layer(i)));
-        match exec.move_to(&last, request.to.position, goal_gamma) {
+        let moved = exec
+            .move_to(&last, request.to.position, goal_gamma)
+            .or_else(|why| connect_to_pose(&mut exec, ws, &last, &request.to, 1, why));
+        match moved {
             Ok(steps) => {
                 out.steps.extend(steps);
                 return Ok(out);
@@ -257,7 +280,8 @@ fn follow(
                     pre
                 })
             }
-            None => move_or_recover(exec, graph, u, &last, j),
+            None => move_or_recover(exec, graph, u, &last, j)
+                .or_else(|why| connect_to_node(exec, graph, &last, v, why)),
         };
         match result {
             Ok(new) => {
@@ -303,4 +327,50 @@ fn move_or_recover(
     let from = steps.last().cloned().unwrap_or_else(|| last.clone());
     steps.extend(exec.move_to(&from, pj, gj).map_err(|_| first)?);
     Ok(steps)
+}
+
+/// The budget of the last connection, straight to the goal once the grid
+/// has no route left, in connections' budgets.
+const FINAL_SCALE: usize = 4;
+
+/// Where the follower blocks on the edge to `v` within a layer and on one
+/// branch: a connection in the joint space to `v`'s node (its witness and
+/// other feasible decisions there); `why` when there is none.
+fn connect_to_node(
+    exec: &mut Executor,
+    graph: &StateGraph,
+    last: &PlanStep,
+    v: State,
+    why: Blocked,
+) -> std::result::Result<Vec<PlanStep>, Blocked> {
+    let ws = graph.ws;
+    let grid = &ws.slice.grid;
+    let (bv, j) = graph.split(v);
+    let gamma = ws.slice.gamma_deg(grid.layer(j));
+    let same_layer = ws.slice.gamma_change(last.gamma_deg, gamma).abs() < 1e-9;
+    if !same_layer || ws.branches[bv].branch != last.branch {
+        return Err(why);
+    }
+    let witness: Vec<_> = ws.branches[bv].witness(j).into_iter().collect();
+    exec.connect(last, &[(grid.position(j), witness)], 1, why)
+}
+
+/// A connection in the joint space from `last` to the exact pose of
+/// `target` when it is at `last`'s orientation (γ); `why` otherwise or
+/// when there is none.
+fn connect_to_pose(
+    exec: &mut Executor,
+    ws: &Workspace,
+    last: &PlanStep,
+    target: &Target,
+    scale: usize,
+    why: Blocked,
+) -> std::result::Result<Vec<PlanStep>, Blocked> {
+    let same = target
+        .gamma_deg
+        .is_none_or(|g| ws.slice.gamma_change(last.gamma_deg, g).abs() < 1e-9);
+    if !same {
+        return Err(why);
+    }
+    exec.connect(last, &[(target.position, Vec::new())], scale, why)
 }

@@ -1,0 +1,178 @@
+//! Where the follower blocks, a plan goes on in the joint space — on the
+//! slice's IK manifold ([`PlaneSpace`]): foot B stays on the slice (its
+//! fixed coordinates and the layer's orientation) and on the branch, and
+//! RRT-Connect joins the robot's posture to postures at the next route
+//! node (its witness and other feasible decisions there), or at the goal.
+//! Every step found is a feasible posture within the continuity bound of
+//! the previous one in every joint.
+
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand::rngs::SmallRng;
+
+use super::execute::{PlanStep, Planner, StepKind};
+use crate::feasibility::assess_in;
+use crate::kinematics::Decision;
+use crate::motion::{Budget, PlanePoint, PlaneSpace, RrtOptions, Space, rrt_connect};
+use crate::robot::Robot;
+use crate::workspace::Workspace;
+
+/// Extra goal decisions drawn at a target position (besides its witness).
+const GOAL_DRAWS: usize = 400;
+
+/// Most goal configurations kept per target position.
+const GOAL_KEPT: usize = 12;
+
+/// Random shortcut attempts on a joint segment.
+const SHORTCUTS: usize = 100;
+
+/// The budget and seed of one connection on the manifold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Connect {
+    /// Iterations of RRT-Connect.
+    pub iterations: usize,
+    /// Seed of the search and of the goal draws.
+    pub seed: u64,
+}
+
+/// What one connection did: its path, or the iterations it used.
+pub(crate) enum Connected {
+    /// The steps after `from`, the last at a target.
+    Found(Vec<PlanStep>),
+    /// No goal configuration at any target is feasible.
+    NoGoal,
+    /// The budget ran out.
+    Budget {
+        /// Iterations used.
+        iterations: usize,
+    },
+}
+
+/// The slice's box of foot B's positions: per axis [min, max] (cm).
+fn slice_box(ws: &Workspace) -> [[f64; 2]; 3] {
+    ws.slice.grid.axes.clone().map(|a| [a.min, a.max])
+}
+
+/// Goal configurations at `position`: the given decisions first, then
+/// feasible draws, at most [`GOAL_KEPT`].
+fn goal_points(
+    space: &PlaneSpace,
+    position: Vector3<f64>,
+    given: &[Decision],
+    rng: &mut SmallRng,
+) -> Vec<PlanePoint> {
+    let mut out: Vec<PlanePoint> = given
+        .iter()
+        .map(|d| PlanePoint {
+            position,
+            decision: space.normalise(*d),
+        })
+        .filter(|c| space.is_valid(c))
+        .collect();
+    for _ in 0..GOAL_DRAWS {
+        if out.len() >= GOAL_KEPT {
+            break;
+        }
+        let c = PlanePoint {
+            position,
+            ..space.sample(rng)
+        };
+        if space.is_valid(&c) {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Joins `from` to a posture at one of `targets` (foot B's positions on
+/// the slice, each with known feasible decisions, e.g. the node's witness)
+/// on `from`'s branch and orientation; the steps are [`Planner::Joint`].
+pub(crate) fn connect(
+    robot: &Robot,
+    ws: &Workspace,
+    from: &PlanStep,
+    targets: &[(Vector3<f64>, Vec<Decision>)],
+    step: f64,
+    bound: crate::motion::ContinuityBound,
+    budget: Connect,
+) -> Connected {
+    let space = PlaneSpace::new(
+        robot,
+        &ws.structure,
+        &from.rotation,
+        from.branch,
+        slice_box(ws),
+        step,
+        bound,
+    );
+    let mut rng = SmallRng::seed_from_u64(budget.seed);
+    let goals: Vec<PlanePoint> = targets
+        .iter()
+        .flat_map(|(p, given)| goal_points(&space, *p, given, &mut rng))
+        .collect();
+    if goals.is_empty() {
+        return Connected::NoGoal;
+    }
+    let start = PlanePoint {
+        position: from.position,
+        decision: from.decision,
+    };
+    let options = RrtOptions {
+        seed: budget.seed,
+        budget: Budget {
+            max_iterations: budget.iterations,
+            time_limit: None,
+        },
+        extend: 4.0,
+        resolution: 1.0,
+        shortcut_attempts: SHORTCUTS,
+    };
+    let Ok(search) = rrt_connect(&space, &[start], &goals, &options) else {
+        return Connected::NoGoal;
+    };
+    match search.outcome {
+        Ok(c) => Connected::Found(steps_of(robot, ws, &space, from, &c.path)),
+        Err(_) if search.stats.goal_nodes == 0 => Connected::NoGoal,
+        Err(_) => Connected::Budget {
+            iterations: search.stats.iterations,
+        },
+    }
+}
+
+/// The plan steps of a manifold path (its first point is `from`'s).
+fn steps_of(
+    robot: &Robot,
+    ws: &Workspace,
+    space: &PlaneSpace,
+    from: &PlanStep,
+    path: &[PlanePoint],
+) -> Vec<PlanStep> {
+    let mut prev = from.posture;
+    let mut prev_position = from.position;
+    path.iter()
+        .skip(1)
+        .map(|c| {
+            let posture = space.posture(c).expect("the path's points were checked");
+            let kind = if (c.position - prev_position).norm() < 1e-12 {
+                StepKind::SelfMotion
+            } else {
+                StepKind::Move
+            };
+            let jump = space.bound().posture_distance(&prev, &posture);
+            prev = posture;
+            prev_position = c.position;
+            PlanStep {
+                position: c.position,
+                gamma_deg: from.gamma_deg,
+                rotation: from.rotation,
+                branch: from.branch,
+                decision: space.normalise(c.decision),
+                posture,
+                jump,
+                assessment: assess_in(robot, &posture, &ws.structure),
+                kind,
+                planner: Planner::Joint,
+            }
+        })
+        .collect()
+}
