@@ -135,12 +135,23 @@ fn grid_set(
                 && p.steps.is_empty()
                 && p.blocks.is_empty(),
             reason: match &p.outcome {
-                hyrecro::planning::PlanOutcome::NoPath { reason } => reason.clone(),
+                hyrecro::planning::PlanOutcome::NoPath { reason } => {
+                    format!("{} → {}: {reason}", words(&from), words(&to))
+                }
                 _ => String::new(),
             },
         });
     }
     rows
+}
+
+/// A target as `hyrecro plan --from`/`--to` takes it.
+fn words(t: &Target) -> String {
+    let p = t.position;
+    match t.gamma_deg {
+        Some(g) => format!("{:.2},{:.2},{:.2}@{g}", p.x, p.y, p.z),
+        None => format!("{:.2},{:.2},{:.2}", p.x, p.y, p.z),
+    }
 }
 
 fn lift_scene(robot: &Robot) -> Scene {
@@ -304,7 +315,7 @@ fn main() {
     let stack =
         Scene::from_file("assets/scenes/perpendicular_sweep_x.toml".as_ref()).expect("stack");
     let ws = workspace::compute(&robot, &stack.slice, &options).expect("stack");
-    let sweep = stack.slice.sweep.clone().expect("a stack");
+    let sweep = stack.slice.sweep.expect("a stack");
     let layers = stack.slice.grid.layers;
     let draw = move |rng: &mut SmallRng| {
         let one = |rng: &mut SmallRng| Target {

@@ -212,3 +212,64 @@ impl Beam {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::Robot;
+    use nalgebra::Matrix3;
+
+    /// Example 2's beams: beam 1 under foot A (top face y = −2), beam 2
+    /// upright at x ∈ [67, 77].
+    fn example2() -> Structure {
+        let beam = |name: &str, centre: [f64; 3], size: [f64; 3]| Beam {
+            name: name.into(),
+            centre: centre.into(),
+            size: size.into(),
+            rotation: Rotation3::identity(),
+            collide: true,
+            support: false,
+        };
+        let robot = Robot::default();
+        let foot_a = Obb::foot(&robot, &Vector3::zeros(), &Matrix3::identity());
+        let beams = [
+            beam("beam 1", [20.0, -7.0, 0.0], [120.0, 10.0, 10.0]),
+            beam("beam 2", [72.0, 45.0, 0.0], [10.0, 100.0, 10.0]),
+        ];
+        Structure::new(&beams, &foot_a).unwrap()
+    }
+
+    fn foot(p: [f64; 3], rz_deg: f64) -> Obb {
+        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), rz_deg.to_radians());
+        Obb::foot(&Robot::default(), &p.into(), r.matrix())
+    }
+
+    #[test]
+    fn a_foot_on_a_face_stands_on_it_and_leaves_along_its_normal() {
+        let s = example2();
+        let top = s.footing(&foot([40.0, 0.0, 0.0], 0.0)).unwrap();
+        assert_eq!(top.beam, 0);
+        assert!((top.normal - Vector3::y()).norm() < 1e-12);
+        // Rz(90°) turns the foot's y axis to −x: beam 2's face at x = 67.
+        let side = s.footing(&foot([65.0, 40.0, 0.0], 90.0)).unwrap();
+        assert_eq!(side.beam, 1);
+        assert!((side.normal + Vector3::x()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_foot_above_a_face_or_off_it_or_turned_does_not_stand_on_it() {
+        let s = example2();
+        assert_eq!(s.footing(&foot([40.0, 0.5, 0.0], 0.0)), None);
+        assert_eq!(
+            s.footing(&foot([90.0, 0.0, 0.0], 0.0)),
+            None,
+            "past the beam's end"
+        );
+        assert_eq!(s.footing(&foot([40.0, 0.0, 0.0], 30.0)), None, "tilted");
+        assert_eq!(
+            s.footing(&foot([65.0, 40.0, 0.0], -90.0)),
+            None,
+            "facing the beam"
+        );
+    }
+}

@@ -23,6 +23,8 @@ mod joint_plan;
 mod joint_plan_tests;
 mod nearest;
 mod plane;
+#[cfg(test)]
+mod plane_tests;
 mod rrt;
 #[cfg(test)]
 mod rrt_tests;
@@ -43,7 +45,7 @@ pub use joint_plan::{
     Start, check_pose, plan_between, plan_postures,
 };
 pub(crate) use nearest::{nearest_accepted, nearest_feasible};
-pub use plane::{PlanePoint, PlaneSpace};
+pub use plane::{PlanePoint, PlaneSpace, Turn};
 pub use rrt::{
     Budget, Connection, RrtOptions, Search, SearchFailure, SearchStats, Space, edge_pieces,
     rrt_connect, straight_motion_is_valid,

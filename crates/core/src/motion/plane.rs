@@ -19,21 +19,55 @@ use rand::rngs::SmallRng;
 use super::ContinuityBound;
 use super::rrt::{Space, edge_pieces};
 use crate::feasibility::kernel::BranchSetup;
-use crate::kinematics::{Branch, Decision, Posture, wrap_angle};
+use crate::feasibility::posture_is_feasible;
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, wrap_angle};
 use crate::robot::Robot;
 use crate::structure::Structure;
 
 /// Tolerance on a posture distance (in bounds) before it counts as a jump.
 const JUMP_TOLERANCE: f64 = 1e-9;
 
-/// A configuration of a [`PlaneSpace`]: where foot B is and the decision
-/// variables of the posture there.
+/// A configuration of a [`PlaneSpace`]: where foot B is, its turn, and
+/// the decision variables of the posture there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanePoint {
     /// Foot B's position in {A} (cm), within the slice's box.
     pub position: Vector3<f64>,
+    /// γ of the orientation (degrees; the fixed orientation's without a
+    /// [`Turn`]).
+    pub gamma_deg: f64,
     /// The decision variables (rad, cm; αB the orientation's own in case 1).
     pub decision: Decision,
+}
+
+/// How foot B may turn in a [`PlaneSpace`] over an orientation stack:
+/// R(γ) = Rot(axis, γ)·R_0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turn {
+    /// The axis in {A}.
+    pub axis: nalgebra::Unit<Vector3<f64>>,
+    /// R_0, the orientation at γ = 0.
+    pub base: Rotation3<f64>,
+    /// [from, to] of γ (degrees); `None`: a full turn (the shorter way round).
+    pub range: Option<[f64; 2]>,
+    /// γ of one continuity step (degrees).
+    pub step_deg: f64,
+}
+
+impl Turn {
+    /// R(γ) (γ in degrees).
+    pub fn rotation(&self, gamma_deg: f64) -> Rotation3<f64> {
+        Rotation3::from_axis_angle(&self.axis, gamma_deg.to_radians()) * self.base
+    }
+
+    /// The change of γ from `a` to `b` (degrees), the shorter way round
+    /// over a full turn.
+    fn change(&self, a: f64, b: f64) -> f64 {
+        match self.range {
+            Some(_) => b - a,
+            None => (b - a + 180.0).rem_euclid(360.0) - 180.0,
+        }
+    }
 }
 
 /// The IK manifold of one orientation and branch over a box of foot B's
@@ -47,6 +81,13 @@ pub struct PlaneSpace<'a> {
     step: f64,
     bound: ContinuityBound,
     fixed_alpha_b: Option<f64>,
+    /// γ of the fixed orientation, and the turn when foot B may turn.
+    gamma_deg: f64,
+    turn: Option<Turn>,
+    robot: &'a Robot,
+    structure: &'a Structure,
+    branch: Branch,
+    rotation: Rotation3<f64>,
 }
 
 impl<'a> PlaneSpace<'a> {
@@ -70,18 +111,60 @@ impl<'a> PlaneSpace<'a> {
             step,
             bound,
             fixed_alpha_b,
+            gamma_deg: 0.0,
+            turn: None,
+            robot,
+            structure,
+            branch,
+            rotation: *rotation,
+        }
+    }
+
+    /// The same space where foot B may also turn by `turn` (the fixed
+    /// orientation given to [`PlaneSpace::new`] is R(`gamma_deg`)): a
+    /// configuration's orientation is R(γ), its posture the closed-form IK
+    /// there, valid by the posture test of the feasibility layer.
+    pub fn with_turn(mut self, gamma_deg: f64, turn: Turn) -> Self {
+        self.gamma_deg = gamma_deg;
+        self.turn = Some(turn);
+        self
+    }
+
+    /// The orientation of `c`.
+    pub fn rotation(&self, c: &PlanePoint) -> Rotation3<f64> {
+        match &self.turn {
+            Some(t) => t.rotation(c.gamma_deg),
+            None => self.rotation,
         }
     }
 
     /// The feasible posture at `c`, if any.
     pub fn posture(&self, c: &PlanePoint) -> Option<Posture> {
-        self.setup
-            .node(&c.position)
-            .evaluate(&self.normalise(c.decision))
+        let Some(turn) = &self.turn else {
+            return self
+                .setup
+                .node(&c.position)
+                .evaluate(&self.normalise(c.decision));
+        };
+        let pose = Pose::from_parts(c.position.into(), turn.rotation(c.gamma_deg));
+        let ik = InverseKinematics::new(self.robot, &pose);
+        let branch = ik.branches().iter().find(|b| **b == self.branch)?;
+        let branch_ik = ik.branch(*branch);
+        let d = Decision {
+            alpha_b: branch_ik.fixed_alpha_b().unwrap_or(c.decision.alpha_b),
+            ..c.decision
+        };
+        let q = branch_ik.solve(&d).ok()?;
+        posture_is_feasible(self.robot, self.structure, &q).then_some(q)
     }
 
-    /// `d` with αB the orientation's own in case 1.
+    /// `d` with αB the orientation's own in case 1 (of the fixed
+    /// orientation; with a turn the posture takes R(γ)'s, and the step's
+    /// decision is its posture's).
     pub fn normalise(&self, d: Decision) -> Decision {
+        if self.turn.is_some() {
+            return d;
+        }
         Decision {
             alpha_b: self.fixed_alpha_b.unwrap_or(d.alpha_b),
             ..d
@@ -120,8 +203,17 @@ impl Space for PlaneSpace<'_> {
             psi_b: rng.random_range(psi.lo..=psi.hi),
             alpha_b: rng.random_range(-PI..PI),
         };
+        let gamma_deg = match &self.turn {
+            None => self.gamma_deg,
+            Some(Turn {
+                range: Some([lo, hi]),
+                ..
+            }) => rng.random_range(*lo..=*hi),
+            Some(_) => rng.random_range(-180.0..180.0),
+        };
         PlanePoint {
             position,
+            gamma_deg,
             decision: self.normalise(decision),
         }
     }
@@ -129,14 +221,23 @@ impl Space for PlaneSpace<'_> {
     /// max(|Δp| / step, the decision distance in bounds).
     fn distance(&self, a: &PlanePoint, b: &PlanePoint) -> f64 {
         let dp = (b.position - a.position).norm() / self.step;
-        dp.max(self.bound.decision_distance(&a.decision, &b.decision))
+        let dg = self.turn.map_or(0.0, |t| {
+            t.change(a.gamma_deg, b.gamma_deg).abs() / t.step_deg
+        });
+        dp.max(dg)
+            .max(self.bound.decision_distance(&a.decision, &b.decision))
     }
 
     /// Linear in position and ψB, the angles the shorter way round.
     fn interpolate(&self, a: &PlanePoint, b: &PlanePoint, f: f64) -> PlanePoint {
         let (da, db) = (&a.decision, &b.decision);
+        let gamma_deg = match &self.turn {
+            Some(t) => a.gamma_deg + f * t.change(a.gamma_deg, b.gamma_deg),
+            None => a.gamma_deg,
+        };
         PlanePoint {
             position: a.position + (b.position - a.position) * f,
+            gamma_deg,
             decision: Decision {
                 phi1_b: wrap_angle(da.phi1_b + f * wrap_angle(db.phi1_b - da.phi1_b)),
                 psi_b: da.psi_b + f * (db.psi_b - da.psi_b),
@@ -146,7 +247,14 @@ impl Space for PlaneSpace<'_> {
     }
 
     fn is_valid(&self, q: &PlanePoint) -> bool {
-        self.contains(&q.position) && self.posture(q).is_some()
+        let turn_ok = match &self.turn {
+            Some(Turn {
+                range: Some([lo, hi]),
+                ..
+            }) => q.gamma_deg >= lo - 1e-9 && q.gamma_deg <= hi + 1e-9,
+            _ => true,
+        };
+        turn_ok && self.contains(&q.position) && self.posture(q).is_some()
     }
 
     /// Cut finer where the postures of the ends are further apart (in

@@ -23,7 +23,7 @@ use crate::robot::Robot;
 use crate::workspace::Workspace;
 use crate::workspace::branch_change::{self, BranchChange};
 
-use super::joint::{self, Connect, Connected};
+use super::joint::{self, Aim, Connect, Connected};
 
 /// Tolerance on a jump's distance (in bounds) before it counts as a jump.
 const JUMP_TOLERANCE: f64 = 1e-9;
@@ -160,7 +160,7 @@ impl<'a> Executor<'a> {
     pub fn connect(
         &mut self,
         from: &PlanStep,
-        targets: &[(Vector3<f64>, Vec<Decision>)],
+        targets: &[Aim],
         scale: usize,
         why: Blocked,
     ) -> Result<Vec<PlanStep>, Blocked> {
@@ -173,7 +173,8 @@ impl<'a> Executor<'a> {
             seed: seed_for(self.seed, self.connections as usize, Stream::JointPlan),
         };
         let (robot, ws) = (self.robot, self.ws);
-        match joint::connect(robot, ws, from, targets, self.step, self.bound, budget) {
+        let steps = (self.step, self.max_turn_deg);
+        match joint::connect(robot, ws, from, targets, steps, self.bound, budget) {
             Connected::Found(steps) => Ok(steps),
             Connected::NoGoal => Err(why),
             Connected::Budget { iterations } => Err(Blocked {
@@ -318,13 +319,24 @@ impl<'a> Executor<'a> {
             from.decision
         } else {
             let target = problems[0].normalise(c.decision);
-            out = self.self_motion(from, target).map_err(|mut b| {
-                b.reason += &format!(
-                    " (towards the posture where it meets {})",
-                    to_branch.label()
-                );
-                b
-            })?;
+            out = match self.self_motion(from, target) {
+                Ok(steps) => steps,
+                Err(mut b) => {
+                    b.reason += &format!(
+                        " (towards the posture where it meets {})",
+                        to_branch.label()
+                    );
+                    // The joint space, foot B free to move on the slice
+                    // and back.
+                    let aim = Aim {
+                        position: p,
+                        gamma_deg: g,
+                        decisions: vec![target],
+                        draw: false,
+                    };
+                    self.connect(from, &[aim], 1, b)?
+                }
+            };
             target
         };
         let (Some(qa), Some(qb)) = (problems[0].evaluate(&target), problems[1].evaluate(&target))

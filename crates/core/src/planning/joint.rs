@@ -13,7 +13,7 @@ use rand::rngs::SmallRng;
 use super::execute::{PlanStep, Planner, StepKind};
 use crate::feasibility::assess_in;
 use crate::kinematics::Decision;
-use crate::motion::{Budget, PlanePoint, PlaneSpace, RrtOptions, Space, rrt_connect};
+use crate::motion::{Budget, PlanePoint, PlaneSpace, RrtOptions, Space, Turn, rrt_connect};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 
@@ -48,33 +48,47 @@ pub(crate) enum Connected {
     },
 }
 
+/// Where a connection should end: foot B's position and γ, with known
+/// feasible decisions there and whether to draw more.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Aim {
+    /// Foot B's position in {A} (cm).
+    pub position: Vector3<f64>,
+    /// γ of the orientation (degrees; 0 without a stack).
+    pub gamma_deg: f64,
+    /// Decisions to end at (e.g. the node's witness).
+    pub decisions: Vec<Decision>,
+    /// Whether other feasible decisions there are drawn too.
+    pub draw: bool,
+}
+
 /// The slice's box of foot B's positions: per axis [min, max] (cm).
 fn slice_box(ws: &Workspace) -> [[f64; 2]; 3] {
-    ws.slice.grid.axes.clone().map(|a| [a.min, a.max])
+    ws.slice.grid.axes.map(|a| [a.min, a.max])
 }
 
 /// Goal configurations at `position`: the given decisions first, then
 /// feasible draws, at most [`GOAL_KEPT`].
-fn goal_points(
-    space: &PlaneSpace,
-    position: Vector3<f64>,
-    given: &[Decision],
-    rng: &mut SmallRng,
-) -> Vec<PlanePoint> {
-    let mut out: Vec<PlanePoint> = given
+fn goal_points(space: &PlaneSpace, target: &Aim, rng: &mut SmallRng) -> Vec<PlanePoint> {
+    let (position, gamma_deg) = (target.position, target.gamma_deg);
+    let mut out: Vec<PlanePoint> = target
+        .decisions
         .iter()
         .map(|d| PlanePoint {
             position,
+            gamma_deg,
             decision: space.normalise(*d),
         })
         .filter(|c| space.is_valid(c))
         .collect();
-    for _ in 0..GOAL_DRAWS {
+    let draws = if target.draw { GOAL_DRAWS } else { 0 };
+    for _ in 0..draws {
         if out.len() >= GOAL_KEPT {
             break;
         }
         let c = PlanePoint {
             position,
+            gamma_deg,
             ..space.sample(rng)
         };
         if space.is_valid(&c) {
@@ -91,12 +105,12 @@ pub(crate) fn connect(
     robot: &Robot,
     ws: &Workspace,
     from: &PlanStep,
-    targets: &[(Vector3<f64>, Vec<Decision>)],
-    step: f64,
+    targets: &[Aim],
+    (step, turn_step_deg): (f64, f64),
     bound: crate::motion::ContinuityBound,
     budget: Connect,
 ) -> Connected {
-    let space = PlaneSpace::new(
+    let mut space = PlaneSpace::new(
         robot,
         &ws.structure,
         &from.rotation,
@@ -105,16 +119,26 @@ pub(crate) fn connect(
         step,
         bound,
     );
+    if let Some(sweep) = &ws.slice.sweep {
+        let turn = Turn {
+            axis: sweep.axis,
+            base: ws.slice.rotation,
+            range: (!sweep.wraps()).then_some([sweep.from_deg, sweep.to_deg]),
+            step_deg: turn_step_deg,
+        };
+        space = space.with_turn(from.gamma_deg, turn);
+    }
     let mut rng = SmallRng::seed_from_u64(budget.seed);
     let goals: Vec<PlanePoint> = targets
         .iter()
-        .flat_map(|(p, given)| goal_points(&space, *p, given, &mut rng))
+        .flat_map(|t| goal_points(&space, t, &mut rng))
         .collect();
     if goals.is_empty() {
         return Connected::NoGoal;
     }
     let start = PlanePoint {
         position: from.position,
+        gamma_deg: from.gamma_deg,
         decision: from.decision,
     };
     let options = RrtOptions {
@@ -149,11 +173,13 @@ fn steps_of(
 ) -> Vec<PlanStep> {
     let mut prev = from.posture;
     let mut prev_position = from.position;
+    let mut prev_gamma = from.gamma_deg;
     path.iter()
         .skip(1)
         .map(|c| {
             let posture = space.posture(c).expect("the path's points were checked");
-            let kind = if (c.position - prev_position).norm() < 1e-12 {
+            let still = (c.position - prev_position).norm() < 1e-12;
+            let kind = if still && (c.gamma_deg - prev_gamma).abs() < 1e-12 {
                 StepKind::SelfMotion
             } else {
                 StepKind::Move
@@ -161,12 +187,13 @@ fn steps_of(
             let jump = space.bound().posture_distance(&prev, &posture);
             prev = posture;
             prev_position = c.position;
+            prev_gamma = c.gamma_deg;
             PlanStep {
                 position: c.position,
-                gamma_deg: from.gamma_deg,
-                rotation: from.rotation,
+                gamma_deg: ws.slice.normalise_gamma(c.gamma_deg),
+                rotation: space.rotation(c),
                 branch: from.branch,
-                decision: space.normalise(c.decision),
+                decision: posture.decision(),
                 posture,
                 jump,
                 assessment: assess_in(robot, &posture, &ws.structure),

@@ -6,6 +6,7 @@ use std::collections::HashSet;
 
 use super::execute::Executor;
 use super::graph::{Goal, State, StateGraph};
+use super::joint::Aim;
 use super::reasons::{no_route_reason, unreachable_reason};
 use super::{
     Blocked, Plan, PlanOptions, PlanOutcome, PlanRequest, PlanStep, Target, layer_of, start_layer,
@@ -98,31 +99,16 @@ pub fn plan(
             None => starts.clone(),
         };
         let Some((route, _)) = graph.shortest(&from, &goal, true) else {
-            // The grid has no route left where the follower went: the
-            // joint space straight to the goal, with a larger budget.
-            if let Some((_, last)) = &at {
-                let why = out.blocks.last().cloned().unwrap_or_else(|| Blocked {
-                    reason: "no grid route from where the robot is".into(),
-                    position: last.position,
-                    after_steps: out.steps.len(),
-                });
-                match connect_to_pose(&mut exec, ws, last, &request.to, FINAL_SCALE, why) {
-                    Ok(steps) => {
-                        out.steps.extend(steps);
-                        return Ok(out);
-                    }
-                    Err(b) => out.blocks.push(Blocked {
-                        after_steps: out.steps.len(),
-                        ..b
-                    }),
-                }
+            if last_connection(&mut exec, at.as_ref(), request, &mut out) {
+                return Ok(out);
             }
             out.outcome = PlanOutcome::NoPath {
                 reason: if out.replans == 0 {
                     no_route_reason(ws, &graph, &starts, &goal)
                 } else {
                     format!(
-                        "the follower blocked on every route tried ({} replans); last block: {}",
+                        "no motion found: the grid has no route left after the follower and the joint-space planner ({} iterations per connection) blocked on {} edges; last block: {}",
+                        options.joint_iterations,
                         out.replans,
                         out.blocks.last().map_or("", |b| b.reason.as_str())
                     )
@@ -184,9 +170,13 @@ pub fn plan(
                 });
                 out.replans += 1;
                 if out.replans > options.max_replans {
+                    if last_connection(&mut exec, at.as_ref(), request, &mut out) {
+                        return Ok(out);
+                    }
                     out.outcome = PlanOutcome::NoPath {
                         reason: format!(
-                            "the follower blocked on every route tried ({} replans, the limit); last block: {}",
+                            "no motion found within the budget: the follower and the joint-space planner ({} iterations per connection) blocked on every route the grid offered ({} replans, the limit); last block: {}",
+                            options.joint_iterations,
                             options.max_replans,
                             out.blocks.last().map_or("", |b| b.reason.as_str())
                         ),
@@ -205,7 +195,7 @@ pub fn plan(
             .unwrap_or_else(|| ws.slice.gamma_deg(grid.layer(i)));
         let moved = exec
             .move_to(&last, request.to.position, goal_gamma)
-            .or_else(|why| connect_to_pose(&mut exec, ws, &last, &request.to, 1, why));
+            .or_else(|why| connect_to_pose(&mut exec, &last, &request.to, 1, why));
         match moved {
             Ok(steps) => {
                 out.steps.extend(steps);
@@ -329,13 +319,47 @@ fn move_or_recover(
     Ok(steps)
 }
 
+/// Once the grid has no route left where the robot is (or the replans are
+/// used up): one connection in the joint space straight to the goal, with
+/// [`FINAL_SCALE`] × the budget. Appends its steps and returns true when
+/// it reaches the goal; else records its block.
+fn last_connection(
+    exec: &mut Executor,
+    at: Option<&(State, PlanStep)>,
+    request: &PlanRequest,
+    out: &mut Plan,
+) -> bool {
+    let Some((_, last)) = at else {
+        return false;
+    };
+    let why = out.blocks.last().cloned().unwrap_or_else(|| Blocked {
+        reason: "no grid route from where the robot is".into(),
+        position: last.position,
+        after_steps: out.steps.len(),
+    });
+    match connect_to_pose(exec, last, &request.to, FINAL_SCALE, why) {
+        Ok(steps) => {
+            out.steps.extend(steps);
+            true
+        }
+        Err(b) => {
+            out.blocks.push(Blocked {
+                after_steps: out.steps.len(),
+                ..b
+            });
+            false
+        }
+    }
+}
+
 /// The budget of the last connection, straight to the goal once the grid
 /// has no route left, in connections' budgets.
 const FINAL_SCALE: usize = 4;
 
-/// Where the follower blocks on the edge to `v` within a layer and on one
-/// branch: a connection in the joint space to `v`'s node (its witness and
-/// other feasible decisions there); `why` when there is none.
+/// Where the follower blocks on the edge to `v` on one branch: a
+/// connection in the joint space (on the slice, turning within the stack)
+/// to `v`'s node (its witness and other feasible decisions there); `why`
+/// when there is none.
 fn connect_to_node(
     exec: &mut Executor,
     graph: &StateGraph,
@@ -346,31 +370,33 @@ fn connect_to_node(
     let ws = graph.ws;
     let grid = &ws.slice.grid;
     let (bv, j) = graph.split(v);
-    let gamma = ws.slice.gamma_deg(grid.layer(j));
-    let same_layer = ws.slice.gamma_change(last.gamma_deg, gamma).abs() < 1e-9;
-    if !same_layer || ws.branches[bv].branch != last.branch {
+    if ws.branches[bv].branch != last.branch {
         return Err(why);
     }
-    let witness: Vec<_> = ws.branches[bv].witness(j).into_iter().collect();
-    exec.connect(last, &[(grid.position(j), witness)], 1, why)
+    let aim = Aim {
+        position: grid.position(j),
+        gamma_deg: ws.slice.gamma_deg(grid.layer(j)),
+        decisions: ws.branches[bv].witness(j).into_iter().collect(),
+        draw: true,
+    };
+    exec.connect(last, &[aim], 1, why)
 }
 
 /// A connection in the joint space from `last` to the exact pose of
-/// `target` when it is at `last`'s orientation (γ); `why` otherwise or
-/// when there is none.
+/// `target` (at `last`'s γ when the target names none); `why` when there
+/// is none.
 fn connect_to_pose(
     exec: &mut Executor,
-    ws: &Workspace,
     last: &PlanStep,
     target: &Target,
     scale: usize,
     why: Blocked,
 ) -> std::result::Result<Vec<PlanStep>, Blocked> {
-    let same = target
-        .gamma_deg
-        .is_none_or(|g| ws.slice.gamma_change(last.gamma_deg, g).abs() < 1e-9);
-    if !same {
-        return Err(why);
-    }
-    exec.connect(last, &[(target.position, Vec::new())], scale, why)
+    let aim = Aim {
+        position: target.position,
+        gamma_deg: target.gamma_deg.unwrap_or(last.gamma_deg),
+        decisions: Vec::new(),
+        draw: true,
+    };
+    exec.connect(last, &[aim], scale, why)
 }
