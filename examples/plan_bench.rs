@@ -239,6 +239,23 @@ fn percentile(v: &mut [f64], q: f64) -> f64 {
     v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
+/// The times over every query of every set.
+fn report_totals(rows: &[Row]) {
+    let mut t: Vec<f64> = rows.iter().map(|r| r.seconds).collect();
+    let (med, p95, max) = (
+        percentile(&mut t, 0.5),
+        percentile(&mut t, 0.95),
+        percentile(&mut t, 1.0),
+    );
+    let found = rows.iter().filter(|r| r.found).count();
+    let proved = rows.iter().filter(|r| r.grid_no_motion).count();
+    println!(
+        "| all sets | {} | {proved} | {found} of {} | | {med:.3} | {p95:.3} | {max:.3} | | | |",
+        rows.len(),
+        rows.len() - proved
+    );
+}
+
 fn report(name: &str, rows: &[Row]) {
     let found = rows.iter().filter(|r| r.found).count();
     let valid = rows.iter().filter(|r| r.valid).count();
@@ -255,15 +272,15 @@ fn report(name: &str, rows: &[Row]) {
         .collect();
     let mut ratio_s = ratio.clone();
     let ratio_med = if ratio_s.is_empty() {
-        f64::NAN
+        "–".to_string()
     } else {
-        percentile(&mut ratio_s, 0.5)
+        format!("{:.2}", percentile(&mut ratio_s, 0.5))
     };
     let replans: usize = rows.iter().map(|r| r.replans).sum();
     let with_joint = rows.iter().filter(|r| r.joint_segments > 0).count();
     let proved = rows.iter().filter(|r| r.grid_no_motion).count();
     println!(
-        "| {name} | {} | {proved} | {found} of {} | {valid} | {med:.3} | {p95:.3} | {max:.3} | {ratio_med:.2} | {replans} | {with_joint} |",
+        "| {name} | {} | {proved} | {found} of {} | {valid} | {med:.3} | {p95:.3} | {max:.3} | {ratio_med} | {replans} | {with_joint} |",
         rows.len(),
         rows.len() - proved
     );
@@ -301,16 +318,21 @@ fn main() {
     let robot = Robot::default();
     let lift = lift_scene(&robot);
     let ws = workspace::compute(&robot, &lift.slice, &options).expect("lift");
-    report(
+    let mut all: Vec<Row> = Vec::new();
+    let mut set = |name: &str, rows: Vec<Row>| {
+        report(name, &rows);
+        all.extend(rows);
+    };
+    set(
         "lift scene (Example 1, p_z ∈ [−t, t])",
-        &grid_set(&robot, &ws, pairs, 1, &lift_draw, Some(1)),
+        grid_set(&robot, &ws, pairs, 1, &lift_draw, Some(1)),
     );
     let compact = Robot::from_file("assets/robot/compact75.toml".as_ref()).expect("compact75");
     let lift = lift_scene(&compact);
     let ws = workspace::compute(&compact, &lift.slice, &options).expect("compact lift");
-    report(
+    set(
         "compact75 lifted",
-        &grid_set(&compact, &ws, pairs, 2, &lift_draw, Some(1)),
+        grid_set(&compact, &ws, pairs, 2, &lift_draw, Some(1)),
     );
     let stack =
         Scene::from_file("assets/scenes/perpendicular_sweep_x.toml".as_ref()).expect("stack");
@@ -328,12 +350,13 @@ fn main() {
         };
         (one(rng), one(rng))
     };
-    report(
+    set(
         "perpendicular_sweep_x (19-layer stack)",
-        &grid_set(&robot, &ws, pairs, 3, &draw, None),
+        grid_set(&robot, &ws, pairs, 3, &draw, None),
     );
-    report(
+    set(
         "Example 2, beam 1's face to beam 2's face",
-        &pose_set(pairs / 2, 4),
+        pose_set(pairs / 2, 4),
     );
+    report_totals(&all);
 }
