@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 /// The core crate's top-level modules, bottom layer first: a module may use
 /// only those before it (and itself).
-const LAYERS: [&str; 25] = [
+const LAYERS: [&str; 26] = [
     "error",
     "files",
     "progress",
@@ -32,6 +32,7 @@ const LAYERS: [&str; 25] = [
     "forward",
     "planning",
     "scene",
+    "climbing",
     "script",
     "sweep",
 ];

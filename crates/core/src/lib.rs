@@ -65,7 +65,8 @@
 //! - [`feasibility`]: is a posture possible — the reference test, the
 //!   engine's kernel, witnesses;
 //! - [`motion`]: the continuity bound, the nearest feasible posture, the
-//!   one follower;
+//!   one follower, joint-space planning (RRT-Connect) in a stance's posture
+//!   space and on a slice's IK manifold;
 //! - [`certify`]: interval proofs that a pose has no posture on a branch;
 //! - [`workspace`]: slices, grids and stacks, the emptiness tests of every
 //!   (node, branch), boundaries, barriers, components, branch changes, the
@@ -75,13 +76,17 @@
 //! - [`inspect`]: closest-to-collision postures at barrier nodes;
 //! - [`forward`](mod@forward): what sampling the joint space shows (paper Fig. 1a);
 //! - [`planning`]: routes around barriers over slices and orientation
-//!   stacks, with branch changes, executed by the follower;
+//!   stacks, with branch changes, executed by the follower and the
+//!   joint-space planner; plans between two poses with approach and
+//!   retreat;
 //! - [`scene`]: scene files (a slice, its beams, a trajectory, a plan);
+//! - [`climbing`]: beam faces and footholds, the role swap, stances;
 //! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
 //! - [`sweep`]: design sweeps, shards and their merge.
 
 pub mod cache;
 pub mod certify;
+pub mod climbing;
 pub mod collision;
 pub mod decision;
 pub mod error;

@@ -136,7 +136,7 @@ struct PlanFile {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct BeamFile {
+pub(crate) struct BeamFile {
     name: Option<String>,
     centre: [f64; 3],
     size: [f64; 3],
@@ -410,7 +410,7 @@ impl TrajectoryFile {
 }
 
 impl BeamFile {
-    fn validate(self, i: usize) -> Result<Beam> {
+    pub(crate) fn validate(self, i: usize) -> Result<Beam> {
         let field = format!("beam[{i}].size");
         for v in self.size {
             if !(v.is_finite() && v > 0.0) {

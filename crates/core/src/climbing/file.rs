@@ -1,0 +1,215 @@
+//! Structure files (`assets/structures/*.toml`): beams in a world frame,
+//! with the keys of a scene's `[[beam]]` (name, centre, size, `matrix` or
+//! `euler_zyx_deg`, `collide`), and `[climb]`: the start stance
+//! (`start.a`, `start.b`, each `{ beam, face, at = [u, v], yaw_deg }`)
+//! and the goal — a beam (any foothold on it, either foot: `{ beam }`) or
+//! an exact foothold (`{ foot, beam, face, at, yaw_deg }`).
+
+use serde::Deserialize;
+
+use super::face::{Face, Foothold};
+use crate::collision::Obb;
+use crate::error::{Error, Result};
+use crate::robot::Robot;
+use crate::scene::BeamFile;
+use crate::structure::{Beam, PENETRATION_DEPTH};
+
+/// Which physical foot: the one labelled A at the start, or B.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Foot {
+    /// The start's foot A.
+    A,
+    /// The start's foot B.
+    B,
+}
+
+/// Where the climb should end.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Goal {
+    /// Any foothold on this beam (index), either foot.
+    Beam(usize),
+    /// This foot on this foothold.
+    Foothold(Foot, Foothold),
+}
+
+/// A climbing problem: the structure, the start stance and the goal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClimbStructure {
+    /// Title.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The beams, in the world frame.
+    pub beams: Vec<Beam>,
+    /// The start: feet A and B on their footholds.
+    pub start: [Foothold; 2],
+    /// The goal.
+    pub goal: Goal,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StructureFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    #[serde(default)]
+    beam: Vec<BeamFile>,
+    climb: ClimbFile,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ClimbFile {
+    start: StartFile,
+    goal: GoalFile,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StartFile {
+    a: FootholdFile,
+    b: FootholdFile,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FootholdFile {
+    beam: String,
+    face: String,
+    at: [f64; 2],
+    #[serde(default)]
+    yaw_deg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GoalFile {
+    foot: Option<String>,
+    beam: String,
+    face: Option<String>,
+    at: Option<[f64; 2]>,
+    yaw_deg: Option<f64>,
+}
+
+/// The index of the beam named `name`; the error names `field`.
+fn beam_index(beams: &[Beam], name: &str, field: &str) -> Result<usize> {
+    beams.iter().position(|b| b.name == name).ok_or_else(|| {
+        let names: Vec<&str> = beams.iter().map(|b| b.name.as_str()).collect();
+        Error::invalid(
+            field,
+            format!("no beam named `{name}` (the beams: {})", names.join(", ")),
+        )
+    })
+}
+
+/// A checked foothold: the beam exists, the face is one, `at` and the yaw
+/// finite, the whole sole on the face, no beam inside the foot's box.
+fn foothold(
+    robot: &Robot,
+    beams: &[Beam],
+    (beam, face, at, yaw_deg): (&str, &str, [f64; 2], f64),
+    field: &str,
+) -> Result<Foothold> {
+    let beam = beam_index(beams, beam, &format!("{field}.beam"))?;
+    let face: Face = face
+        .parse()
+        .map_err(|e: String| Error::invalid(format!("{field}.face"), e))?;
+    if at.iter().any(|v| !v.is_finite()) {
+        return Err(Error::invalid(format!("{field}.at"), "not finite"));
+    }
+    if !yaw_deg.is_finite() {
+        return Err(Error::invalid(format!("{field}.yaw_deg"), "not finite"));
+    }
+    let h = Foothold {
+        beam,
+        face,
+        at,
+        yaw_deg,
+    };
+    if !h.sole_on_face(robot, beams) {
+        return Err(Error::invalid(
+            format!("{field}.at"),
+            format!(
+                "[{}, {}] cm: the sole is not wholly on {} of `{}`",
+                at[0], at[1], face, beams[beam].name
+            ),
+        ));
+    }
+    let pose = h.pose(robot, beams);
+    let foot = Obb::foot(robot, &pose.translation.vector, pose.rotation.matrix());
+    for b in beams.iter().filter(|b| b.collide) {
+        if foot.penetrates(&b.obb(), PENETRATION_DEPTH) {
+            return Err(Error::invalid(
+                field,
+                format!("`{}` overlaps the foot's box", b.name),
+            ));
+        }
+    }
+    Ok(h)
+}
+
+impl ClimbStructure {
+    /// Parses and validates a structure file's text for `robot`; `origin`
+    /// names the source in errors. Errors name the key.
+    pub fn from_toml_str(text: &str, origin: &str, robot: &Robot) -> Result<Self> {
+        let file: StructureFile = toml::from_str(text).map_err(|source| Error::Toml {
+            origin: origin.to_string(),
+            source,
+        })?;
+        let beams = file
+            .beam
+            .into_iter()
+            .enumerate()
+            .map(|(i, b)| b.validate(i))
+            .collect::<Result<Vec<Beam>>>()?;
+        let c = file.climb;
+        let end = |f: &FootholdFile, field: &str| {
+            foothold(robot, &beams, (&f.beam, &f.face, f.at, f.yaw_deg), field)
+        };
+        let start = [
+            end(&c.start.a, "climb.start.a")?,
+            end(&c.start.b, "climb.start.b")?,
+        ];
+        let g = &c.goal;
+        let goal = match (&g.foot, &g.face, g.at) {
+            (None, None, None) => Goal::Beam(beam_index(&beams, &g.beam, "climb.goal.beam")?),
+            (Some(foot), Some(face), Some(at)) => {
+                let foot = match foot.as_str() {
+                    "A" | "a" => Foot::A,
+                    "B" | "b" => Foot::B,
+                    other => {
+                        return Err(Error::invalid(
+                            "climb.goal.foot",
+                            format!("`{other}`: A or B"),
+                        ));
+                    }
+                };
+                let yaw = g.yaw_deg.unwrap_or(0.0);
+                Goal::Foothold(
+                    foot,
+                    foothold(robot, &beams, (&g.beam, face, at, yaw), "climb.goal")?,
+                )
+            }
+            _ => {
+                return Err(Error::invalid(
+                    "climb.goal",
+                    "either `beam` alone (any foothold on it) or `foot`, `beam`, `face`, `at` (and `yaw_deg`)",
+                ));
+            }
+        };
+        Ok(ClimbStructure {
+            name: file.name,
+            description: file.description,
+            beams,
+            start,
+            goal,
+        })
+    }
+
+    /// Reads a structure file.
+    pub fn from_file(path: &std::path::Path, robot: &Robot) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        ClimbStructure::from_toml_str(&text, &path.display().to_string(), robot)
+    }
+}

@@ -1,0 +1,21 @@
+//! Climbing a structure (the paper's stated future work): structure files
+//! (`file.rs`), beam faces and footholds (`face.rs`), the role swap between the feet (`swap.rs`), and
+//! stances — one foot fixed, whether a foothold is reachable by the other
+//! (`stance.rs`), and one step: the moving foot's motion from foothold to
+//! foothold, retreat and approach along the faces' normals (`step.rs`). Frames: the world frame of the structure; a stance's
+//! model frame {A} is the fixed foot's. Lengths in cm, angles in radians
+//! in postures and degrees in footholds' yaws.
+
+mod face;
+mod file;
+mod stance;
+mod step;
+mod swap;
+#[cfg(test)]
+mod tests;
+
+pub use face::{Face, FaceFrame, Foothold, Lattice};
+pub use file::{ClimbStructure, Foot, Goal};
+pub use stance::{beams_in, postures_at, structure_in};
+pub use step::{plan_step, world_pose};
+pub use swap::{relative_pose, swap_roles};

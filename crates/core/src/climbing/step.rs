@@ -1,0 +1,39 @@
+//! One step of a climb: one foot holds on its foothold, the other moves
+//! from its foothold to another — a plan between two poses in the fixed
+//! foot's frame ([`plan_poses`]), among the beams seen from it, with the
+//! retreat from the face it leaves and the approach to the face it
+//! reaches along their normals (both feet stand flush on faces).
+
+use super::face::Foothold;
+use super::stance::structure_in;
+use super::swap::relative_pose;
+use crate::error::Result;
+use crate::kinematics::{Pose, Posture, forward};
+use crate::planning::{PosePlan, PosePlanOptions, plan_poses};
+use crate::robot::Robot;
+use crate::structure::Beam;
+
+/// Plans the moving foot from `from` to `to` while the other foot holds on
+/// `fixed` (footholds on `beams`, in the world); the steps' postures are
+/// in the model's labels with leg A the fixed foot, their poses in the
+/// fixed foot's frame ([`world_pose`] gives the world's).
+pub fn plan_step(
+    robot: &Robot,
+    beams: &[Beam],
+    fixed: &Foothold,
+    from: &Foothold,
+    to: &Foothold,
+    options: &PosePlanOptions,
+) -> Result<PosePlan> {
+    let fixed_pose = fixed.pose(robot, beams);
+    let structure = structure_in(robot, &fixed_pose, beams)?;
+    let start = relative_pose(&fixed_pose, &from.pose(robot, beams));
+    let goal = relative_pose(&fixed_pose, &to.pose(robot, beams));
+    plan_poses(robot, &structure, &start, &goal, options)
+}
+
+/// The world pose of the moving foot at posture `q` while the fixed foot
+/// is at world pose `fixed`: ᵂT_A · FK(q).
+pub fn world_pose(robot: &Robot, fixed: &Pose, q: &Posture) -> Pose {
+    fixed * forward(robot, q)
+}
