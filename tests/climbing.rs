@@ -156,3 +156,81 @@ fn a_step_from_beam_1_onto_beam_2_is_valid_in_the_world() {
     assert!(plan.steps.iter().any(|s| s.kind == StepKind::Retreat));
     assert!(plan.steps.iter().any(|s| s.kind == StepKind::Approach));
 }
+
+#[test]
+fn the_climb_onto_beam_2_is_valid_step_by_step() {
+    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, Foot, climb, swap_roles};
+    use hyrecro::motion::ContinuityBound;
+    let robot = Robot::default();
+    let s =
+        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap();
+    let c = climb(&robot, &s, &ClimbOptions::default()).unwrap();
+    assert_eq!(c.outcome, ClimbOutcome::Found);
+    assert!(!c.steps.is_empty());
+    let bound = ContinuityBound::default_step();
+    let mut prev: Option<(Foot, hyrecro::Posture)> = None;
+    for (k, step) in c.steps.iter().enumerate() {
+        let fixed = step.fixed.pose(&robot, &s.beams);
+        assert!(
+            same_pose(&fixed, &step.fixed_pose),
+            "step {k}: the fixed pose"
+        );
+        let world = Structure::new(
+            &s.beams,
+            &Obb::foot(&robot, &fixed.translation.vector, fixed.rotation.matrix()),
+        )
+        .unwrap();
+        let samples = &step.motion.steps;
+        let (first, last) = (&samples[0].posture, &samples[samples.len() - 1].posture);
+        let at = |q: &hyrecro::Posture| fixed * forward(&robot, q);
+        assert!(
+            same_pose(&at(first), &step.from.pose(&robot, &s.beams)),
+            "step {k} starts on its foothold"
+        );
+        assert!(
+            same_pose(&at(last), &step.to.pose(&robot, &s.beams)),
+            "step {k} ends on its foothold"
+        );
+        for (i, w) in samples.windows(2).enumerate() {
+            let d = bound.posture_distance(&w[0].posture, &w[1].posture);
+            assert!(d <= 1.0 + 1e-9, "step {k}, sample {i}: jumps {d}");
+        }
+        for q in samples.iter().map(|x| &x.posture) {
+            assert!(q.check_limits(&robot).is_ok());
+            let boxes = hyrecro::collision::RobotBoxes::new(&robot, q);
+            assert!(!boxes.interferes());
+            // The robot's boxes in the world, none inside a beam (the feet
+            // flush on faces stand on them).
+            for part in hyrecro::collision::Part::ALL {
+                let b = boxes.part(part);
+                let moved = Obb {
+                    centre: fixed.transform_point(&b.centre.into()).coords,
+                    axes: fixed.rotation.matrix() * b.axes,
+                    half_extents: b.half_extents,
+                };
+                for (_, beam) in world.beams() {
+                    assert!(
+                        !moved.penetrates(beam, 1e-6),
+                        "step {k}: {part:?} in a beam"
+                    );
+                }
+            }
+        }
+        // The next step starts with the posture this one ended with.
+        let held = if step.moving == Foot::A {
+            Foot::B
+        } else {
+            Foot::A
+        };
+        if let Some((p_held, q)) = prev {
+            let expected = if p_held == held { q } else { swap_roles(&q) };
+            assert!(
+                bound.posture_distance(&expected, first) < 1e-9,
+                "step {k} continues"
+            );
+        }
+        prev = Some((held, *last));
+    }
+    let last = c.steps.last().unwrap();
+    assert_eq!(s.beams[last.to.beam].name, "beam 2");
+}

@@ -188,3 +188,41 @@ pub struct MainArgs {
     #[arg(long)]
     pub no_decision_spaces: bool,
 }
+
+/// Options of `climb`.
+#[derive(Debug, Clone, Args)]
+pub struct ClimbArgs {
+    /// The structure file (TOML, see assets/structures/): beams in a world
+    /// frame and `[climb]` with the start stance and the goal.
+    #[arg(long, value_name = "FILE")]
+    pub structure: PathBuf,
+    /// The robot description.
+    #[command(flatten)]
+    pub robot: super::RobotArgs,
+    /// Spacing of the candidate footholds on every face (cm).
+    #[arg(long, value_name = "CM", default_value_t = 5.0)]
+    pub spacing: f64,
+    /// Step of the feet's yaws on a face (degrees; magnets allow any yaw,
+    /// a larger step restricts them).
+    #[arg(long, value_name = "DEG", default_value_t = 90.0)]
+    pub yaw_step: f64,
+    /// Monte Carlo-equivalent draws per branch of the emptiness test of a
+    /// foothold pair.
+    #[arg(long, value_name = "N", default_value_t = 500)]
+    pub samples: usize,
+    /// Most steps of the climb.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub max_steps: usize,
+    /// Seed of every random draw.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// The climb as JSON (written to a temporary file, renamed at the end).
+    #[arg(long, value_name = "FILE.json", default_value = "climb.json")]
+    pub out: PathBuf,
+    /// Where the recording goes (file, spawned viewer, or connection).
+    #[command(flatten)]
+    pub sink: SinkArgs,
+    /// No progress and no report on the terminal.
+    #[arg(short, long)]
+    pub quiet: bool,
+}

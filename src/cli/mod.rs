@@ -3,6 +3,7 @@
 //! `sweep`) and the progress bar.
 
 mod args;
+mod climb;
 mod commands;
 mod jobs;
 mod parse;
@@ -86,6 +87,13 @@ pub enum Command {
     /// unsound shard files and shards of another sweep, writing nothing, and
     /// names missing shards with the command that re-runs just those.
     Merge(MergeArgs),
+    /// Plan a climb of a structure (assets/structures/): footholds on the
+    /// beams' faces, the stance graph searched for the fewest steps (each
+    /// foothold pair by the engine's emptiness test), and every step's
+    /// motion by the joint-space planner with retreat and approach along
+    /// the faces' normals. Writes climb.json and a recording with the
+    /// robot climbing on timeline `climb`.
+    Climb(commands::ClimbArgs),
 }
 
 /// Runs the parsed command line.
@@ -101,6 +109,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Plan(args)) => plan::run_plan(&args),
         Some(Command::Sweep(args)) => sweep::run_sweep(&args),
         Some(Command::Merge(args)) => sweep::run_merge(&args),
+        Some(Command::Climb(args)) => climb::run_climb(&args),
         None => jobs::run_main(&cli.main),
     }
 }

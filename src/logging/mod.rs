@@ -24,6 +24,7 @@
 //! - `events` — text log (start, blocked step, inspections); `summary` — static text.
 
 mod blueprint;
+mod climb;
 mod decision;
 mod error;
 mod layout;
@@ -41,6 +42,7 @@ use std::time::Duration;
 
 use rerun::{Color, Quaternion, RecordingStream};
 
+pub use self::climb::log_climb;
 pub use self::error::{Error, Result};
 pub use self::plan::{log_plan, log_plan_in};
 pub use self::pose_plan::log_pose_plan;

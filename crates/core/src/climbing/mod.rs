@@ -2,12 +2,16 @@
 //! (`file.rs`), beam faces and footholds (`face.rs`), the role swap between the feet (`swap.rs`), and
 //! stances — one foot fixed, whether a foothold is reachable by the other
 //! (`stance.rs`), and one step: the moving foot's motion from foothold to
-//! foothold, retreat and approach along the faces' normals (`step.rs`). Frames: the world frame of the structure; a stance's
+//! foothold, retreat and approach along the faces' normals (`step.rs`);
+//! the climb: the stance graph searched for the fewest steps, the motions
+//! planned on the route (`search.rs`). Frames: the world frame of the structure; a stance's
 //! model frame {A} is the fixed foot's. Lengths in cm, angles in radians
 //! in postures and degrees in footholds' yaws.
 
 mod face;
 mod file;
+mod report;
+mod search;
 mod stance;
 mod step;
 mod swap;
@@ -16,6 +20,8 @@ mod tests;
 
 pub use face::{Face, FaceFrame, Foothold, Lattice};
 pub use file::{ClimbStructure, Foot, Goal};
+pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
+pub use search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, climb, face_of};
 pub use stance::{beams_in, postures_at, structure_in};
-pub use step::{plan_step, world_pose};
+pub use step::{plan_step, plan_step_from, world_pose};
 pub use swap::{relative_pose, swap_roles};

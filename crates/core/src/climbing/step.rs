@@ -9,7 +9,8 @@ use super::stance::structure_in;
 use super::swap::relative_pose;
 use crate::error::Result;
 use crate::kinematics::{Pose, Posture, forward};
-use crate::planning::{PosePlan, PosePlanOptions, plan_poses};
+use crate::motion::Start;
+use crate::planning::{PosePlan, PosePlanOptions, plan_from};
 use crate::robot::Robot;
 use crate::structure::Beam;
 
@@ -26,10 +27,25 @@ pub fn plan_step(
     options: &PosePlanOptions,
 ) -> Result<PosePlan> {
     let fixed_pose = fixed.pose(robot, beams);
-    let structure = structure_in(robot, &fixed_pose, beams)?;
     let start = relative_pose(&fixed_pose, &from.pose(robot, beams));
+    plan_step_from(robot, beams, fixed, &Start::Pose(start), to, options)
+}
+
+/// [`plan_step`] from the robot's posture `start` (in the labels of this
+/// stance, leg A the fixed foot), or from any posture at a pose of the
+/// moving foot relative to the fixed one.
+pub fn plan_step_from(
+    robot: &Robot,
+    beams: &[Beam],
+    fixed: &Foothold,
+    start: &Start,
+    to: &Foothold,
+    options: &PosePlanOptions,
+) -> Result<PosePlan> {
+    let fixed_pose = fixed.pose(robot, beams);
+    let structure = structure_in(robot, &fixed_pose, beams)?;
     let goal = relative_pose(&fixed_pose, &to.pose(robot, beams));
-    plan_poses(robot, &structure, &start, &goal, options)
+    plan_from(robot, &structure, start, &goal, options)
 }
 
 /// The world pose of the moving foot at posture `q` while the fixed foot

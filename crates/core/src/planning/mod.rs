@@ -28,7 +28,7 @@ use crate::robot::Robot;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::Workspace;
 pub use execute::{Blocked, PlanStep, Planner, StepKind};
-pub use poses::{PosePlan, PosePlanOptions, footing_normal, plan_poses};
+pub use poses::{PosePlan, PosePlanOptions, footing_normal, plan_from, plan_poses};
 pub use report::{PlanReport, Segment, StepRecord, StraightLine, segments};
 pub use route::plan;
 

@@ -204,8 +204,30 @@ pub fn plan_poses(
     to: &Pose,
     options: &PosePlanOptions,
 ) -> Result<PosePlan> {
+    plan_from(robot, structure, &Start::Pose(*from), to, options)
+}
+
+/// [`plan_poses`] from a start pose or from given postures (the first is
+/// the robot's: the one a retreat starts from; each must be feasible).
+pub fn plan_from(
+    robot: &Robot,
+    structure: &Structure,
+    start_at: &Start,
+    to: &Pose,
+    options: &PosePlanOptions,
+) -> Result<PosePlan> {
     options.validate()?;
-    check_pose(from, "from")?;
+    let from = match start_at {
+        Start::Pose(p) => {
+            check_pose(p, "from")?;
+            *p
+        }
+        Start::Postures(list) => match list.first() {
+            Some(q) => forward(robot, q),
+            None => return Err(Error::invalid("from", "no posture given")),
+        },
+    };
+    let from = &from;
     check_pose(to, "to")?;
     let mut plan = Plan {
         outcome: PlanOutcome::Found,
@@ -225,12 +247,24 @@ pub fn plan_poses(
             .map(|n| n * d)
     };
     // The retreat: the start's posture and the line away from the face.
-    let (start, retreat) = match offset(from) {
-        Some(o) => match leave(robot, structure, from, o, options, ("start", "from"))? {
+    let (start, retreat) = match (offset(from), start_at) {
+        (Some(o), Start::Postures(list)) => {
+            match along_line(robot, structure, &list[0], o, options) {
+                Some(line) => (end_of(&line), Some((list[0], line))),
+                None => {
+                    let why = format!(
+                        "foot B cannot move {:.2} cm along the face normal from the given start posture at constant orientation",
+                        o.norm()
+                    );
+                    return no_path(plan, why);
+                }
+            }
+        }
+        (Some(o), _) => match leave(robot, structure, from, o, options, ("start", "from"))? {
             Ok((q, line)) => (end_of(&line), Some((q, line))),
             Err(why) => return no_path(plan, why),
         },
-        None => (Start::Pose(*from), None),
+        (None, _) => (start_at.clone(), None),
     };
     // The approach, found backwards: from the goal away from its face.
     let (goal, approach) = match offset(to) {

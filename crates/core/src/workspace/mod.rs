@@ -15,6 +15,7 @@ mod monte_carlo;
 mod output;
 #[cfg(feature = "parquet")]
 mod parquet;
+mod pose;
 mod result;
 pub(crate) mod search;
 mod slice;
@@ -35,6 +36,7 @@ pub use output::{
 };
 #[cfg(feature = "parquet")]
 pub use parquet::{record_batches, schema, write_nodes_parquet};
+pub use pose::reachable_at;
 pub use result::{BranchWorkspace, ProofCounts, Workspace};
 pub use slice::Slice;
 pub use stack::{Sweep, common_case};

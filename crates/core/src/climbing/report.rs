@@ -1,0 +1,197 @@
+//! climb.json: a climb as serde types any tool can re-check — every step's
+//! moving foot, the fixed foot's world pose, the footholds left and
+//! reached, and every motion sample's posture (model labels, leg a the
+//! fixed foot; degrees, cm) with the world poses of the physical feet.
+
+use serde::Serialize;
+
+use super::face::Foothold;
+use super::file::{ClimbStructure, Foot};
+use super::search::{Climb, ClimbOutcome};
+use crate::formats::{PostureRecord, rotation_rows};
+use crate::kinematics::{Pose, forward};
+use crate::robot::Robot;
+
+/// A pose in the world: position (cm) and ᵂR as rows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoseRecord {
+    /// Position (cm).
+    pub position: [f64; 3],
+    /// Rotation, rows.
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl From<&Pose> for PoseRecord {
+    fn from(p: &Pose) -> Self {
+        let t = p.translation.vector;
+        PoseRecord {
+            position: [t.x, t.y, t.z],
+            rotation: rotation_rows(p.rotation.matrix()),
+        }
+    }
+}
+
+/// A foothold by name, with the foot's world pose on it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FootholdRecord {
+    /// The beam's name.
+    pub beam: String,
+    /// The face: `+x` … `-z`.
+    pub face: String,
+    /// [u, v] from the face's centre (cm).
+    pub at: [f64; 2],
+    /// Yaw (degrees).
+    pub yaw_deg: f64,
+    /// The foot's world pose there.
+    pub pose: PoseRecord,
+}
+
+impl FootholdRecord {
+    fn new(robot: &Robot, s: &ClimbStructure, h: &Foothold) -> Self {
+        FootholdRecord {
+            beam: s.beams[h.beam].name.clone(),
+            face: h.face.name().to_string(),
+            at: h.at,
+            yaw_deg: h.yaw_deg,
+            pose: (&h.pose(robot, &s.beams)).into(),
+        }
+    }
+}
+
+/// One motion sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampleRecord {
+    /// The posture, leg a the fixed foot (degrees, cm).
+    pub posture: PostureRecord,
+    /// The world pose of the physical foot A.
+    pub foot_a: PoseRecord,
+    /// The world pose of the physical foot B.
+    pub foot_b: PoseRecord,
+}
+
+/// One step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepRecord {
+    /// `A` or `B`: the physical foot that moves (as labelled at the start).
+    pub moving: &'static str,
+    /// The fixed foot's world pose.
+    pub fixed_pose: PoseRecord,
+    /// The moving foot's foothold before the step.
+    pub from: FootholdRecord,
+    /// Its foothold after the step.
+    pub to: FootholdRecord,
+    /// Every motion sample, in order.
+    pub motion: Vec<SampleRecord>,
+}
+
+/// A file the climb used: its name, path and the FNV-1a hash of its bytes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Source {
+    /// Its name.
+    pub name: String,
+    /// Its path (`embedded` for the default robot).
+    pub path: String,
+    /// FNV-1a 64 of its contents, hex.
+    pub hash: String,
+}
+
+impl Source {
+    /// The source `name` at `path` with `contents`.
+    pub fn new(name: &str, path: &str, contents: &[u8]) -> Self {
+        Source {
+            name: name.to_string(),
+            path: path.to_string(),
+            hash: format!("{:016x}", crate::cache::fnv64(contents)),
+        }
+    }
+}
+
+/// The whole of climb.json.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClimbReport {
+    /// `found` or `no_path`.
+    pub status: &'static str,
+    /// Why there is no climb.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Planning time (s).
+    pub time_s: f64,
+    /// Candidate footholds.
+    pub footholds: usize,
+    /// Foothold pairs tested.
+    pub footholds_tried: usize,
+    /// Motions planned.
+    pub motions_planned: usize,
+    /// Motions that failed.
+    pub motions_failed: usize,
+    /// The steps.
+    pub steps: Vec<StepRecord>,
+    /// The robot used.
+    pub robot: Source,
+    /// The structure used.
+    pub structure: Source,
+}
+
+impl ClimbReport {
+    /// The report of `climb` on `s` for `robot`.
+    pub fn new(robot: &Robot, s: &ClimbStructure, climb: &Climb, sources: [Source; 2]) -> Self {
+        let [robot_source, structure_source] = sources;
+        let steps = climb
+            .steps
+            .iter()
+            .map(|st| {
+                let motion = st
+                    .motion
+                    .steps
+                    .iter()
+                    .map(|m| {
+                        let fixed: PoseRecord = (&st.fixed_pose).into();
+                        let moving: PoseRecord =
+                            (&(st.fixed_pose * forward(robot, &m.posture))).into();
+                        let (foot_a, foot_b) = match st.moving {
+                            Foot::A => (moving, fixed),
+                            Foot::B => (fixed, moving),
+                        };
+                        SampleRecord {
+                            posture: (&m.posture).into(),
+                            foot_a,
+                            foot_b,
+                        }
+                    })
+                    .collect();
+                StepRecord {
+                    moving: if st.moving == Foot::A { "A" } else { "B" },
+                    fixed_pose: (&st.fixed_pose).into(),
+                    from: FootholdRecord::new(robot, s, &st.from),
+                    to: FootholdRecord::new(robot, s, &st.to),
+                    motion,
+                }
+            })
+            .collect();
+        ClimbReport {
+            status: if climb.outcome == ClimbOutcome::Found {
+                "found"
+            } else {
+                "no_path"
+            },
+            reason: match &climb.outcome {
+                ClimbOutcome::NoPath { reason } => Some(reason.clone()),
+                ClimbOutcome::Found => None,
+            },
+            time_s: climb.time_s,
+            footholds: climb.footholds,
+            footholds_tried: climb.footholds_tried,
+            motions_planned: climb.motions_planned,
+            motions_failed: climb.motions_failed,
+            steps,
+            robot: robot_source,
+            structure: structure_source,
+        }
+    }
+
+    /// climb.json's text: pretty JSON, keys in alphabetical order.
+    pub fn to_json_text(&self) -> String {
+        let value = serde_json::to_value(self).expect("plain values serialise");
+        serde_json::to_string_pretty(&value).expect("a JSON value prints")
+    }
+}

@@ -1,0 +1,195 @@
+//! A climb (timeline `climb`): the structure, the robot at every motion
+//! sample of every step in world coordinates (its frame {A} is the fixed
+//! foot's, a transform per sample), the fixed foot marked, the stances as
+//! markers, foot traces, the actuator lengths and the separation.
+
+use rerun::{
+    Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel, Transform3D,
+};
+
+use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
+use super::error::Result;
+use super::workspace::log_scene;
+use super::{log_robot, quat, vec3};
+use crate::climbing::{Climb, ClimbOutcome, ClimbStructure, world_pose};
+use crate::kinematics::ACTUATOR_NAMES;
+use crate::robot::Robot;
+
+/// A camera on the structure: obliquely from the front, far enough to see
+/// every beam.
+fn eye(s: &ClimbStructure) -> Eye {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for b in &s.beams {
+        for k in 0..3 {
+            let r = 0.5 * b.size.norm();
+            lo[k] = lo[k].min(b.centre[k] - r);
+            hi[k] = hi[k].max(b.centre[k] + r);
+        }
+    }
+    let target = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+    let span = (0..3).map(|k| hi[k] - lo[k]).fold(80.0, f64::max);
+    Eye {
+        position: [
+            target[0] + 0.5 * span,
+            target[1] + 0.5 * span,
+            target[2] + 1.2 * span,
+        ]
+        .map(|v| v as f32),
+        target: target.map(|v| v as f32),
+        up: [0.0, 1.0, 0.0],
+    }
+}
+
+fn layout(s: &ClimbStructure) -> Node {
+    let all = |o: &str| vec![format!("+ {o}/**")];
+    let world = View::new(ViewKind::Spatial3D, "Climb", "/world", &all("$origin")).with_eye(eye(s));
+    let one = |o: &str| vec![format!("+ {o}")];
+    let summary = View::new(
+        ViewKind::TextDocument,
+        "Summary",
+        "/summary",
+        &one("$origin"),
+    );
+    let events = View::new(ViewKind::TextLog, "Events", "/events", &one("$origin"));
+    let actuators = View::new(
+        ViewKind::TimeSeries,
+        "Actuator lengths (cm)",
+        "/plots/actuators",
+        &all("$origin"),
+    );
+    let separation = View::new(
+        ViewKind::TimeSeries,
+        "Leg separation (cm)",
+        "/plots/separation",
+        &one("$origin"),
+    );
+    let side = Node::Column(
+        vec![Node::View(summary), Node::View(events)],
+        vec![1.2, 1.0],
+    );
+    let plots = Node::Row(
+        vec![Node::View(actuators), Node::View(separation)],
+        vec![1.0, 1.0],
+    );
+    Node::Column(
+        vec![
+            Node::Row(vec![Node::View(world), side], vec![3.0, 2.0]),
+            plots,
+        ],
+        vec![2.5, 1.0],
+    )
+}
+
+/// The recording's summary document.
+fn summary(s: &ClimbStructure, climb: &Climb) -> String {
+    format!(
+        "# {} — a climb\n\n{}\n\n{}\n\nThe robot moves on timeline `climb` (every motion sample of every step, in the world); the fixed foot is marked white, the stances are the yellow markers, the moving foot's trace is drawn per step.\n",
+        s.name,
+        s.description,
+        climb.describe(s)
+    )
+}
+
+/// Logs `climb` of `s` (see the module docs); the time panel opens on
+/// `climb`.
+pub fn log_climb(
+    rec: &RecordingStream,
+    robot: &Robot,
+    s: &ClimbStructure,
+    climb: &Climb,
+) -> Result<()> {
+    let time = TimeSettings {
+        timeline: (!climb.steps.is_empty()).then(|| "climb".to_string()),
+        follow: false,
+    };
+    blueprint::send(rec, &layout(s), &time)?;
+    log_scene(rec, &s.beams, &summary(s, climb))?;
+    // The stances: both feet's footholds after every step.
+    let mut stance_points = vec![vec3(&s.start[0].pose(robot, &s.beams).translation.vector)];
+    stance_points.push(vec3(&s.start[1].pose(robot, &s.beams).translation.vector));
+    for st in &climb.steps {
+        stance_points.push(vec3(&st.to.pose(robot, &s.beams).translation.vector));
+    }
+    rec.log_static(
+        "world/climb/stances",
+        &Points3D::new(stance_points)
+            .with_colors([Color::from_rgb(255, 210, 60)])
+            .with_radii([1.5]),
+    )?;
+    let traces: Vec<Vec<[f32; 3]>> = climb
+        .steps
+        .iter()
+        .map(|st| {
+            st.motion
+                .steps
+                .iter()
+                .map(|m| {
+                    vec3(
+                        &world_pose(robot, &st.fixed_pose, &m.posture)
+                            .translation
+                            .vector,
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    rec.log_static(
+        "world/climb/traces",
+        &LineStrips3D::new(traces)
+            .with_colors([Color::from_rgb(255, 80, 220)])
+            .with_radii([0.4]),
+    )?;
+    let mut t = 0i64;
+    for (k, st) in climb.steps.iter().enumerate() {
+        rec.set_time_sequence("climb", t);
+        rec.log(
+            "events",
+            &TextLog::new(format!(
+                "step {}: foot {:?} from {} to {}",
+                k + 1,
+                st.moving,
+                st.from.label(&s.beams),
+                st.to.label(&s.beams)
+            ))
+            .with_level(TextLogLevel::INFO),
+        )?;
+        let q = nalgebra::UnitQuaternion::from_rotation_matrix(&st.fixed_pose.rotation);
+        let p = st.fixed_pose.translation.vector;
+        for m in &st.motion.steps {
+            rec.set_time_sequence("climb", t);
+            rec.log(
+                "world/climb/robot",
+                &Transform3D::from_translation_rotation(vec3(&p), quat(&q)),
+            )?;
+            log_robot(rec, "world/climb/robot", robot, &m.posture, &[])?;
+            rec.log(
+                "world/climb/fixed_foot",
+                &Points3D::new([vec3(&p)])
+                    .with_colors([Color::from_rgb(255, 255, 255)])
+                    .with_radii([1.2]),
+            )?;
+            for (name, seg) in ACTUATOR_NAMES
+                .iter()
+                .zip(m.posture.actuator_segments(robot))
+            {
+                rec.log(
+                    format!("plots/actuators/{name}"),
+                    &Scalars::single((seg[1] - seg[0]).norm()),
+                )?;
+            }
+            rec.log(
+                "plots/separation",
+                &Scalars::single(m.assessment.interference.min_separation),
+            )?;
+            t += 1;
+        }
+    }
+    rec.set_time_sequence("climb", (t - 1).max(0));
+    let level = match climb.outcome {
+        ClimbOutcome::Found => TextLogLevel::INFO,
+        _ => TextLogLevel::WARN,
+    };
+    rec.log("events", &TextLog::new(climb.describe(s)).with_level(level))?;
+    rec.reset_time();
+    Ok(())
+}
