@@ -19,10 +19,11 @@ cargo build --release --quiet
 "$bin" plan --scene assets/scenes/example1_lift.toml --quiet --out "$tmp/plan.json" --save "$tmp/plan.rrd"
 "$bin" plan --scene assets/scenes/example1_sweep_z.toml --quiet --out "$tmp/stack.json" --save "$tmp/stack.rrd"
 "$bin" plan --example 2 --from 40,0,0@rz=0 --to 65,40,0@rz=90 --quiet --out "$tmp/beams.json" --save "$tmp/beam_to_beam.rrd"
+"$bin" climb --structure assets/structures/warren_truss.toml --quiet --out "$tmp/climb.json" --save "$tmp/climb.rrd"
 "$bin" run --example 3 --method certified --quiet --save "$tmp/certified.rrd"
 "$bin" sweep --example 1 --example 2 --vary geometry.t=12:20:9 --vary limits.phi_max_deg=60:90:7 --grid 41x26 --quiet --out "$tmp/sweep"
 cp "$tmp/sweep/sweep.rrd" "$tmp/sweep.rrd"
-for name in example1 fig7 volume node blocked_node forward plan stack beam_to_beam certified sweep; do
+for name in example1 fig7 volume node blocked_node forward plan stack beam_to_beam climb certified sweep; do
   "$shot" "$tmp/$name.rrd" "$out/$name.png"
   # At most 1600×1000, as committed.
   python3 -c "import sys; from PIL import Image; im = Image.open(sys.argv[1]); im.thumbnail((1600, 1000)); im.save(sys.argv[1])" "$out/$name.png"

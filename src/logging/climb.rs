@@ -3,16 +3,15 @@
 //! foot's, a transform per sample), the fixed foot marked, the stances as
 //! markers, foot traces, the actuator lengths and the separation.
 
-use rerun::{
-    Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel, Transform3D,
-};
+use rerun::{Color, LineStrips3D, Points3D, RecordingStream, TextLog, TextLogLevel, Transform3D};
 
 use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
 use super::error::Result;
+use super::plan::log_posture_plots;
+use super::pose_plan::around;
 use super::workspace::log_scene;
 use super::{log_robot, quat, vec3};
 use crate::climbing::{Climb, ClimbOutcome, ClimbStructure, world_pose};
-use crate::kinematics::ACTUATOR_NAMES;
 use crate::robot::Robot;
 
 /// A camera on the structure: obliquely from the front, far enough to see
@@ -41,43 +40,9 @@ fn eye(s: &ClimbStructure) -> Eye {
 }
 
 fn layout(s: &ClimbStructure) -> Node {
-    let all = |o: &str| vec![format!("+ {o}/**")];
-    let world = View::new(ViewKind::Spatial3D, "Climb", "/world", &all("$origin")).with_eye(eye(s));
-    let one = |o: &str| vec![format!("+ {o}")];
-    let summary = View::new(
-        ViewKind::TextDocument,
-        "Summary",
-        "/summary",
-        &one("$origin"),
-    );
-    let events = View::new(ViewKind::TextLog, "Events", "/events", &one("$origin"));
-    let actuators = View::new(
-        ViewKind::TimeSeries,
-        "Actuator lengths (cm)",
-        "/plots/actuators",
-        &all("$origin"),
-    );
-    let separation = View::new(
-        ViewKind::TimeSeries,
-        "Leg separation (cm)",
-        "/plots/separation",
-        &one("$origin"),
-    );
-    let side = Node::Column(
-        vec![Node::View(summary), Node::View(events)],
-        vec![1.2, 1.0],
-    );
-    let plots = Node::Row(
-        vec![Node::View(actuators), Node::View(separation)],
-        vec![1.0, 1.0],
-    );
-    Node::Column(
-        vec![
-            Node::Row(vec![Node::View(world), side], vec![3.0, 2.0]),
-            plots,
-        ],
-        vec![2.5, 1.0],
-    )
+    let all = vec!["+ $origin/**".to_string()];
+    let world = View::new(ViewKind::Spatial3D, "Climb", "/world", &all).with_eye(eye(s));
+    around(world)
 }
 
 /// The recording's summary document.
@@ -168,19 +133,7 @@ pub fn log_climb(
                     .with_colors([Color::from_rgb(255, 255, 255)])
                     .with_radii([1.2]),
             )?;
-            for (name, seg) in ACTUATOR_NAMES
-                .iter()
-                .zip(m.posture.actuator_segments(robot))
-            {
-                rec.log(
-                    format!("plots/actuators/{name}"),
-                    &Scalars::single((seg[1] - seg[0]).norm()),
-                )?;
-            }
-            rec.log(
-                "plots/separation",
-                &Scalars::single(m.assessment.interference.min_separation),
-            )?;
+            log_posture_plots(rec, robot, m)?;
             t += 1;
         }
     }

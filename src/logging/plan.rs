@@ -54,6 +54,26 @@ fn joint_runs(steps: &[PlanStep]) -> Vec<&[PlanStep]> {
     out
 }
 
+/// Logs a step's actuator lengths (`plots/actuators/…`, cm) and the
+/// smallest separation of the legs (`plots/separation`, cm) at the
+/// current time.
+pub(crate) fn log_posture_plots(rec: &RecordingStream, robot: &Robot, s: &PlanStep) -> Result<()> {
+    for (name, seg) in ACTUATOR_NAMES
+        .iter()
+        .zip(s.posture.actuator_segments(robot))
+    {
+        rec.log(
+            format!("plots/actuators/{name}"),
+            &Scalars::single((seg[1] - seg[0]).norm()),
+        )?;
+    }
+    rec.log(
+        "plots/separation",
+        &Scalars::single(s.assessment.interference.min_separation),
+    )?;
+    Ok(())
+}
+
 /// Logs the joint-space segments of a plan over its route (static).
 fn log_joint_segments(rec: &RecordingStream, plan: &Plan) -> Result<()> {
     let runs = joint_runs(&plan.steps);
@@ -139,19 +159,7 @@ pub fn log_plan_in(
     for (k, s) in plan.steps.iter().enumerate() {
         rec.set_time_sequence("step", k as i64);
         log_robot(rec, "world/plan/robot", robot, &s.posture, &[])?;
-        for (name, seg) in ACTUATOR_NAMES
-            .iter()
-            .zip(s.posture.actuator_segments(robot))
-        {
-            rec.log(
-                format!("plots/actuators/{name}"),
-                &Scalars::single((seg[1] - seg[0]).norm()),
-            )?;
-        }
-        rec.log(
-            "plots/separation",
-            &Scalars::single(s.assessment.interference.min_separation),
-        )?;
+        log_posture_plots(rec, robot, s)?;
         if stack {
             rec.log("plots/gamma", &Scalars::single(s.gamma_deg))?;
         }

@@ -17,39 +17,46 @@ use crate::structure::Beam;
 /// The layout: the 3D view of the plan beside the summary and the events,
 /// over the actuator lengths and the separation.
 fn layout(plan: &Plan) -> Node {
+    let all = vec!["+ $origin/**".to_string()];
+    around(View::new(ViewKind::Spatial3D, "Plan", "/world", &all).with_eye(route_eye(plan)))
+}
+
+/// `world` (a 3D view) beside the summary and the events, over the
+/// actuator lengths and the separation: the layout of a motion without a
+/// workspace (a plan between poses, a climb).
+pub(crate) fn around(world: View) -> Node {
     let all = |o: &str| vec![format!("+ {o}/**")];
-    let world =
-        View::new(ViewKind::Spatial3D, "Plan", "/world", &all("$origin")).with_eye(route_eye(plan));
-    let summary = View::new(
-        ViewKind::TextDocument,
-        "Summary",
-        "/summary",
-        &["+ $origin".to_string()],
-    );
-    let events = View::new(
-        ViewKind::TextLog,
-        "Events",
-        "/events",
-        &["+ $origin".to_string()],
-    );
-    let actuators = View::new(
-        ViewKind::TimeSeries,
-        "Actuator lengths (cm)",
-        "/plots/actuators",
-        &all("$origin"),
-    );
-    let separation = View::new(
-        ViewKind::TimeSeries,
-        "Leg separation (cm)",
-        "/plots/separation",
-        &["+ $origin".to_string()],
-    );
+    let one = |o: &str| vec![format!("+ {o}")];
+    let view = |kind, name: &str, origin: &str, contents: Vec<String>| {
+        Node::View(View::new(kind, name, origin, &contents))
+    };
     let side = Node::Column(
-        vec![Node::View(summary), Node::View(events)],
+        vec![
+            view(
+                ViewKind::TextDocument,
+                "Summary",
+                "/summary",
+                one("$origin"),
+            ),
+            view(ViewKind::TextLog, "Events", "/events", one("$origin")),
+        ],
         vec![1.2, 1.0],
     );
     let plots = Node::Row(
-        vec![Node::View(actuators), Node::View(separation)],
+        vec![
+            view(
+                ViewKind::TimeSeries,
+                "Actuator lengths (cm)",
+                "/plots/actuators",
+                all("$origin"),
+            ),
+            view(
+                ViewKind::TimeSeries,
+                "Leg separation (cm)",
+                "/plots/separation",
+                one("$origin"),
+            ),
+        ],
         vec![1.0, 1.0],
     );
     Node::Column(
