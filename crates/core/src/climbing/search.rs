@@ -1,14 +1,15 @@
 //! The climb: a stance graph searched for the fewest steps. A stance is
 //! the footholds of the physical feet A and B; an edge moves one foot to
-//! a foothold that is reachable while the other holds. Edges are
-//! evaluated lazily: a foothold pair by the engine's emptiness test at
-//! their relative pose ([`reachable_at`], cached, symmetric under the role
-//! swap) as the A* search (heuristic: the feet's distance to the goal over
-//! the largest distance a step can move a foot) expands a stance; the
-//! motions (joint-space planner, retreat and approach) only on the route
-//! found, step after step, each starting from the posture the previous
-//! one ended with (swapped when the other foot moves). An edge whose
-//! motion fails is removed and the search resumed.
+//! a foothold that is reachable while the other holds. Lazy A*
+//! (heuristic: the nearer foot's distance to the goal over the most a step
+//! brings it nearer): an edge is tested only when the stance it reaches is
+//! popped — the engine's emptiness test at the footholds' relative pose
+//! ([`reachable_at`], cached, symmetric under the role swap, batches in
+//! parallel), after a necessary condition on the distances. The motions
+//! (joint-space planner, retreat and approach) are planned only on the
+//! route found, step after step, each starting from the posture the
+//! previous one ended with (swapped when the other foot moves); an edge
+//! whose motion fails is removed and the search resumed.
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, HashSet};
@@ -142,21 +143,35 @@ impl Climb {
 /// A stance: the footholds (indices) of the physical feet A and B.
 type Stance = [usize; 2];
 
-/// The search's state: the footholds, their poses, the tested pairs.
+/// Entries whose edges are tested together, in parallel.
+const PREFETCH: usize = 32;
+
+/// The search's state: the footholds, their poses and distances to the
+/// goal, the tested pairs, the edges whose motion failed.
 struct Graph<'a> {
     robot: &'a Robot,
     s: &'a ClimbStructure,
     holds: Vec<Foothold>,
     poses: Vec<Pose>,
+    /// Each foothold's pivot's distance to the goal, less the pivot's
+    /// height over a face (cm, ≥ 0).
+    to_goal: Vec<f64>,
     reach: f64,
+    /// The longest leg, ψ_max (cm).
+    psi_max: f64,
     options: &'a ClimbOptions,
     tested: HashMap<(usize, usize), bool>,
     failed: HashSet<(Stance, Stance)>,
 }
 
+/// An entry of the open list: f = g + h, then h (deeper first among
+/// equals), g, the stance and the one it is reached from.
+type Entry = Reverse<(usize, usize, usize, Stance, Option<Stance>)>;
+
 impl Graph<'_> {
     /// Whether foothold `j` is reachable by the moving foot while the other
-    /// holds on `i` (cached for the unordered pair).
+    /// holds on `i`: the emptiness test at their relative pose, cached for
+    /// the unordered pair (the role swap makes it symmetric).
     fn reachable(&mut self, i: usize, j: usize) -> bool {
         let key = (i.min(j), i.max(j));
         if let Some(&r) = self.tested.get(&key) {
@@ -167,16 +182,15 @@ impl Graph<'_> {
         r
     }
 
-    /// The emptiness test of the pair `key` (lower index fixed).
+    /// The emptiness test of the pair `key` (the lower index fixed),
+    /// seeded by the pair.
     fn test(&self, key: (usize, usize)) -> bool {
         let (a, b) = (&self.poses[key.0], &self.poses[key.1]);
-        let within = (a.translation.vector - b.translation.vector).norm() <= self.reach;
-        within
-            && structure_in(self.robot, a, &self.s.beams).is_ok_and(|st| {
-                let rel = relative_pose(a, b);
-                let seed = self.options.seed ^ ((key.0 as u64) << 20) ^ key.1 as u64;
-                reachable_at(self.robot, &st, &rel, self.options.samples, seed).is_some()
-            })
+        structure_in(self.robot, a, &self.s.beams).is_ok_and(|st| {
+            let rel = relative_pose(a, b);
+            let seed = self.options.seed ^ ((key.0 as u64) << 20) ^ key.1 as u64;
+            reachable_at(self.robot, &st, &rel, self.options.samples, seed).is_some()
+        })
     }
 
     /// Whether a stance is a goal.
@@ -190,55 +204,45 @@ impl Graph<'_> {
         }
     }
 
-    /// A lower bound on the steps from `st` to a goal: the nearest foot's
-    /// distance to the goal over the most a step moves a foot (2 × reach).
+    /// A lower bound on the steps from `st` to a goal: a step puts the
+    /// moving foot within `reach` of the fixed one, so the nearer foot's
+    /// distance to the goal falls by at most `reach` per step.
     fn heuristic(&self, st: Stance) -> usize {
-        let target = |p: &Pose| -> f64 {
-            let x = p.translation.vector;
-            match &self.s.goal {
-                Goal::Beam(b) => self.s.beams[*b].obb().distance_to_point(&x),
-                Goal::Foothold(_, h) => {
-                    (h.pose(self.robot, &self.s.beams).translation.vector - x).norm()
-                }
-            }
-        };
-        // A foot on the goal beam has its pivot foot_height off the face.
-        let slack = self.robot.collision.foot_height + 1e-6;
-        let d = st
-            .iter()
-            .map(|&i| target(&self.poses[i]))
-            .fold(f64::INFINITY, f64::min);
-        ((d - slack).max(0.0) / (2.0 * self.reach)).ceil() as usize
+        if self.is_goal(st) {
+            return 0;
+        }
+        let d = self.to_goal[st[0]].min(self.to_goal[st[1]]);
+        ((d / self.reach).ceil() as usize).max(1)
     }
 
-    /// Tests the untested pairs (`fixed`, j) for every j, in parallel
-    /// (each test seeded by its pair: the same answers on any thread count).
-    fn test_all(&mut self, fixed: usize) {
-        use rayon::prelude::*;
-        let keys: Vec<(usize, usize)> = (0..self.holds.len())
-            .filter(|&j| j != fixed)
-            .map(|j| (fixed.min(j), fixed.max(j)))
-            .filter(|k| !self.tested.contains_key(k))
-            .collect();
-        let this = &*self;
-        let answers: Vec<bool> = keys.par_iter().map(|&k| this.test(k)).collect();
-        self.tested.extend(keys.into_iter().zip(answers));
+    /// A necessary condition for feet at world poses `a` and `b` to be one
+    /// posture apart: the pivots within `reach`, and each pivot within
+    /// ψ_max + t of the other leg's plane (z = 0 of its foot frame: the
+    /// hip pivot of a leg lies in its plane, ψ ≤ ψ_max from its pivot, and
+    /// the two hip pivots are t apart).
+    fn plausible(&self, a: &Pose, b: &Pose) -> bool {
+        let d = b.translation.vector - a.translation.vector;
+        if d.norm() > self.reach {
+            return false;
+        }
+        let off_plane = self.reach - self.psi_max;
+        let z = |p: &Pose| -> f64 { p.rotation.matrix().column(2).dot(&d).abs() };
+        z(a) <= off_plane && z(b) <= off_plane
     }
 
-    /// The stances one step from `st`: either foot to a reachable foothold.
-    fn next(&mut self, st: Stance) -> Vec<Stance> {
-        self.test_all(st[0]);
-        self.test_all(st[1]);
+    /// The stances one step from `st` that the distance allows (their
+    /// edges are tested when popped).
+    fn candidates(&self, st: Stance) -> Vec<Stance> {
         let mut out = Vec::new();
         for moving in 0..2 {
-            let fixed = st[1 - moving];
-            for j in 0..self.holds.len() {
-                if j == st[0] || j == st[1] {
+            let fixed = &self.poses[st[1 - moving]];
+            for (j, p) in self.poses.iter().enumerate() {
+                if j == st[0] || j == st[1] || !self.plausible(fixed, p) {
                     continue;
                 }
                 let mut to = st;
                 to[moving] = j;
-                if !self.failed.contains(&(st, to)) && self.reachable(fixed, j) {
+                if !self.failed.contains(&(st, to)) {
                     out.push(to);
                 }
             }
@@ -246,14 +250,68 @@ impl Graph<'_> {
         out
     }
 
-    /// A* for the fewest steps from `start`: the stances of the route.
+    /// The pair an entry's edge tests (`None` for the start).
+    fn edge_key(entry: &Entry) -> Option<(usize, usize)> {
+        let Reverse((_, _, _, st, from)) = entry;
+        from.map(|p| {
+            let moving = usize::from(p[0] == st[0]);
+            let (i, j) = (st[1 - moving], st[moving]);
+            (i.min(j), i.max(j))
+        })
+    }
+
+    /// Tests, in parallel, the untested edges of the next [`PREFETCH`]
+    /// entries of `open` (popped and pushed back: the order of the search
+    /// is unchanged, the answers only cached before they are asked for).
+    fn prefetch(&mut self, open: &mut BinaryHeap<Entry>, closed: &HashSet<Stance>) {
+        use rayon::prelude::*;
+        let untested =
+            |g: &Self, e: &Entry| Self::edge_key(e).filter(|k| !g.tested.contains_key(k));
+        if open.peek().is_none_or(|e| untested(self, e).is_none()) {
+            return;
+        }
+        let mut batch: Vec<Entry> = Vec::with_capacity(PREFETCH);
+        while batch.len() < PREFETCH
+            && let Some(e) = open.pop()
+        {
+            batch.push(e);
+        }
+        let mut keys: Vec<(usize, usize)> = batch
+            .iter()
+            .filter(|e| !closed.contains(&e.0.3))
+            .filter_map(|e| untested(self, e))
+            .collect();
+        keys.sort_unstable();
+        keys.dedup();
+        let this = &*self;
+        let answers: Vec<bool> = keys.par_iter().map(|&k| this.test(k)).collect();
+        self.tested.extend(keys.into_iter().zip(answers));
+        open.extend(batch);
+    }
+
+    /// Lazy A* for the fewest steps from `start`: an edge is tested by the
+    /// emptiness test only when the stance it reaches is popped.
     fn route(&mut self, start: Stance) -> Option<Vec<Stance>> {
         let mut parent: HashMap<Stance, Stance> = HashMap::new();
-        let mut cost: HashMap<Stance, usize> = HashMap::from([(start, 0)]);
-        // Ordered by f = g + h, then by h (deeper first among equals).
+        let mut closed: HashSet<Stance> = HashSet::new();
         let h0 = self.heuristic(start);
-        let mut open = BinaryHeap::from([Reverse((h0, h0, 0usize, start))]);
-        while let Some(Reverse((_, _, g, st))) = open.pop() {
+        let mut open: BinaryHeap<Entry> = BinaryHeap::from([Reverse((h0, h0, 0, start, None))]);
+        loop {
+            self.prefetch(&mut open, &closed);
+            let Some(Reverse((_, _, g, st, from))) = open.pop() else {
+                break;
+            };
+            if closed.contains(&st) {
+                continue;
+            }
+            if let Some(p) = from {
+                let moving = usize::from(p[0] == st[0]);
+                if !self.reachable(st[1 - moving], st[moving]) {
+                    continue;
+                }
+                parent.insert(st, p);
+            }
+            closed.insert(st);
             if self.is_goal(st) {
                 let mut path = vec![st];
                 while let Some(p) = parent.get(path.last().expect("non-empty")) {
@@ -262,15 +320,13 @@ impl Graph<'_> {
                 path.reverse();
                 return Some(path);
             }
-            if g > cost[&st] || g >= self.options.max_steps {
+            if g >= self.options.max_steps {
                 continue;
             }
-            for to in self.next(st) {
-                if cost.get(&to).is_none_or(|&c| g + 1 < c) {
-                    cost.insert(to, g + 1);
-                    parent.insert(to, st);
+            for to in self.candidates(st) {
+                if !closed.contains(&to) {
                     let h = self.heuristic(to);
-                    open.push(Reverse((g + 1 + h, h, g + 1, to)));
+                    open.push(Reverse((g + 1 + h, h, g + 1, to, Some(st))));
                 }
             }
         }
@@ -288,6 +344,17 @@ fn footholds(robot: &Robot, s: &ClimbStructure, lattice: &Lattice) -> Vec<Footho
     out
 }
 
+/// The distance (cm, ≥ 0) from a foot pivot at `p` to the goal, less the
+/// pivot's height over a face (a foot on the goal is at 0).
+fn goal_distance(robot: &Robot, s: &ClimbStructure, p: &Pose) -> f64 {
+    let x = p.translation.vector;
+    let d = match &s.goal {
+        Goal::Beam(b) => s.beams[*b].obb().distance_to_point(&x),
+        Goal::Foothold(_, h) => (h.pose(robot, &s.beams).translation.vector - x).norm(),
+    };
+    (d - robot.collision.foot_height - 1e-6).max(0.0)
+}
+
 /// Plans a climb of `s` (see the module docs). `Err` for invalid options;
 /// no climb is [`ClimbOutcome::NoPath`] with the reason.
 pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Result<Climb> {
@@ -301,14 +368,17 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
     }
     let clock = Instant::now();
     let holds = footholds(robot, s, &options.lattice);
-    let poses = holds.iter().map(|h| h.pose(robot, &s.beams)).collect();
+    let poses: Vec<Pose> = holds.iter().map(|h| h.pose(robot, &s.beams)).collect();
     let reach = 2.0 * leg_length_range(robot).hi + robot.geometry.t;
+    let to_goal = poses.iter().map(|p| goal_distance(robot, s, p)).collect();
     let mut graph = Graph {
         robot,
         s,
         holds,
         poses,
+        to_goal,
         reach,
+        psi_max: leg_length_range(robot).hi,
         options,
         tested: HashMap::new(),
         failed: HashSet::new(),
