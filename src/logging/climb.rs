@@ -19,10 +19,11 @@ use crate::robot::Robot;
 fn eye(s: &ClimbStructure) -> Eye {
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for b in &s.beams {
+        // The beam's axis-aligned extent: Σ_j |R_kj|·size_j / 2 along k.
+        let r = b.rotation.matrix().abs() * (b.size * 0.5);
         for k in 0..3 {
-            let r = 0.5 * b.size.norm();
-            lo[k] = lo[k].min(b.centre[k] - r);
-            hi[k] = hi[k].max(b.centre[k] + r);
+            lo[k] = lo[k].min(b.centre[k] - r[k]);
+            hi[k] = hi[k].max(b.centre[k] + r[k]);
         }
     }
     let target = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
