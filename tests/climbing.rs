@@ -234,3 +234,22 @@ fn the_climb_onto_beam_2_is_valid_step_by_step() {
     let last = c.steps.last().unwrap();
     assert_eq!(s.beams[last.to.beam].name, "beam 2");
 }
+
+#[test]
+fn a_goal_beyond_every_chain_of_footholds_is_proven_out_of_reach() {
+    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    let robot = Robot::default();
+    let text = std::fs::read_to_string(manifest("assets/structures/example2.toml")).unwrap();
+    let far = "[[beam]]\nname = \"far\"\ncentre = [400.0, -7.0, 0.0]\nsize = [20.0, 10.0, 10.0]\n\n[climb]";
+    let text = text.replace("[climb]", far).replace(
+        r#"goal = { beam = "beam 2" }"#,
+        r#"goal = { beam = "far" }"#,
+    );
+    let s = ClimbStructure::from_toml_str(&text, "test", &robot).unwrap();
+    let c = climb(&robot, &s, &ClimbOptions::default()).unwrap();
+    let ClimbOutcome::NoPath { reason } = &c.outcome else {
+        panic!("{:?}", c.outcome)
+    };
+    assert!(reason.starts_with("proven out of reach"), "{reason}");
+    assert_eq!(c.footholds_tried, 0, "decided before any emptiness test");
+}

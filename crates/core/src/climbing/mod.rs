@@ -10,6 +10,7 @@
 
 mod face;
 mod file;
+mod graph;
 mod report;
 mod search;
 mod stance;
