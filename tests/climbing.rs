@@ -253,3 +253,28 @@ fn a_goal_beyond_every_chain_of_footholds_is_proven_out_of_reach() {
     assert!(reason.starts_with("proven out of reach"), "{reason}");
     assert_eq!(c.footholds_tried, 0, "decided before any emptiness test");
 }
+
+#[test]
+fn a_goal_from_the_command_line_is_checked_like_the_files() {
+    use hyrecro::climbing::{Face, Foot};
+    let robot = Robot::default();
+    let s =
+        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap();
+    assert_eq!(s.parse_goal("beam 2", &robot).unwrap(), Goal::Beam(1));
+    match s.parse_goal("B:beam 2:-x:-5,0:0", &robot).unwrap() {
+        Goal::Foothold(Foot::B, h) => {
+            assert_eq!((h.beam, h.face, h.at), (1, Face::NegX, [-5.0, 0.0]))
+        }
+        other => panic!("{other:?}"),
+    }
+    for (text, key) in [
+        ("beam 9", "goal.beam"),
+        ("C:beam 2:-x:-5,0", "goal.foot"),
+        ("B:beam 2:-x:-5", "goal.at"),
+        ("B:beam 2:-x:0,60", "goal.at"),
+        ("B:beam 2", "goal"),
+    ] {
+        let e = s.parse_goal(text, &robot).unwrap_err().to_string();
+        assert!(e.contains(&format!("`{key}`")), "{text}: {e}");
+    }
+}

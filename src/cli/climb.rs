@@ -15,7 +15,17 @@ pub fn run_climb(args: &ClimbArgs) -> Result<()> {
     let text =
         std::fs::read(&args.structure).map_err(|e| hyrecro::Error::io(&args.structure, e))?;
     let origin = args.structure.display().to_string();
-    let s = ClimbStructure::from_toml_str(&String::from_utf8_lossy(&text), &origin, &robot)?;
+    let mut s = ClimbStructure::from_toml_str(&String::from_utf8_lossy(&text), &origin, &robot)?;
+    if let Some(goal) = &args.goal {
+        let renamed = |e| match e {
+            // `goal`, `goal.beam`, … are all the flag's.
+            hyrecro::Error::Invalid { field, reason } if field.starts_with("goal") => {
+                hyrecro::Error::invalid(format!("--goal{}", &field[4..]), reason)
+            }
+            e => rename_fields(e, &[]),
+        };
+        s.goal = s.parse_goal(goal, &robot).map_err(renamed)?;
+    }
     let mut options = ClimbOptions::default();
     options.lattice.spacing = args.spacing;
     options.lattice.yaw_step_deg = args.yaw_step;

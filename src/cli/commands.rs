@@ -196,6 +196,16 @@ pub struct ClimbArgs {
     /// frame and `[climb]` with the start stance and the goal.
     #[arg(long, value_name = "FILE")]
     pub structure: PathBuf,
+    /// The goal instead of the file's: a beam's name (any foothold on it,
+    /// either foot) or FOOT:BEAM:FACE:U,V[:YAW] (foot A or B on that
+    /// foothold; cm from the face's centre, degrees), e.g. `beam 2` or
+    /// `B:beam 2:-x:-5,0`.
+    #[arg(
+        long,
+        value_name = "BEAM|FOOT:BEAM:FACE:U,V[:YAW]",
+        allow_hyphen_values = true
+    )]
+    pub goal: Option<String>,
     /// The robot description.
     #[command(flatten)]
     pub robot: super::RobotArgs,

@@ -149,7 +149,81 @@ fn foothold(
     Ok(h)
 }
 
+/// The goal of `g`; errors name `field` and its keys.
+fn goal_of(robot: &Robot, beams: &[Beam], g: &GoalFile, field: &str) -> Result<Goal> {
+    match (&g.foot, &g.face, g.at) {
+        (None, None, None) => Ok(Goal::Beam(beam_index(
+            beams,
+            &g.beam,
+            &format!("{field}.beam"),
+        )?)),
+        (Some(foot), Some(face), Some(at)) => {
+            let foot = match foot.as_str() {
+                "A" | "a" => Foot::A,
+                "B" | "b" => Foot::B,
+                other => {
+                    return Err(Error::invalid(
+                        format!("{field}.foot"),
+                        format!("`{other}`: A or B"),
+                    ));
+                }
+            };
+            let yaw = g.yaw_deg.unwrap_or(0.0);
+            let h = foothold(robot, beams, (&g.beam, face, at, yaw), field)?;
+            Ok(Goal::Foothold(foot, h))
+        }
+        _ => Err(Error::invalid(
+            field,
+            "either `beam` alone (any foothold on it) or `foot`, `beam`, `face`, `at` (and `yaw_deg`)",
+        )),
+    }
+}
+
 impl ClimbStructure {
+    /// The goal written `BEAM` (any foothold on that beam, either foot) or
+    /// `FOOT:BEAM:FACE:U,V[:YAW]` (foot A or B on that foothold; cm,
+    /// degrees), checked as the file's `[climb] goal`; errors name `goal`.
+    pub fn parse_goal(&self, text: &str, robot: &Robot) -> Result<Goal> {
+        let parts: Vec<&str> = text.split(':').collect();
+        let number = |v: &str, key: &str| {
+            v.trim().parse::<f64>().map_err(|_| {
+                Error::invalid(format!("goal.{key}"), format!("`{v}` is not a number"))
+            })
+        };
+        let g = match parts.as_slice() {
+            [beam] => GoalFile {
+                foot: None,
+                beam: beam.to_string(),
+                face: None,
+                at: None,
+                yaw_deg: None,
+            },
+            [foot, beam, face, at, rest @ ..] if rest.len() <= 1 => {
+                let uv: Vec<&str> = at.split(',').collect();
+                let [u, v] = uv.as_slice() else {
+                    return Err(Error::invalid(
+                        "goal.at",
+                        format!("`{at}`: expected U,V in cm"),
+                    ));
+                };
+                GoalFile {
+                    foot: Some(foot.to_string()),
+                    beam: beam.to_string(),
+                    face: Some(face.to_string()),
+                    at: Some([number(u, "at")?, number(v, "at")?]),
+                    yaw_deg: rest.first().map(|y| number(y, "yaw_deg")).transpose()?,
+                }
+            }
+            _ => {
+                return Err(Error::invalid(
+                    "goal",
+                    format!("`{text}`: expected BEAM or FOOT:BEAM:FACE:U,V[:YAW]"),
+                ));
+            }
+        };
+        goal_of(robot, &self.beams, &g, "goal")
+    }
+
     /// Parses and validates a structure file's text for `robot`; `origin`
     /// names the source in errors. Errors name the key.
     pub fn from_toml_str(text: &str, origin: &str, robot: &Robot) -> Result<Self> {
@@ -171,33 +245,7 @@ impl ClimbStructure {
             end(&c.start.a, "climb.start.a")?,
             end(&c.start.b, "climb.start.b")?,
         ];
-        let g = &c.goal;
-        let goal = match (&g.foot, &g.face, g.at) {
-            (None, None, None) => Goal::Beam(beam_index(&beams, &g.beam, "climb.goal.beam")?),
-            (Some(foot), Some(face), Some(at)) => {
-                let foot = match foot.as_str() {
-                    "A" | "a" => Foot::A,
-                    "B" | "b" => Foot::B,
-                    other => {
-                        return Err(Error::invalid(
-                            "climb.goal.foot",
-                            format!("`{other}`: A or B"),
-                        ));
-                    }
-                };
-                let yaw = g.yaw_deg.unwrap_or(0.0);
-                Goal::Foothold(
-                    foot,
-                    foothold(robot, &beams, (&g.beam, face, at, yaw), "climb.goal")?,
-                )
-            }
-            _ => {
-                return Err(Error::invalid(
-                    "climb.goal",
-                    "either `beam` alone (any foothold on it) or `foot`, `beam`, `face`, `at` (and `yaw_deg`)",
-                ));
-            }
-        };
+        let goal = goal_of(robot, &beams, &c.goal, "climb.goal")?;
         Ok(ClimbStructure {
             name: file.name,
             description: file.description,
