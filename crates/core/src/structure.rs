@@ -222,20 +222,9 @@ mod tests {
     /// Example 2's beams: beam 1 under foot A (top face y = −2), beam 2
     /// upright at x ∈ [67, 77].
     fn example2() -> Structure {
-        let beam = |name: &str, centre: [f64; 3], size: [f64; 3]| Beam {
-            name: name.into(),
-            centre: centre.into(),
-            size: size.into(),
-            rotation: Rotation3::identity(),
-            collide: true,
-            support: false,
-        };
         let robot = Robot::default();
         let foot_a = Obb::foot(&robot, &Vector3::zeros(), &Matrix3::identity());
-        let beams = [
-            beam("beam 1", [20.0, -7.0, 0.0], [120.0, 10.0, 10.0]),
-            beam("beam 2", [72.0, 45.0, 0.0], [10.0, 100.0, 10.0]),
-        ];
+        let beams = crate::scene::Scene::example(2).unwrap().slice.beams;
         Structure::new(&beams, &foot_a).unwrap()
     }
 

@@ -14,18 +14,7 @@ use crate::structure::{Beam, Structure};
 /// Example 2's beams in its frame {A}: beam 1 along x under foot A, beam 2
 /// along y at x ∈ [67, 77].
 fn example2() -> Vec<Beam> {
-    let beam = |name: &str, centre: [f64; 3], size: [f64; 3]| Beam {
-        name: name.into(),
-        centre: centre.into(),
-        size: size.into(),
-        rotation: Rotation3::identity(),
-        collide: true,
-        support: false,
-    };
-    vec![
-        beam("beam 1", [20.0, -7.0, 0.0], [120.0, 10.0, 10.0]),
-        beam("beam 2", [72.0, 45.0, 0.0], [10.0, 100.0, 10.0]),
-    ]
+    crate::scene::Scene::example(2).unwrap().slice.beams
 }
 
 fn random_posture(rng: &mut SmallRng) -> Posture {

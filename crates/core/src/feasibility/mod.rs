@@ -17,6 +17,7 @@
 //!   posture per grid node.
 
 mod assessment;
+mod constraint;
 mod fast;
 pub(crate) mod kernel;
 #[cfg(test)]
@@ -27,5 +28,6 @@ mod setup;
 mod witness;
 
 pub use assessment::{Assessment, JointCoordinates, assess, assess_in};
+pub use constraint::{Constraint, first_failure, first_failure_of};
 pub use fast::posture_is_feasible;
 pub use witness::{Witness, Witnesses};

@@ -10,15 +10,13 @@ use rand::{Rng, SeedableRng};
 
 use super::rrt::Space;
 use super::stance::StanceSpace;
-use crate::collision::{Pair, Part, RobotBoxes};
 use crate::error::Error;
 use crate::feasibility::kernel::BranchSetup;
-use crate::feasibility::posture_is_feasible;
-use crate::kinematics::{Branch, BranchIk, Decision, InverseKinematics, Pose, Posture, wrap_angle};
-use crate::leg::{Leg, LegCoords, LegLimit};
+use crate::feasibility::{Constraint, first_failure_of, posture_is_feasible};
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
-use crate::structure::{PENETRATION_DEPTH, Structure};
+use crate::structure::Structure;
 
 /// ψB draws per (φ1B, αB) over a full-length ψB interval: the kernel's
 /// `weight` (fewer where its narrowed interval is shorter).
@@ -88,49 +86,6 @@ pub struct PosePosture {
     pub decision: Decision,
 }
 
-/// The first constraint a decision point fails, in the order of
-/// `decision::first_failure` (`hyrecro node`): leg B's angles, leg B's
-/// length, the hip's reach, leg A's angles and length, the robot's own
-/// pairs, the beams. Ordered so: the greatest is the furthest along.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-#[non_exhaustive]
-pub enum Blocker {
-    /// |φ1B| or |φ2B| exceeds φ_max.
-    LegBAngles,
-    /// ψB is outside h + I(φ1B) ⊕ I(φ2B).
-    LegBLength,
-    /// |sin θA| > 1: the hip cannot span the height difference.
-    HipReach,
-    /// |φ1A| or |φ2A| exceeds φ_max.
-    LegAAngles,
-    /// ψA is outside h + I(φ1A) ⊕ I(φ2A).
-    LegALength,
-    /// A pair of the robot's own boxes meets (index into [`Pair::ALL`]).
-    Collision(usize),
-    /// A box of the robot is in a beam (index into the structure's beams).
-    Beam(Part, usize),
-}
-
-impl Blocker {
-    /// The label of `hyrecro node`'s legend (`collision body_a/body_b`,
-    /// `foot_b in beam 2`, …).
-    pub fn label(&self, structure: &Structure) -> String {
-        match self {
-            Blocker::LegBAngles => "leg B: a joint beyond φ_max".into(),
-            Blocker::LegBLength => "leg B: ψB outside its actuators' range".into(),
-            Blocker::HipReach => "hip: |sin θA| > 1".into(),
-            Blocker::LegAAngles => "leg A: a joint beyond φ_max".into(),
-            Blocker::LegALength => "leg A: ψA outside its actuators' range".into(),
-            Blocker::Collision(k) => format!("collision {}", Pair::ALL[*k].name()),
-            Blocker::Beam(part, k) => format!(
-                "{} in {}",
-                part.name(),
-                structure.beams().get(*k).map_or("a beam", |b| b.0.as_str())
-            ),
-        }
-    }
-}
-
 /// No feasible posture at a pose: the furthest constraint that the drawn
 /// decision points reached, and how many stopped at each.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -141,13 +96,13 @@ impl Blocker {
 pub struct NoPosture {
     /// Which pose: `"start"` or `"goal"`.
     pub role: &'static str,
-    /// The furthest constraint reached (the greatest [`Blocker`]).
-    pub deepest: Blocker,
-    /// Its label ([`Blocker::label`]).
+    /// The furthest constraint reached (the greatest [`Constraint`]).
+    pub deepest: Constraint,
+    /// Its label ([`Constraint::label`]).
     pub label: String,
     /// Every constraint reached, in order, with its label and the number of
     /// draws that fail it first.
-    pub counts: Vec<(Blocker, String, usize)>,
+    pub counts: Vec<(Constraint, String, usize)>,
     /// Decision points drawn for the diagnosis (all branches).
     pub draws: usize,
 }
@@ -162,65 +117,6 @@ pub enum PoseSetError {
     /// No posture is feasible at the pose.
     #[error(transparent)]
     NoPosture(#[from] NoPosture),
-}
-
-/// The first constraint that decision point `dv` fails on the branch of
-/// `ik` at `pose` (`None` when it is feasible): the reference path, as
-/// `decision::first_failure` (tested against it).
-pub fn first_blocker(
-    robot: &Robot,
-    structure: &Structure,
-    pose: &Pose,
-    ik: &BranchIk,
-    dv: &Decision,
-) -> Option<Blocker> {
-    let alpha_b = ik.fixed_alpha_b().unwrap_or(dv.alpha_b);
-    let phi_max = robot.phi_max();
-    let (phi1_b, phi2_b) = (wrap_angle(dv.phi1_b), wrap_angle(alpha_b - dv.phi1_b));
-    if phi1_b.abs() > phi_max || phi2_b.abs() > phi_max {
-        return Some(Blocker::LegBAngles);
-    }
-    let leg_blocker = |leg: Leg, limit: LegLimit| {
-        let angles = matches!(limit, LegLimit::Phi1 | LegLimit::Phi2);
-        match (leg, angles) {
-            (Leg::B, true) => Blocker::LegBAngles,
-            (Leg::B, false) => Blocker::LegBLength,
-            (Leg::A, true) => Blocker::LegAAngles,
-            (Leg::A, false) => Blocker::LegALength,
-        }
-    };
-    let Ok(q) = ik.solve(dv) else {
-        // Leg B's length is decided before the hip, as in the kernel.
-        let leg = LegCoords {
-            phi1: phi1_b,
-            phi2: phi2_b,
-            psi: dv.psi_b,
-        };
-        return Some(match leg.check_limits(robot) {
-            Ok(()) => Blocker::HipReach,
-            Err(limit) => leg_blocker(Leg::B, limit),
-        });
-    };
-    for leg in [Leg::B, Leg::A] {
-        if let Err(limit) = q.leg(leg).check_limits(robot) {
-            return Some(leg_blocker(leg, limit));
-        }
-    }
-    let boxes = RobotBoxes::with_foot_b(robot, pose, &q);
-    if let Some(k) = Pair::ALL
-        .iter()
-        .position(|p| boxes.part(p.0).intersects(boxes.part(p.1)))
-    {
-        return Some(Blocker::Collision(k));
-    }
-    for part in Part::ALL {
-        for (k, (_, beam)) in structure.beams().iter().enumerate() {
-            if boxes.part(part).penetrates(beam, PENETRATION_DEPTH) {
-                return Some(Blocker::Beam(part, k));
-            }
-        }
-    }
-    None
 }
 
 /// A generator for (seed, stream, index): splitmix64 of the three.
@@ -339,7 +235,7 @@ fn spread(
 
 /// The diagnosis of a pose where the kernel's draws found no posture:
 /// uniform draws over φ1B, αB ∈ [−π, π] and ψB over the range of any leg,
-/// each classified by [`first_blocker`]; the feasible ones (re-checked by
+/// each classified by [`first_failure_of`]; the feasible ones (re-checked by
 /// [`posture_is_feasible`]) per branch when there are any, else the
 /// furthest constraint reached.
 fn diagnose(
@@ -352,7 +248,7 @@ fn diagnose(
     role: &'static str,
 ) -> Result<Vec<Vec<PosePosture>>, NoPosture> {
     let psi = leg_length_range(robot);
-    let mut counts: Vec<(Blocker, usize)> = Vec::new();
+    let mut counts: Vec<(Constraint, usize)> = Vec::new();
     let mut feasible: Vec<Vec<PosePosture>> = Vec::new();
     let mut draws = 0;
     for (k, &branch) in ik.branches().iter().enumerate() {
@@ -366,12 +262,8 @@ fn diagnose(
                 alpha_b: rng.random_range(-PI..=PI),
             };
             draws += 1;
-            match first_blocker(robot, structure, pose, &bik, &dv) {
-                Some(b) => match counts.iter_mut().find(|c| c.0 == b) {
-                    Some(c) => c.1 += 1,
-                    None => counts.push((b, 1)),
-                },
-                None => {
+            match first_failure_of(robot, structure, pose, &bik, &dv) {
+                Constraint::Feasible => {
                     if let Ok(q) = bik.solve(&dv)
                         && posture_is_feasible(robot, structure, &q)
                     {
@@ -385,6 +277,10 @@ fn diagnose(
                         });
                     }
                 }
+                b => match counts.iter_mut().find(|c| c.0 == b) {
+                    Some(c) => c.1 += 1,
+                    None => counts.push((b, 1)),
+                },
             }
         }
         feasible.push(found);
@@ -393,7 +289,7 @@ fn diagnose(
         return Ok(feasible);
     }
     counts.sort();
-    let deepest = counts.last().map_or(Blocker::LegBAngles, |c| c.0);
+    let deepest = counts.last().map_or(Constraint::LegBAngles, |c| c.0);
     Err(NoPosture {
         role,
         deepest,

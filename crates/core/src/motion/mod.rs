@@ -37,9 +37,7 @@ use nalgebra::Vector3;
 
 use crate::kinematics::{Decision, Posture, wrap_angle};
 pub use follower::{FollowedStep, Follower, SETTLE_SCALE, StepBlock};
-pub use goal::{
-    Blocker, NoPosture, PosePosture, PoseSetError, PoseSetOptions, first_blocker, pose_postures,
-};
+pub use goal::{NoPosture, PosePosture, PoseSetError, PoseSetOptions, pose_postures};
 pub use joint_plan::{
     DEFAULT_SWEEP, JointOutcome, JointPath, JointPlan, JointPlanOptions, JointStep, NoJointPath,
     Start, check_pose, plan_between, plan_postures,

@@ -1,7 +1,8 @@
 //! The stance's configuration space (sampling within limits, the metric,
 //! interpolation, the sweep bound against the boxes' real motion) and the
 //! postures of a pose (forward kinematics, feasibility, branches, spread),
-//! with the classification of failures against `decision::first_failure`.
+//! with the classification of failures (`feasibility::first_failure`, the
+//! one `hyrecro node` uses).
 
 use std::f64::consts::PI;
 
@@ -10,11 +11,10 @@ use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
 use super::joint_plan_tests::{example_structure, pose};
-use super::{Blocker, ContinuityBound, PoseSetOptions, StanceSpace, first_blocker, pose_postures};
+use super::{ContinuityBound, PoseSetOptions, StanceSpace, pose_postures};
 use crate::collision::{Obb, Part, RobotBoxes};
-use crate::decision::{Constraint, first_failure};
 use crate::feasibility::assess_in;
-use crate::kinematics::{Branch, Case, Decision, InverseKinematics, forward};
+use crate::kinematics::{Branch, Case, forward};
 use crate::motion::Space;
 use crate::robot::Robot;
 
@@ -128,58 +128,4 @@ fn the_postures_of_a_pose_are_at_it_feasible_and_spread() {
     );
     let again = pose_postures(&space, &at, &options, 4, "goal").unwrap();
     assert_eq!(set, again);
-}
-
-fn as_blocker(c: Constraint) -> Option<Blocker> {
-    match c {
-        Constraint::Feasible => None,
-        Constraint::LegBAngles => Some(Blocker::LegBAngles),
-        Constraint::LegBLength => Some(Blocker::LegBLength),
-        Constraint::HipReach => Some(Blocker::HipReach),
-        Constraint::LegAAngles => Some(Blocker::LegAAngles),
-        Constraint::LegALength => Some(Blocker::LegALength),
-        Constraint::Collision(k) => Some(Blocker::Collision(k)),
-        Constraint::Beam(p, k) => Some(Blocker::Beam(p, k)),
-    }
-}
-
-/// `first_blocker` is `decision::first_failure` on every draw (cases 1
-/// and 2, with beams), and its labels are `hyrecro node`'s.
-#[test]
-fn first_blocker_is_the_decision_spaces_first_failure() {
-    let robot = Robot::default();
-    let mut rng = SmallRng::seed_from_u64(5);
-    let mut seen = std::collections::BTreeSet::new();
-    for example in [1, 2, 3] {
-        let structure = example_structure(&robot, example);
-        let scene = crate::scene::Scene::example(example).unwrap();
-        for _ in 0..40 {
-            let at = Vector3::new(
-                rng.random_range(-60.0..80.0),
-                rng.random_range(-40.0..80.0),
-                if example == 3 { -40.0 } else { 0.0 },
-            );
-            let pose = scene.slice.pose_at(&at);
-            let ik = InverseKinematics::new(&robot, &pose);
-            for &branch in ik.branches() {
-                let bik = ik.branch(branch);
-                for _ in 0..200 {
-                    let dv = Decision {
-                        phi1_b: rng.random_range(-PI..PI),
-                        psi_b: rng.random_range(50.0..72.0),
-                        alpha_b: rng.random_range(-PI..PI),
-                    };
-                    let reference = first_failure(&robot, &structure, &pose, branch, &dv);
-                    let ours = first_blocker(&robot, &structure, &pose, &bik, &dv);
-                    assert_eq!(ours, as_blocker(reference), "{pose:?} {branch:?} {dv:?}");
-                    if let Some(b) = ours {
-                        assert_eq!(b.label(&structure), reference.label(&structure));
-                        seen.insert(b);
-                    }
-                }
-            }
-        }
-    }
-    assert!(seen.len() >= 8, "{seen:?}");
-    assert!(seen.iter().any(|b| matches!(b, Blocker::Beam(..))));
 }
