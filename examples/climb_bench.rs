@@ -16,7 +16,8 @@ use std::time::Instant;
 
 use hyrecro::Robot;
 use hyrecro::climbing::{
-    ClimbOptions, ClimbOutcome, ClimbStructure, Goal, climb, relative_pose, structure_in,
+    ClimbOptions, ClimbOutcome, ClimbStructure, Goal, candidate_footholds, climb, relative_pose,
+    structure_in,
 };
 use hyrecro::workspace::reachable_at;
 use rand::rngs::SmallRng;
@@ -30,8 +31,7 @@ fn baseline(
     tests: usize,
     seed: u64,
 ) -> bool {
-    let mut holds = s.start.to_vec();
-    holds.extend(options.lattice.footholds(robot, &s.beams));
+    let holds = candidate_footholds(robot, s, &options.lattice);
     let poses: Vec<_> = holds.iter().map(|h| h.pose(robot, &s.beams)).collect();
     let Goal::Beam(goal) = s.goal else {
         return false;
@@ -84,7 +84,7 @@ fn main() {
     );
     println!();
     println!(
-        "| structure | steps (seed 1) | beams visited | footholds | pairs tested | motions (failed) | planner: found, median s, max s | random baseline: found, median s |"
+        "| structure | steps (seed 1) | beams visited | footholds | pairs tested (proved) | motions (failed) | planner: found, median s, max s | random baseline: found, median s |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     for name in ["example2", "warren_truss", "tower"] {
@@ -124,11 +124,12 @@ fn main() {
         };
         let max = times.iter().copied().fold(0.0, f64::max);
         println!(
-            "| {name} | {} | {} | {} | {} | {} ({}) | {found}/{seeds}, {:.2}, {max:.2} | {base_found}/{seeds}, {:.2} |",
+            "| {name} | {} | {} | {} | {} ({}) | {} ({}) | {found}/{seeds}, {:.2}, {max:.2} | {base_found}/{seeds}, {:.2} |",
             c.steps.len(),
             beams.join(", "),
             c.footholds,
             c.footholds_tried,
+            c.footholds_proved,
             c.motions_planned,
             c.motions_failed,
             median(&mut times),

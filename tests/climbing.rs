@@ -157,38 +157,36 @@ fn a_step_from_beam_1_onto_beam_2_is_valid_in_the_world() {
     assert!(plan.steps.iter().any(|s| s.kind == StepKind::Approach));
 }
 
-#[test]
-fn the_climb_onto_beam_2_is_valid_step_by_step() {
-    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, Foot, climb, swap_roles};
+/// Re-checks a found climb from the structure alone (see
+/// docs/climbing.md): footholds at both ends of every step, limits, no
+/// interference, no box in a beam, every joint within the bound between
+/// samples, each step starting with the posture the previous ended with.
+fn check_climb(robot: &Robot, s: &ClimbStructure, c: &hyrecro::climbing::Climb) {
+    use hyrecro::climbing::{Foot, swap_roles};
     use hyrecro::motion::ContinuityBound;
-    let robot = Robot::default();
-    let s =
-        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap();
-    let c = climb(&robot, &s, &ClimbOptions::default()).unwrap();
-    assert_eq!(c.outcome, ClimbOutcome::Found);
     assert!(!c.steps.is_empty());
     let bound = ContinuityBound::default_step();
     let mut prev: Option<(Foot, hyrecro::Posture)> = None;
     for (k, step) in c.steps.iter().enumerate() {
-        let fixed = step.fixed.pose(&robot, &s.beams);
+        let fixed = step.fixed.pose(robot, &s.beams);
         assert!(
             same_pose(&fixed, &step.fixed_pose),
             "step {k}: the fixed pose"
         );
         let world = Structure::new(
             &s.beams,
-            &Obb::foot(&robot, &fixed.translation.vector, fixed.rotation.matrix()),
+            &Obb::foot(robot, &fixed.translation.vector, fixed.rotation.matrix()),
         )
         .unwrap();
         let samples = &step.motion.steps;
         let (first, last) = (&samples[0].posture, &samples[samples.len() - 1].posture);
-        let at = |q: &hyrecro::Posture| fixed * forward(&robot, q);
+        let at = |q: &hyrecro::Posture| fixed * forward(robot, q);
         assert!(
-            same_pose(&at(first), &step.from.pose(&robot, &s.beams)),
+            same_pose(&at(first), &step.from.pose(robot, &s.beams)),
             "step {k} starts on its foothold"
         );
         assert!(
-            same_pose(&at(last), &step.to.pose(&robot, &s.beams)),
+            same_pose(&at(last), &step.to.pose(robot, &s.beams)),
             "step {k} ends on its foothold"
         );
         for (i, w) in samples.windows(2).enumerate() {
@@ -196,8 +194,8 @@ fn the_climb_onto_beam_2_is_valid_step_by_step() {
             assert!(d <= 1.0 + 1e-9, "step {k}, sample {i}: jumps {d}");
         }
         for q in samples.iter().map(|x| &x.posture) {
-            assert!(q.check_limits(&robot).is_ok());
-            let boxes = hyrecro::collision::RobotBoxes::new(&robot, q);
+            assert!(q.check_limits(robot).is_ok());
+            let boxes = hyrecro::collision::RobotBoxes::new(robot, q);
             assert!(!boxes.interferes());
             // The robot's boxes in the world, none inside a beam (the feet
             // flush on faces stand on them).
@@ -231,6 +229,17 @@ fn the_climb_onto_beam_2_is_valid_step_by_step() {
         }
         prev = Some((held, *last));
     }
+}
+
+#[test]
+fn the_climb_onto_beam_2_is_valid_step_by_step() {
+    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    let robot = Robot::default();
+    let s =
+        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap();
+    let c = climb(&robot, &s, &ClimbOptions::default()).unwrap();
+    assert_eq!(c.outcome, ClimbOutcome::Found);
+    check_climb(&robot, &s, &c);
     let last = c.steps.last().unwrap();
     assert_eq!(s.beams[last.to.beam].name, "beam 2");
 }
@@ -277,4 +286,175 @@ fn a_goal_from_the_command_line_is_checked_like_the_files() {
         let e = s.parse_goal(text, &robot).unwrap_err().to_string();
         assert!(e.contains(&format!("`{key}`")), "{text}: {e}");
     }
+}
+
+/// A long beam with the start at one end and a cross beam beyond the
+/// other: several steps on a coarse lattice (`bfs_structure`).
+fn long_beam(robot: &Robot) -> ClimbStructure {
+    let text = r#"
+name = "long beam"
+description = "test: a 360 cm beam and a cross beam beyond its end"
+[[beam]]
+name = "beam 1"
+centre = [140.0, -7.0, 0.0]
+size = [360.0, 10.0, 10.0]
+[[beam]]
+name = "beam 2"
+centre = [340.0, 45.0, 0.0]
+size = [10.0, 100.0, 10.0]
+[climb]
+start.a = { beam = "beam 1", face = "+y", at = [0.0, -160.0], yaw_deg = 90.0 }
+start.b = { beam = "beam 1", face = "+y", at = [0.0, -120.0], yaw_deg = 90.0 }
+goal = { beam = "beam 2" }
+"#;
+    ClimbStructure::from_toml_str(text, "long beam", robot).unwrap()
+}
+
+/// The fewest steps by a plain breadth-first search over every stance of
+/// the candidates, with no heuristic and no necessary condition but the
+/// triangle inequality (pivots within 2·ψ_max + t), the pairs tested as
+/// the climb tests them (same candidates, seeds, draws).
+fn bfs_steps(
+    robot: &Robot,
+    s: &ClimbStructure,
+    o: &hyrecro::climbing::ClimbOptions,
+) -> Option<usize> {
+    use hyrecro::climbing::{Reach, candidate_footholds, foothold_reach};
+    use rayon::prelude::*;
+    use std::collections::{HashMap, HashSet};
+    let holds = candidate_footholds(robot, s, &o.lattice);
+    let poses: Vec<Pose> = holds.iter().map(|h| h.pose(robot, &s.beams)).collect();
+    let reach = 2.0 * hyrecro::mechanism::leg_length_range(robot).hi + robot.geometry.t;
+    let goal = |st: &[usize; 2]| st.iter().any(|&i| s.beams[holds[i].beam].name == "beam 2");
+    let near = |i: usize, j: usize| {
+        (poses[i].translation.vector - poses[j].translation.vector).norm() <= reach
+    };
+    let mut known: HashMap<(usize, usize), bool> = HashMap::new();
+    let mut seen: HashSet<[usize; 2]> = HashSet::from([[0, 1]]);
+    let n = holds.len();
+    let mut layer = vec![[0usize, 1usize]];
+    for depth in 0..=o.max_steps {
+        if layer.iter().any(goal) {
+            return Some(depth);
+        }
+        let moves: Vec<([usize; 2], usize, usize)> = layer
+            .iter()
+            .flat_map(|st| (0..2).flat_map(move |m| (0..n).map(move |j| (*st, m, j))))
+            .filter(|&(st, m, j)| j != st[0] && j != st[1] && near(st[1 - m], j))
+            .collect();
+        let mut pairs: Vec<(usize, usize)> = moves
+            .iter()
+            .map(|&(st, m, j)| (st[1 - m].min(j), st[1 - m].max(j)))
+            .filter(|k| !known.contains_key(k))
+            .collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        let answers: Vec<bool> = pairs
+            .par_iter()
+            .map(|&(i, j)| {
+                let seed = o.pair_seed(i, j);
+                foothold_reach(robot, &s.beams, &poses[i], &poses[j], o.samples, seed)
+                    == Reach::Reachable
+            })
+            .collect();
+        known.extend(pairs.into_iter().zip(answers));
+        let mut next = Vec::new();
+        for (st, m, j) in moves {
+            let key = (st[1 - m].min(j), st[1 - m].max(j));
+            let mut to = st;
+            to[m] = j;
+            if known[&key] && seen.insert(to) {
+                next.push(to);
+            }
+        }
+        layer = next;
+    }
+    None
+}
+
+#[test]
+fn the_climb_takes_the_fewest_steps_a_breadth_first_search_finds() {
+    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    let robot = Robot::default();
+    let s = long_beam(&robot);
+    let mut o = ClimbOptions::default();
+    o.lattice.spacing = 30.0;
+    o.lattice.yaw_step_deg = 180.0;
+    o.proof_boxes = 0;
+    let c = climb(&robot, &s, &o).unwrap();
+    assert_eq!(c.outcome, ClimbOutcome::Found, "{}", c.describe(&s));
+    check_climb(&robot, &s, &c);
+    let bfs = bfs_steps(&robot, &s, &o).expect("the BFS reaches beam 2");
+    assert!(bfs >= 2, "the test needs a climb of several steps ({bfs})");
+    assert_eq!(c.steps.len(), bfs, "A* against breadth-first");
+}
+
+#[test]
+fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
+    use hyrecro::certify::CertifyOptions;
+    use hyrecro::climbing::{Lattice, Reach, candidate_footholds, certify_reach, foothold_reach};
+    use hyrecro::workspace::reachable_at;
+    let robot = Robot::default();
+    let s = long_beam(&robot);
+    let mut lattice = Lattice::default();
+    lattice.spacing = 30.0;
+    lattice.yaw_step_deg = 180.0;
+    let holds = candidate_footholds(&robot, &s, &lattice);
+    let poses: Vec<Pose> = holds.iter().map(|h| h.pose(&robot, &s.beams)).collect();
+    let options = CertifyOptions::default();
+    let (mut proved, mut reachable) = (0, 0);
+    for (j, target) in poses.iter().enumerate().skip(1).step_by(2) {
+        let fixed = &poses[0];
+        let sampled = foothold_reach(&robot, &s.beams, fixed, target, 500, j as u64);
+        let certified = certify_reach(&robot, &s.beams, fixed, target, &options);
+        if sampled == Reach::Reachable {
+            reachable += 1;
+            assert_ne!(
+                certified,
+                Reach::Proved,
+                "foothold {j}: a witness and a proof"
+            );
+        }
+        if certified == Reach::Proved {
+            proved += 1;
+            let structure = hyrecro::climbing::structure_in(&robot, fixed, &s.beams).unwrap();
+            let rel = relative_pose(fixed, target);
+            assert!(
+                reachable_at(&robot, &structure, &rel, 20_000, 7).is_none(),
+                "foothold {j}: proved, yet 20 000 draws find a posture"
+            );
+        }
+    }
+    assert!(
+        proved > 0 && reachable > 0,
+        "{proved} proved, {reachable} reachable"
+    );
+}
+
+#[test]
+fn certified_witnesses_reopen_steps_the_sampled_test_missed() {
+    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    let robot = Robot::default();
+    // A short beam 140 cm beyond beam 1's end: near the limit of a step.
+    let text = std::fs::read_to_string(manifest("assets/structures/example2.toml")).unwrap();
+    let text = text.replace(
+        "centre = [72.0, 45.0, 0.0]\nsize = [10.0, 100.0, 10.0]",
+        "centre = [240.0, -7.0, 0.0]\nsize = [20.0, 10.0, 10.0]",
+    );
+    let s = ClimbStructure::from_toml_str(&text, "test", &robot).unwrap();
+    let mut o = ClimbOptions::default();
+    o.lattice.spacing = 20.0;
+    o.lattice.yaw_step_deg = 180.0;
+    let with = climb(&robot, &s, &o).unwrap();
+    o.proof_boxes = 0;
+    let without = climb(&robot, &s, &o).unwrap();
+    let ClimbOutcome::NoPath { reason } = &without.outcome else {
+        panic!(
+            "the sampled test alone finds no climb here: {:?}",
+            without.outcome
+        )
+    };
+    assert!(reason.contains("not proven"), "{reason}");
+    assert_eq!(with.outcome, ClimbOutcome::Found, "{}", with.describe(&s));
+    check_climb(&robot, &s, &with);
 }

@@ -32,6 +32,7 @@ pub fn run_climb(args: &ClimbArgs) -> Result<()> {
     options.samples = args.samples;
     options.max_steps = args.max_steps;
     options.seed = args.seed;
+    options.proof_boxes = args.proof_boxes;
     options.motion.joint.seed = args.seed;
     let names = [
         ("spacing", "--spacing"),

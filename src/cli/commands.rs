@@ -223,6 +223,12 @@ pub struct ClimbArgs {
     /// Most steps of the climb.
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub max_steps: usize,
+    /// Decision boxes per branch the certified method may examine to prove
+    /// a foothold the test rejected unreachable (0: no proofs; proved
+    /// footholds are drawn red, and a `no_path` is a proof only when every
+    /// rejected pair is proved).
+    #[arg(long, value_name = "N", default_value_t = 300)]
+    pub proof_boxes: usize,
     /// Seed of every random draw.
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub seed: u64,

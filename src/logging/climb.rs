@@ -1,7 +1,8 @@
 //! A climb (timeline `climb`): the structure, the robot at every motion
 //! sample of every step in world coordinates (its frame {A} is the fixed
 //! foot's, a transform per sample), the fixed foot marked, the stances as
-//! markers, foot traces, the actuator lengths and the separation.
+//! markers, each stance's tested footholds coloured by their answer, foot
+//! traces, the actuator lengths and the separation.
 
 use rerun::{Color, LineStrips3D, Points3D, RecordingStream, TextLog, TextLogLevel, Transform3D};
 
@@ -11,7 +12,7 @@ use super::plan::log_posture_plots;
 use super::pose_plan::around;
 use super::workspace::log_scene;
 use super::{log_robot, quat, vec3};
-use crate::climbing::{Climb, ClimbOutcome, ClimbStructure, world_pose};
+use crate::climbing::{Climb, ClimbOutcome, ClimbStep, ClimbStructure, Reach, world_pose};
 use crate::robot::Robot;
 
 /// A camera on the structure: obliquely from the front, far enough to see
@@ -49,11 +50,53 @@ fn layout(s: &ClimbStructure) -> Node {
 /// The recording's summary document.
 fn summary(s: &ClimbStructure, climb: &Climb) -> String {
     format!(
-        "# {} — a climb\n\n{}\n\n{}\n\nThe robot moves on timeline `climb` (every motion sample of every step, in the world); the fixed foot is marked white, the stances are the yellow markers, the moving foot's trace is drawn per step.\n",
+        "# {} — a climb\n\n{}\n\n{}\n\nThe robot moves on timeline `climb` (every motion sample of every step, in the world); the fixed foot is marked white, the stances are the yellow markers, the moving foot's trace is drawn per step. At each step, the footholds the search tested from the fixed foot: green reachable, orange rejected by the sampled test, red proved unreachable by the certified method.\n",
         s.name,
         s.description,
         climb.describe(s)
     )
+}
+
+/// The colour of a candidate foothold: green reachable, orange rejected by
+/// the test, red proved unreachable.
+fn reach_colour(r: Reach) -> Color {
+    match r {
+        Reach::Reachable => Color::from_rgb(60, 200, 90),
+        Reach::Unreachable => Color::from_rgb(255, 150, 40),
+        Reach::Proved => Color::from_rgb(220, 40, 40),
+    }
+}
+
+/// The candidates of a step's stance at their footholds' points (the foot
+/// frame's origin); footholds at one point with other yaws show the best
+/// of their answers (reachable, then rejected, then proved).
+fn log_candidates(
+    rec: &RecordingStream,
+    robot: &Robot,
+    s: &ClimbStructure,
+    step: &ClimbStep,
+) -> Result<()> {
+    let rank = |r: Reach| match r {
+        Reach::Reachable => 0,
+        Reach::Unreachable => 1,
+        Reach::Proved => 2,
+    };
+    let mut best: Vec<([f32; 3], Reach)> = Vec::new();
+    for (h, r) in &step.candidates {
+        let p = vec3(&h.pose(robot, &s.beams).translation.vector);
+        match best.iter_mut().find(|(q, _)| *q == p) {
+            Some(e) if rank(*r) < rank(e.1) => e.1 = *r,
+            Some(_) => {}
+            None => best.push((p, *r)),
+        }
+    }
+    rec.log(
+        "world/climb/candidates",
+        &Points3D::new(best.iter().map(|e| e.0))
+            .with_colors(best.iter().map(|e| reach_colour(e.1)))
+            .with_radii([1.4]),
+    )?;
+    Ok(())
 }
 
 /// Logs `climb` of `s` (see the module docs); the time panel opens on
@@ -119,6 +162,7 @@ pub fn log_climb(
             ))
             .with_level(TextLogLevel::INFO),
         )?;
+        log_candidates(rec, robot, s, st)?;
         let q = nalgebra::UnitQuaternion::from_rotation_matrix(&st.fixed_pose.rotation);
         let p = st.fixed_pose.translation.vector;
         for m in &st.motion.steps {

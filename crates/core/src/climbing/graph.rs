@@ -9,11 +9,9 @@ use std::collections::{BinaryHeap, HashMap, HashSet};
 use super::face::Foothold;
 use super::file::{ClimbStructure, Foot, Goal};
 use super::search::ClimbOptions;
-use super::stance::structure_in;
-use super::swap::relative_pose;
+use super::stance::{Reach, certify_reach, foothold_reach};
 use crate::kinematics::Pose;
 use crate::robot::Robot;
-use crate::workspace::reachable_at;
 
 /// A stance: the footholds (indices) of the physical feet A and B.
 pub(super) type Stance = [usize; 2];
@@ -35,10 +33,16 @@ pub(super) struct Graph<'a> {
     /// The longest leg, ψ_max (cm).
     pub(super) psi_max: f64,
     pub(super) options: &'a ClimbOptions,
-    pub(super) tested: HashMap<(usize, usize), bool>,
+    /// The tested pairs (lower index first) and what the test found.
+    pub(super) tested: HashMap<(usize, usize), Reach>,
     pub(super) failed: HashSet<(Stance, Stance)>,
     /// Whether the last search stopped at [`ClimbOptions::max_stances`].
     pub(super) exhausted: bool,
+    /// Whether the last search left a stance unexpanded at
+    /// [`ClimbOptions::max_steps`].
+    pub(super) depth_cut: bool,
+    /// Stances the last search expanded.
+    pub(super) expanded: usize,
 }
 
 /// An entry of the open list: f = g + h, then h (deeper first among
@@ -52,22 +56,69 @@ impl Graph<'_> {
     fn reachable(&mut self, i: usize, j: usize) -> bool {
         let key = (i.min(j), i.max(j));
         if let Some(&r) = self.tested.get(&key) {
-            return r;
+            return r == Reach::Reachable;
         }
         let r = self.test(key);
         self.tested.insert(key, r);
-        r
+        r == Reach::Reachable
     }
 
     /// The emptiness test of the pair `key` (the lower index fixed),
     /// seeded by the pair.
-    fn test(&self, key: (usize, usize)) -> bool {
+    fn test(&self, key: (usize, usize)) -> Reach {
         let (a, b) = (&self.poses[key.0], &self.poses[key.1]);
-        structure_in(self.robot, a, &self.s.beams).is_ok_and(|st| {
-            let rel = relative_pose(a, b);
-            let seed = self.options.seed ^ ((key.0 as u64) << 20) ^ key.1 as u64;
-            reachable_at(self.robot, &st, &rel, self.options.samples, seed).is_some()
-        })
+        let seed = self.options.pair_seed(key.0, key.1);
+        foothold_reach(self.robot, &self.s.beams, a, b, self.options.samples, seed)
+    }
+
+    /// Submits, in parallel, the pairs the test rejected among `keys` (all
+    /// of them when `None`) to the certified method: a proved pair becomes
+    /// [`Reach::Proved`], one where its search meets a witness
+    /// [`Reach::Reachable`]. Nothing without [`ClimbOptions::proof`].
+    /// Returns how many became reachable.
+    pub(super) fn prove(&mut self, keys: Option<&[(usize, usize)]>) -> usize {
+        use rayon::prelude::*;
+        let Some(options) = self.options.proof() else {
+            return 0;
+        };
+        let rejected = |k: &(usize, usize)| self.tested.get(k) == Some(&Reach::Unreachable);
+        let mut todo: Vec<(usize, usize)> = match keys {
+            Some(keys) => keys.iter().copied().filter(rejected).collect(),
+            None => self.tested.keys().copied().filter(rejected).collect(),
+        };
+        todo.sort_unstable();
+        let this = &*self;
+        let answers: Vec<((usize, usize), Reach)> = todo
+            .into_par_iter()
+            .map(|k| {
+                let (a, b) = (&this.poses[k.0], &this.poses[k.1]);
+                (k, certify_reach(this.robot, &this.s.beams, a, b, &options))
+            })
+            .collect();
+        let found = answers.iter().filter(|a| a.1 == Reach::Reachable).count();
+        self.tested.extend(answers);
+        found
+    }
+
+    /// The tested pairs with foothold `i`, in index order.
+    pub(super) fn tested_with(&self, i: usize) -> Vec<(usize, usize)> {
+        let mut out: Vec<(usize, usize)> = self
+            .tested
+            .keys()
+            .copied()
+            .filter(|&(a, b)| a == i || b == i)
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    /// The tested footholds of the stances whose fixed foot holds on `i`,
+    /// and what their tests found, in index order.
+    pub(super) fn tested_from(&self, i: usize) -> Vec<(usize, Reach)> {
+        self.tested_with(i)
+            .into_iter()
+            .map(|k| (if k.0 == i { k.1 } else { k.0 }, self.tested[&k]))
+            .collect()
     }
 
     /// Whether a stance is a goal.
@@ -161,7 +212,7 @@ impl Graph<'_> {
         keys.sort_unstable();
         keys.dedup();
         let this = &*self;
-        let answers: Vec<bool> = keys.par_iter().map(|&k| this.test(k)).collect();
+        let answers: Vec<Reach> = keys.par_iter().map(|&k| this.test(k)).collect();
         self.tested.extend(keys.into_iter().zip(answers));
         open.extend(batch);
     }
@@ -173,6 +224,7 @@ impl Graph<'_> {
         let mut closed: HashSet<Stance> = HashSet::new();
         let h0 = self.heuristic(start);
         let mut open: BinaryHeap<Entry> = BinaryHeap::from([Reverse((h0, h0, 0, start, None))]);
+        self.depth_cut = false;
         loop {
             self.prefetch(&mut open, &closed);
             let Some(Reverse((_, _, g, st, from))) = open.pop() else {
@@ -189,6 +241,7 @@ impl Graph<'_> {
                 parent.insert(st, p);
             }
             closed.insert(st);
+            self.expanded = closed.len();
             if closed.len() > self.options.max_stances {
                 self.exhausted = true;
                 return None;
@@ -202,6 +255,7 @@ impl Graph<'_> {
                 return Some(path);
             }
             if g >= self.options.max_steps {
+                self.depth_cut = true;
                 continue;
             }
             for to in self.candidates(st) {

@@ -22,7 +22,9 @@ mod tests;
 pub use face::{Face, FaceFrame, Foothold, Lattice};
 pub use file::{ClimbStructure, Foot, Goal};
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
-pub use search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, climb, face_of};
-pub use stance::{beams_in, postures_at, structure_in};
+pub use search::{
+    Climb, ClimbOptions, ClimbOutcome, ClimbStep, candidate_footholds, climb, face_of,
+};
+pub use stance::{Reach, beams_in, certify_reach, foothold_reach, postures_at, structure_in};
 pub use step::{plan_step, plan_step_from, world_pose};
 pub use swap::{relative_pose, swap_roles};

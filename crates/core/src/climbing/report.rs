@@ -120,6 +120,8 @@ pub struct ClimbReport {
     pub footholds: usize,
     /// Foothold pairs tested.
     pub footholds_tried: usize,
+    /// Of these, the pairs the certified method proved unreachable.
+    pub footholds_proved: usize,
     /// Motions planned.
     pub motions_planned: usize,
     /// Motions that failed.
@@ -181,6 +183,7 @@ impl ClimbReport {
             time_s: climb.time_s,
             footholds: climb.footholds,
             footholds_tried: climb.footholds_tried,
+            footholds_proved: climb.footholds_proved,
             motions_planned: climb.motions_planned,
             motions_failed: climb.motions_failed,
             steps,

@@ -17,8 +17,10 @@ use std::time::Instant;
 use super::face::{FaceFrame, Foothold, Lattice};
 use super::file::{ClimbStructure, Foot, Goal};
 use super::graph::{Graph, Stance, goal_distance, out_of_reach};
+use super::stance::{Reach, structure_in};
 use super::step::plan_step_from;
 use super::swap::{relative_pose, swap_roles};
+use crate::certify::CertifyOptions;
 use crate::error::{Error, Result};
 use crate::kinematics::{Pose, Posture};
 use crate::mechanism::leg_length_range;
@@ -45,12 +47,33 @@ pub struct ClimbOptions {
     pub max_stances: usize,
     /// Seed of the emptiness tests and the motions.
     pub seed: u64,
+    /// Decision boxes per branch the certified method may examine to prove
+    /// a foothold unreachable when the emptiness test found no posture
+    /// (0: no proofs).
+    pub proof_boxes: usize,
+}
+
+impl ClimbOptions {
+    /// The seed of the emptiness test of the candidates `i < j` (indices
+    /// in [`candidate_footholds`]).
+    pub fn pair_seed(&self, i: usize, j: usize) -> u64 {
+        self.seed ^ ((i as u64) << 20) ^ j as u64
+    }
+
+    /// The certified method's budget of a foothold's proof (`None`: no
+    /// proofs): the default widths, [`ClimbOptions::proof_boxes`] boxes.
+    pub fn proof(&self) -> Option<CertifyOptions> {
+        (self.proof_boxes > 0).then(|| CertifyOptions {
+            max_boxes: self.proof_boxes,
+            ..CertifyOptions::default()
+        })
+    }
 }
 
 impl Default for ClimbOptions {
     /// The default lattice (5 cm, 90°), 500 samples per test, the pose
     /// planner's defaults, at most 16 steps, 64 motions and 20 000 stances
-    /// expanded, seed 1.
+    /// expanded, seed 1, proofs of at most 300 boxes per branch.
     fn default() -> Self {
         ClimbOptions {
             lattice: Lattice::default(),
@@ -60,6 +83,7 @@ impl Default for ClimbOptions {
             max_motions: 64,
             max_stances: 20_000,
             seed: 1,
+            proof_boxes: 300,
         }
     }
 }
@@ -80,6 +104,9 @@ pub struct ClimbStep {
     /// The motion: postures in this step's labels (leg A the fixed foot),
     /// poses in the fixed foot's frame.
     pub motion: Plan,
+    /// The footholds the search tested for the moving foot while the fixed
+    /// foot holds on [`ClimbStep::fixed`], and what each test found.
+    pub candidates: Vec<(Foothold, Reach)>,
 }
 
 /// How a climb ended.
@@ -106,6 +133,8 @@ pub struct Climb {
     pub footholds: usize,
     /// Foothold pairs tested by the emptiness test.
     pub footholds_tried: usize,
+    /// Of these, the pairs the certified method proved unreachable.
+    pub footholds_proved: usize,
     /// Motions planned, and how many of them failed.
     pub motions_planned: usize,
     /// Motions that failed.
@@ -142,13 +171,18 @@ impl Climb {
     }
 }
 
-/// The candidate footholds: the start's, the exact goal's, the lattice's.
-fn footholds(robot: &Robot, s: &ClimbStructure, lattice: &Lattice) -> Vec<Foothold> {
+/// The candidate footholds of a climb, in the search's order: the start's
+/// (feet A and B), the exact goal's, then the lattice's on every colliding
+/// beam's faces whose foot box is in no beam.
+pub fn candidate_footholds(robot: &Robot, s: &ClimbStructure, lattice: &Lattice) -> Vec<Foothold> {
     let mut out = s.start.to_vec();
     if let Goal::Foothold(_, h) = &s.goal {
         out.push(*h);
     }
-    out.extend(lattice.footholds(robot, &s.beams));
+    // A foothold whose foot box is inside a beam (at a joint of two beams)
+    // can hold no foot.
+    let free = |h: &Foothold| structure_in(robot, &h.pose(robot, &s.beams), &s.beams).is_ok();
+    out.extend(lattice.footholds(robot, &s.beams).into_iter().filter(free));
     out
 }
 
@@ -164,7 +198,7 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         ));
     }
     let clock = Instant::now();
-    let holds = footholds(robot, s, &options.lattice);
+    let holds = candidate_footholds(robot, s, &options.lattice);
     let poses: Vec<Pose> = holds.iter().map(|h| h.pose(robot, &s.beams)).collect();
     let reach = 2.0 * leg_length_range(robot).hi + robot.geometry.t;
     let to_goal = poses.iter().map(|p| goal_distance(robot, s, p)).collect();
@@ -180,12 +214,15 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         tested: HashMap::new(),
         failed: HashSet::new(),
         exhausted: false,
+        depth_cut: false,
+        expanded: 0,
     };
     let mut out = Climb {
         outcome: ClimbOutcome::Found,
         steps: Vec::new(),
         footholds: graph.holds.len(),
         footholds_tried: 0,
+        footholds_proved: 0,
         motions_planned: 0,
         motions_failed: 0,
         time_s: 0.0,
@@ -199,32 +236,20 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
     let mut last_failure = String::new();
     let reason = loop {
         let Some(route) = graph.route(start) else {
-            if graph.exhausted {
-                break format!(
-                    "not found within the budget: {} stances expanded (the limit), {} pairs tested; the goal is not proven unreachable",
-                    options.max_stances,
-                    graph.tested.len()
-                );
+            // A search that ended for want of edges may have missed some:
+            // the certified method proves the rejected pairs or finds them
+            // reachable, and the search resumes with those.
+            let complete = !graph.exhausted && !graph.depth_cut && out.motions_failed == 0;
+            if complete && graph.prove(None) > 0 {
+                continue;
             }
-            break format!(
-                "no stance with a foot on the goal within {} steps of the start among {} footholds ({} pairs tested{})",
-                options.max_steps,
-                graph.holds.len(),
-                graph.tested.len(),
-                if out.motions_failed > 0 {
-                    format!(
-                        "; {} motions failed, the last: {last_failure}",
-                        out.motions_failed
-                    )
-                } else {
-                    String::new()
-                }
-            );
+            break no_route(&graph, &out, &last_failure);
         };
         match execute(&mut graph, &route, &mut out) {
-            Ok(steps) => {
+            Ok(mut steps) => {
+                add_candidates(&mut graph, &route, &mut steps);
                 out.steps = steps;
-                out.footholds_tried = graph.tested.len();
+                tally(&graph, &mut out);
                 out.time_s = clock.elapsed().as_secs_f64();
                 return Ok(out);
             }
@@ -241,9 +266,75 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         }
     };
     out.outcome = ClimbOutcome::NoPath { reason };
-    out.footholds_tried = graph.tested.len();
+    tally(&graph, &mut out);
     out.time_s = clock.elapsed().as_secs_f64();
     Ok(out)
+}
+
+/// Each step's candidates: the footholds tested from its fixed foothold,
+/// the rejected ones submitted to the certified method first.
+fn add_candidates(graph: &mut Graph, route: &[Stance], steps: &mut [ClimbStep]) {
+    for (w, step) in route.windows(2).zip(steps.iter_mut()) {
+        let fixed = if w[0][0] == w[1][0] { w[0][0] } else { w[0][1] };
+        graph.prove(Some(&graph.tested_with(fixed)));
+        step.candidates = graph
+            .tested_from(fixed)
+            .into_iter()
+            .map(|(j, r)| (graph.holds[j], r))
+            .collect();
+    }
+}
+
+/// The pairs tested and proved.
+fn tally(graph: &Graph, out: &mut Climb) {
+    out.footholds_tried = graph.tested.len();
+    out.footholds_proved = graph
+        .tested
+        .values()
+        .filter(|&&r| r == Reach::Proved)
+        .count();
+}
+
+/// Why the search found no route: the budget, the depth, failed motions,
+/// or — when every stance reachable from the start was expanded and every
+/// pair it ruled out is proved — a proof that the goal is out of reach
+/// (for the lattice's footholds).
+fn no_route(graph: &Graph, out: &Climb, last_failure: &str) -> String {
+    let tested = graph.tested.len();
+    if graph.exhausted {
+        return format!(
+            "not found within the budget: {} stances expanded (the limit), {tested} pairs tested; the goal is not proven unreachable",
+            graph.options.max_stances
+        );
+    }
+    let holds = graph.holds.len();
+    if graph.depth_cut {
+        return format!(
+            "no stance with a foot on the goal within {} steps of the start among {holds} footholds ({tested} pairs tested); not proven beyond that depth",
+            graph.options.max_steps
+        );
+    }
+    if out.motions_failed > 0 {
+        return format!(
+            "every stance reachable from the start expanded ({}), but {} motions failed, the last: {last_failure}; not proven",
+            graph.expanded, out.motions_failed
+        );
+    }
+    let count = |k: Reach| graph.tested.values().filter(|&&r| r == k).count();
+    let (proved, unproved) = (count(Reach::Proved), count(Reach::Unreachable));
+    if unproved == 0 {
+        format!(
+            "proven unreachable from every stance reachable from the start (for the lattice's {holds} footholds): {} stances expanded; every foothold pair they ruled out fails the reach condition or was proved empty by the certified method ({proved} pairs)",
+            graph.expanded
+        )
+    } else {
+        format!(
+            "not found among the {} stances reachable from the start (every one expanded); not proven: {unproved} of the {} pairs ruled out were rejected by sampling only (the certified method, {} boxes per branch, proved {proved})",
+            graph.expanded,
+            proved + unproved,
+            graph.options.proof_boxes
+        )
+    }
 }
 
 /// The motions of `route`, step after step; on a failure, the edge and why.
@@ -292,6 +383,7 @@ fn execute(
             from,
             to: target,
             motion,
+            candidates: Vec::new(),
         });
     }
     Ok(steps)

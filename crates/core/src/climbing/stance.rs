@@ -8,14 +8,88 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::face::Foothold;
 use super::swap::relative_pose;
+use crate::certify::{CertifyOptions, Verdict, certify_pose};
 use crate::collision::Obb;
 use crate::error::Result;
-use crate::kinematics::Pose;
+use crate::kinematics::{InverseKinematics, Pose};
 use crate::motion::{
     ContinuityBound, PosePosture, PoseSetError, PoseSetOptions, StanceSpace, pose_postures,
 };
 use crate::robot::Robot;
 use crate::structure::{Beam, Structure};
+use crate::workspace::reachable_at;
+
+/// What the climb's test found of a foothold seen from a stance (the
+/// moving foot's pose relative to the fixed one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Reach {
+    /// A feasible posture was found (the stratified search's witness).
+    Reachable,
+    /// No posture within the test's draws, and no proof: the certified
+    /// method left some branch undecided within its budget, or was not
+    /// asked.
+    Unreachable,
+    /// Proved: the certified method shows R_σ empty on every branch at the
+    /// relative pose (no posture within the limits, free of interference
+    /// and of the beams, exists).
+    Proved,
+}
+
+/// Whether the moving foot can stand at world pose `target` while the
+/// other holds at world pose `fixed`, among `beams`: the fast method's
+/// stratified search (`samples` draws per branch, seeded):
+/// [`Reach::Reachable`] with a witness, else [`Reach::Unreachable`] (also
+/// for a fixed foot inside a beam).
+pub fn foothold_reach(
+    robot: &Robot,
+    beams: &[Beam],
+    fixed: &Pose,
+    target: &Pose,
+    samples: usize,
+    seed: u64,
+) -> Reach {
+    let Ok(structure) = structure_in(robot, fixed, beams) else {
+        return Reach::Unreachable;
+    };
+    let rel = relative_pose(fixed, target);
+    match reachable_at(robot, &structure, &rel, samples, seed) {
+        Some(_) => Reach::Reachable,
+        None => Reach::Unreachable,
+    }
+}
+
+/// What the certified method finds, within `options`' budget, of the
+/// moving foot at world pose `target` while the other holds at `fixed`,
+/// with `beams` as obstacles: [`Reach::Reachable`] when its search meets a
+/// witness on some branch (a posture the sampled test missed),
+/// [`Reach::Proved`] when R_σ is empty on every branch at the relative
+/// pose, else [`Reach::Unreachable`] (undecided, or a fixed foot inside a
+/// beam: no claim).
+pub fn certify_reach(
+    robot: &Robot,
+    beams: &[Beam],
+    fixed: &Pose,
+    target: &Pose,
+    options: &CertifyOptions,
+) -> Reach {
+    let Ok(structure) = structure_in(robot, fixed, beams) else {
+        return Reach::Unreachable;
+    };
+    let rel = relative_pose(fixed, target);
+    let mut all_empty = true;
+    for &branch in InverseKinematics::new(robot, &rel).branches() {
+        match certify_pose(robot, &structure, &rel, branch, options, false).0 {
+            Verdict::Reachable(_) => return Reach::Reachable,
+            Verdict::Unreachable { .. } => {}
+            Verdict::Undecided { .. } => all_empty = false,
+        }
+    }
+    if all_empty {
+        Reach::Proved
+    } else {
+        Reach::Unreachable
+    }
+}
 
 /// The beams in the frame of a foot at world pose `fixed` (the model's
 /// frame {A} when that foot holds).

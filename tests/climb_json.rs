@@ -1,0 +1,254 @@
+//! climb.json re-checked by an evaluation that shares no code with the
+//! planner: `hyrecro climb` is run, its JSON read as plain values, and
+//! every claim recomputed from the structure's beams, the robot and FK —
+//! the footholds' poses from the face geometry of docs/climbing.md, soles
+//! flush and wholly on their faces, every sample's feet against FK, the
+//! fixed foot still, every joint within 10° / 1 cm between samples, and
+//! each step starting where the previous one ended.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use hyrecro::Robot;
+use hyrecro::climbing::ClimbStructure;
+use hyrecro::collision::{Obb, Part, RobotBoxes};
+use hyrecro::kinematics::{Pose, Posture, forward};
+use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
+use serde_json::Value;
+
+fn manifest(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn pose_of(v: &Value) -> Pose {
+    let p: Vec<f64> = serde_json::from_value(v["position"].clone()).unwrap();
+    let rows: Vec<Vec<f64>> = serde_json::from_value(v["rotation"].clone()).unwrap();
+    let m = Matrix3::from_fn(|i, j| rows[i][j]);
+    Pose::from_parts(
+        Translation3::new(p[0], p[1], p[2]),
+        Rotation3::from_matrix_unchecked(m),
+    )
+}
+
+fn posture_of(v: &Value) -> Posture {
+    let f = |k: &str| v[k].as_f64().unwrap();
+    Posture {
+        phi1_a: f("phi1_a").to_radians(),
+        phi2_a: f("phi2_a").to_radians(),
+        psi_a: f("psi_a"),
+        theta_a: f("theta_a").to_radians(),
+        phi1_b: f("phi1_b").to_radians(),
+        phi2_b: f("phi2_b").to_radians(),
+        psi_b: f("psi_b"),
+        theta_b: f("theta_b").to_radians(),
+    }
+}
+
+fn assert_same(a: &Pose, b: &Pose, what: &str) {
+    let d = (a.translation.vector - b.translation.vector).norm();
+    let r = (a.rotation.matrix() - b.rotation.matrix()).abs().max();
+    assert!(d < 1e-6 && r < 1e-9, "{what}: {d} cm, {r} apart");
+}
+
+/// The face point, outward normal n and in-plane axes (u, v) with the
+/// half extents along them, by the table of docs/climbing.md.
+fn face(s: &ClimbStructure, beam: &str, face: &str) -> (Vector3<f64>, [Vector3<f64>; 3], [f64; 2]) {
+    let b = s
+        .beams
+        .iter()
+        .find(|b| b.name == beam)
+        .expect("a beam of the file");
+    let r = *b.rotation.matrix();
+    let axis = match &face[1..] {
+        "x" => 0,
+        "y" => 1,
+        _ => 2,
+    };
+    let sign = if face.starts_with('+') { 1.0 } else { -1.0 };
+    let (ku, kv) = [(1, 2), (2, 0), (0, 1)][axis];
+    let n = r.column(axis) * sign;
+    let centre = b.centre + n * (0.5 * b.size[axis]);
+    let (u, v) = (r.column(ku).into_owned(), r.column(kv).into_owned());
+    (centre, [n, u, v], [0.5 * b.size[ku], 0.5 * b.size[kv]])
+}
+
+/// The foot's world pose on a foothold record, from the face geometry;
+/// asserts the sole flush and wholly on the face.
+fn foothold_pose(robot: &Robot, s: &ClimbStructure, h: &Value) -> Pose {
+    let (centre, [n, u, v], half) =
+        face(s, h["beam"].as_str().unwrap(), h["face"].as_str().unwrap());
+    let at = [h["at"][0].as_f64().unwrap(), h["at"][1].as_f64().unwrap()];
+    let yaw = h["yaw_deg"].as_f64().unwrap().to_radians();
+    let point = centre + u * at[0] + v * at[1];
+    let x = u * yaw.cos() + n.cross(&u) * yaw.sin();
+    let axes = Matrix3::from_columns(&[x, n, x.cross(&n)]);
+    let origin = point + n * robot.collision.foot_height;
+    for (sx, sz) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+        let corner = point
+            + x * (sx * 0.5 * robot.geometry.p)
+            + axes.column(2) * (sz * 0.5 * robot.collision.foot_depth);
+        let d = corner - centre;
+        assert!(d.dot(&n).abs() < 1e-6, "sole off the face plane");
+        assert!(
+            d.dot(&u).abs() <= half[0] + 1e-6 && d.dot(&v).abs() <= half[1] + 1e-6,
+            "sole corner off the face {h}"
+        );
+    }
+    Pose::from_parts(origin.into(), Rotation3::from_matrix_unchecked(axes))
+}
+
+/// An angle difference wrapped to (−180°, 180°].
+fn wrapped(d: f64) -> f64 {
+    (d + 180.0).rem_euclid(360.0) - 180.0
+}
+
+fn check_continuity(a: &Value, b: &Value, what: &str) {
+    for k in ["phi1_a", "phi2_a", "theta_a", "phi1_b", "phi2_b", "theta_b"] {
+        let d = wrapped(b[k].as_f64().unwrap() - a[k].as_f64().unwrap()).abs();
+        assert!(d <= 10.0 + 1e-9, "{what}: {k} jumps {d}°");
+    }
+    for k in ["psi_a", "psi_b"] {
+        let d = (b[k].as_f64().unwrap() - a[k].as_f64().unwrap()).abs();
+        assert!(d <= 1.0 + 1e-9, "{what}: {k} jumps {d} cm");
+    }
+}
+
+/// No robot box inside a beam, but the feet flush on their faces.
+fn check_clear(robot: &Robot, s: &ClimbStructure, fixed: &Pose, q: &Posture, what: &str) {
+    let boxes = RobotBoxes::new(robot, q);
+    assert!(!boxes.interferes(), "{what}: the legs interfere");
+    for part in Part::ALL {
+        let b = boxes.part(part);
+        let moved = Obb {
+            centre: fixed.transform_point(&b.centre.into()).coords,
+            axes: fixed.rotation.matrix() * b.axes,
+            half_extents: b.half_extents,
+        };
+        for beam in s.beams.iter().filter(|b| b.collide) {
+            assert!(
+                !moved.penetrates(&beam.obb(), 1e-6),
+                "{what}: {part:?} in {}",
+                beam.name
+            );
+        }
+    }
+}
+
+/// Runs `hyrecro climb` and re-checks its climb.json; returns its steps.
+fn climb_and_check(structure: &Path, extra: &[&str]) -> usize {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("climb.json");
+    let status = Command::new(env!("CARGO_BIN_EXE_hyrecro"))
+        .args(["climb", "--quiet", "--structure"])
+        .arg(structure)
+        .arg("--out")
+        .arg(&out)
+        .args(extra)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(json["status"], "found", "{}", json["reason"]);
+    let robot = Robot::default();
+    let s = ClimbStructure::from_file(structure, &robot).unwrap();
+    let steps = json["steps"].as_array().unwrap();
+    let mut previous: Option<&Value> = None;
+    for (k, step) in steps.iter().enumerate() {
+        let moving = step["moving"].as_str().unwrap();
+        let (mover, holder) = if moving == "A" {
+            ("foot_a", "foot_b")
+        } else {
+            ("foot_b", "foot_a")
+        };
+        let fixed = pose_of(&step["fixed_pose"]);
+        let (from, to) = (
+            foothold_pose(&robot, &s, &step["from"]),
+            foothold_pose(&robot, &s, &step["to"]),
+        );
+        assert_same(
+            &pose_of(&step["to"]["pose"]),
+            &to,
+            &format!("step {k}: the foothold reached"),
+        );
+        let samples = step["motion"].as_array().unwrap();
+        for (i, m) in samples.iter().enumerate() {
+            let what = format!("step {k}, sample {i}");
+            let q = posture_of(&m["posture"]);
+            assert!(q.check_limits(&robot).is_ok(), "{what}: limits");
+            assert_same(
+                &pose_of(&m[holder]),
+                &fixed,
+                &format!("{what}: the fixed foot"),
+            );
+            assert_same(
+                &(fixed * forward(&robot, &q)),
+                &pose_of(&m[mover]),
+                &format!("{what}: FK"),
+            );
+            check_clear(&robot, &s, &fixed, &q, &what);
+        }
+        for (i, w) in samples.windows(2).enumerate() {
+            check_continuity(
+                &w[0]["posture"],
+                &w[1]["posture"],
+                &format!("step {k}, sample {i}"),
+            );
+        }
+        let (first, last) = (&samples[0], &samples[samples.len() - 1]);
+        assert_same(
+            &pose_of(&first[mover]),
+            &from,
+            &format!("step {k} leaves its foothold"),
+        );
+        assert_same(
+            &pose_of(&last[mover]),
+            &to,
+            &format!("step {k} reaches its foothold"),
+        );
+        if let Some(prev) = previous {
+            // The same physical posture: both feet where they were.
+            for foot in ["foot_a", "foot_b"] {
+                assert_same(
+                    &pose_of(&prev[foot]),
+                    &pose_of(&first[foot]),
+                    &format!("step {k} continues"),
+                );
+            }
+        }
+        previous = Some(last);
+    }
+    steps.len()
+}
+
+#[test]
+fn climb_json_of_the_perpendicular_beams_rechecks() {
+    assert!(climb_and_check(&manifest("assets/structures/example2.toml"), &[]) >= 1);
+}
+
+#[test]
+fn climb_json_of_a_long_beam_with_role_swaps_rechecks() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("long.toml");
+    std::fs::write(
+        &path,
+        r#"
+name = "long beam"
+description = "test: a 360 cm beam and a cross beam beyond its end"
+[[beam]]
+name = "beam 1"
+centre = [140.0, -7.0, 0.0]
+size = [360.0, 10.0, 10.0]
+[[beam]]
+name = "beam 2"
+centre = [340.0, 45.0, 0.0]
+size = [10.0, 100.0, 10.0]
+[climb]
+start.a = { beam = "beam 1", face = "+y", at = [0.0, -160.0], yaw_deg = 90.0 }
+start.b = { beam = "beam 1", face = "+y", at = [0.0, -120.0], yaw_deg = 90.0 }
+goal = { beam = "beam 2" }
+"#,
+    )
+    .unwrap();
+    let steps = climb_and_check(&path, &["--spacing", "30", "--yaw-step", "180"]);
+    assert!(steps >= 3, "{steps} steps");
+}
