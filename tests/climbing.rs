@@ -108,6 +108,15 @@ fn bad_structure_files_name_the_key() {
         "[[beam]]\nname = \"post\"\ncentre = [0.0, 2.0, 0.0]\nsize = [4.0, 10.0, 4.0]\n\n[climb]",
     );
     assert!(e.contains("climb.start.a") && e.contains("post"), "{e}");
+    // Feet 0.5 cm apart: their soles overlap in every posture.
+    let e = error_of(
+        r#"start.b = { beam = "beam 1", face = "+y", at = [0.0, 20.0]"#,
+        r#"start.b = { beam = "beam 1", face = "+y", at = [0.0, -19.5]"#,
+    );
+    assert!(
+        e.contains("climb.start") && e.contains("no valid posture") && e.contains("foot_a/foot_b"),
+        "{e}"
+    );
     let _ = (Vector3::<f64>::zeros(), Matrix3::<f64>::identity());
 }
 

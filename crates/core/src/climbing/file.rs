@@ -246,6 +246,8 @@ impl ClimbStructure {
             end(&c.start.b, "climb.start.b")?,
         ];
         let goal = goal_of(robot, &beams, &c.goal, "climb.goal")?;
+        let fixed = start[0].pose(robot, &beams);
+        super::stance::check_stance(robot, &beams, &fixed, &start[1], "climb.start")?;
         Ok(ClimbStructure {
             name: file.name,
             description: file.description,

@@ -113,6 +113,30 @@ pub fn structure_in(robot: &Robot, fixed: &Pose, beams: &[Beam]) -> Result<Struc
     Structure::new(&beams_in(fixed, beams), &foot_a)
 }
 
+/// `Err` naming `field` when no feasible posture holds the feet on
+/// `fixed` (a world pose) and `target` at once, with the furthest
+/// constraint the draws reached (as `hyrecro node` names it): a start
+/// stance the robot cannot stand in.
+pub fn check_stance(
+    robot: &Robot,
+    beams: &[Beam],
+    fixed: &Pose,
+    target: &Foothold,
+    field: &str,
+) -> Result<()> {
+    let structure = structure_in(robot, fixed, beams)?;
+    let space = StanceSpace::new(robot, &structure, ContinuityBound::default_step());
+    let pose = relative_pose(fixed, &target.pose(robot, beams));
+    match pose_postures(&space, &pose, &PoseSetOptions::default(), 1, "start") {
+        Ok(_) => Ok(()),
+        Err(PoseSetError::NoPosture(why)) => Err(crate::error::Error::invalid(
+            field,
+            format!("the start stance has no valid posture: {why}"),
+        )),
+        Err(PoseSetError::Options(e)) => Err(e),
+    }
+}
+
 /// The feasible postures that put the moving foot on `target` while the
 /// fixed foot holds at world pose `fixed` (in the model's labels, leg A
 /// the fixed one): [`pose_postures`] at the relative pose, among the
