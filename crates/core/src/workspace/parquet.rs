@@ -4,15 +4,19 @@
 use std::io::Write;
 use std::sync::Arc;
 
-use arrow_array::builder::{
-    BooleanBuilder, Float64Builder, Int8Builder, StringDictionaryBuilder, UInt32Builder,
-};
 use arrow_array::types::Int8Type;
-use arrow_array::{ArrayRef, RecordBatch};
+use arrow_array::{
+    ArrayRef, BooleanArray, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray,
+    UInt32Array,
+};
+use arrow_buffer::BooleanBuffer;
 use arrow_schema::{DataType, Field, Schema};
 
-use super::table::{COLUMNS, NodeRow, for_each_row};
+use super::bitset::NodeSet;
+use super::result::BranchWorkspace;
+use super::table::{COLUMNS, status};
 use crate::files::write_parquet;
+use crate::kinematics::InverseKinematics;
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 
@@ -51,111 +55,103 @@ pub fn schema() -> Schema {
     )
 }
 
-/// Column builders of one record batch.
-struct Builders {
-    index: [UInt32Builder; 3],
-    position: [Float64Builder; 3],
-    sigma: [Int8Builder; 2],
-    classes: [BooleanBuilder; 3],
-    component: UInt32Builder,
-    witness: [Float64Builder; 3],
-    closed: BooleanBuilder,
-    iw: UInt32Builder,
-    gamma: Float64Builder,
-    status: StringDictionaryBuilder<Int8Type>,
-    uncertain: BooleanBuilder,
+/// The columns of one branch's rows, built column by column (the values
+/// of [`for_each_row`], which the CSV writes row by row).
+fn branch_columns(ws: &Workspace, robot: &Robot, b: &BranchWorkspace) -> Vec<ArrayRef> {
+    let grid = &ws.slice.grid;
+    let n = grid.len();
+    let [nx, ny, nz] = grid.dims();
+    let coord = [
+        Box::new(move |i: usize| i % nx) as Box<dyn Fn(usize) -> usize>,
+        Box::new(move |i: usize| (i / nx) % ny),
+        Box::new(move |i: usize| (i / (nx * ny)) % nz),
+    ];
+    let bools = |set: &NodeSet| -> ArrayRef {
+        Arc::new(BooleanArray::from(BooleanBuffer::collect_bool(n, |i| {
+            set.contains(i)
+        })))
+    };
+    // αB is fixed by the orientation in case 1, the same at every node of a
+    // layer.
+    let fixed_alpha_b: Vec<Option<f64>> = (0..grid.layers)
+        .map(|k| {
+            InverseKinematics::new(robot, &ws.pose(k * grid.layer_len()))
+                .branch(b.branch)
+                .fixed_alpha_b()
+        })
+        .collect();
+    let witness = |k: usize| -> ArrayRef {
+        Arc::new(Float64Array::from_iter((0..n).map(|i| {
+            b.witness(i).map(|dv| match k {
+                0 => dv.phi1_b.to_degrees(),
+                1 => dv.psi_b,
+                _ => fixed_alpha_b[grid.layer(i)]
+                    .unwrap_or(dv.alpha_b)
+                    .to_degrees(),
+            })
+        })))
+    };
+    let mut out: Vec<ArrayRef> = Vec::with_capacity(COLUMNS.len());
+    for c in &coord {
+        out.push(Arc::new(UInt32Array::from_iter_values(
+            (0..n).map(|i| c(i) as u32),
+        )));
+    }
+    for (axis, c) in grid.axes.iter().zip(&coord) {
+        out.push(Arc::new(Float64Array::from_iter_values(
+            (0..n).map(|i| axis.value(c(i))),
+        )));
+    }
+    out.push(Arc::new(Int8Array::from_value(
+        b.branch.sigma1_or_zero(),
+        n,
+    )));
+    out.push(Arc::new(Int8Array::from_value(b.branch.sigma2(), n)));
+    out.extend([bools(&b.reachable), bools(&b.boundary), bools(&b.barrier)]);
+    out.push(Arc::new(UInt32Array::from_iter(
+        (0..n).map(|i| b.component(i)),
+    )));
+    out.extend([witness(0), witness(1), witness(2)]);
+    out.push(bools(&b.closed_by_structure));
+    out.push(Arc::new(UInt32Array::from_iter_values(
+        (0..n).map(|i| grid.layer(i) as u32),
+    )));
+    let gamma: Vec<f64> = (0..grid.layers).map(|k| ws.slice.gamma_deg(k)).collect();
+    out.push(Arc::new(Float64Array::from_iter_values(
+        (0..n).map(|i| gamma[grid.layer(i)]),
+    )));
+    out.push(Arc::new(status_column(ws, b, n)));
+    out.push(bools(&b.uncertain_barrier));
+    out
 }
 
-impl Builders {
-    fn new(rows: usize) -> Self {
-        let f = || Float64Builder::with_capacity(rows);
-        let u = || UInt32Builder::with_capacity(rows);
-        let b = || BooleanBuilder::with_capacity(rows);
-        Builders {
-            index: [u(), u(), u()],
-            position: [f(), f(), f()],
-            sigma: [
-                Int8Builder::with_capacity(rows),
-                Int8Builder::with_capacity(rows),
-            ],
-            classes: [b(), b(), b()],
-            component: u(),
-            witness: [f(), f(), f()],
-            closed: b(),
-            iw: u(),
-            gamma: f(),
-            status: StringDictionaryBuilder::new(),
-            uncertain: b(),
-        }
-    }
-
-    fn push(&mut self, r: &NodeRow) {
-        for k in 0..3 {
-            self.index[k].append_value(r.index[k] as u32);
-            self.position[k].append_value(r.position[k]);
-            self.classes[k].append_value(r.classes[k]);
-            self.witness[k].append_option(r.witness.map(|w| w[k]));
-        }
-        for k in 0..2 {
-            self.sigma[k].append_value(r.sigma[k]);
-        }
-        self.component.append_option(r.component);
-        self.closed.append_value(r.closed_by_structure);
-        self.iw.append_value(r.iw as u32);
-        self.gamma.append_value(r.gamma_deg);
-        self.status.append_value(r.status);
-        self.uncertain.append_value(r.uncertain_barrier);
-    }
-
-    fn finish(mut self) -> Vec<ArrayRef> {
-        let mut out: Vec<ArrayRef> = Vec::with_capacity(COLUMNS.len());
-        for b in &mut self.index {
-            out.push(Arc::new(b.finish()));
-        }
-        for b in &mut self.position {
-            out.push(Arc::new(b.finish()));
-        }
-        for b in &mut self.sigma {
-            out.push(Arc::new(b.finish()));
-        }
-        for b in &mut self.classes {
-            out.push(Arc::new(b.finish()));
-        }
-        out.push(Arc::new(self.component.finish()));
-        for b in &mut self.witness {
-            out.push(Arc::new(b.finish()));
-        }
-        out.push(Arc::new(self.closed.finish()));
-        out.push(Arc::new(self.iw.finish()));
-        out.push(Arc::new(self.gamma.finish()));
-        out.push(Arc::new(self.status.finish()));
-        out.push(Arc::new(self.uncertain.finish()));
-        out
-    }
+/// The `status` column, its dictionary in the order the values first
+/// appear (as a dictionary builder fed row by row makes it).
+fn status_column(ws: &Workspace, b: &BranchWorkspace, n: usize) -> DictionaryArray<Int8Type> {
+    let mut values: Vec<&'static str> = Vec::with_capacity(4);
+    let keys: Vec<i8> = (0..n)
+        .map(|i| {
+            let v = status(ws, b, i);
+            let k = values.iter().position(|&x| x == v).unwrap_or_else(|| {
+                values.push(v);
+                values.len() - 1
+            });
+            k as i8
+        })
+        .collect();
+    DictionaryArray::new(Int8Array::from(keys), Arc::new(StringArray::from(values)))
 }
 
 /// The table as Arrow record batches, one per branch.
 pub fn record_batches(ws: &Workspace, robot: &Robot) -> Vec<RecordBatch> {
     let schema = Arc::new(schema());
-    let rows = ws.slice.grid.len();
-    let mut batches = Vec::with_capacity(ws.branches.len());
-    let mut builders = Builders::new(rows);
-    let mut in_batch = 0;
-    for_each_row::<std::convert::Infallible>(ws, robot, |r| {
-        builders.push(r);
-        in_batch += 1;
-        if in_batch == rows {
-            let full = std::mem::replace(&mut builders, Builders::new(rows));
-            batches.push(
-                RecordBatch::try_new(schema.clone(), full.finish())
-                    .expect("columns built for the schema"),
-            );
-            in_batch = 0;
-        }
-        Ok(())
-    })
-    .unwrap_or_else(|never| match never {});
-    batches
+    ws.branches
+        .iter()
+        .map(|b| {
+            RecordBatch::try_new(schema.clone(), branch_columns(ws, robot, b))
+                .expect("columns built for the schema")
+        })
+        .collect()
 }
 
 /// Writes `nodes.parquet` (Snappy-compressed, one row group per branch).
