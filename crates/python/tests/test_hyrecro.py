@@ -164,6 +164,14 @@ def test_progress_reaches_the_total(robot):
         hyrecro.compute(robot, hyrecro.Scene.example(1), grid=(21, 21), progress=fails)
 
 
+def test_progress_as_a_tqdm_bar(robot, capsys):
+    pytest.importorskip("tqdm")
+    hyrecro.compute(robot, hyrecro.Scene.example(1), grid=(41, 41), progress=True)
+    assert "pair" in capsys.readouterr().err
+    with pytest.raises(hyrecro.HyrecroError, match="progress"):
+        hyrecro.compute(robot, hyrecro.Scene.example(1), grid=(21, 21), progress=3)
+
+
 def test_a_plan_between_two_poses_is_the_clis(tmp_path, robot):
     scene = hyrecro.Scene.example(1)
     ws = hyrecro.compute(robot, scene)
