@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 /// is then renamed to `path`. On any error the temporary file is removed.
 pub fn write_atomically(
     path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    write: impl FnOnce(&mut (dyn Write + Send)) -> std::io::Result<()>,
 ) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -55,29 +55,30 @@ pub fn create_dir(dir: &Path) -> Result<()> {
 }
 
 #[cfg(feature = "parquet")]
-/// Writes record batches as a Parquet file (Snappy, one row group per
-/// batch): the one Parquet writer of the crate's tables.
+/// Writes record batches as a Parquet file (Snappy), streamed: each batch
+/// is encoded as it comes and dropped; a row group ends when
+/// the batch's flag says so (or at 2²⁰ rows). The one Parquet writer of
+/// the crate's tables.
 pub(crate) fn write_parquet(
-    out: &mut dyn Write,
+    out: &mut (dyn Write + Send),
     schema: arrow_schema::SchemaRef,
-    batches: impl IntoIterator<Item = arrow_array::RecordBatch>,
+    batches: impl IntoIterator<Item = (arrow_array::RecordBatch, bool)>,
 ) -> std::io::Result<()> {
     use parquet::arrow::ArrowWriter;
     use parquet::basic::Compression;
     use parquet::file::properties::WriterProperties;
     let props = WriterProperties::builder()
         .set_compression(Compression::SNAPPY)
-        .build();
-    // ArrowWriter needs `Write + Send`; `out` is only `Write`.
-    let mut buffer = Vec::new();
-    {
-        let mut writer = ArrowWriter::try_new(&mut buffer, schema, Some(props))
-            .map_err(std::io::Error::other)?;
-        for batch in batches {
-            writer.write(&batch).map_err(std::io::Error::other)?;
+        .set_max_row_group_row_count(Some(1 << 20));
+    let props = props.build();
+    let mut writer =
+        ArrowWriter::try_new(out, schema, Some(props)).map_err(std::io::Error::other)?;
+    for (batch, row_group_end) in batches {
+        writer.write(&batch).map_err(std::io::Error::other)?;
+        if row_group_end {
             writer.flush().map_err(std::io::Error::other)?;
         }
-        writer.close().map_err(std::io::Error::other)?;
     }
-    out.write_all(&buffer)
+    writer.close().map_err(std::io::Error::other)?;
+    Ok(())
 }

@@ -24,8 +24,9 @@ pub struct Workspace {
     scene_name: String,
 }
 
-/// The node table as an Arrow C stream (`__arrow_c_stream__`): one record
-/// batch per branch.
+/// The node table as an Arrow C stream (`__arrow_c_stream__`): record
+/// batches of at most `BATCH_ROWS` rows, branches in order, each made when
+/// the consumer asks for it.
 #[pyclass(frozen, module = "hyrecro._hyrecro")]
 pub struct NodeStream {
     ws: Arc<Ws>,

@@ -195,12 +195,12 @@ pub fn record_batch(varies: &[Vary], rows: &[SweepRow]) -> std::io::Result<Recor
 /// Writes the sweep table as Parquet (Snappy).
 #[cfg(feature = "parquet")]
 pub fn write_parquet(
-    out: &mut dyn Write,
+    out: &mut (dyn Write + Send),
     varies: &[Vary],
     rows: &[SweepRow],
 ) -> std::io::Result<()> {
     let batch = record_batch(varies, rows)?;
-    crate::files::write_parquet(out, batch.schema(), [batch])
+    crate::files::write_parquet(out, batch.schema(), [(batch, true)])
 }
 
 /// The varied keys as [`Vary`] values for the table's columns (the values

@@ -35,7 +35,9 @@ pub use output::{
     write_nodes_bin,
 };
 #[cfg(feature = "parquet")]
-pub use parquet::{record_batches, schema, write_nodes_parquet};
+pub use parquet::{
+    BATCH_ROWS, record_batch_chunks, record_batch_of, record_batches, schema, write_nodes_parquet,
+};
 pub use pose::reachable_at;
 pub use result::{BranchWorkspace, ProofCounts, Workspace};
 pub use slice::Slice;

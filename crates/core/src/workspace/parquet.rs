@@ -2,6 +2,7 @@
 //! batches, one per branch, written as Parquet (feature `parquet`).
 
 use std::io::Write;
+use std::ops::Range;
 use std::sync::Arc;
 
 use arrow_array::types::Int8Type;
@@ -57,9 +58,15 @@ pub fn schema() -> Schema {
 
 /// The columns of one branch's rows, built column by column (the values
 /// of [`for_each_row`], which the CSV writes row by row).
-fn branch_columns(ws: &Workspace, robot: &Robot, b: &BranchWorkspace) -> Vec<ArrayRef> {
+fn branch_columns(
+    ws: &Workspace,
+    robot: &Robot,
+    b: &BranchWorkspace,
+    rows: Range<usize>,
+) -> Vec<ArrayRef> {
     let grid = &ws.slice.grid;
-    let n = grid.len();
+    let n = rows.len();
+    let at = rows.start;
     let [nx, ny, nz] = grid.dims();
     let coord = [
         Box::new(move |i: usize| i % nx) as Box<dyn Fn(usize) -> usize>,
@@ -68,7 +75,7 @@ fn branch_columns(ws: &Workspace, robot: &Robot, b: &BranchWorkspace) -> Vec<Arr
     ];
     let bools = |set: &NodeSet| -> ArrayRef {
         Arc::new(BooleanArray::from(BooleanBuffer::collect_bool(n, |i| {
-            set.contains(i)
+            set.contains(at + i)
         })))
     };
     // αB is fixed by the orientation in case 1, the same at every node of a
@@ -81,7 +88,7 @@ fn branch_columns(ws: &Workspace, robot: &Robot, b: &BranchWorkspace) -> Vec<Arr
         })
         .collect();
     let witness = |k: usize| -> ArrayRef {
-        Arc::new(Float64Array::from_iter((0..n).map(|i| {
+        Arc::new(Float64Array::from_iter(rows.clone().map(|i| {
             b.witness(i).map(|dv| match k {
                 0 => dv.phi1_b.to_degrees(),
                 1 => dv.psi_b,
@@ -94,12 +101,12 @@ fn branch_columns(ws: &Workspace, robot: &Robot, b: &BranchWorkspace) -> Vec<Arr
     let mut out: Vec<ArrayRef> = Vec::with_capacity(COLUMNS.len());
     for c in &coord {
         out.push(Arc::new(UInt32Array::from_iter_values(
-            (0..n).map(|i| c(i) as u32),
+            rows.clone().map(|i| c(i) as u32),
         )));
     }
     for (axis, c) in grid.axes.iter().zip(&coord) {
         out.push(Arc::new(Float64Array::from_iter_values(
-            (0..n).map(|i| axis.value(c(i))),
+            rows.clone().map(|i| axis.value(c(i))),
         )));
     }
     out.push(Arc::new(Int8Array::from_value(
@@ -109,27 +116,31 @@ fn branch_columns(ws: &Workspace, robot: &Robot, b: &BranchWorkspace) -> Vec<Arr
     out.push(Arc::new(Int8Array::from_value(b.branch.sigma2(), n)));
     out.extend([bools(&b.reachable), bools(&b.boundary), bools(&b.barrier)]);
     out.push(Arc::new(UInt32Array::from_iter(
-        (0..n).map(|i| b.component(i)),
+        rows.clone().map(|i| b.component(i)),
     )));
     out.extend([witness(0), witness(1), witness(2)]);
     out.push(bools(&b.closed_by_structure));
     out.push(Arc::new(UInt32Array::from_iter_values(
-        (0..n).map(|i| grid.layer(i) as u32),
+        rows.clone().map(|i| grid.layer(i) as u32),
     )));
     let gamma: Vec<f64> = (0..grid.layers).map(|k| ws.slice.gamma_deg(k)).collect();
     out.push(Arc::new(Float64Array::from_iter_values(
-        (0..n).map(|i| gamma[grid.layer(i)]),
+        rows.clone().map(|i| gamma[grid.layer(i)]),
     )));
-    out.push(Arc::new(status_column(ws, b, n)));
+    out.push(Arc::new(status_column(ws, b, rows)));
     out.push(bools(&b.uncertain_barrier));
     out
 }
 
 /// The `status` column, its dictionary in the order the values first
 /// appear (as a dictionary builder fed row by row makes it).
-fn status_column(ws: &Workspace, b: &BranchWorkspace, n: usize) -> DictionaryArray<Int8Type> {
+fn status_column(
+    ws: &Workspace,
+    b: &BranchWorkspace,
+    rows: Range<usize>,
+) -> DictionaryArray<Int8Type> {
     let mut values: Vec<&'static str> = Vec::with_capacity(4);
-    let keys: Vec<i8> = (0..n)
+    let keys: Vec<i8> = rows
         .map(|i| {
             let v = status(ws, b, i);
             let k = values.iter().position(|&x| x == v).unwrap_or_else(|| {
@@ -142,23 +153,66 @@ fn status_column(ws: &Workspace, b: &BranchWorkspace, n: usize) -> DictionaryArr
     DictionaryArray::new(Int8Array::from(keys), Arc::new(StringArray::from(values)))
 }
 
+/// Rows per record batch of [`record_batch_chunks`]: what the writers
+/// hold of the table at once (about 16 MB of columns).
+pub const BATCH_ROWS: usize = 1 << 18;
+
 /// The table as Arrow record batches, one per branch.
 pub fn record_batches(ws: &Workspace, robot: &Robot) -> Vec<RecordBatch> {
     let schema = Arc::new(schema());
+    let n = ws.slice.grid.len();
     ws.branches
         .iter()
-        .map(|b| {
-            RecordBatch::try_new(schema.clone(), branch_columns(ws, robot, b))
-                .expect("columns built for the schema")
-        })
+        .map(|b| batch(&schema, ws, robot, b, 0..n))
         .collect()
 }
 
-/// Writes `nodes.parquet` (Snappy-compressed, one row group per branch).
+/// The table as record batches of at most `rows` rows, made as they are
+/// asked for (branches in order, nodes in grid order), each with whether
+/// it ends its branch.
+pub fn record_batch_chunks<'a>(
+    ws: &'a Workspace,
+    robot: &'a Robot,
+    rows: usize,
+) -> impl Iterator<Item = (RecordBatch, bool)> + 'a {
+    let schema = Arc::new(schema());
+    let n = ws.slice.grid.len();
+    let rows = rows.max(1);
+    ws.branches.iter().flat_map(move |b| {
+        let schema = schema.clone();
+        (0..n.div_ceil(rows)).map(move |k| {
+            let range = k * rows..((k + 1) * rows).min(n);
+            let last = range.end == n;
+            (batch(&schema, ws, robot, b, range), last)
+        })
+    })
+}
+
+/// The rows `rows` (node indices) of branch `b` (index in
+/// [`Workspace::branches`]) as one record batch.
+pub fn record_batch_of(ws: &Workspace, robot: &Robot, b: usize, rows: Range<usize>) -> RecordBatch {
+    batch(&Arc::new(schema()), ws, robot, &ws.branches[b], rows)
+}
+
+fn batch(
+    schema: &Arc<Schema>,
+    ws: &Workspace,
+    robot: &Robot,
+    b: &BranchWorkspace,
+    rows: Range<usize>,
+) -> RecordBatch {
+    RecordBatch::try_new(schema.clone(), branch_columns(ws, robot, b, rows))
+        .expect("columns built for the schema")
+}
+
+/// Writes `nodes.parquet` (Snappy-compressed), streamed in batches of
+/// [`BATCH_ROWS`] rows: row groups of at most 2²⁰ rows, none across two
+/// branches.
 pub fn write_nodes_parquet(
-    out: &mut dyn Write,
+    out: &mut (dyn Write + Send),
     ws: &Workspace,
     robot: &Robot,
 ) -> std::io::Result<()> {
-    write_parquet(out, Arc::new(schema()), record_batches(ws, robot))
+    let batches = record_batch_chunks(ws, robot, BATCH_ROWS);
+    write_parquet(out, Arc::new(schema()), batches)
 }

@@ -156,8 +156,8 @@ class Workspace:
 
     def nodes(self):
         """The node table as a ``pyarrow.Table``: the columns and types of
-        nodes.parquet, one record batch per branch, handed over through the
-        Arrow C stream interface (no copy)."""
+        nodes.parquet, in record batches of at most 2**18 rows (branches in
+        order), handed over through the Arrow C stream interface (no copy)."""
         import pyarrow as pa
 
         return pa.RecordBatchReader.from_stream(self._inner.node_stream()).read_all()
