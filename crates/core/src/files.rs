@@ -55,30 +55,51 @@ pub fn create_dir(dir: &Path) -> Result<()> {
 }
 
 #[cfg(feature = "parquet")]
-/// Writes record batches as a Parquet file (Snappy), streamed: each batch
-/// is encoded as it comes and dropped; a row group ends when
-/// the batch's flag says so (or at 2²⁰ rows). The one Parquet writer of
-/// the crate's tables.
+/// Writes row groups of record batches as a Parquet file (Snappy),
+/// streamed: each row group is encoded as it comes — its columns in
+/// parallel — appended to `out`, and dropped. The schema must be flat
+/// (one Parquet column per field). The one Parquet writer of the crate's
+/// tables.
 pub(crate) fn write_parquet(
     out: &mut (dyn Write + Send),
     schema: arrow_schema::SchemaRef,
-    batches: impl IntoIterator<Item = (arrow_array::RecordBatch, bool)>,
+    row_groups: impl IntoIterator<Item = Vec<arrow_array::RecordBatch>>,
 ) -> std::io::Result<()> {
     use parquet::arrow::ArrowWriter;
+    use parquet::arrow::arrow_writer::{ArrowColumnChunk, compute_leaves};
     use parquet::basic::Compression;
     use parquet::file::properties::WriterProperties;
+    use rayon::prelude::*;
+    let other = std::io::Error::other;
     let props = WriterProperties::builder()
         .set_compression(Compression::SNAPPY)
-        .set_max_row_group_row_count(Some(1 << 20));
-    let props = props.build();
-    let mut writer =
-        ArrowWriter::try_new(out, schema, Some(props)).map_err(std::io::Error::other)?;
-    for (batch, row_group_end) in batches {
-        writer.write(&batch).map_err(std::io::Error::other)?;
-        if row_group_end {
-            writer.flush().map_err(std::io::Error::other)?;
+        .build();
+    // ArrowWriter puts the Arrow schema in the file's metadata; its parts
+    // write the row groups.
+    let writer = ArrowWriter::try_new(out, schema.clone(), Some(props)).map_err(other)?;
+    let (mut file, factory) = writer.into_serialized_writer().map_err(other)?;
+    for (k, batches) in row_groups.into_iter().enumerate() {
+        let writers = factory.create_column_writers(k).map_err(other)?;
+        assert_eq!(writers.len(), schema.fields().len(), "a flat schema");
+        let chunks: Vec<ArrowColumnChunk> = writers
+            .into_par_iter()
+            .enumerate()
+            .map(|(c, mut w)| {
+                for batch in &batches {
+                    for leaf in compute_leaves(&schema.fields()[c], batch.column(c))? {
+                        w.write(&leaf)?;
+                    }
+                }
+                w.close()
+            })
+            .collect::<parquet::errors::Result<_>>()
+            .map_err(other)?;
+        let mut group = file.next_row_group().map_err(other)?;
+        for chunk in chunks {
+            chunk.append_to_row_group(&mut group).map_err(other)?;
         }
+        group.close().map_err(other)?;
     }
-    writer.close().map_err(std::io::Error::other)?;
+    file.close().map_err(other)?;
     Ok(())
 }

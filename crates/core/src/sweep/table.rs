@@ -200,7 +200,7 @@ pub fn write_parquet(
     rows: &[SweepRow],
 ) -> std::io::Result<()> {
     let batch = record_batch(varies, rows)?;
-    crate::files::write_parquet(out, batch.schema(), [(batch, true)])
+    crate::files::write_parquet(out, batch.schema(), [vec![batch]])
 }
 
 /// The varied keys as [`Vary`] values for the table's columns (the values

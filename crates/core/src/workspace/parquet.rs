@@ -153,9 +153,13 @@ fn status_column(
     DictionaryArray::new(Int8Array::from(keys), Arc::new(StringArray::from(values)))
 }
 
-/// Rows per record batch of [`record_batch_chunks`]: what the writers
-/// hold of the table at once (about 16 MB of columns).
+/// Rows per record batch of [`record_batch_chunks`] (about 16 MB of
+/// columns).
 pub const BATCH_ROWS: usize = 1 << 18;
+
+/// Rows per row group of nodes.parquet: what the writer holds of the table
+/// at once (four batches).
+pub const GROUP_ROWS: usize = 1 << 20;
 
 /// The table as Arrow record batches, one per branch.
 pub fn record_batches(ws: &Workspace, robot: &Robot) -> Vec<RecordBatch> {
@@ -167,23 +171,32 @@ pub fn record_batches(ws: &Workspace, robot: &Robot) -> Vec<RecordBatch> {
         .collect()
 }
 
-/// The table as record batches of at most `rows` rows, made as they are
-/// asked for (branches in order, nodes in grid order), each with whether
-/// it ends its branch.
+/// The table as row groups of at most `group` rows, each record batches
+/// of at most `rows` rows (built in parallel), made as they are asked for:
+/// branches in order, nodes in grid order, no group across two branches.
 pub fn record_batch_chunks<'a>(
     ws: &'a Workspace,
     robot: &'a Robot,
     rows: usize,
-) -> impl Iterator<Item = (RecordBatch, bool)> + 'a {
+    group: usize,
+) -> impl Iterator<Item = Vec<RecordBatch>> + 'a {
+    use rayon::prelude::*;
     let schema = Arc::new(schema());
     let n = ws.slice.grid.len();
-    let rows = rows.max(1);
+    let (rows, group) = (rows.max(1), group.max(1));
     ws.branches.iter().flat_map(move |b| {
         let schema = schema.clone();
-        (0..n.div_ceil(rows)).map(move |k| {
-            let range = k * rows..((k + 1) * rows).min(n);
-            let last = range.end == n;
-            (batch(&schema, ws, robot, b, range), last)
+        (0..n.div_ceil(group)).map(move |g| {
+            let groups = g * group..((g + 1) * group).min(n);
+            let ranges: Vec<Range<usize>> = groups
+                .clone()
+                .step_by(rows)
+                .map(|start| start..(start + rows).min(groups.end))
+                .collect();
+            ranges
+                .into_par_iter()
+                .map(|r| batch(&schema, ws, robot, b, r))
+                .collect()
         })
     })
 }
@@ -205,14 +218,14 @@ fn batch(
         .expect("columns built for the schema")
 }
 
-/// Writes `nodes.parquet` (Snappy-compressed), streamed in batches of
-/// [`BATCH_ROWS`] rows: row groups of at most 2²⁰ rows, none across two
-/// branches.
+/// Writes `nodes.parquet` (Snappy-compressed), streamed: row groups of
+/// [`GROUP_ROWS`] rows (none across two branches), each built in batches
+/// of [`BATCH_ROWS`] and its columns encoded in parallel.
 pub fn write_nodes_parquet(
     out: &mut (dyn Write + Send),
     ws: &Workspace,
     robot: &Robot,
 ) -> std::io::Result<()> {
-    let batches = record_batch_chunks(ws, robot, BATCH_ROWS);
-    write_parquet(out, Arc::new(schema()), batches)
+    let groups = record_batch_chunks(ws, robot, BATCH_ROWS, GROUP_ROWS);
+    write_parquet(out, Arc::new(schema()), groups)
 }
