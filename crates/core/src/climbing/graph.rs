@@ -46,8 +46,10 @@ pub(super) struct Graph<'a> {
 }
 
 /// An entry of the open list: f = g + h, then h (deeper first among
-/// equals), g, the stance and the one it is reached from.
-type Entry = Reverse<(usize, usize, usize, Stance, Option<Stance>)>;
+/// equals), then the moving feet's travel so far (µm: the shorter motion
+/// first among routes of as many steps), g, the stance and the one it is
+/// reached from.
+type Entry = Reverse<(usize, usize, u64, usize, Stance, Option<Stance>)>;
 
 impl Graph<'_> {
     /// Whether foothold `j` is reachable by the moving foot while the other
@@ -178,9 +180,16 @@ impl Graph<'_> {
         out
     }
 
+    /// How far (µm) the moving foot's origin goes from stance `st` to `to`.
+    fn travel_um(&self, st: Stance, to: Stance) -> u64 {
+        let m = usize::from(st[0] == to[0]);
+        let d = self.poses[to[m]].translation.vector - self.poses[st[m]].translation.vector;
+        (d.norm() * 1e4).round() as u64
+    }
+
     /// The pair an entry's edge tests (`None` for the start).
     fn edge_key(entry: &Entry) -> Option<(usize, usize)> {
-        let Reverse((_, _, _, st, from)) = entry;
+        let Reverse((_, _, _, _, st, from)) = entry;
         from.map(|p| {
             let moving = usize::from(p[0] == st[0]);
             let (i, j) = (st[1 - moving], st[moving]);
@@ -206,7 +215,7 @@ impl Graph<'_> {
         }
         let mut keys: Vec<(usize, usize)> = batch
             .iter()
-            .filter(|e| !closed.contains(&e.0.3))
+            .filter(|e| !closed.contains(&e.0.4))
             .filter_map(|e| untested(self, e))
             .collect();
         keys.sort_unstable();
@@ -223,11 +232,11 @@ impl Graph<'_> {
         let mut parent: HashMap<Stance, Stance> = HashMap::new();
         let mut closed: HashSet<Stance> = HashSet::new();
         let h0 = self.heuristic(start);
-        let mut open: BinaryHeap<Entry> = BinaryHeap::from([Reverse((h0, h0, 0, start, None))]);
+        let mut open: BinaryHeap<Entry> = BinaryHeap::from([Reverse((h0, h0, 0, 0, start, None))]);
         self.depth_cut = false;
         loop {
             self.prefetch(&mut open, &closed);
-            let Some(Reverse((_, _, g, st, from))) = open.pop() else {
+            let Some(Reverse((_, _, travel, g, st, from))) = open.pop() else {
                 break;
             };
             if closed.contains(&st) {
@@ -261,7 +270,8 @@ impl Graph<'_> {
             for to in self.candidates(st) {
                 if !closed.contains(&to) {
                     let h = self.heuristic(to);
-                    open.push(Reverse((g + 1 + h, h, g + 1, to, Some(st))));
+                    let t = travel + self.travel_um(st, to);
+                    open.push(Reverse((g + 1 + h, h, t, g + 1, to, Some(st))));
                 }
             }
         }

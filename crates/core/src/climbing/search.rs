@@ -2,7 +2,8 @@
 //! the footholds of the physical feet A and B; an edge moves one foot to
 //! a foothold that is reachable while the other holds. Lazy A*
 //! (heuristic: the nearer foot's distance to the goal over the most a step
-//! brings it nearer): an edge is tested only when the stance it reaches is
+//! brings it nearer; among equals the deeper stance, then the shorter
+//! travel of the feet): an edge is tested only when the stance it reaches is
 //! popped — the engine's emptiness test at the footholds' relative pose
 //! ([`reachable_at`](crate::workspace::reachable_at), cached, symmetric under the role swap, batches in
 //! parallel), after a necessary condition on the distances. The motions
