@@ -227,28 +227,7 @@ fn climb_json_of_the_perpendicular_beams_rechecks() {
 
 #[test]
 fn climb_json_of_a_long_beam_with_role_swaps_rechecks() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("long.toml");
-    std::fs::write(
-        &path,
-        r#"
-name = "long beam"
-description = "test: a 360 cm beam and a cross beam beyond its end"
-[[beam]]
-name = "beam 1"
-centre = [140.0, -7.0, 0.0]
-size = [360.0, 10.0, 10.0]
-[[beam]]
-name = "beam 2"
-centre = [340.0, 45.0, 0.0]
-size = [10.0, 100.0, 10.0]
-[climb]
-start.a = { beam = "beam 1", face = "+y", at = [0.0, -160.0], yaw_deg = 90.0 }
-start.b = { beam = "beam 1", face = "+y", at = [0.0, -120.0], yaw_deg = 90.0 }
-goal = { beam = "beam 2" }
-"#,
-    )
-    .unwrap();
+    let path = manifest("assets/structures/long_beam.toml");
     let steps = climb_and_check(&path, &["--spacing", "30", "--yaw-step", "180"]);
     assert!(steps >= 3, "{steps} steps");
 }

@@ -22,7 +22,7 @@ fn same_pose(a: &Pose, b: &Pose) -> bool {
 #[test]
 fn the_shipped_structures_start_flush_with_a_valid_posture() {
     let robot = Robot::default();
-    for name in ["example2", "warren_truss", "tower"] {
+    for name in ["example2", "warren_truss", "tower", "long_beam"] {
         let path = manifest(&format!("assets/structures/{name}.toml"));
         let s = ClimbStructure::from_file(&path, &robot).unwrap();
         assert!(matches!(s.goal, Goal::Beam(_)), "{name}");
@@ -298,25 +298,10 @@ fn a_goal_from_the_command_line_is_checked_like_the_files() {
 }
 
 /// A long beam with the start at one end and a cross beam beyond the
-/// other: several steps on a coarse lattice (`bfs_structure`).
+/// other (assets/structures/long_beam.toml): several steps on a coarse
+/// lattice.
 fn long_beam(robot: &Robot) -> ClimbStructure {
-    let text = r#"
-name = "long beam"
-description = "test: a 360 cm beam and a cross beam beyond its end"
-[[beam]]
-name = "beam 1"
-centre = [140.0, -7.0, 0.0]
-size = [360.0, 10.0, 10.0]
-[[beam]]
-name = "beam 2"
-centre = [340.0, 45.0, 0.0]
-size = [10.0, 100.0, 10.0]
-[climb]
-start.a = { beam = "beam 1", face = "+y", at = [0.0, -160.0], yaw_deg = 90.0 }
-start.b = { beam = "beam 1", face = "+y", at = [0.0, -120.0], yaw_deg = 90.0 }
-goal = { beam = "beam 2" }
-"#;
-    ClimbStructure::from_toml_str(text, "long beam", robot).unwrap()
+    ClimbStructure::from_file(&manifest("assets/structures/long_beam.toml"), robot).unwrap()
 }
 
 /// The fewest steps by a plain breadth-first search over every stance of

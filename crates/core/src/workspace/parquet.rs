@@ -15,9 +15,8 @@ use arrow_schema::{DataType, Field, Schema};
 
 use super::bitset::NodeSet;
 use super::result::BranchWorkspace;
-use super::table::{COLUMNS, status};
+use super::table::{COLUMNS, fixed_alpha_b, status};
 use crate::files::write_parquet;
-use crate::kinematics::InverseKinematics;
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 
@@ -78,15 +77,7 @@ fn branch_columns(
             set.contains(at + i)
         })))
     };
-    // αB is fixed by the orientation in case 1, the same at every node of a
-    // layer.
-    let fixed_alpha_b: Vec<Option<f64>> = (0..grid.layers)
-        .map(|k| {
-            InverseKinematics::new(robot, &ws.pose(k * grid.layer_len()))
-                .branch(b.branch)
-                .fixed_alpha_b()
-        })
-        .collect();
+    let fixed_alpha_b = fixed_alpha_b(ws, robot, b);
     let witness = |k: usize| -> ArrayRef {
         Arc::new(Float64Array::from_iter(rows.clone().map(|i| {
             b.witness(i).map(|dv| match k {

@@ -91,6 +91,23 @@ pub fn status(ws: &Workspace, b: &BranchWorkspace, i: usize) -> &'static str {
     }
 }
 
+/// αB per layer where the orientation fixes it (case 1: the same at every
+/// node of a layer), `None` where it is a decision variable (case 2).
+pub(crate) fn fixed_alpha_b(
+    ws: &Workspace,
+    robot: &Robot,
+    b: &BranchWorkspace,
+) -> Vec<Option<f64>> {
+    let grid = &ws.slice.grid;
+    (0..grid.layers)
+        .map(|k| {
+            InverseKinematics::new(robot, &ws.pose(k * grid.layer_len()))
+                .branch(b.branch)
+                .fixed_alpha_b()
+        })
+        .collect()
+}
+
 /// Calls `f` on every row, branches in order, nodes in grid order.
 pub fn for_each_row<E>(
     ws: &Workspace,
@@ -99,15 +116,7 @@ pub fn for_each_row<E>(
 ) -> Result<(), E> {
     let grid = &ws.slice.grid;
     for b in &ws.branches {
-        // αB is fixed by the orientation in case 1, the same at every node
-        // of a layer.
-        let fixed_alpha_b: Vec<Option<f64>> = (0..grid.layers)
-            .map(|k| {
-                InverseKinematics::new(robot, &ws.pose(k * grid.layer_len()))
-                    .branch(b.branch)
-                    .fixed_alpha_b()
-            })
-            .collect();
+        let fixed_alpha_b = fixed_alpha_b(ws, robot, b);
         for i in 0..grid.len() {
             let iw = grid.layer(i);
             let p = grid.position(i);
