@@ -86,7 +86,14 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
     let saved = recorder.finish()?;
     if !args.slice.scene.quiet {
         println!("{}", ws.report(&scene.name));
-        println!("straight line: {}", straight.describe(&ws));
+        // On a stack the straight line keeps the start's layer: it reaches
+        // the goal's position, not its orientation.
+        let at = if ws.slice.grid.layers > 1 {
+            " (at the start's orientation)"
+        } else {
+            ""
+        };
+        println!("straight line{at}: {}", straight.describe(&ws));
         println!("{}", plan.describe());
         println!("wrote {}", args.out.display());
         if let Some(path) = saved {
