@@ -73,7 +73,9 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
         .validate()
         .map_err(|e| rename_fields(e, &[("gamma_cost_per_deg", "--gamma-cost")]))?;
     let (plan, straight) = planning::plan_and_straight_line(&robot, &ws, &request, &plan_options)?;
-    let report = PlanReport::new(&plan, Some(StraightLine::new(&straight, &ws)));
+    let line = StraightLine::new(&straight, &ws);
+    let said = line.description.clone();
+    let report = PlanReport::new(&plan, Some(line));
     let text = report.to_json_text();
     write_atomically(&args.out, |out| writeln!(out, "{text}"))?;
     let run = Run {
@@ -86,14 +88,7 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
     let saved = recorder.finish()?;
     if !args.slice.scene.quiet {
         println!("{}", ws.report(&scene.name));
-        // On a stack the straight line keeps the start's layer: it reaches
-        // the goal's position, not its orientation.
-        let at = if ws.slice.grid.layers > 1 {
-            " (at the start's orientation)"
-        } else {
-            ""
-        };
-        println!("straight line{at}: {}", straight.describe(&ws));
+        println!("straight line: {said}");
         println!("{}", plan.describe());
         println!("wrote {}", args.out.display());
         if let Some(path) = saved {

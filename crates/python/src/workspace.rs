@@ -5,6 +5,7 @@
 //! summary.json.
 
 use std::ffi::CString;
+use std::ops::Range;
 use std::sync::Arc;
 
 use arrow_array::RecordBatchIterator;
@@ -44,9 +45,20 @@ impl NodeStream {
         requested_schema: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyCapsule>> {
         let _ = requested_schema; // the table's own schema is the only one offered
-        let batches = py.detach(|| workspace::record_batches(&self.ws, &self.robot));
-        let reader =
-            RecordBatchIterator::new(batches.into_iter().map(Ok), Arc::new(workspace::schema()));
+        // Batches of BATCH_ROWS rows, each made when the consumer asks.
+        let (ws, robot) = (self.ws.clone(), self.robot.clone());
+        let n = ws.slice.grid.len();
+        let chunks: Vec<(usize, Range<usize>)> = (0..ws.branches.len())
+            .flat_map(|b| {
+                workspace::pieces(0..n, workspace::BATCH_ROWS)
+                    .into_iter()
+                    .map(move |r| (b, r))
+            })
+            .collect();
+        let batches = chunks
+            .into_iter()
+            .map(move |(b, rows)| Ok(workspace::record_batch_of(&ws, &robot, b, rows)));
+        let reader = RecordBatchIterator::new(batches, Arc::new(workspace::schema()));
         let stream = FFI_ArrowArrayStream::new(Box::new(reader));
         let name = CString::new("arrow_array_stream").expect("no NUL");
         PyCapsule::new(py, stream, Some(name))

@@ -13,7 +13,8 @@ use crate::collision::Obb;
 use crate::error::Result;
 use crate::kinematics::{InverseKinematics, Pose};
 use crate::motion::{
-    ContinuityBound, PosePosture, PoseSetError, PoseSetOptions, StanceSpace, pose_postures,
+    ContinuityBound, NoPosture, PosePosture, PoseSetError, PoseSetOptions, StanceSpace,
+    pose_postures,
 };
 use crate::robot::Robot;
 use crate::structure::{Beam, Structure};
@@ -48,10 +49,9 @@ pub fn foothold_reach(
     samples: usize,
     seed: u64,
 ) -> Reach {
-    let Ok(structure) = structure_in(robot, fixed, beams) else {
+    let Some((structure, rel)) = seen_from(robot, beams, fixed, target) else {
         return Reach::Unreachable;
     };
-    let rel = relative_pose(fixed, target);
     match reachable_at(robot, &structure, &rel, samples, seed) {
         Some(_) => Reach::Reachable,
         None => Reach::Unreachable,
@@ -72,10 +72,9 @@ pub fn certify_reach(
     target: &Pose,
     options: &CertifyOptions,
 ) -> Reach {
-    let Ok(structure) = structure_in(robot, fixed, beams) else {
+    let Some((structure, rel)) = seen_from(robot, beams, fixed, target) else {
         return Reach::Unreachable;
     };
-    let rel = relative_pose(fixed, target);
     let mut all_empty = true;
     for &branch in InverseKinematics::new(robot, &rel).branches() {
         match certify_pose(robot, &structure, &rel, branch, options, false).0 {
@@ -89,6 +88,19 @@ pub fn certify_reach(
     } else {
         Reach::Unreachable
     }
+}
+
+/// The stance's obstacle and the moving foot's pose relative to the
+/// fixed one, both in the fixed foot's frame; `None` when the fixed foot's
+/// box is inside a beam.
+fn seen_from(
+    robot: &Robot,
+    beams: &[Beam],
+    fixed: &Pose,
+    target: &Pose,
+) -> Option<(Structure, Pose)> {
+    let structure = structure_in(robot, fixed, beams).ok()?;
+    Some((structure, relative_pose(fixed, target)))
 }
 
 /// The beams in the frame of a foot at world pose `fixed` (the model's
@@ -124,16 +136,13 @@ pub fn check_stance(
     target: &Foothold,
     field: &str,
 ) -> Result<()> {
-    let structure = structure_in(robot, fixed, beams)?;
-    let space = StanceSpace::new(robot, &structure, ContinuityBound::default_step());
-    let pose = relative_pose(fixed, &target.pose(robot, beams));
-    match pose_postures(&space, &pose, &PoseSetOptions::default(), 1, "start") {
+    let sets = PoseSetOptions::default();
+    match pose_set(robot, beams, fixed, target, &sets, 1, "start")? {
         Ok(_) => Ok(()),
-        Err(PoseSetError::NoPosture(why)) => Err(crate::error::Error::invalid(
+        Err(why) => Err(crate::error::Error::invalid(
             field,
             format!("the start stance has no valid posture: {why}"),
         )),
-        Err(PoseSetError::Options(e)) => Err(e),
     }
 }
 
@@ -150,12 +159,26 @@ pub fn postures_at(
     sets: &PoseSetOptions,
     seed: u64,
 ) -> Result<Option<Vec<PosePosture>>> {
+    Ok(pose_set(robot, beams, fixed, target, sets, seed, "goal")?.ok())
+}
+
+/// [`pose_postures`] of the stance at `target`: `Ok(Err(why))` when no
+/// posture is feasible there, with the furthest constraint reached.
+fn pose_set(
+    robot: &Robot,
+    beams: &[Beam],
+    fixed: &Pose,
+    target: &Foothold,
+    sets: &PoseSetOptions,
+    seed: u64,
+    role: &'static str,
+) -> Result<std::result::Result<Vec<PosePosture>, NoPosture>> {
     let structure = structure_in(robot, fixed, beams)?;
     let space = StanceSpace::new(robot, &structure, ContinuityBound::default_step());
     let pose = relative_pose(fixed, &target.pose(robot, beams));
-    match pose_postures(&space, &pose, sets, seed, "goal") {
-        Ok(set) => Ok(Some(set)),
-        Err(PoseSetError::NoPosture(_)) => Ok(None),
+    match pose_postures(&space, &pose, sets, seed, role) {
+        Ok(set) => Ok(Ok(set)),
+        Err(PoseSetError::NoPosture(why)) => Ok(Err(why)),
         Err(PoseSetError::Options(e)) => Err(e),
     }
 }

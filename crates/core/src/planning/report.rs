@@ -115,8 +115,15 @@ impl From<&PlanStep> for StepRecord {
 }
 
 impl StraightLine {
-    /// The attempt `t` over `ws`, described.
+    /// The attempt `t` over `ws`, described; on a stack it keeps the
+    /// start's layer (it reaches the goal's position, not its orientation),
+    /// and says so.
     pub fn new(t: &Trajectory, ws: &Workspace) -> Self {
+        let at = if ws.slice.grid.layers > 1 {
+            "at the start's orientation: "
+        } else {
+            ""
+        };
         StraightLine {
             branch: t.branch.into(),
             outcome: match &t.outcome {
@@ -124,7 +131,7 @@ impl StraightLine {
                 Outcome::Blocked { .. } => "blocked",
                 Outcome::NoStart { .. } => "no_start",
             },
-            description: t.describe(ws),
+            description: format!("{at}{}", t.describe(ws)),
         }
     }
 }

@@ -36,7 +36,7 @@ pub use output::{
 };
 #[cfg(feature = "parquet")]
 pub use parquet::{
-    BATCH_ROWS, GROUP_ROWS, record_batch_chunks, record_batch_of, record_batches, schema,
+    BATCH_ROWS, GROUP_ROWS, pieces, record_batch_chunks, record_batch_of, record_batches, schema,
     write_nodes_parquet,
 };
 pub use pose::reachable_at;

@@ -66,12 +66,6 @@ fn branch_columns(
     let grid = &ws.slice.grid;
     let n = rows.len();
     let at = rows.start;
-    let [nx, ny, nz] = grid.dims();
-    let coord = [
-        Box::new(move |i: usize| i % nx) as Box<dyn Fn(usize) -> usize>,
-        Box::new(move |i: usize| (i / nx) % ny),
-        Box::new(move |i: usize| (i / (nx * ny)) % nz),
-    ];
     let bools = |set: &NodeSet| -> ArrayRef {
         Arc::new(BooleanArray::from(BooleanBuffer::collect_bool(n, |i| {
             set.contains(at + i)
@@ -90,14 +84,14 @@ fn branch_columns(
         })))
     };
     let mut out: Vec<ArrayRef> = Vec::with_capacity(COLUMNS.len());
-    for c in &coord {
+    for k in 0..3 {
         out.push(Arc::new(UInt32Array::from_iter_values(
-            rows.clone().map(|i| c(i) as u32),
+            rows.clone().map(|i| grid.coords(i)[k] as u32),
         )));
     }
-    for (axis, c) in grid.axes.iter().zip(&coord) {
+    for (k, axis) in grid.axes.iter().enumerate() {
         out.push(Arc::new(Float64Array::from_iter_values(
-            rows.clone().map(|i| axis.value(c(i))),
+            rows.clone().map(|i| axis.value(grid.coords(i)[k])),
         )));
     }
     out.push(Arc::new(Int8Array::from_value(
@@ -174,22 +168,25 @@ pub fn record_batch_chunks<'a>(
     use rayon::prelude::*;
     let schema = Arc::new(schema());
     let n = ws.slice.grid.len();
-    let (rows, group) = (rows.max(1), group.max(1));
     ws.branches.iter().flat_map(move |b| {
         let schema = schema.clone();
-        (0..n.div_ceil(group)).map(move |g| {
-            let groups = g * group..((g + 1) * group).min(n);
-            let ranges: Vec<Range<usize>> = groups
-                .clone()
-                .step_by(rows)
-                .map(|start| start..(start + rows).min(groups.end))
-                .collect();
-            ranges
+        pieces(0..n, group).into_iter().map(move |g| {
+            pieces(g, rows)
                 .into_par_iter()
                 .map(|r| batch(&schema, ws, robot, b, r))
                 .collect()
         })
     })
+}
+
+/// `range` cut into consecutive pieces of at most `len` (≥ 1) indices.
+pub fn pieces(range: Range<usize>, len: usize) -> Vec<Range<usize>> {
+    let len = len.max(1);
+    range
+        .clone()
+        .step_by(len)
+        .map(|start| start..(start + len).min(range.end))
+        .collect()
 }
 
 /// The rows `rows` (node indices) of branch `b` (index in
