@@ -336,3 +336,33 @@ fn gamma_on_a_plain_slice_is_refused_naming_the_field() {
     let err = PlanRequest::new(&ws, at(p, None), at(p, None), None, 0.0, "--").unwrap_err();
     assert!(err.to_string().contains("--step"), "{err}");
 }
+
+/// On `perpendicular_sweep_x`, turning foot B from γ = 125° to 60° at
+/// nearly one position needs the hip to flip (σ2 = +1 → −1) somewhere off
+/// the grid's branch changes: the joint-space search over both sheets of
+/// σ1 = +1 finds it (before, every route the grid offered blocked), and
+/// the plan passes the step-by-step check; its branch change is at one
+/// pose, between postures with θA within the bound of ±90°.
+#[test]
+fn a_stack_plan_flips_the_hip_where_the_grid_has_no_branch_change() {
+    let scene = scene_file("/assets/scenes/perpendicular_sweep_x.toml").unwrap();
+    let ws = compute(&Robot::default(), &scene.slice, &scene.options()).unwrap();
+    let from = at(Vector3::new(24.70, 39.02, -40.0), Some(125.0));
+    let to = Vector3::new(25.40, 37.01, -40.0);
+    let plan = plan(&ws, from, at(to, Some(60.0)), None);
+    check_plan(&ws, &plan, &to);
+    assert_eq!(plan.steps[0].branch.sigma2(), 1);
+    assert_eq!(plan.steps.last().unwrap().branch.sigma2(), -1);
+    let flips: Vec<&planning::PlanStep> = plan
+        .steps
+        .iter()
+        .filter(|s| s.kind == StepKind::BranchChange)
+        .collect();
+    assert!(!flips.is_empty());
+    for s in flips {
+        let off = (s.posture.theta_a.abs() - std::f64::consts::FRAC_PI_2).abs();
+        assert!(off <= ANGLE / 2.0, "θA {:.3}° off ±90°", off.to_degrees());
+    }
+    let last = plan.steps.last().unwrap();
+    assert!((last.gamma_deg - 60.0).abs() < 1e-9);
+}

@@ -135,6 +135,13 @@ impl Branch {
         self.sigma2
     }
 
+    /// The branch with the same σ1 (and case) and σ2 of the sign of
+    /// `sigma2` (+1 for 0): the other sheet of a hip flip, where cos θA
+    /// changes sign.
+    pub fn with_sigma2(&self, sigma2: i8) -> Branch {
+        Branch::raw(self.sigma1, if sigma2 < 0 { -1 } else { 1 })
+    }
+
     /// The branch a posture lies on in `case`: σ1 = sign sin Δ (case 1),
     /// σ2 = sign cos θA (+1 on a tie).
     pub fn of_posture(posture: &Posture, case: Case) -> Branch {

@@ -16,6 +16,8 @@
 //!
 //! Lengths in cm, angles in radians (the bounds per cm of path in degrees).
 
+#[cfg(test)]
+mod fold_tests;
 mod follower;
 mod goal;
 mod joint_plan;

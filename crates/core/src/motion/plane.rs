@@ -9,6 +9,12 @@
 //! postures are within the continuity bound in **every** joint — near
 //! p_z = ±t a small move of foot B turns θA fast, and such an edge is cut
 //! finer or refused.
+//!
+//! With [`PlaneSpace::with_both_sheets`] a configuration also carries σ2:
+//! the two branches of one σ1 are the two sheets of one manifold, glued
+//! where cos θA = 0 (`fold.rs`), and a motion may cross from one to the
+//! other wherever the legs allow it, not only at the grid's branch
+//! changes.
 
 use std::f64::consts::PI;
 
@@ -20,7 +26,10 @@ use super::ContinuityBound;
 use super::rrt::{Space, edge_pieces};
 use crate::feasibility::kernel::BranchSetup;
 use crate::feasibility::posture_is_feasible;
-use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, wrap_angle};
+use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
+
+#[path = "fold.rs"]
+mod fold;
 use crate::robot::Robot;
 use crate::structure::Structure;
 
@@ -38,6 +47,9 @@ pub struct PlanePoint {
     pub gamma_deg: f64,
     /// The decision variables (rad, cm; αB the orientation's own in case 1).
     pub decision: Decision,
+    /// σ2 of the posture (±1): the space's branch's unless the space spans
+    /// both sheets ([`PlaneSpace::with_both_sheets`]).
+    pub sigma2: i8,
 }
 
 /// How foot B may turn in a [`PlaneSpace`] over an orientation stack:
@@ -75,6 +87,9 @@ impl Turn {
 /// and continuity bound as the unit of distance.
 pub struct PlaneSpace<'a> {
     setup: BranchSetup<'a>,
+    /// The other sheet's setup (σ2 of the other sign) when the space spans
+    /// both.
+    other: Option<BranchSetup<'a>>,
     /// Foot B's box: per axis of {A}, [min, max] (cm; min = max fixed).
     bounds: [[f64; 2]; 3],
     /// Foot B's largest step (cm): one continuity step of position.
@@ -107,6 +122,7 @@ impl<'a> PlaneSpace<'a> {
         let fixed_alpha_b = setup.node(&Vector3::zeros()).fixed_alpha_b();
         PlaneSpace {
             setup,
+            other: None,
             bounds,
             step,
             bound,
@@ -130,6 +146,46 @@ impl<'a> PlaneSpace<'a> {
         self
     }
 
+    /// The same space over both branches of the branch's σ1 (σ2 = ±1), as
+    /// the two sheets of one manifold: a configuration's σ2 is its own,
+    /// and a straight edge between the sheets passes through the fold
+    /// (cos θA = 0, where the two branches' postures coincide).
+    pub fn with_both_sheets(mut self) -> Self {
+        let other = self.branch.with_sigma2(-self.branch.sigma2());
+        self.other = Some(BranchSetup::new(
+            self.robot,
+            self.rotation.matrix(),
+            other,
+            self.structure,
+        ));
+        self
+    }
+
+    /// Whether configurations may be on either sheet.
+    pub fn spans_both_sheets(&self) -> bool {
+        self.other.is_some()
+    }
+
+    /// The branch of `c`: the space's σ1 and `c`'s σ2.
+    pub fn branch_of(&self, c: &PlanePoint) -> Branch {
+        if c.sigma2 == self.branch.sigma2() {
+            self.branch
+        } else {
+            self.branch.with_sigma2(c.sigma2)
+        }
+    }
+
+    /// A configuration at `position`, γ and `decision` on the space's own
+    /// branch.
+    pub fn point(&self, position: Vector3<f64>, gamma_deg: f64, decision: Decision) -> PlanePoint {
+        PlanePoint {
+            position,
+            gamma_deg,
+            decision: self.normalise(decision),
+            sigma2: self.branch.sigma2(),
+        }
+    }
+
     /// The orientation of `c`.
     pub fn rotation(&self, c: &PlanePoint) -> Rotation3<f64> {
         match &self.turn {
@@ -140,15 +196,20 @@ impl<'a> PlaneSpace<'a> {
 
     /// The feasible posture at `c`, if any.
     pub fn posture(&self, c: &PlanePoint) -> Option<Posture> {
+        let branch = self.branch_of(c);
         let Some(turn) = &self.turn else {
-            return self
-                .setup
+            let setup = if branch == self.branch {
+                &self.setup
+            } else {
+                self.other.as_ref()?
+            };
+            return setup
                 .node(&c.position)
                 .evaluate(&self.normalise(c.decision));
         };
         let pose = Pose::from_parts(c.position.into(), turn.rotation(c.gamma_deg));
         let ik = InverseKinematics::new(self.robot, &pose);
-        let branch = ik.branches().iter().find(|b| **b == self.branch)?;
+        let branch = ik.branches().iter().find(|b| **b == branch)?;
         let branch_ik = ik.branch(*branch);
         let d = Decision {
             alpha_b: branch_ik.fixed_alpha_b().unwrap_or(c.decision.alpha_b),
@@ -211,39 +272,43 @@ impl Space for PlaneSpace<'_> {
             }) => rng.random_range(*lo..=*hi),
             Some(_) => rng.random_range(-180.0..180.0),
         };
+        let sigma2 = match self.other {
+            Some(_) if rng.random_bool(0.5) => -self.branch.sigma2(),
+            _ => self.branch.sigma2(),
+        };
         PlanePoint {
             position,
             gamma_deg,
             decision: self.normalise(decision),
+            sigma2,
         }
     }
 
-    /// max(|Δp| / step, the decision distance in bounds).
+    /// max(|Δp| / step, the decision distance in bounds); between the
+    /// sheets, θA's change through the fold in place of ψB's alone.
     fn distance(&self, a: &PlanePoint, b: &PlanePoint) -> f64 {
         let dp = (b.position - a.position).norm() / self.step;
         let dg = self.turn.map_or(0.0, |t| {
             t.change(a.gamma_deg, b.gamma_deg).abs() / t.step_deg
         });
-        dp.max(dg)
-            .max(self.bound.decision_distance(&a.decision, &b.decision))
+        let dd = self.bound.decision_distance(&a.decision, &b.decision);
+        let dd = if a.sigma2 == b.sigma2 {
+            dd
+        } else {
+            dd.max(self.theta_change(a, b).abs() / self.bound.angle)
+        };
+        dp.max(dg).max(dd)
     }
 
-    /// Linear in position and ψB, the angles the shorter way round.
+    /// Linear in position and ψB, the angles the shorter way round;
+    /// between the sheets linear in θA through the fold instead of ψB.
     fn interpolate(&self, a: &PlanePoint, b: &PlanePoint, f: f64) -> PlanePoint {
-        let (da, db) = (&a.decision, &b.decision);
-        let gamma_deg = match &self.turn {
-            Some(t) => a.gamma_deg + f * t.change(a.gamma_deg, b.gamma_deg),
-            None => a.gamma_deg,
-        };
-        PlanePoint {
-            position: a.position + (b.position - a.position) * f,
-            gamma_deg,
-            decision: Decision {
-                phi1_b: wrap_angle(da.phi1_b + f * wrap_angle(db.phi1_b - da.phi1_b)),
-                psi_b: da.psi_b + f * (db.psi_b - da.psi_b),
-                alpha_b: wrap_angle(da.alpha_b + f * wrap_angle(db.alpha_b - da.alpha_b)),
-            },
+        if a.sigma2 != b.sigma2 {
+            return self.across(a, b, f);
         }
+        let mut c = self.straight(a, b, f);
+        c.decision.psi_b = a.decision.psi_b + f * (b.decision.psi_b - a.decision.psi_b);
+        c
     }
 
     fn is_valid(&self, q: &PlanePoint) -> bool {
@@ -267,10 +332,22 @@ impl Space for PlaneSpace<'_> {
         edge_pieces(self.distance(a, b).max(joints), resolution)
     }
 
-    /// The postures within the bound in every joint.
+    /// The postures within the bound in every joint; between the sheets,
+    /// through a valid fold configuration within the bound of both.
     fn continuous(&self, a: &PlanePoint, b: &PlanePoint) -> bool {
+        let close = |qa: &Posture, qb: &Posture| {
+            self.bound.posture_distance(qa, qb) <= 1.0 + JUMP_TOLERANCE
+        };
         match (self.posture(a), self.posture(b)) {
-            (Some(qa), Some(qb)) => self.bound.posture_distance(&qa, &qb) <= 1.0 + JUMP_TOLERANCE,
+            (Some(qa), Some(qb)) if a.sigma2 == b.sigma2 => close(&qa, &qb),
+            (Some(qa), Some(qb)) => self.fold_between(a, b).is_some_and(|(fa, fb)| {
+                match (self.posture(&fa), self.posture(&fb)) {
+                    (Some(qfa), Some(qfb)) => {
+                        close(&qa, &qfa) && close(&qfa, &qfb) && close(&qfb, &qb)
+                    }
+                    _ => false,
+                }
+            }),
             _ => false,
         }
     }

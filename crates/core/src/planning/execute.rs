@@ -16,7 +16,7 @@
 use nalgebra::{Rotation3, Vector3};
 
 use crate::feasibility::{Assessment, assess_in};
-use crate::kinematics::{Branch, Decision, Posture};
+use crate::kinematics::{Branch, Case, Decision, Posture};
 use crate::motion::{ContinuityBound, Follower, SETTLE_SCALE, StepBlock};
 use crate::random::{Stream, rng, seed_for};
 use crate::robot::Robot;
@@ -326,6 +326,20 @@ impl<'a> Executor<'a> {
                         " (towards the posture where it meets {})",
                         to_branch.label()
                     );
+                    if self.ws.case == Case::One {
+                        // The joint space over both sheets, foot B free to
+                        // move on the slice: the hip flips wherever the
+                        // legs allow, and the search ends on the other
+                        // branch at this node.
+                        let aim = Aim {
+                            position: p,
+                            gamma_deg: g,
+                            decisions: vec![problems[1].normalise(c.decision)],
+                            draw: true,
+                            sigma2: Some(to_branch.sigma2()),
+                        };
+                        return self.connect(from, &[aim], 1, b);
+                    }
                     // The joint space, foot B free to move on the slice
                     // and back.
                     let aim = Aim {
@@ -333,6 +347,7 @@ impl<'a> Executor<'a> {
                         gamma_deg: g,
                         decisions: vec![target],
                         draw: false,
+                        sigma2: None,
                     };
                     self.connect(from, &[aim], 1, b)?
                 }

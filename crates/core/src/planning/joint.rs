@@ -12,7 +12,7 @@ use rand::rngs::SmallRng;
 
 use super::execute::{PlanStep, Planner, StepKind};
 use crate::feasibility::assess_in;
-use crate::kinematics::Decision;
+use crate::kinematics::{Case, Decision};
 use crate::motion::{Budget, PlanePoint, PlaneSpace, RrtOptions, Space, Turn, rrt_connect};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
@@ -60,6 +60,9 @@ pub(crate) struct Aim {
     pub decisions: Vec<Decision>,
     /// Whether other feasible decisions there are drawn too.
     pub draw: bool,
+    /// σ2 to end on (the decisions' branch; σ1 is the robot's): `None`,
+    /// either.
+    pub sigma2: Option<i8>,
 }
 
 /// The slice's box of foot B's positions: per axis [min, max] (cm).
@@ -74,10 +77,12 @@ fn goal_points(space: &PlaneSpace, target: &Aim, rng: &mut SmallRng) -> Vec<Plan
     let mut out: Vec<PlanePoint> = target
         .decisions
         .iter()
-        .map(|d| PlanePoint {
-            position,
-            gamma_deg,
-            decision: space.normalise(*d),
+        .map(|d| {
+            let c = space.point(position, gamma_deg, *d);
+            PlanePoint {
+                sigma2: target.sigma2.unwrap_or(c.sigma2),
+                ..c
+            }
         })
         .filter(|c| space.is_valid(c))
         .collect();
@@ -86,10 +91,12 @@ fn goal_points(space: &PlaneSpace, target: &Aim, rng: &mut SmallRng) -> Vec<Plan
         if out.len() >= GOAL_KEPT {
             break;
         }
+        let drawn = space.sample(rng);
         let c = PlanePoint {
             position,
             gamma_deg,
-            ..space.sample(rng)
+            sigma2: target.sigma2.unwrap_or(drawn.sigma2),
+            ..drawn
         };
         if space.is_valid(&c) {
             out.push(c);
@@ -128,6 +135,11 @@ pub(crate) fn connect(
         };
         space = space.with_turn(from.gamma_deg, turn);
     }
+    // In case 1 the two branches of the robot's σ1 join where cos θA = 0:
+    // the search may cross there (a hip flip), anywhere on the slice.
+    if ws.case == Case::One {
+        space = space.with_both_sheets();
+    }
     let mut rng = SmallRng::seed_from_u64(budget.seed);
     let goals: Vec<PlanePoint> = targets
         .iter()
@@ -136,11 +148,7 @@ pub(crate) fn connect(
     if goals.is_empty() {
         return Connected::NoGoal;
     }
-    let start = PlanePoint {
-        position: from.position,
-        gamma_deg: from.gamma_deg,
-        decision: from.decision,
-    };
+    let start = space.point(from.position, from.gamma_deg, from.decision);
     let options = RrtOptions {
         seed: budget.seed,
         budget: Budget {
@@ -163,7 +171,10 @@ pub(crate) fn connect(
     }
 }
 
-/// The plan steps of a manifold path (its first point is `from`'s).
+/// The plan steps of a manifold path (its first point is `from`'s); where
+/// the path passes from one sheet to the other, the fold configuration on
+/// the first sheet and then, at the same pose, on the second (a branch
+/// change).
 fn steps_of(
     robot: &Robot,
     ws: &Workspace,
@@ -171,35 +182,60 @@ fn steps_of(
     from: &PlanStep,
     path: &[PlanePoint],
 ) -> Vec<PlanStep> {
-    let mut prev = from.posture;
-    let mut prev_position = from.position;
-    let mut prev_gamma = from.gamma_deg;
-    path.iter()
-        .skip(1)
-        .map(|c| {
-            let posture = space.posture(c).expect("the path's points were checked");
-            let still = (c.position - prev_position).norm() < 1e-12;
-            let kind = if still && (c.gamma_deg - prev_gamma).abs() < 1e-12 {
-                StepKind::SelfMotion
-            } else {
-                StepKind::Move
-            };
-            let jump = space.bound().posture_distance(&prev, &posture);
-            prev = posture;
-            prev_position = c.position;
-            prev_gamma = c.gamma_deg;
-            PlanStep {
-                position: c.position,
-                gamma_deg: ws.slice.normalise_gamma(c.gamma_deg),
-                rotation: space.rotation(c),
-                branch: from.branch,
-                decision: posture.decision(),
-                posture,
-                jump,
-                assessment: assess_in(robot, &posture, &ws.structure),
-                kind,
-                planner: Planner::Joint,
-            }
-        })
-        .collect()
+    let mut out: Vec<PlanStep> = Vec::with_capacity(path.len() + 2);
+    for pair in path.windows(2) {
+        let [a, c] = [&pair[0], &pair[1]];
+        if a.sigma2 != c.sigma2 {
+            let (fa, fb) = space
+                .fold_between(a, c)
+                .expect("the path's sheet changes were checked");
+            push_step(robot, ws, space, from, &mut out, &fa, StepKind::Move);
+            push_step(
+                robot,
+                ws,
+                space,
+                from,
+                &mut out,
+                &fb,
+                StepKind::BranchChange,
+            );
+        }
+        push_step(robot, ws, space, from, &mut out, c, StepKind::Move);
+    }
+    out
+}
+
+/// Appends the step at configuration `c`: a self-motion when foot B has
+/// not moved since the previous step (a move otherwise, or `kind` for a
+/// branch change).
+fn push_step(
+    robot: &Robot,
+    ws: &Workspace,
+    space: &PlaneSpace,
+    from: &PlanStep,
+    out: &mut Vec<PlanStep>,
+    c: &PlanePoint,
+    kind: StepKind,
+) {
+    let prev = out.last().unwrap_or(from);
+    let posture = space.posture(c).expect("the path's points were checked");
+    let still = (c.position - prev.position).norm() < 1e-12
+        && ws.slice.gamma_change(prev.gamma_deg, c.gamma_deg).abs() < 1e-12;
+    let kind = match kind {
+        StepKind::Move if still => StepKind::SelfMotion,
+        k => k,
+    };
+    let jump = space.bound().posture_distance(&prev.posture, &posture);
+    out.push(PlanStep {
+        position: c.position,
+        gamma_deg: ws.slice.normalise_gamma(c.gamma_deg),
+        rotation: space.rotation(c),
+        branch: space.branch_of(c),
+        decision: posture.decision(),
+        posture,
+        jump,
+        assessment: assess_in(robot, &posture, &ws.structure),
+        kind,
+        planner: Planner::Joint,
+    });
 }

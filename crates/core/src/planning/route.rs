@@ -12,6 +12,7 @@ use super::{
     Blocked, Plan, PlanOptions, PlanOutcome, PlanRequest, PlanStep, Target, layer_of, start_layer,
 };
 use crate::error::{Error, Result};
+use crate::kinematics::Case;
 use crate::motion::ContinuityBound;
 use crate::robot::Robot;
 use crate::workspace::Workspace;
@@ -370,7 +371,9 @@ fn connect_to_node(
     let ws = graph.ws;
     let grid = &ws.slice.grid;
     let (bv, j) = graph.split(v);
-    if ws.branches[bv].branch != last.branch {
+    let to = ws.branches[bv].branch;
+    // The search crosses between the sheets of one σ1 in case 1 only.
+    if to != last.branch && (ws.case != Case::One || to.sigma1() != last.branch.sigma1()) {
         return Err(why);
     }
     let aim = Aim {
@@ -378,6 +381,7 @@ fn connect_to_node(
         gamma_deg: ws.slice.gamma_deg(grid.layer(j)),
         decisions: ws.branches[bv].witness(j).into_iter().collect(),
         draw: true,
+        sigma2: Some(to.sigma2()),
     };
     exec.connect(last, &[aim], 1, why)
 }
@@ -397,6 +401,7 @@ fn connect_to_pose(
         gamma_deg: target.gamma_deg.unwrap_or(last.gamma_deg),
         decisions: Vec::new(),
         draw: true,
+        sigma2: None,
     };
     exec.connect(last, &[aim], scale, why)
 }
