@@ -379,3 +379,72 @@ fn a_full_turn_stack_holds_its_slices_and_wraps() {
     assert_eq!(summary["sweep"]["wraps"], true);
     assert_eq!(summary["branch_changes"]["count"], 0);
 }
+
+/// The neighbour scans of stacks against a brute force over every node:
+/// face and full neighbours (a wrapping sweep's last layer next to its
+/// first, each layer once even when the stack has one or two), and the
+/// nodes within a radius.
+#[test]
+fn stack_neighbours_match_a_brute_force_over_every_layer_count() {
+    let axes = [
+        Axis {
+            min: 0.0,
+            max: 2.0,
+            n: 3,
+        },
+        Axis {
+            min: 0.0,
+            max: 3.0,
+            n: 4,
+        },
+        Axis::fixed(0.0),
+    ];
+    for layers in 1..=5 {
+        for wrap in [false, true] {
+            let grid = Grid { axes, layers, wrap };
+            let coords = |i: usize| {
+                let c = grid.coords(i);
+                [c[0] as i64, c[1] as i64, grid.layer(i) as i64]
+            };
+            // Steps between two nodes per axis, the layers round a wrap.
+            let steps = |a: usize, b: usize| {
+                let (ca, cb) = (coords(a), coords(b));
+                let dl = (ca[2] - cb[2]).abs();
+                let dl = if wrap { dl.min(layers as i64 - dl) } else { dl };
+                [(ca[0] - cb[0]).abs(), (ca[1] - cb[1]).abs(), dl]
+            };
+            for i in 0..grid.len() {
+                for faces in [true, false] {
+                    let mut got = Vec::new();
+                    grid.for_each_neighbour(i, faces, |n| got.push(n));
+                    let mut want: Vec<usize> = (0..grid.len())
+                        .filter(|&n| {
+                            let s = steps(i, n);
+                            let sum: i64 = s.iter().sum();
+                            n != i && s.iter().all(|&d| d <= 1) && (!faces || sum == 1)
+                        })
+                        .collect();
+                    let mut sorted = got.clone();
+                    sorted.sort();
+                    want.sort();
+                    assert_eq!(sorted, want, "{layers} layers, wrap {wrap}, node {i}");
+                    sorted.dedup();
+                    assert_eq!(sorted.len(), got.len(), "each once");
+                }
+                let mut got = Vec::new();
+                grid.for_each_within(i, 2, |n| got.push(n));
+                got.sort();
+                let want: Vec<usize> = (0..grid.len())
+                    .filter(|&n| {
+                        let s = steps(i, n);
+                        n != i && s[0] <= 2 && s[1] <= 2 && s[2] <= 1
+                    })
+                    .collect();
+                assert_eq!(
+                    got, want,
+                    "within 2: {layers} layers, wrap {wrap}, node {i}"
+                );
+            }
+        }
+    }
+}

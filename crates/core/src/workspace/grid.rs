@@ -150,17 +150,30 @@ impl Grid {
         self.index_in([0, 1, 2].map(|k| self.axes[k].nearest(p[k])), iw)
     }
 
-    /// The layers next to layer `w` within `radius`, `w` included: clamped
-    /// to the stack, or wrapping around a 360° sweep (each once).
-    fn layer_span(&self, w: usize, radius: usize) -> Vec<usize> {
+    /// The layers next to layer `w` within one (`wide`) or none, `w`
+    /// included, from below: clamped to the stack, or wrapping around a
+    /// 360° sweep (each once). At most three, kept on the stack (this runs
+    /// once per node and neighbour scan).
+    fn layer_span(&self, w: usize, wide: bool) -> impl Iterator<Item = usize> {
         let n = self.layers;
-        if self.wrap && n > 2 * radius {
-            (0..=2 * radius).map(|k| (w + n + k - radius) % n).collect()
+        let mut out = [w; 3];
+        let count = if !wide || n == 1 {
+            1
+        } else if self.wrap && n > 2 {
+            out = [(w + n - 1) % n, w, (w + 1) % n];
+            3
         } else if self.wrap {
-            (0..n).collect()
+            out = [0, 1, 0];
+            n
         } else {
-            (w.saturating_sub(radius)..=(w + radius).min(n - 1)).collect()
-        }
+            let lo = w.saturating_sub(1);
+            let hi = (w + 1).min(n - 1);
+            for (k, l) in (lo..=hi).enumerate() {
+                out[k] = l;
+            }
+            hi - lo + 1
+        };
+        out.into_iter().take(count)
     }
 
     /// Calls `f` on every in-grid neighbour of node `i`: the face neighbours
@@ -197,7 +210,7 @@ impl Grid {
         }
         let w = self.layer(i);
         let local = i % self.layer_len();
-        for cw in self.layer_span(w, 1) {
+        for cw in self.layer_span(w, true) {
             let off = usize::from(cw != w);
             let base = cw * self.layer_len();
             if let Some(t) = self.scan_layer_at(local, base, off, faces_only, &mut f) {
@@ -270,7 +283,7 @@ impl Grid {
         let (x0, x1) = span(c[0], nx);
         let (y0, y1) = span(c[1], ny);
         let (z0, z1) = span(c[2], nz);
-        for cw in self.layer_span(self.layer(i), radius.min(1)) {
+        for cw in self.layer_span(self.layer(i), radius >= 1) {
             for cz in z0..=z1 {
                 for cy in y0..=y1 {
                     for cx in x0..=x1 {
