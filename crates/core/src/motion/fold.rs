@@ -94,10 +94,19 @@ impl PlaneSpace<'_> {
     /// postures equal up to ~1e-5 rad of θA (one pose: the branch change of
     /// a plan). `None` when the edge has no fold (w_z = 0) or the fold
     /// configuration has no posture.
+    ///
+    /// The same fold whichever way the edge is walked (a path walks a goal
+    /// tree's edges backwards): found from the end on σ2 = +1.
     pub fn fold_between(&self, a: &PlanePoint, b: &PlanePoint) -> Option<(PlanePoint, PlanePoint)> {
-        if a.sigma2 == b.sigma2 {
-            return None;
+        match a.sigma2.cmp(&b.sigma2) {
+            std::cmp::Ordering::Equal => None,
+            std::cmp::Ordering::Greater => self.fold_from(a, b),
+            std::cmp::Ordering::Less => self.fold_from(b, a).map(|(fb, fa)| (fa, fb)),
         }
+    }
+
+    /// [`PlaneSpace::fold_between`] from `a` (σ2 = +1) to `b`.
+    fn fold_from(&self, a: &PlanePoint, b: &PlanePoint) -> Option<(PlanePoint, PlanePoint)> {
         let (theta_a, change) = (self.theta_a(a), self.theta_change(a, b));
         if change.abs() < 1e-15 {
             return None;

@@ -75,6 +75,8 @@ fn the_sheets_meet_at_the_fold_in_one_posture() {
     assert!(bound.posture_distance(&qa, &qb) < 1e-3, "one posture");
     let off = (qa.theta_a.abs() - std::f64::consts::FRAC_PI_2).abs();
     assert!(off < 1e-4, "θA {off} rad off ±90°");
+    // Walked backwards, the same fold.
+    assert_eq!(space.fold_between(&b, &a), Some((fb, fa)));
     // The straight edge ends where it starts and ends, crossing once.
     let (s, e) = (
         space.interpolate(&a, &b, 0.0),
