@@ -197,11 +197,14 @@ impl<'a> PlaneSpace<'a> {
     /// The feasible posture at `c`, if any.
     pub fn posture(&self, c: &PlanePoint) -> Option<Posture> {
         let branch = self.branch_of(c);
+        // The other sheet is part of the space only when it spans both.
+        if branch != self.branch && self.other.is_none() {
+            return None;
+        }
         let Some(turn) = &self.turn else {
-            let setup = if branch == self.branch {
-                &self.setup
-            } else {
-                self.other.as_ref()?
+            let setup = match &self.other {
+                Some(other) if branch != self.branch => other,
+                _ => &self.setup,
             };
             return setup
                 .node(&c.position)
