@@ -99,6 +99,14 @@ pub fn sin_theta_a<T: Real>(p_z: &T, psi_b: &T, w: &[T; 3], t: f64) -> T {
     p_z.add(&psi_b.mul(&w[2])).neg().div(&T::cst(t))
 }
 
+/// ψB = −(t sin θA + p_z)/w_z (cm): the leg length at which hip joint A
+/// has sine `sin_ta`, the inverse of [`sin_theta_a`] in ψB (w_z ≠ 0, the
+/// z component of w at φ1B; `p_z` and `t` in cm).
+#[inline]
+pub fn psi_b_for_sin_theta_a(p_z: f64, sin_ta: f64, w_z: f64, t: f64) -> f64 {
+    -(t * sin_ta + p_z) / w_z
+}
+
 /// cos θA = σ2 √(1 − sin² θA), hip joint A's cosine on branch σ2 = ±1 (the
 /// sign of `sigma2`), from a sine within [−1, 1].
 #[inline]

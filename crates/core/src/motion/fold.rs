@@ -10,7 +10,8 @@
 //! legs' planes parallel, case 2) there is no such edge.
 
 use super::{PlanePoint, PlaneSpace};
-use crate::kinematics::{Decision, d, wrap_angle};
+use crate::kinematics::chain::{cos_theta_a, psi_b_for_sin_theta_a, sin_theta_a};
+use crate::kinematics::{Decision, Posture, d, wrap_angle};
 
 /// |w_z| below which a configuration has no θA chart (ψB would not follow
 /// from θA).
@@ -20,24 +21,28 @@ const FLAT_W_Z: f64 = 1e-9;
 /// rounding; θA is then within ~1e-5 rad of ±90° on both sheets.
 const FOLD_NUDGE: f64 = 1e-9;
 
+/// The fold between two sheets: the configuration there on each sheet
+/// (first sheet, second sheet) and their postures.
+pub(super) type Fold = ([PlanePoint; 2], [Posture; 2]);
+
 impl PlaneSpace<'_> {
-    /// w_z = (R d(φ1B))_z at `c`: how fast ψB lifts hip pivot B off leg A's
-    /// plane (dimensionless).
-    fn w_z(&self, c: &PlanePoint) -> f64 {
-        (self.rotation(c) * d(c.decision.phi1_b)).z
+    /// w = R d(φ1B) at `c`: leg B's body axis in {A}; its z component says
+    /// how fast ψB lifts hip pivot B off leg A's plane.
+    fn w(&self, c: &PlanePoint) -> [f64; 3] {
+        (self.rotation(c) * d(c.decision.phi1_b)).into()
     }
 
     /// θA of `c` on its sheet (rad), sin θA clamped to [−1, 1].
     fn theta_a(&self, c: &PlanePoint) -> f64 {
         let t = self.robot.geometry.t;
-        let s = (-(c.position.z + c.decision.psi_b * self.w_z(c)) / t).clamp(-1.0, 1.0);
-        let cos = f64::from(c.sigma2) * (1.0 - s * s).max(0.0).sqrt();
-        s.atan2(cos)
+        let s = sin_theta_a(&c.position.z, &c.decision.psi_b, &self.w(c), t).clamp(-1.0, 1.0);
+        s.atan2(cos_theta_a(&s, f64::from(c.sigma2)))
     }
 
-    /// θA's change from `a` to `b` the shorter way round (rad).
-    pub(super) fn theta_change(&self, a: &PlanePoint, b: &PlanePoint) -> f64 {
-        wrap_angle(self.theta_a(b) - self.theta_a(a))
+    /// θA at `a` and its change to `b` the shorter way round (rad).
+    pub(super) fn theta_and_change(&self, a: &PlanePoint, b: &PlanePoint) -> (f64, f64) {
+        let theta = self.theta_a(a);
+        (theta, wrap_angle(self.theta_a(b) - theta))
     }
 
     /// The configuration a fraction `f` of the way from `a` to `b` on
@@ -45,10 +50,10 @@ impl PlaneSpace<'_> {
     /// θA (NaN, an invalid configuration, where w_z = 0); σ2 the sign of
     /// cos θA (`a`'s on the fold itself).
     pub(super) fn across(&self, a: &PlanePoint, b: &PlanePoint, f: f64) -> PlanePoint {
-        let theta = self.theta_a(a) + f * self.theta_change(a, b);
+        let (theta_a, change) = self.theta_and_change(a, b);
+        let (sin, cos) = (theta_a + f * change).sin_cos();
         let mut c = self.straight(a, b, f);
-        c.decision.psi_b = self.psi_for_theta(&c, theta.sin());
-        let cos = theta.cos();
+        c.decision.psi_b = self.psi_for_sin(&c, sin);
         c.sigma2 = if cos.abs() < 1e-15 {
             a.sigma2
         } else if cos > 0.0 {
@@ -60,12 +65,12 @@ impl PlaneSpace<'_> {
     }
 
     /// ψB (cm) at which `c`'s θA has sine `sin_ta` (NaN where w_z = 0).
-    fn psi_for_theta(&self, c: &PlanePoint, sin_ta: f64) -> f64 {
-        let w_z = self.w_z(c);
+    fn psi_for_sin(&self, c: &PlanePoint, sin_ta: f64) -> f64 {
+        let w_z = self.w(c)[2];
         if w_z.abs() < FLAT_W_Z {
             return f64::NAN;
         }
-        -(self.robot.geometry.t * sin_ta + c.position.z) / w_z
+        psi_b_for_sin_theta_a(c.position.z, sin_ta, w_z, self.robot.geometry.t)
     }
 
     /// Position, γ and the angles of the decision a fraction `f` of the way
@@ -98,16 +103,23 @@ impl PlaneSpace<'_> {
     /// The same fold whichever way the edge is walked (a path walks a goal
     /// tree's edges backwards): found from the end on σ2 = +1.
     pub fn fold_between(&self, a: &PlanePoint, b: &PlanePoint) -> Option<(PlanePoint, PlanePoint)> {
+        self.fold(a, b).map(|([fa, fb], _)| (fa, fb))
+    }
+
+    /// [`PlaneSpace::fold_between`] with the two postures there.
+    pub(super) fn fold(&self, a: &PlanePoint, b: &PlanePoint) -> Option<Fold> {
         match a.sigma2.cmp(&b.sigma2) {
             std::cmp::Ordering::Equal => None,
             std::cmp::Ordering::Greater => self.fold_from(a, b),
-            std::cmp::Ordering::Less => self.fold_from(b, a).map(|(fb, fa)| (fa, fb)),
+            std::cmp::Ordering::Less => self
+                .fold_from(b, a)
+                .map(|([fb, fa], [qb, qa])| ([fa, fb], [qa, qb])),
         }
     }
 
-    /// [`PlaneSpace::fold_between`] from `a` (σ2 = +1) to `b`.
-    fn fold_from(&self, a: &PlanePoint, b: &PlanePoint) -> Option<(PlanePoint, PlanePoint)> {
-        let (theta_a, change) = (self.theta_a(a), self.theta_change(a, b));
+    /// [`PlaneSpace::fold`] from `a` (σ2 = +1) to `b`.
+    fn fold_from(&self, a: &PlanePoint, b: &PlanePoint) -> Option<Fold> {
+        let (theta_a, change) = self.theta_and_change(a, b);
         if change.abs() < 1e-15 {
             return None;
         }
@@ -118,26 +130,16 @@ impl PlaneSpace<'_> {
             .find(|f| (-1e-12..=1.0 + 1e-12).contains(f))?
             .clamp(0.0, 1.0);
         let mut at = self.straight(a, b, f);
-        let psi = self.psi_for_theta(&at, (theta_a + f * change).sin().signum());
+        let psi = self.psi_for_sin(&at, (theta_a + f * change).sin().signum());
         if !psi.is_finite() {
             return None;
         }
         // Off the fold by FOLD_NUDGE, towards |sin θA| < 1, so that both
         // sheets solve.
-        for nudge in [FOLD_NUDGE, -FOLD_NUDGE] {
+        [FOLD_NUDGE, -FOLD_NUDGE].into_iter().find_map(|nudge| {
             at.decision.psi_b = psi + nudge;
-            let on_a = PlanePoint {
-                sigma2: a.sigma2,
-                ..at
-            };
-            let on_b = PlanePoint {
-                sigma2: b.sigma2,
-                ..at
-            };
-            if self.posture(&on_a).is_some() && self.posture(&on_b).is_some() {
-                return Some((on_a, on_b));
-            }
-        }
-        None
+            let on = [a.sigma2, b.sigma2].map(|sigma2| PlanePoint { sigma2, ..at });
+            Some((on, [self.posture(&on[0])?, self.posture(&on[1])?]))
+        })
     }
 }

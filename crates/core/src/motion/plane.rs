@@ -27,11 +27,11 @@ use super::rrt::{Space, edge_pieces};
 use crate::feasibility::kernel::BranchSetup;
 use crate::feasibility::posture_is_feasible;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
+use crate::robot::Robot;
+use crate::structure::Structure;
 
 #[path = "fold.rs"]
 mod fold;
-use crate::robot::Robot;
-use crate::structure::Structure;
 
 /// Tolerance on a posture distance (in bounds) before it counts as a jump.
 const JUMP_TOLERANCE: f64 = 1e-9;
@@ -161,18 +161,9 @@ impl<'a> PlaneSpace<'a> {
         self
     }
 
-    /// Whether configurations may be on either sheet.
-    pub fn spans_both_sheets(&self) -> bool {
-        self.other.is_some()
-    }
-
     /// The branch of `c`: the space's σ1 and `c`'s σ2.
     pub fn branch_of(&self, c: &PlanePoint) -> Branch {
-        if c.sigma2 == self.branch.sigma2() {
-            self.branch
-        } else {
-            self.branch.with_sigma2(c.sigma2)
-        }
+        self.branch.with_sigma2(c.sigma2)
     }
 
     /// A configuration at `position`, γ and `decision` on the space's own
@@ -298,7 +289,7 @@ impl Space for PlaneSpace<'_> {
         let dd = if a.sigma2 == b.sigma2 {
             dd
         } else {
-            dd.max(self.theta_change(a, b).abs() / self.bound.angle)
+            dd.max(self.theta_and_change(a, b).1.abs() / self.bound.angle)
         };
         dp.max(dg).max(dd)
     }
@@ -343,13 +334,8 @@ impl Space for PlaneSpace<'_> {
         };
         match (self.posture(a), self.posture(b)) {
             (Some(qa), Some(qb)) if a.sigma2 == b.sigma2 => close(&qa, &qb),
-            (Some(qa), Some(qb)) => self.fold_between(a, b).is_some_and(|(fa, fb)| {
-                match (self.posture(&fa), self.posture(&fb)) {
-                    (Some(qfa), Some(qfb)) => {
-                        close(&qa, &qfa) && close(&qfa, &qfb) && close(&qfb, &qb)
-                    }
-                    _ => false,
-                }
+            (Some(qa), Some(qb)) => self.fold(a, b).is_some_and(|(_, [qfa, qfb])| {
+                close(&qa, &qfa) && close(&qfa, &qfb) && close(&qfb, &qb)
             }),
             _ => false,
         }

@@ -16,7 +16,7 @@
 use nalgebra::{Rotation3, Vector3};
 
 use crate::feasibility::{Assessment, assess_in};
-use crate::kinematics::{Branch, Case, Decision, Posture};
+use crate::kinematics::{Branch, Decision, Posture};
 use crate::motion::{ContinuityBound, Follower, SETTLE_SCALE, StepBlock};
 use crate::random::{Stream, rng, seed_for};
 use crate::robot::Robot;
@@ -326,7 +326,7 @@ impl<'a> Executor<'a> {
                         " (towards the posture where it meets {})",
                         to_branch.label()
                     );
-                    if self.ws.case == Case::One {
+                    if joint::reaches_branch(self.ws, from.branch, to_branch) {
                         // The joint space over both sheets, foot B free to
                         // move on the slice: the hip flips wherever the
                         // legs allow, and the search ends on the other

@@ -12,7 +12,7 @@ use rand::rngs::SmallRng;
 
 use super::execute::{PlanStep, Planner, StepKind};
 use crate::feasibility::assess_in;
-use crate::kinematics::{Case, Decision};
+use crate::kinematics::{Branch, Case, Decision};
 use crate::motion::{Budget, PlanePoint, PlaneSpace, RrtOptions, Space, Turn, rrt_connect};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
@@ -63,6 +63,14 @@ pub(crate) struct Aim {
     /// σ2 to end on (the decisions' branch; σ1 is the robot's): `None`,
     /// either.
     pub sigma2: Option<i8>,
+}
+
+/// Whether a connection from `from` may end on `to`: the same branch, or,
+/// in case 1, the other σ2 of the same σ1 — the two sheets the search
+/// spans there, joined where cos θA = 0 (a hip flip). σ1 never changes on
+/// a slice or stack of one case.
+pub(crate) fn reaches_branch(ws: &Workspace, from: Branch, to: Branch) -> bool {
+    from == to || (ws.case == Case::One && from.sigma1() == to.sigma1())
 }
 
 /// The slice's box of foot B's positions: per axis [min, max] (cm).
@@ -137,7 +145,11 @@ pub(crate) fn connect(
     }
     // In case 1 the two branches of the robot's σ1 join where cos θA = 0:
     // the search may cross there (a hip flip), anywhere on the slice.
-    if ws.case == Case::One {
+    if reaches_branch(
+        ws,
+        from.branch,
+        from.branch.with_sigma2(-from.branch.sigma2()),
+    ) {
         space = space.with_both_sheets();
     }
     let mut rng = SmallRng::seed_from_u64(budget.seed);

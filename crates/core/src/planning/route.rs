@@ -6,13 +6,12 @@ use std::collections::HashSet;
 
 use super::execute::Executor;
 use super::graph::{Goal, State, StateGraph};
-use super::joint::Aim;
+use super::joint::{self, Aim};
 use super::reasons::{no_route_reason, unreachable_reason};
 use super::{
     Blocked, Plan, PlanOptions, PlanOutcome, PlanRequest, PlanStep, Target, layer_of, start_layer,
 };
 use crate::error::{Error, Result};
-use crate::kinematics::Case;
 use crate::motion::ContinuityBound;
 use crate::robot::Robot;
 use crate::workspace::Workspace;
@@ -372,8 +371,7 @@ fn connect_to_node(
     let grid = &ws.slice.grid;
     let (bv, j) = graph.split(v);
     let to = ws.branches[bv].branch;
-    // The search crosses between the sheets of one σ1 in case 1 only.
-    if to != last.branch && (ws.case != Case::One || to.sigma1() != last.branch.sigma1()) {
+    if !joint::reaches_branch(ws, last.branch, to) {
         return Err(why);
     }
     let aim = Aim {

@@ -25,7 +25,7 @@ use rand::rngs::SmallRng;
 use rayon::prelude::*;
 
 use crate::feasibility::kernel::{BranchSetup, NodeProblem};
-use crate::kinematics::{Decision, planes_sine};
+use crate::kinematics::{Decision, chain, planes_sine};
 use crate::mechanism::leg_length_range;
 use crate::motion::ContinuityBound;
 use crate::random::{Stream, rng};
@@ -191,7 +191,7 @@ fn draw_in_band(
     } else {
         let c: f64 = rng.random_range(0.0..=c_max);
         let s = if rng.random_bool(0.5) { 1.0 } else { -1.0 } * (1.0 - c * c).sqrt();
-        (-s * t - p.z) / w_z
+        chain::psi_b_for_sin_theta_a(p.z, s, w_z, t)
     };
     interval.contains(psi_b).then_some(Decision {
         phi1_b,
