@@ -1,11 +1,12 @@
 //! The workspace engine: witnesses, fast ⊇ Monte Carlo, the paper's findings.
 
+mod common;
+
+use common::assert_witnesses_valid;
 use hyrecro::workspace as classify;
 use hyrecro::workspace::NodeSet;
 use hyrecro::workspace::{Axis, Grid};
-use hyrecro::{
-    Branch, Method, Options, Robot, Scene, Workspace, assess, compute as engine, forward,
-};
+use hyrecro::{Branch, Method, Options, Robot, Scene, Workspace, compute as engine};
 
 /// An example at a coarser grid, for the robot alone (the paper's figures
 /// have no obstacles; `tests/structure.rs` adds the beams).
@@ -32,34 +33,6 @@ fn compute(scene: &Scene, method: Method, seed: u64) -> Workspace {
         o
     };
     engine(&Robot::default(), &scene.slice, &options).unwrap()
-}
-
-/// Every witness re-solves to a posture whose FK is the node's pose, within
-/// limits and without interference, on the branch it is stored for.
-fn assert_witnesses_valid(ws: &Workspace) {
-    let robot = Robot::default();
-    for (b, bw) in ws.branches.iter().enumerate() {
-        for i in bw.reachable.iter() {
-            let q = ws.witness_posture(&robot, b, i).expect("witness solves");
-            let pose = forward(&robot, &q);
-            let target = ws.pose(i);
-            let err = (pose.translation.vector - target.translation.vector)
-                .abs()
-                .max()
-                + (pose.rotation.matrix() - target.rotation.matrix())
-                    .abs()
-                    .max();
-            assert!(err < 1e-9, "node {i}: FK error {err}");
-            let a = assess(&robot, &q);
-            assert!(a.limits.is_ok(), "node {i}: {:?}", a.limits);
-            assert!(
-                !a.interference.interferes(),
-                "node {i}: {:?}",
-                a.interference
-            );
-            assert_eq!(Branch::of_posture(&q, ws.case), bw.branch);
-        }
-    }
 }
 
 /// Issue 3's check: on Example 1 at 41×26, for seeds 1 to 5, the fast method
@@ -310,76 +283,6 @@ fn outputs_are_complete_and_atomic() {
     assert_eq!(summary["method"], "fast");
 }
 
-/// A stack over a full turn: its layer at γ = 0 is the plain slice, the
-/// last layer neighbours the first, every witness is valid at its layer's
-/// orientation, and the outputs carry the layer and γ.
-#[test]
-fn a_full_turn_stack_holds_its_slices_and_wraps() {
-    use hyrecro::workspace::Sweep;
-    let plain = scene(1, 21, 11);
-    let ws_plain = compute(&plain, Method::Fast, 1);
-    let mut stacked = plain.clone();
-    let sweep = Sweep::new(nalgebra::Vector3::z(), -180.0, 180.0, 8, "sweep").unwrap();
-    stacked.slice = stacked.slice.with_sweep(Some(sweep));
-    let ws = compute(&stacked, Method::Fast, 1);
-    let grid = ws.slice.grid;
-    assert_eq!((grid.layers, grid.wrap), (8, true));
-    assert_eq!(ws.slice.gamma_deg(4), 0.0);
-    // Each layer is searched as the plain slice at its orientation: the
-    // same nodes reachable, the same witnesses bit for bit (layer 4, γ = 0,
-    // is Example 1 itself; layers 0 and 7 against slices at R_0 and R_7).
-    let n = grid.layer_len();
-    for k in [4, 0, 7] {
-        let plain_k = if k == 4 {
-            ws_plain.clone()
-        } else {
-            let mut at_k = plain.clone();
-            at_k.slice.rotation = ws.slice.layer_rotation(k);
-            compute(&at_k, Method::Fast, 1)
-        };
-        for (a, b) in plain_k.branches.iter().zip(&ws.branches) {
-            for i in 0..n {
-                assert_eq!(
-                    a.reachable.contains(i),
-                    b.reachable.contains(k * n + i),
-                    "layer {k}, node {i}, {}",
-                    a.branch.label()
-                );
-                assert_eq!(
-                    a.witnesses.get(i),
-                    b.witnesses.get(k * n + i),
-                    "layer {k}, node {i}"
-                );
-            }
-        }
-    }
-    // Layer 0 neighbours layer 7.
-    let mut layers = Vec::new();
-    grid.for_each_neighbour(5 + 21 * 5, true, |n| layers.push(grid.layer(n)));
-    assert!(layers.contains(&7) && layers.contains(&1), "{layers:?}");
-    assert_witnesses_valid(&ws);
-    let dir = tempfile::tempdir().unwrap();
-    hyrecro::workspace::write_all(dir.path(), &ws, &Robot::default(), "stack", csv_only()).unwrap();
-    let csv = std::fs::read_to_string(dir.path().join("nodes.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
-    assert_eq!(rows.len(), 21 * 11 * 8 * 2);
-    for r in &rows {
-        let iw: usize = r[16].parse().unwrap();
-        let gamma: f64 = r[17].parse().unwrap();
-        assert_eq!(gamma, -180.0 + 45.0 * iw as f64);
-    }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
-            .unwrap();
-    assert_eq!(summary["sweep"]["layers"], 8);
-    assert_eq!(summary["sweep"]["wraps"], true);
-    assert_eq!(summary["branch_changes"]["count"], 0);
-}
-
 /// The neighbour scans of stacks against a brute force over every node:
 /// face and full neighbours (a wrapping sweep's last layer next to its
 /// first, each layer once even when the stack has one or two), and the
@@ -444,6 +347,77 @@ fn stack_neighbours_match_a_brute_force_over_every_layer_count() {
                     got, want,
                     "within 2: {layers} layers, wrap {wrap}, node {i}"
                 );
+            }
+        }
+    }
+}
+
+/// Components labelled by runs agree with a breadth-first search over
+/// every node's neighbours (`Grid::for_each_neighbour`), label for label
+/// and size for size, on random sets of several densities over planes,
+/// volumes and stacks (wrapping or not, 1–4 layers).
+#[test]
+fn components_match_a_search_over_every_neighbour() {
+    use rand::{Rng, SeedableRng};
+    let axis = |n: usize| Axis {
+        min: 0.0,
+        max: n as f64,
+        n,
+    };
+    let shapes = [
+        ([axis(9), axis(7), Axis::fixed(0.0)], 1, false),
+        ([axis(6), axis(5), axis(4)], 1, false),
+        ([axis(1), axis(8), axis(6)], 1, false),
+        ([axis(7), axis(6), Axis::fixed(0.0)], 4, true),
+        ([axis(5), axis(4), Axis::fixed(0.0)], 2, true),
+        ([axis(5), axis(4), Axis::fixed(0.0)], 3, false),
+        ([axis(4), axis(3), axis(3)], 3, true),
+    ];
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(7);
+    for (axes, layers, wrap) in shapes {
+        let grid = Grid { axes, layers, wrap };
+        for density in [0.2, 0.45, 0.7, 0.95] {
+            for _ in 0..5 {
+                let mut set = NodeSet::new(grid.len());
+                for i in 0..grid.len() {
+                    if rng.random::<f64>() < density {
+                        set.insert(i);
+                    }
+                }
+                let (labels, sizes) = classify::components(&grid, &set);
+                // Reference: a search from each unlabelled node in order.
+                let mut want: Vec<Option<usize>> = vec![None; grid.len()];
+                let mut want_sizes = Vec::new();
+                for start in set.iter() {
+                    if want[start].is_some() {
+                        continue;
+                    }
+                    let id = want_sizes.len();
+                    let (mut stack, mut size) = (vec![start], 0);
+                    want[start] = Some(id);
+                    while let Some(i) = stack.pop() {
+                        size += 1;
+                        grid.for_each_neighbour(i, false, |n| {
+                            if set.contains(n) && want[n].is_none() {
+                                want[n] = Some(id);
+                                stack.push(n);
+                            }
+                        });
+                    }
+                    want_sizes.push(size);
+                }
+                let mut order: Vec<usize> = (0..want_sizes.len()).collect();
+                order.sort_by_key(|&k| std::cmp::Reverse(want_sizes[k]));
+                let sorted: Vec<usize> = order.iter().map(|&k| want_sizes[k]).collect();
+                assert_eq!(sizes, sorted, "{grid:?}, density {density}");
+                for i in 0..grid.len() {
+                    let rank = want[i].map(|id| order.iter().position(|&k| k == id).unwrap() + 1);
+                    assert_eq!(
+                        labels[i].map(|l| l.get() as usize),
+                        rank,
+                        "{grid:?}, density {density}, node {i}"
+                    );
+                }
             }
         }
     }

@@ -1,7 +1,8 @@
 //! Code shared by the integration tests: reading an `.rrd` recording back
 //! (which entities it holds, on which timelines, with how many instances
 //! and which texts) with the SDK's own decoder, an error's full message,
-//! and the check that a command succeeded.
+//! and the check that a command succeeded, and the check that a workspace's
+//! witnesses are valid postures.
 
 #![allow(dead_code)] // each test binary uses its own part
 
@@ -131,4 +132,32 @@ pub fn assert_success(out: &Output) {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// Every witness re-solves to a posture whose FK is the node's pose, within
+/// limits and without interference, on the branch it is stored for.
+pub fn assert_witnesses_valid(ws: &hyrecro::Workspace) {
+    let robot = hyrecro::Robot::default();
+    for (b, bw) in ws.branches.iter().enumerate() {
+        for i in bw.reachable.iter() {
+            let q = ws.witness_posture(&robot, b, i).expect("witness solves");
+            let pose = hyrecro::forward(&robot, &q);
+            let target = ws.pose(i);
+            let err = (pose.translation.vector - target.translation.vector)
+                .abs()
+                .max()
+                + (pose.rotation.matrix() - target.rotation.matrix())
+                    .abs()
+                    .max();
+            assert!(err < 1e-9, "node {i}: FK error {err}");
+            let a = hyrecro::assess(&robot, &q);
+            assert!(a.limits.is_ok(), "node {i}: {:?}", a.limits);
+            assert!(
+                !a.interference.interferes(),
+                "node {i}: {:?}",
+                a.interference
+            );
+            assert_eq!(hyrecro::Branch::of_posture(&q, ws.case), bw.branch);
+        }
+    }
 }

@@ -54,26 +54,31 @@ pub fn create_dir(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The Parquet writer's settings of the crate's tables: Snappy
+/// compression, the Parquet crate's defaults otherwise (a table sets its
+/// columns' encodings on top).
 #[cfg(feature = "parquet")]
-/// Writes row groups of record batches as a Parquet file (Snappy),
-/// streamed: each row group is encoded as it comes — its columns in
-/// parallel — appended to `out`, and dropped. The schema must be flat
-/// (one Parquet column per field). The one Parquet writer of the crate's
-/// tables.
+pub(crate) fn parquet_properties() -> parquet::file::properties::WriterPropertiesBuilder {
+    parquet::file::properties::WriterProperties::builder()
+        .set_compression(parquet::basic::Compression::SNAPPY)
+}
+
+#[cfg(feature = "parquet")]
+/// Writes row groups of record batches as a Parquet file with `props`
+/// (from [`parquet_properties`]), streamed: each row group is encoded as it
+/// comes — its columns in parallel — appended to `out`, and dropped. The
+/// schema must be flat (one Parquet column per field). The one Parquet
+/// writer of the crate's tables.
 pub(crate) fn write_parquet(
     out: &mut (dyn Write + Send),
     schema: arrow_schema::SchemaRef,
+    props: parquet::file::properties::WriterProperties,
     row_groups: impl IntoIterator<Item = Vec<arrow_array::RecordBatch>>,
 ) -> std::io::Result<()> {
     use parquet::arrow::ArrowWriter;
     use parquet::arrow::arrow_writer::{ArrowColumnChunk, compute_leaves};
-    use parquet::basic::Compression;
-    use parquet::file::properties::WriterProperties;
     use rayon::prelude::*;
     let other = std::io::Error::other;
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .build();
     // ArrowWriter puts the Arrow schema in the file's metadata; its parts
     // write the row groups.
     let writer = ArrowWriter::try_new(out, schema.clone(), Some(props)).map_err(other)?;

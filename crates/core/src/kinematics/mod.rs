@@ -298,3 +298,25 @@ impl LinkFrames {
         }
     }
 }
+
+impl Decision {
+    /// The decision at foot B's orientation `to` (ᴬR_B) whose leg-B body
+    /// axis w = R·d(φ1B) and hip axis R·d(αB) are, in {A}, as close as
+    /// possible to this decision's at orientation `from`: each turned into
+    /// the plane of leg B at `to` (spanned by its x and y columns); ψB (cm)
+    /// kept. Where `to` turns foot B about the normal of leg B's plane, the
+    /// body B, the hip and leg A are exactly where they were. How the fast
+    /// method carries a witness from one orientation layer to the next.
+    pub fn carried(&self, from: &Matrix3<f64>, to: &Matrix3<f64>) -> Decision {
+        let turned = |phi: f64| {
+            let axis = from * d(phi);
+            let (x, y) = (to.column(0).dot(&axis), to.column(1).dot(&axis));
+            (-x).atan2(y)
+        };
+        Decision {
+            phi1_b: turned(self.phi1_b),
+            psi_b: self.psi_b,
+            alpha_b: turned(self.alpha_b),
+        }
+    }
+}

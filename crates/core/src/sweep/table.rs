@@ -200,7 +200,8 @@ pub fn write_parquet(
     rows: &[SweepRow],
 ) -> std::io::Result<()> {
     let batch = record_batch(varies, rows)?;
-    crate::files::write_parquet(out, batch.schema(), [vec![batch]])
+    let props = crate::files::parquet_properties().build();
+    crate::files::write_parquet(out, batch.schema(), props, [vec![batch]])
 }
 
 /// The varied keys as [`Vary`] values for the table's columns (the values

@@ -10,7 +10,7 @@ use super::bitset::NodeSet;
 use super::grid::Grid;
 use super::{
     BranchWorkspace, Method, Options, Progress, Silent, Slice, Workspace, branch_change, certified,
-    classify, fast, monte_carlo,
+    classify, fast, monte_carlo, planes,
 };
 use crate::collision::Obb;
 use crate::error::{Error, Result};
@@ -231,11 +231,12 @@ fn search(
             Method::MonteCarlo => {
                 monte_carlo::monte_carlo_branch(&setups, slice, b, options, initial, progress)
             }
-            Method::Fast | Method::Certified if slice.grid.layers > 1 => {
-                fast_by_layer(&setups, slice, b, options, initial, progress)
+            Method::Fast | Method::Certified if planes::by_plane(&slice.grid) => {
+                planes::fast_by_plane(&setups, slice, b, options, initial, progress)
             }
             Method::Fast | Method::Certified => {
-                fast::fast_branch(&setups, slice, b, options, initial, progress)
+                let initial: Vec<&Witnesses> = initial.into_iter().collect();
+                fast::fast_branch(&setups[0], &slice.grid, b, options, (&initial, 0), progress)
             }
         }
     };
@@ -249,55 +250,4 @@ fn search(
                 .collect::<Vec<_>>()
         })
         .collect()
-}
-
-/// The fast method over a stack, layer by layer: each layer is searched as
-/// the plain slice at its orientation (so layer k of a stack is exactly the
-/// slice at R_k), and the stack's classification then joins the layers.
-/// Searching the layers together, continuing witnesses across them, took
-/// twice as long for the same nodes give or take the fringe (the
-/// continuation retries nodes whenever a neighbour in another layer is
-/// found).
-fn fast_by_layer(
-    setups: &[BranchSetup],
-    slice: &Slice,
-    b: usize,
-    options: &Options,
-    initial: Option<&Witnesses>,
-    progress: &dyn Progress,
-) -> Witnesses {
-    let grid = slice.grid;
-    let n = grid.layer_len();
-    let mut out = Witnesses::new(grid.len());
-    for k in 0..grid.layers {
-        let layer = Slice {
-            rotation: slice.layer_rotation(k),
-            sweep: None,
-            grid: Grid::new(grid.axes),
-            beams: slice.beams.clone(),
-        };
-        let initial = initial.map(|w| {
-            let mut part = Witnesses::new(n);
-            for i in 0..n {
-                if let Some(x) = w.get(k * n + i) {
-                    part.set(i, x);
-                }
-            }
-            part
-        });
-        let found = fast::fast_branch(
-            &setups[k..=k],
-            &layer,
-            b,
-            options,
-            initial.as_ref(),
-            progress,
-        );
-        for i in 0..n {
-            if let Some(x) = found.get(i) {
-                out.set(k * n + i, x);
-            }
-        }
-    }
-    out
 }

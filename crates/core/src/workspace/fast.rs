@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use super::bitset::NodeSet;
 use super::grid::{Axis, Grid};
 use super::search::{Lattice, LocalSearch, equivalent_cells, exact_anchor_cached, fast_node};
-use super::{Options, Progress, Slice};
+use super::{Options, Progress};
 use crate::feasibility::kernel::{BranchSetup, FrameCache};
 use crate::feasibility::{Witness, Witnesses};
 use crate::kinematics::Decision;
@@ -26,16 +26,13 @@ const SERIAL_ROUND: usize = 128;
 /// extra anchors at a node whose neighbours' witnesses fail.
 const ANCHOR_RADIUS: usize = 3;
 
-/// [`ANCHOR_RADIUS`] in grids with three or more dimensions.
-const ANCHOR_RADIUS_3D: usize = 2;
-
 /// Full searches at a node before the fast method gives up on it: the first
 /// with the stratified search, later ones (after new neighbours were found)
 /// local only.
 const MAX_SEARCHES: u8 = 2;
 
 /// The seed nodes: a lattice every `spacing` cm along each free axis (the
-/// last node of each axis too), in every [`SEED_LAYER_STRIDE`]-th layer.
+/// last node of each axis too).
 fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
     let picks = |axis: &Axis| -> Vec<usize> {
         let n = axis.n;
@@ -52,44 +49,41 @@ fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
     };
     let [px, py, pz] = grid.axes.each_ref().map(picks);
     let mut nodes = Vec::with_capacity(px.len() * py.len() * pz.len());
-    let layers: Vec<usize> = (0..grid.layers).step_by(SEED_LAYER_STRIDE).collect();
-    for &iw in &layers {
-        for &iz in &pz {
-            for &iy in &py {
-                for &ix in &px {
-                    nodes.push(grid.index_in([ix, iy, iz], iw));
-                }
+    for &iz in &pz {
+        for &iy in &py {
+            for &ix in &px {
+                nodes.push(grid.index([ix, iy, iz]));
             }
         }
     }
     nodes
 }
 
-/// Seeds of a stack are in every `SEED_LAYER_STRIDE`-th layer (layer 0
-/// first); the continuation carries witnesses across the layers between.
-const SEED_LAYER_STRIDE: usize = 1;
-
-/// The fast method over every node of the slice for the branch of index
-/// `b` (`setups`: one per layer; see `docs/fast-method.md`): seeds, continuation rounds and
-/// expensive rounds until nothing new is found. `initial` witnesses that
-/// are feasible here are found from the start, and the continuation
-/// begins from them.
+/// The fast method over every node of a plane (or line) `grid` of one
+/// orientation for the branch of index `b` (`setup`: the branch at that
+/// orientation; see `docs/fast-method.md`): seeds, continuation rounds and
+/// expensive rounds until nothing new is found. Volumes and stacks are
+/// searched plane by plane (`workspace::planes`). At each node the first of
+/// the `initial` candidate witnesses that is feasible there is found from
+/// the start, and the continuation begins from them. Node `i` draws its
+/// random numbers as node `first + i` of the whole grid (`first`: where a
+/// plane starts in it).
 pub(crate) fn fast_branch(
-    setups: &[BranchSetup],
-    slice: &Slice,
+    setup: &BranchSetup,
+    grid: &Grid,
     b: usize,
     options: &Options,
-    initial: Option<&Witnesses>,
+    (initial, first): (&[&Witnesses], usize),
     progress: &dyn Progress,
 ) -> Witnesses {
-    let robot = setups[0].robot();
-    let grid = &slice.grid;
+    debug_assert!(grid.layers == 1 && grid.dimension() <= 2, "a plane");
+    let robot = setup.robot();
     let spacing = grid.axes.iter().map(|a| a.spacing()).fold(0.0, f64::max);
     // Where the local search fails (and at seed nodes) the stratified search
     // matches Monte Carlo's budget: its expected number of feasible
     // candidates is at least that of the paper's n_t draws (see
     // `search::stratified_search` and the README).
-    let parallel = setups[0].is_parallel();
+    let parallel = setup.is_parallel();
     let equivalent = equivalent_cells(options.samples, robot.phi_max(), parallel);
     let lattice =
         |equivalent: f64| Lattice::new(equivalent / LATTICE_COARSENING, equivalent, parallel);
@@ -122,9 +116,10 @@ pub(crate) fn fast_branch(
         ..local
     };
     let mut state = FastState::new(grid.len());
-    let mut adopted = match initial {
-        Some(w) => state.adopt(setups, grid, w, progress),
-        None => Vec::new(),
+    let mut adopted = if initial.is_empty() {
+        Vec::new()
+    } else {
+        state.adopt(setup, grid, initial, progress)
     };
     let mut to_search: Vec<usize> = seed_nodes(grid, options.seed_spacing)
         .into_iter()
@@ -132,7 +127,6 @@ pub(crate) fn fast_branch(
         .collect();
     let mut first_round = true;
     let mut polished = false;
-    let face_only = grid.dimension() >= 3;
     while !to_search.is_empty() || !adopted.is_empty() {
         // Expensive round: the full search at nodes whose neighbours' exact
         // witnesses failed, once per new set of found neighbours.
@@ -145,12 +139,12 @@ pub(crate) fn fast_branch(
                     _ if polished => &polish,
                     _ => &retry,
                 };
-                let problem = setups[grid.layer(i)].node(&grid.position(i));
+                let problem = setup.node(&grid.position(i));
                 let stream = Stream::Search {
                     branch: b,
                     attempt: state.searches[i],
                 };
-                let mut rng = rng(options.seed, i, stream);
+                let mut rng = rng(options.seed, first + i, stream);
                 with_anchors(grid, &state.witnesses, i, |anchors| {
                     let farther = || farther_anchors(grid, &state.witnesses, i, anchors);
                     fast_node(&problem, anchors, farther, search, &mut rng)
@@ -176,7 +170,7 @@ pub(crate) fn fast_branch(
         while !found.is_empty() {
             let pending = state.unresolved_neighbours(grid, &found);
             let step = |cache: &mut FrameCache, &i: &usize| {
-                let problem = setups[grid.layer(i)].node(&grid.position(i));
+                let problem = setup.node(&grid.position(i));
                 if problem.blocked() {
                     return None;
                 }
@@ -204,15 +198,7 @@ pub(crate) fn fast_branch(
                         state.witnesses.set(i, w);
                         found.push(i);
                     }
-                    // In 3D and in stacks a node waits for the expensive
-                    // search only with a found face neighbour: the many
-                    // diagonal-only contacts of a surface are not worth a
-                    // Monte-Carlo-matched search each.
-                    None if (!face_only || has_found_face(grid, &state.witnesses, i))
-                        && state.set(i, DEFERRED) =>
-                    {
-                        deferred.push(i)
-                    }
+                    None if state.set(i, DEFERRED) => deferred.push(i),
                     None => {}
                 }
             }
@@ -282,25 +268,33 @@ impl FastState {
         }
     }
 
-    /// Takes the `initial` witnesses that are feasible at their nodes here
-    /// (checked in parallel); returns those of the taken nodes that have a
-    /// neighbour not taken: where the continuation goes on from.
+    /// Takes at each node the first of the `initial` candidate witnesses
+    /// that is feasible there (checked in parallel); returns those of the
+    /// taken nodes that have a neighbour not taken: where the continuation
+    /// goes on from.
     fn adopt(
         &mut self,
-        setups: &[BranchSetup],
+        setup: &BranchSetup,
         grid: &Grid,
-        initial: &Witnesses,
+        initial: &[&Witnesses],
         progress: &dyn Progress,
     ) -> Vec<usize> {
-        let kept = NodeSet::from_fn_par(grid.len(), |i| {
-            initial.get(i).is_some_and(|w| {
-                setups[grid.layer(i)]
-                    .node(&grid.position(i))
-                    .feasible(&w.decision())
-            })
-        });
+        // Witnesses are copied from node to node: consecutive nodes often
+        // test the same decision, whose angle frame the cache keeps.
+        let first_feasible = |cache: &mut FrameCache, i: usize| {
+            let candidates = initial.iter().filter_map(|w| w.get(i));
+            let mut candidates = candidates.peekable();
+            candidates.peek()?;
+            let problem = setup.node(&grid.position(i));
+            candidates.find(|w| problem.feasible_cached(&w.decision(), cache))
+        };
+        let taken: Vec<Option<Witness>> = (0..grid.len())
+            .into_par_iter()
+            .map_init(FrameCache::default, first_feasible)
+            .collect();
+        let kept = NodeSet::from_fn_par(grid.len(), |i| taken[i].is_some());
         for i in kept.iter() {
-            self.witnesses.set(i, initial.get(i).expect("kept"));
+            self.witnesses.set(i, taken[i].expect("kept"));
             self.visit(i);
         }
         progress.advance(kept.count() as u64);
@@ -373,13 +367,6 @@ fn with_anchors<T>(
     f(&buffer[..count])
 }
 
-/// Whether node `i` has a found face neighbour.
-fn has_found_face(grid: &Grid, witnesses: &Witnesses, i: usize) -> bool {
-    let mut any = false;
-    grid.for_each_neighbour(i, true, |n| any |= witnesses.contains(n));
-    any
-}
-
 /// Number of found neighbours of node `i`.
 fn found_neighbours(grid: &Grid, witnesses: &Witnesses, i: usize) -> u8 {
     let mut count = 0u8;
@@ -396,13 +383,7 @@ fn farther_anchors(
     anchors: &[Decision],
 ) -> Vec<Decision> {
     let mut far: Vec<Decision> = Vec::new();
-    // In 3D and in stacks the cube holds 7³ or more nodes: two steps do.
-    let radius = if grid.dimension() >= 3 {
-        ANCHOR_RADIUS_3D
-    } else {
-        ANCHOR_RADIUS
-    };
-    grid.for_each_within(i, radius, |n| {
+    grid.for_each_within(i, ANCHOR_RADIUS, |n| {
         if let Some(dv) = witnesses.get(n).map(|w| w.decision())
             && !far.contains(&dv)
             && !anchors.contains(&dv)

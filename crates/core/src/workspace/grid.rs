@@ -272,6 +272,27 @@ impl Grid {
         None
     }
 
+    /// Calls `f` on every row (the nodes of one p_y, p_z and layer, along
+    /// p_x; row r holds nodes r·n_x to r·n_x + n_x − 1) other than `row`
+    /// that is within one step of it along p_y, p_z and the layers (a
+    /// wrapping stack's last layer next to its first): the rows that hold
+    /// the neighbours (all, as [`Grid::for_each_neighbour`]) of its nodes.
+    pub fn for_each_neighbour_row(&self, row: usize, mut f: impl FnMut(usize)) {
+        let [_, ny, nz] = self.dims();
+        let (y, z, w) = (row % ny, (row / ny) % nz, row / (ny * nz));
+        let span = |v: usize, n: usize| v.saturating_sub(1)..=(v + 1).min(n - 1);
+        for cw in self.layer_span(w, true) {
+            for cz in span(z, nz) {
+                for cy in span(y, ny) {
+                    let r = cy + ny * (cz + nz * cw);
+                    if r != row {
+                        f(r);
+                    }
+                }
+            }
+        }
+    }
+
     /// Calls `f` on every in-grid node other than `i` within `radius` steps
     /// of it along every axis (the cube of side 2·radius + 1 around it) and
     /// in the layers next to its own (one on either side: farther layers

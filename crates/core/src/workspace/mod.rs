@@ -15,6 +15,7 @@ mod monte_carlo;
 mod output;
 #[cfg(feature = "parquet")]
 mod parquet;
+mod planes;
 mod pose;
 mod result;
 pub(crate) mod search;

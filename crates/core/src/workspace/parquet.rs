@@ -10,13 +10,17 @@ use arrow_array::{
     ArrayRef, BooleanArray, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray,
     UInt32Array,
 };
-use arrow_buffer::BooleanBuffer;
+use arrow_buffer::{BooleanBuffer, NullBuffer};
 use arrow_schema::{DataType, Field, Schema};
 
 use super::bitset::NodeSet;
 use super::result::BranchWorkspace;
-use super::table::{COLUMNS, fixed_alpha_b, status};
-use crate::files::write_parquet;
+use super::table::{COLUMNS, STATUSES, fixed_alpha_b, status_index};
+use parquet::basic::Encoding;
+use parquet::file::properties::{EnabledStatistics, WriterProperties};
+use parquet::schema::types::ColumnPath;
+
+use crate::files::{parquet_properties, write_parquet};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 
@@ -72,28 +76,30 @@ fn branch_columns(
         })))
     };
     let fixed_alpha_b = fixed_alpha_b(ws, robot, b);
-    let witness = |k: usize| -> ArrayRef {
-        Arc::new(Float64Array::from_iter(rows.clone().map(|i| {
-            b.witness(i).map(|dv| match k {
-                0 => dv.phi1_b.to_degrees(),
-                1 => dv.psi_b,
-                _ => fixed_alpha_b[grid.layer(i)]
+    let layer_len = grid.layer_len();
+    let mut witness: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
+    for i in rows.clone() {
+        let [phi1_b, psi_b, alpha_b] = match b.witness(i) {
+            Some(dv) => [
+                dv.phi1_b.to_degrees(),
+                dv.psi_b,
+                fixed_alpha_b[i / layer_len]
                     .unwrap_or(dv.alpha_b)
                     .to_degrees(),
-            })
-        })))
-    };
-    let mut out: Vec<ArrayRef> = Vec::with_capacity(COLUMNS.len());
-    for k in 0..3 {
-        out.push(Arc::new(UInt32Array::from_iter_values(
-            rows.clone().map(|i| grid.coords(i)[k] as u32),
-        )));
+            ],
+            None => [0.0; 3],
+        };
+        witness[0].push(phi1_b);
+        witness[1].push(psi_b);
+        witness[2].push(alpha_b);
     }
-    for (k, axis) in grid.axes.iter().enumerate() {
-        out.push(Arc::new(Float64Array::from_iter_values(
-            rows.clone().map(|i| axis.value(grid.coords(i)[k])),
-        )));
-    }
+    let valid = NullBuffer::new(BooleanBuffer::collect_bool(n, |i| {
+        b.witnesses.contains(at + i)
+    }));
+    let [phi1_b, psi_b, alpha_b] =
+        witness.map(|v| Arc::new(Float64Array::new(v.into(), Some(valid.clone()))) as ArrayRef);
+    let [ix, iy, iz, px, py, pz, iw, gamma] = coordinate_columns(ws, rows.clone());
+    let mut out: Vec<ArrayRef> = vec![ix, iy, iz, px, py, pz];
     out.push(Arc::new(Int8Array::from_value(
         b.branch.sigma1_or_zero(),
         n,
@@ -103,18 +109,54 @@ fn branch_columns(
     out.push(Arc::new(UInt32Array::from_iter(
         rows.clone().map(|i| b.component(i)),
     )));
-    out.extend([witness(0), witness(1), witness(2)]);
+    out.extend([phi1_b, psi_b, alpha_b]);
     out.push(bools(&b.closed_by_structure));
-    out.push(Arc::new(UInt32Array::from_iter_values(
-        rows.clone().map(|i| grid.layer(i) as u32),
-    )));
-    let gamma: Vec<f64> = (0..grid.layers).map(|k| ws.slice.gamma_deg(k)).collect();
-    out.push(Arc::new(Float64Array::from_iter_values(
-        rows.clone().map(|i| gamma[grid.layer(i)]),
-    )));
+    out.extend([iw, gamma]);
     out.push(Arc::new(status_column(ws, b, rows)));
     out.push(bools(&b.uncertain_barrier));
     out
+}
+
+/// The columns of the node indices and coordinates of `rows`, in one pass
+/// (no division per value): ix, iy, iz, px, py, pz, iw, gamma_deg.
+fn coordinate_columns(ws: &Workspace, rows: Range<usize>) -> [ArrayRef; 8] {
+    let grid = &ws.slice.grid;
+    let n = rows.len();
+    let values: Vec<Vec<f64>> = grid
+        .axes
+        .iter()
+        .map(|a| (0..a.n).map(|k| a.value(k)).collect())
+        .collect();
+    let gamma: Vec<f64> = (0..grid.layers).map(|k| ws.slice.gamma_deg(k)).collect();
+    let mut index: [Vec<u32>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
+    let mut value: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
+    let dims = grid.dims();
+    let mut c = grid.coords(rows.start);
+    let mut layer = grid.layer(rows.start);
+    for _ in rows {
+        for k in 0..3 {
+            index[k].push(c[k] as u32);
+            value[k].push(values[k][c[k]]);
+        }
+        index[3].push(layer as u32);
+        value[3].push(gamma[layer]);
+        // The next node: x fastest, then y, z and the layer.
+        let mut k = 0;
+        while k < 3 {
+            c[k] += 1;
+            if c[k] < dims[k] {
+                break;
+            }
+            c[k] = 0;
+            k += 1;
+        }
+        if k == 3 {
+            layer += 1;
+        }
+    }
+    let [ix, iy, iz, iw] = index.map(|v| Arc::new(UInt32Array::from(v)) as ArrayRef);
+    let [px, py, pz, gamma] = value.map(|v| Arc::new(Float64Array::from(v)) as ArrayRef);
+    [ix, iy, iz, px, py, pz, iw, gamma]
 }
 
 /// The `status` column, its dictionary in the order the values first
@@ -124,15 +166,16 @@ fn status_column(
     b: &BranchWorkspace,
     rows: Range<usize>,
 ) -> DictionaryArray<Int8Type> {
-    let mut values: Vec<&'static str> = Vec::with_capacity(4);
+    let mut values: Vec<&'static str> = Vec::with_capacity(STATUSES.len());
+    let mut key_of = [-1i8; STATUSES.len()];
     let keys: Vec<i8> = rows
         .map(|i| {
-            let v = status(ws, b, i);
-            let k = values.iter().position(|&x| x == v).unwrap_or_else(|| {
-                values.push(v);
-                values.len() - 1
-            });
-            k as i8
+            let s = status_index(ws, b, i);
+            if key_of[s] < 0 {
+                key_of[s] = values.len() as i8;
+                values.push(STATUSES[s]);
+            }
+            key_of[s]
         })
         .collect();
     DictionaryArray::new(Int8Array::from(keys), Arc::new(StringArray::from(values)))
@@ -215,5 +258,30 @@ pub fn write_nodes_parquet(
     robot: &Robot,
 ) -> std::io::Result<()> {
     let groups = record_batch_chunks(ws, robot, BATCH_ROWS, GROUP_ROWS);
-    write_parquet(out, Arc::new(schema()), groups)
+    write_parquet(out, Arc::new(schema()), properties(), groups)
+}
+
+/// The integer columns that are runs or steps of one value (node indices,
+/// the layer, the branch's signs, component labels): delta-encoded, which
+/// is as small as their dictionaries and needs no hashing of every value.
+const DELTA_COLUMNS: [&str; 7] = ["ix", "iy", "iz", "iw", "component", "sigma1", "sigma2"];
+
+/// The node table's writer settings. Besides [`DELTA_COLUMNS`]: pages are
+/// cut by size only (1 MiB, not every 20 000 rows) and values are handed
+/// to the encoders 8192 at a time, and min/max statistics are kept per
+/// column chunk (a row group), not per page. Together they take about a
+/// third off the writer's CPU time at 200³ and a quarter off the file
+/// (`docs/benchmarks.md`).
+fn properties() -> WriterProperties {
+    let mut builder = parquet_properties()
+        .set_data_page_row_count_limit(usize::MAX)
+        .set_write_batch_size(8192)
+        .set_statistics_enabled(EnabledStatistics::Chunk);
+    for name in DELTA_COLUMNS {
+        let column = ColumnPath::from(name);
+        builder = builder
+            .set_column_dictionary_enabled(column.clone(), false)
+            .set_column_encoding(column, Encoding::DELTA_BINARY_PACKED);
+    }
+    builder.build()
 }

@@ -80,14 +80,23 @@ pub struct NodeRow {
 /// method, no proof within the limits) or `not_found` (the other methods:
 /// no posture found, nothing proved).
 pub fn status(ws: &Workspace, b: &BranchWorkspace, i: usize) -> &'static str {
+    STATUSES[status_index(ws, b, i)]
+}
+
+/// The values of the `status` column.
+pub(crate) const STATUSES: [&str; 4] = ["reachable", "not_found", "undecided", "unreachable"];
+
+/// [`status`] as an index into [`STATUSES`].
+#[inline]
+pub(crate) fn status_index(ws: &Workspace, b: &BranchWorkspace, i: usize) -> usize {
     if b.reachable.contains(i) {
-        "reachable"
+        0
     } else if ws.method != Method::Certified {
-        "not_found"
+        1
     } else if b.undecided.contains(i) {
-        "undecided"
+        2
     } else {
-        "unreachable"
+        3
     }
 }
 

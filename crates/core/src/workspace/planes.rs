@@ -1,0 +1,140 @@
+//! The fast method over a volume or a stack, plane by plane: each plane of
+//! nodes (one p_z of a volume, one orientation of a stack of planes) is
+//! searched as the plain 2D slice at its p_z and orientation, starting from
+//! the witnesses of the plane searched before it, carried over to this
+//! plane's orientation (`docs/fast-method.md`, "Volumes and stacks").
+//!
+//! So plane p holds at least what the continuation of its neighbour
+//! plane's witnesses reaches, and every node the 2D slice's own search
+//! would test with the Monte-Carlo-matched budget is tested with it here
+//! too: its seeds are the slice's seeds, its expensive rounds the slice's.
+
+use super::fast::fast_branch;
+use super::grid::{Axis, Grid};
+use super::{Options, Progress, Slice};
+use crate::feasibility::kernel::BranchSetup;
+use crate::feasibility::{Witness, Witnesses};
+
+/// One plane of a grid, searched as a 2D slice.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Plane {
+    /// Index (in the whole grid) of the plane's first node; its nodes are
+    /// the next `grid.len()` indices, in the plane grid's own order.
+    pub start: usize,
+    /// The plane's own grid: the whole grid's axes with p_z fixed at the
+    /// plane's value in a volume, one layer.
+    pub grid: Grid,
+    /// The orientation layer of the stack the plane belongs to.
+    pub layer: usize,
+    /// The plane whose witnesses this one starts from (index in the list of
+    /// [`planes`]), `None` for the first.
+    pub from: Option<usize>,
+}
+
+/// The planes of `grid` in the order they are searched: p_z fastest (when
+/// all three position axes are free), then the layer. Each starts from the
+/// plane below it in p_z, the first plane of a layer from the first plane
+/// of the layer before.
+pub(crate) fn planes(grid: &Grid) -> Vec<Plane> {
+    let [ax, ay, az] = grid.axes;
+    let volume = ax.is_free() && ay.is_free() && az.is_free();
+    let per_layer = if volume { az.n } else { 1 };
+    let plane_len = grid.layer_len() / per_layer;
+    let mut out = Vec::with_capacity(per_layer * grid.layers);
+    for layer in 0..grid.layers {
+        for iz in 0..per_layer {
+            let axes = if volume {
+                [ax, ay, Axis::fixed(az.value(iz))]
+            } else {
+                grid.axes
+            };
+            let index = out.len();
+            let from = match (iz, layer) {
+                (0, 0) => None,
+                (0, _) => Some(index - per_layer),
+                _ => Some(index - 1),
+            };
+            out.push(Plane {
+                start: (layer * per_layer + iz) * plane_len,
+                grid: Grid::new(axes),
+                layer,
+                from,
+            });
+        }
+    }
+    out
+}
+
+/// Whether the fast method searches `grid` plane by plane: a volume or a
+/// stack.
+pub(crate) fn by_plane(grid: &Grid) -> bool {
+    planes(grid).len() > 1
+}
+
+/// The fast method over every plane of the slice for the branch of index
+/// `b` (`setups`: one per layer). At each node of a plane the candidates,
+/// taken where feasible, are: the `initial` witness (the robot alone's,
+/// when the slice has a structure); then the witness of the same node of
+/// the plane it starts from, carried to this plane's orientation
+/// ([`crate::kinematics::Decision::carried`]: leg B's body and the hip kept where they were);
+/// across a change of orientation, that witness as it is as well (leg B's
+/// joints kept).
+pub(crate) fn fast_by_plane(
+    setups: &[BranchSetup],
+    slice: &Slice,
+    b: usize,
+    options: &Options,
+    initial: Option<&Witnesses>,
+    progress: &dyn Progress,
+) -> Witnesses {
+    let planes = planes(&slice.grid);
+    let mut out = Witnesses::new(slice.grid.len());
+    for plane in &planes {
+        let own = initial.map(|w| part(w, plane, |x| x));
+        let mut candidates: Vec<Witnesses> = own.into_iter().collect();
+        if let Some(source) = plane.from.map(|p| &planes[p]) {
+            let shift = |x: &Plane| Plane {
+                start: source.start,
+                ..*x
+            };
+            if source.layer == plane.layer {
+                candidates.push(part(&out, &shift(plane), |x| x));
+            } else {
+                let from = slice.layer_rotation(source.layer);
+                let to = slice.layer_rotation(plane.layer);
+                candidates.push(part(&out, &shift(plane), |x| {
+                    Witness::new(&x.decision().carried(from.matrix(), to.matrix()))
+                }));
+                candidates.push(part(&out, &shift(plane), |x| x));
+            }
+        }
+        let candidates: Vec<&Witnesses> = candidates.iter().collect();
+        let found = fast_branch(
+            &setups[plane.layer],
+            &plane.grid,
+            b,
+            options,
+            (&candidates, plane.start),
+            progress,
+        );
+        for i in 0..plane.grid.len() {
+            if let Some(x) = found.get(i) {
+                out.set(plane.start + i, x);
+            }
+        }
+    }
+    out
+}
+
+/// The witnesses of `w` (over the whole grid) at the nodes of `plane`,
+/// numbered as the plane's own grid, each passed through `carry`.
+fn part(w: &Witnesses, plane: &Plane, carry: impl Fn(Witness) -> Witness) -> Witnesses {
+    let n = plane.grid.len();
+    let mut part = Witnesses::new(n);
+    for i in 0..n {
+        if let Some(x) = w.get(plane.start + i) {
+            part.set(i, carry(x));
+        }
+    }
+    part
+}
