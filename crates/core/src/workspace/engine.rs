@@ -235,7 +235,10 @@ fn search(
                 planes::fast_by_plane(&setups, slice, b, options, initial, progress)
             }
             Method::Fast | Method::Certified => {
-                let initial: Vec<&Witnesses> = initial.into_iter().collect();
+                let initial: Vec<fast::Candidates> = initial
+                    .map(|w| fast::Candidates::at(w, 0))
+                    .into_iter()
+                    .collect();
                 fast::fast_branch(&setups[0], &slice.grid, b, options, (&initial, 0), progress)
             }
         }

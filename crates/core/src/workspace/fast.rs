@@ -14,6 +14,7 @@ use crate::feasibility::kernel::{BranchSetup, FrameCache};
 use crate::feasibility::{Witness, Witnesses};
 use crate::kinematics::Decision;
 use crate::random::{Stream, rng};
+use nalgebra::Matrix3;
 
 /// The fast method's lattice has this many times fewer cells than the
 /// Monte-Carlo-equivalent count (each cell then draws more ψB candidates).
@@ -73,7 +74,7 @@ pub(crate) fn fast_branch(
     grid: &Grid,
     b: usize,
     options: &Options,
-    (initial, first): (&[&Witnesses], usize),
+    (initial, first): (&[Candidates], usize),
     progress: &dyn Progress,
 ) -> Witnesses {
     debug_assert!(grid.layers == 1 && grid.dimension() <= 2, "a plane");
@@ -239,6 +240,38 @@ pub(crate) fn fast_branch(
     state.witnesses
 }
 
+/// Witnesses offered to the nodes of a plane before its search: node i of
+/// the plane is offered `witnesses`' witness of node `start + i`, carried
+/// from one orientation of foot B to another (`turn`: ᴬR_B before, after;
+/// [`Decision::carried`]) or as it is.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Candidates<'a> {
+    pub witnesses: &'a Witnesses,
+    pub start: usize,
+    pub turn: Option<(Matrix3<f64>, Matrix3<f64>)>,
+}
+
+impl<'a> Candidates<'a> {
+    /// The witnesses of `witnesses` from node `start` on, as they are.
+    pub fn at(witnesses: &'a Witnesses, start: usize) -> Self {
+        Candidates {
+            witnesses,
+            start,
+            turn: None,
+        }
+    }
+
+    /// The candidate for node `i` of the plane, if any.
+    #[inline]
+    fn get(&self, i: usize) -> Option<Witness> {
+        let w = self.witnesses.get(self.start + i)?;
+        Some(match &self.turn {
+            None => w,
+            Some((from, to)) => Witness::new(&w.decision().carried(from, to)),
+        })
+    }
+}
+
 /// The fast method's bookkeeping over one branch's grid: a witness and
 /// three bytes a node.
 struct FastState {
@@ -276,7 +309,7 @@ impl FastState {
         &mut self,
         setup: &BranchSetup,
         grid: &Grid,
-        initial: &[&Witnesses],
+        initial: &[Candidates],
         progress: &dyn Progress,
     ) -> Vec<usize> {
         // Witnesses are copied from node to node: consecutive nodes often

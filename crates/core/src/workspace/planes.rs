@@ -9,11 +9,11 @@
 //! would test with the Monte-Carlo-matched budget is tested with it here
 //! too: its seeds are the slice's seeds, its expensive rounds the slice's.
 
-use super::fast::fast_branch;
+use super::fast::{Candidates, fast_branch};
 use super::grid::{Axis, Grid};
 use super::{Options, Progress, Slice};
+use crate::feasibility::Witnesses;
 use crate::feasibility::kernel::BranchSetup;
-use crate::feasibility::{Witness, Witnesses};
 
 /// One plane of a grid, searched as a 2D slice.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,25 +90,27 @@ pub(crate) fn fast_by_plane(
     let planes = planes(&slice.grid);
     let mut out = Witnesses::new(slice.grid.len());
     for plane in &planes {
-        let own = initial.map(|w| part(w, plane, |x| x));
-        let mut candidates: Vec<Witnesses> = own.into_iter().collect();
-        if let Some(source) = plane.from.map(|p| &planes[p]) {
-            let shift = |x: &Plane| Plane {
-                start: source.start,
-                ..*x
-            };
-            if source.layer == plane.layer {
-                candidates.push(part(&out, &shift(plane), |x| x));
-            } else {
-                let from = slice.layer_rotation(source.layer);
-                let to = slice.layer_rotation(plane.layer);
-                candidates.push(part(&out, &shift(plane), |x| {
-                    Witness::new(&x.decision().carried(from.matrix(), to.matrix()))
-                }));
-                candidates.push(part(&out, &shift(plane), |x| x));
+        let mut candidates: Vec<Candidates> = initial
+            .map(|w| Candidates::at(w, plane.start))
+            .into_iter()
+            .collect();
+        let rotations = plane.from.map(|p| {
+            let source = &planes[p];
+            let turn = (source.layer != plane.layer).then(|| {
+                let from = *slice.layer_rotation(source.layer).matrix();
+                (from, *slice.layer_rotation(plane.layer).matrix())
+            });
+            (source.start, turn)
+        });
+        if let Some((start, turn)) = rotations {
+            candidates.push(Candidates {
+                turn,
+                ..Candidates::at(&out, start)
+            });
+            if turn.is_some() {
+                candidates.push(Candidates::at(&out, start));
             }
         }
-        let candidates: Vec<&Witnesses> = candidates.iter().collect();
         let found = fast_branch(
             &setups[plane.layer],
             &plane.grid,
@@ -124,17 +126,4 @@ pub(crate) fn fast_by_plane(
         }
     }
     out
-}
-
-/// The witnesses of `w` (over the whole grid) at the nodes of `plane`,
-/// numbered as the plane's own grid, each passed through `carry`.
-fn part(w: &Witnesses, plane: &Plane, carry: impl Fn(Witness) -> Witness) -> Witnesses {
-    let n = plane.grid.len();
-    let mut part = Witnesses::new(n);
-    for i in 0..n {
-        if let Some(x) = w.get(plane.start + i) {
-            part.set(i, carry(x));
-        }
-    }
-    part
 }
