@@ -4,6 +4,7 @@
 //! nodes. Every round depends only on the previous one, so the result does
 //! not depend on the thread count.
 
+use nalgebra::Matrix3;
 use rayon::prelude::*;
 
 use super::bitset::NodeSet;
@@ -14,7 +15,6 @@ use crate::feasibility::kernel::{BranchSetup, FrameCache};
 use crate::feasibility::{Witness, Witnesses};
 use crate::kinematics::Decision;
 use crate::random::{Stream, rng};
-use nalgebra::Matrix3;
 
 /// The fast method's lattice has this many times fewer cells than the
 /// Monte-Carlo-equivalent count (each cell then draws more ψB candidates).
@@ -375,8 +375,8 @@ impl FastState {
     }
 }
 
-/// Calls `f` with the witnesses of node `i`'s found neighbours (at most 26,
-/// kept on the stack).
+/// Calls `f` with the witnesses of node `i`'s found neighbours (at most 8
+/// in a plane; room for 26, kept on the stack).
 fn with_anchors<T>(
     grid: &Grid,
     witnesses: &Witnesses,
