@@ -61,6 +61,23 @@ fn assert_same_plane(ws: &Workspace, start: usize, single: &Workspace, what: &st
     }
 }
 
+/// Plane `what` of `ws` (nodes from `start`) against its slice's workspace
+/// `single`: bit for bit when it is the first plane, else at most 1 % of
+/// the slice's nodes missed. Returns [`against_slice`]'s counts.
+fn assert_plane_holds_slice(
+    ws: &Workspace,
+    start: usize,
+    single: &Workspace,
+    what: &str,
+) -> (usize, usize, usize) {
+    if start == 0 {
+        assert_same_plane(ws, 0, single, what);
+    }
+    let (m, t, e) = against_slice(ws, start, single);
+    assert!(m * 100 <= t, "{what}: {m} of the slice's {t} nodes missed");
+    (m, t, e)
+}
+
 /// A volume of Example 1 (p_z ∈ [−14, 14] cm, 9 planes): plane 0 is the
 /// slice at p_z = −14 exactly; every plane misses at most 1 % of its
 /// slice's nodes; the witnesses are valid in 3D.
@@ -80,14 +97,8 @@ fn a_volume_holds_the_slice_of_every_plane() {
         let mut single = volume.clone();
         single.slice.grid.axes[2] = Axis::fixed(volume.slice.grid.axes[2].value(iz));
         let single = fast(&single);
-        if iz == 0 {
-            assert_same_plane(&ws, 0, &single, "plane 0");
-        }
-        let (m, t, e) = against_slice(&ws, iz * plane_len, &single);
-        assert!(
-            m * 100 <= t,
-            "plane {iz}: {m} of the slice's {t} nodes missed"
-        );
+        let what = format!("plane {iz}");
+        let (m, t, e) = assert_plane_holds_slice(&ws, iz * plane_len, &single, &what);
         (missed, total, extra) = (missed + m, total + t, extra + e);
     }
     assert!(total > 9 * 1000, "the volume reaches something: {total}");
@@ -113,14 +124,7 @@ fn a_full_turn_stack_holds_its_slices_and_wraps() {
         let mut at_k = plain.clone();
         at_k.slice.rotation = ws.slice.layer_rotation(k);
         let single = fast(&at_k);
-        if k == 0 {
-            assert_same_plane(&ws, 0, &single, "layer 0");
-        }
-        let (m, t, _) = against_slice(&ws, k * n, &single);
-        assert!(
-            m * 100 <= t,
-            "layer {k}: {m} of the slice's {t} nodes missed"
-        );
+        assert_plane_holds_slice(&ws, k * n, &single, &format!("layer {k}"));
     }
     // Layer 0 neighbours layer 7.
     let mut layers = Vec::new();

@@ -10,7 +10,7 @@ use arrow_array::{
     ArrayRef, BooleanArray, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray,
     UInt32Array,
 };
-use arrow_buffer::{BooleanBuffer, NullBuffer};
+use arrow_buffer::{BooleanBuffer, BooleanBufferBuilder, NullBuffer};
 use arrow_schema::{DataType, Field, Schema};
 
 use super::bitset::NodeSet;
@@ -78,8 +78,11 @@ fn branch_columns(
     let fixed_alpha_b = fixed_alpha_b(ws, robot, b);
     let layer_len = grid.layer_len();
     let mut witness: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
+    let mut valid = BooleanBufferBuilder::new(n);
     for i in rows.clone() {
-        let [phi1_b, psi_b, alpha_b] = match b.witness(i) {
+        let dv = b.witness(i);
+        valid.append(dv.is_some());
+        let [phi1_b, psi_b, alpha_b] = match dv {
             Some(dv) => [
                 dv.phi1_b.to_degrees(),
                 dv.psi_b,
@@ -93,9 +96,7 @@ fn branch_columns(
         witness[1].push(psi_b);
         witness[2].push(alpha_b);
     }
-    let valid = NullBuffer::new(BooleanBuffer::collect_bool(n, |i| {
-        b.witnesses.contains(at + i)
-    }));
+    let valid = NullBuffer::new(valid.finish());
     let [phi1_b, psi_b, alpha_b] =
         witness.map(|v| Arc::new(Float64Array::new(v.into(), Some(valid.clone()))) as ArrayRef);
     let [ix, iy, iz, px, py, pz, iw, gamma] = coordinate_columns(ws, rows.clone());

@@ -5,9 +5,8 @@
 //! plane's orientation (`docs/fast-method.md`, "Volumes and stacks").
 //!
 //! So plane p holds at least what the continuation of its neighbour
-//! plane's witnesses reaches, and every node the 2D slice's own search
-//! would test with the Monte-Carlo-matched budget is tested with it here
-//! too: its seeds are the slice's seeds, its expensive rounds the slice's.
+//! plane's witnesses reaches; its seeds are the slice's, and every node it
+//! searches gets the slice's Monte-Carlo-matched budget.
 
 use super::fast::{Candidates, fast_branch};
 use super::grid::{Axis, Grid};
@@ -94,7 +93,7 @@ pub(crate) fn fast_by_plane(
             .map(|w| Candidates::at(w, plane.start))
             .into_iter()
             .collect();
-        let rotations = plane.from.map(|p| {
+        let source = plane.from.map(|p| {
             let source = &planes[p];
             let turn = (source.layer != plane.layer).then(|| {
                 let from = *slice.layer_rotation(source.layer).matrix();
@@ -102,7 +101,7 @@ pub(crate) fn fast_by_plane(
             });
             (source.start, turn)
         });
-        if let Some((start, turn)) = rotations {
+        if let Some((start, turn)) = source {
             candidates.push(Candidates {
                 turn,
                 ..Candidates::at(&out, start)
