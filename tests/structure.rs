@@ -139,6 +139,42 @@ fn closed_nodes_are_the_difference_of_the_runs_with_and_without_the_structure() 
     }
 }
 
+/// A posture clear of the beams is a posture of the robot alone: among the
+/// beams the robot reaches only nodes it reaches alone, so the search with
+/// the structure looks nowhere else (`fast::Start::within`). Example 2 at
+/// its own 200², where searching every node among the beams found 8 nodes
+/// that the robot alone's search had missed, and a volume with a beam.
+#[test]
+fn among_the_beams_the_robot_reaches_only_nodes_it_reaches_alone() {
+    let robot = Robot::default();
+    let mut volume = Scene::from_file(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/scenes/example1_volume.toml"
+    )))
+    .unwrap();
+    volume.slice.grid.axes[0].n = 41;
+    volume.slice.grid.axes[1].n = 26;
+    volume.slice.grid.axes[2].n = 9;
+    for scene in [Scene::example(2).unwrap(), volume] {
+        assert!(!scene.slice.beams.is_empty(), "{}", scene.name);
+        let with = compute(&robot, &scene.slice, &scene.options()).unwrap();
+        let alone = compute(&robot, &scene.slice.without_structure(), &scene.options()).unwrap();
+        let mut closed = 0;
+        for (w, a) in with.branches.iter().zip(&alone.branches) {
+            let beyond = w.reachable.difference(&a.reachable);
+            assert_eq!(
+                beyond.count(),
+                0,
+                "{}: found only among the beams",
+                scene.name
+            );
+            assert_eq!(w.closed_by_structure, a.reachable.difference(&w.reachable));
+            closed += w.closed_by_structure.count();
+        }
+        assert!(closed > 0, "{}: the beams close nodes", scene.name);
+    }
+}
+
 #[test]
 fn example1s_beam_closes_the_nodes_with_foot_b_inside_it_and_none_with_a_clear_posture() {
     let robot = Robot::default();

@@ -8,7 +8,7 @@ use arrow_array::types::{Float64Type, Int8Type, UInt32Type};
 use arrow_array::{Array, RecordBatch};
 use arrow_schema::DataType;
 use hyrecro::workspace::COLUMNS;
-use hyrecro::workspace::{write_nodes_csv, write_nodes_parquet};
+use hyrecro::workspace::{GROUP_ROWS, write_nodes_csv, write_nodes_parquet_in_groups};
 use hyrecro::{Method, Robot, Scene, compute};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
@@ -32,7 +32,9 @@ fn cell(batch: &RecordBatch, col: usize, row: usize) -> String {
     }
 }
 
-fn assert_parquet_equals_csv(scene: &Scene, method: Method) {
+/// Writes the node table of `scene` in row groups of `group_rows` rows and
+/// checks every cell against the CSV, and the number of row groups.
+fn assert_parquet_equals_csv(scene: &Scene, method: Method, group_rows: usize) {
     let robot = Robot::default();
     let options = {
         let mut o = scene.options();
@@ -43,17 +45,23 @@ fn assert_parquet_equals_csv(scene: &Scene, method: Method) {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("nodes.parquet");
     let mut bytes = Vec::new();
-    write_nodes_parquet(&mut bytes, &ws, &robot).unwrap();
+    write_nodes_parquet_in_groups(&mut bytes, &ws, &robot, group_rows).unwrap();
     std::fs::write(&path, &bytes).unwrap();
     let mut csv = Vec::new();
     write_nodes_csv(&mut csv, &ws, &robot).unwrap();
     let csv = String::from_utf8(csv).unwrap();
     let mut lines = csv.lines();
     assert_eq!(lines.next().unwrap(), COLUMNS.join(","));
-    let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap())
-        .unwrap()
-        .build()
-        .unwrap();
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap()).unwrap();
+    // Groups never cross two branches; the last of each may be shorter.
+    let n = ws.slice.grid.len();
+    assert_eq!(
+        builder.metadata().num_row_groups(),
+        ws.branches.len() * n.div_ceil(group_rows),
+        "{}: row groups",
+        scene.name
+    );
+    let reader = builder.build().unwrap();
     let mut rows = 0;
     for batch in reader {
         let batch = batch.unwrap();
@@ -77,7 +85,7 @@ fn parquet_equals_csv_with_a_structure() {
     let mut scene = Scene::example(2).unwrap();
     scene.slice.grid.axes[0].n = 41;
     scene.slice.grid.axes[1].n = 26;
-    assert_parquet_equals_csv(&scene, Method::Fast);
+    assert_parquet_equals_csv(&scene, Method::Fast, GROUP_ROWS);
 }
 
 #[test]
@@ -89,9 +97,13 @@ fn parquet_equals_csv_for_a_stack_and_a_certified_slice() {
     .unwrap();
     stack.slice.grid.axes[0].n = 21;
     stack.slice.grid.axes[1].n = 13;
-    assert_parquet_equals_csv(&stack, Method::Fast);
+    // Small row groups: a branch's σ columns and the coordinates shared by
+    // the branches are encoded once and repeated (files::write_parquet).
+    assert_parquet_equals_csv(&stack, Method::Fast, 1000);
+    // Groups of two whole planes: p_x and p_y encoded once for the file.
+    assert_parquet_equals_csv(&stack, Method::Fast, 2 * 21 * 13);
     let mut case1 = Scene::example(3).unwrap();
     case1.slice.grid.axes[0].n = 21;
     case1.slice.grid.axes[1].n = 13;
-    assert_parquet_equals_csv(&case1, Method::Certified);
+    assert_parquet_equals_csv(&case1, Method::Certified, 100);
 }

@@ -64,47 +64,184 @@ pub(crate) fn parquet_properties() -> parquet::file::properties::WriterPropertie
 }
 
 #[cfg(feature = "parquet")]
-/// Writes row groups of record batches as a Parquet file with `props`
-/// (from [`parquet_properties`]), streamed: each row group is encoded as it
-/// comes — its columns in parallel — appended to `out`, and dropped. The
-/// schema must be flat (one Parquet column per field). The one Parquet
-/// writer of the crate's tables.
-pub(crate) fn write_parquet(
-    out: &mut (dyn Write + Send),
-    schema: arrow_schema::SchemaRef,
-    props: parquet::file::properties::WriterProperties,
-    row_groups: impl IntoIterator<Item = Vec<arrow_array::RecordBatch>>,
-) -> std::io::Result<()> {
+pub(crate) use columns::{ChunkKey, Column, Values, write_parquet};
+
+/// The Parquet writer of the crate's tables: row groups whose columns are
+/// encoded in parallel, from Arrow arrays or straight from plain values,
+/// and column chunks that repeat (the same values in several row groups)
+/// encoded once.
+#[cfg(feature = "parquet")]
+mod columns {
+    use std::collections::HashMap;
+    use std::io::Write;
+
+    use arrow_array::ArrayRef;
+    use bytes::Bytes;
     use parquet::arrow::ArrowWriter;
     use parquet::arrow::arrow_writer::{ArrowColumnChunk, compute_leaves};
+    use parquet::column::writer::{ColumnCloseResult, ColumnWriter, get_column_writer};
+    use parquet::errors::{ParquetError, Result as ParquetResult};
+    use parquet::file::properties::{WriterProperties, WriterPropertiesPtr};
+    use parquet::file::writer::{SerializedPageWriter, TrackedWrite};
+    use parquet::schema::types::ColumnDescPtr;
     use rayon::prelude::*;
-    let other = std::io::Error::other;
-    // ArrowWriter puts the Arrow schema in the file's metadata; its parts
-    // write the row groups.
-    let writer = ArrowWriter::try_new(out, schema.clone(), Some(props)).map_err(other)?;
-    let (mut file, factory) = writer.into_serialized_writer().map_err(other)?;
-    for (k, batches) in row_groups.into_iter().enumerate() {
-        let writers = factory.create_column_writers(k).map_err(other)?;
-        assert_eq!(writers.len(), schema.fields().len(), "a flat schema");
-        let chunks: Vec<ArrowColumnChunk> = writers
-            .into_par_iter()
-            .enumerate()
-            .map(|(c, mut w)| {
-                for batch in &batches {
-                    for leaf in compute_leaves(&schema.fields()[c], batch.column(c))? {
-                        w.write(&leaf)?;
-                    }
-                }
-                w.close()
-            })
-            .collect::<parquet::errors::Result<_>>()
-            .map_err(other)?;
-        let mut group = file.next_row_group().map_err(other)?;
-        for chunk in chunks {
-            chunk.append_to_row_group(&mut group).map_err(other)?;
-        }
-        group.close().map_err(other)?;
+
+    /// Names a column chunk that several row groups hold unchanged: equal
+    /// keys must mean equal values (the column, and what fixes its values,
+    /// e.g. the node range or the constant).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+    pub(crate) struct ChunkKey {
+        /// The column's index in the schema.
+        pub column: usize,
+        /// First node of the rows, or the constant value's bits.
+        pub from: u64,
+        /// Number of rows.
+        pub rows: usize,
     }
-    file.close().map_err(other)?;
-    Ok(())
+
+    /// Values of a column without nulls, in the column's physical type.
+    pub(crate) enum Values {
+        /// BOOLEAN.
+        Bool(Vec<bool>),
+        /// INT32 (also `uint32` and `int8` columns, as Parquet stores them).
+        Int32(Vec<i32>),
+        /// DOUBLE.
+        Double(Vec<f64>),
+    }
+
+    /// One column of a row group.
+    pub(crate) enum Column {
+        /// Arrow arrays (one after the other), encoded by the Arrow writer.
+        Arrow(Vec<ArrayRef>),
+        /// Plain values written to the column's typed writer; the chunk is
+        /// kept under the key, when given, for later row groups.
+        Values(Values, Option<ChunkKey>),
+        /// The chunk kept under this key by an earlier row group.
+        Reuse(ChunkKey),
+    }
+
+    /// An encoded column chunk: its bytes (offsets from 0) and what its
+    /// writer returned when closed.
+    #[derive(Clone)]
+    struct Chunk {
+        bytes: Bytes,
+        close: ColumnCloseResult,
+    }
+
+    /// A column of a row group once encoded.
+    enum Encoded {
+        Arrow(ArrowColumnChunk),
+        Plain(Chunk, Option<ChunkKey>),
+        Reuse(ChunkKey),
+    }
+
+    /// Writes row groups as a Parquet file with `props` (from
+    /// [`super::parquet_properties`]), streamed: each row group is encoded
+    /// as it comes — its columns in parallel — appended to `out`, and
+    /// dropped. The schema must be flat (one Parquet column per field). The
+    /// one Parquet writer of the crate's tables.
+    pub(crate) fn write_parquet(
+        out: &mut (dyn Write + Send),
+        schema: arrow_schema::SchemaRef,
+        props: WriterProperties,
+        row_groups: impl IntoIterator<Item = Vec<Column>>,
+    ) -> std::io::Result<()> {
+        let other = std::io::Error::other;
+        // ArrowWriter puts the Arrow schema in the file's metadata; its parts
+        // write the row groups.
+        let writer = ArrowWriter::try_new(out, schema.clone(), Some(props)).map_err(other)?;
+        let (mut file, factory) = writer.into_serialized_writer().map_err(other)?;
+        let descriptors: Vec<ColumnDescPtr> = file.schema_descr().columns().to_vec();
+        let props = file.properties().clone();
+        let mut kept: HashMap<ChunkKey, Chunk> = HashMap::new();
+        for (k, columns) in row_groups.into_iter().enumerate() {
+            assert_eq!(columns.len(), descriptors.len(), "a flat schema");
+            let writers = factory.create_column_writers(k).map_err(other)?;
+            let encoded: Vec<Encoded> = writers
+                .into_par_iter()
+                .zip(columns)
+                .enumerate()
+                .map(|(c, (mut w, column))| {
+                    Ok(match column {
+                        Column::Arrow(arrays) => {
+                            for array in &arrays {
+                                for leaf in compute_leaves(&schema.fields()[c], array)? {
+                                    w.write(&leaf)?;
+                                }
+                            }
+                            Encoded::Arrow(w.close()?)
+                        }
+                        Column::Values(values, key) => {
+                            Encoded::Plain(encode(&descriptors[c], &props, &values)?, key)
+                        }
+                        Column::Reuse(key) => Encoded::Reuse(key),
+                    })
+                })
+                .collect::<ParquetResult<_>>()
+                .map_err(other)?;
+            let mut group = file.next_row_group().map_err(other)?;
+            for column in encoded {
+                let chunk = match column {
+                    Encoded::Arrow(chunk) => {
+                        chunk.append_to_row_group(&mut group).map_err(other)?;
+                        continue;
+                    }
+                    Encoded::Plain(chunk, key) => {
+                        if let Some(key) = key {
+                            kept.insert(key, chunk.clone());
+                        }
+                        chunk
+                    }
+                    Encoded::Reuse(key) => kept.get(&key).cloned().ok_or_else(|| {
+                        std::io::Error::other(format!("no column chunk kept as {key:?}"))
+                    })?,
+                };
+                group
+                    .append_column(&chunk.bytes, chunk.close)
+                    .map_err(other)?;
+            }
+            group.close().map_err(other)?;
+        }
+        file.close().map_err(other)?;
+        Ok(())
+    }
+
+    /// Encodes `values` as one column chunk of column `descr`.
+    fn encode(
+        descr: &ColumnDescPtr,
+        props: &WriterPropertiesPtr,
+        values: &Values,
+    ) -> ParquetResult<Chunk> {
+        let mut sink = TrackedWrite::new(Vec::new());
+        let close = {
+            let pages = Box::new(SerializedPageWriter::new(&mut sink));
+            match (
+                get_column_writer(descr.clone(), props.clone(), pages),
+                values,
+            ) {
+                (ColumnWriter::BoolColumnWriter(mut w), Values::Bool(v)) => {
+                    w.write_batch(v, None, None)?;
+                    w.close()?
+                }
+                (ColumnWriter::Int32ColumnWriter(mut w), Values::Int32(v)) => {
+                    w.write_batch(v, None, None)?;
+                    w.close()?
+                }
+                (ColumnWriter::DoubleColumnWriter(mut w), Values::Double(v)) => {
+                    w.write_batch(v, None, None)?;
+                    w.close()?
+                }
+                _ => {
+                    return Err(ParquetError::General(format!(
+                        "column {}: values of another physical type",
+                        descr.name()
+                    )));
+                }
+            }
+        };
+        Ok(Chunk {
+            bytes: Bytes::from(sink.into_inner()?),
+            close,
+        })
+    }
 }

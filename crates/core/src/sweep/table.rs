@@ -201,7 +201,11 @@ pub fn write_parquet(
 ) -> std::io::Result<()> {
     let batch = record_batch(varies, rows)?;
     let props = crate::files::parquet_properties().build();
-    crate::files::write_parquet(out, batch.schema(), props, [vec![batch]])
+    let columns = batch
+        .columns()
+        .iter()
+        .map(|a| crate::files::Column::Arrow(vec![a.clone()]));
+    crate::files::write_parquet(out, batch.schema(), props, [columns.collect()])
 }
 
 /// The varied keys as [`Vary`] values for the table's columns (the values

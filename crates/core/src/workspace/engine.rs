@@ -235,11 +235,14 @@ fn search(
                 planes::fast_by_plane(&setups, slice, b, options, initial, progress)
             }
             Method::Fast | Method::Certified => {
-                let initial: Vec<fast::Candidates> = initial
-                    .map(|w| fast::Candidates::at(w, 0))
-                    .into_iter()
-                    .collect();
-                fast::fast_branch(&setups[0], &slice.grid, b, options, (&initial, 0), progress)
+                let within = initial.map(|w| fast::Candidates::at(w, 0));
+                let candidates: Vec<fast::Candidates> = within.into_iter().collect();
+                let start = fast::Start {
+                    candidates: &candidates,
+                    first: 0,
+                    within,
+                };
+                fast::fast_branch(&setups[0], &slice.grid, b, options, &start, progress)
             }
         }
     };

@@ -66,15 +66,15 @@ fn seed_nodes(grid: &Grid, spacing: f64) -> Vec<usize> {
 /// expensive rounds until nothing new is found. Volumes and stacks are
 /// searched plane by plane (`workspace::planes`). At each node the first of
 /// the `initial` candidate witnesses that is feasible there is found from
-/// the start, and the continuation begins from them. Node `i` draws its
-/// random numbers as node `first + i` of the whole grid (`first`: where a
-/// plane starts in it).
+/// the start, and the continuation begins from them; nodes outside
+/// `start.within` are neither searched nor reached. Node `i` draws its
+/// random numbers as node `start.first + i` of the whole grid.
 pub(crate) fn fast_branch(
     setup: &BranchSetup,
     grid: &Grid,
     b: usize,
     options: &Options,
-    (initial, first): (&[Candidates], usize),
+    start: &Start,
     progress: &dyn Progress,
 ) -> Witnesses {
     debug_assert!(grid.layers == 1 && grid.dimension() <= 2, "a plane");
@@ -116,15 +116,19 @@ pub(crate) fn fast_branch(
         lattice: None,
         ..local
     };
+    let first = start.first;
     let mut state = FastState::new(grid.len());
-    let mut adopted = if initial.is_empty() {
+    if let Some(within) = &start.within {
+        state.exclude_outside(within);
+    }
+    let mut adopted = if start.candidates.is_empty() {
         Vec::new()
     } else {
-        state.adopt(setup, grid, initial, progress)
+        state.adopt(setup, grid, start.candidates, progress)
     };
     let mut to_search: Vec<usize> = seed_nodes(grid, options.seed_spacing)
         .into_iter()
-        .filter(|&i| !state.witnesses.contains(i))
+        .filter(|&i| state.open(i))
         .collect();
     let mut first_round = true;
     let mut polished = false;
@@ -223,7 +227,7 @@ pub(crate) fn fast_branch(
             polished = true;
             to_search = (0..grid.len())
                 .filter(|&i| {
-                    if state.witnesses.contains(i) || state.searches[i] >= MAX_SEARCHES {
+                    if !state.open(i) || state.searches[i] >= MAX_SEARCHES {
                         return false;
                     }
                     let mut faces = 0;
@@ -261,15 +265,39 @@ impl<'a> Candidates<'a> {
         }
     }
 
-    /// The candidate for node `i` of the plane, if any.
+    /// The candidate for node `i` of the plane, if any. `last` holds the
+    /// last witness carried and what it became: witnesses are copied from
+    /// node to node, so neighbouring nodes often carry the same one.
     #[inline]
-    fn get(&self, i: usize) -> Option<Witness> {
+    fn get(&self, i: usize, last: &mut Option<(Witness, Witness)>) -> Option<Witness> {
         let w = self.witnesses.get(self.start + i)?;
-        Some(match &self.turn {
-            None => w,
-            Some((from, to)) => Witness::new(&w.decision().carried(from, to)),
-        })
+        let Some((from, to)) = &self.turn else {
+            return Some(w);
+        };
+        match *last {
+            Some((before, after)) if before == w => Some(after),
+            _ => {
+                let after = Witness::new(&w.decision().carried(from, to));
+                *last = Some((w, after));
+                Some(after)
+            }
+        }
     }
+}
+
+/// Where the fast method over one plane starts from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Start<'a> {
+    /// Offered at each node before the search, in this order; the first
+    /// feasible there is taken.
+    pub candidates: &'a [Candidates<'a>],
+    /// Index in the whole grid of the plane's node 0: node `i` of the
+    /// plane draws its random numbers as node `first + i`.
+    pub first: usize,
+    /// When set, only the nodes where these witnesses have one are searched
+    /// (the robot alone's, for the search with a structure: a node the
+    /// robot alone cannot reach, it cannot reach among obstacles either).
+    pub within: Option<Candidates<'a>>,
 }
 
 /// The fast method's bookkeeping over one branch's grid: a witness and
@@ -280,7 +308,7 @@ struct FastState {
     searches: Vec<u8>,
     /// Found neighbours at a node's last full search.
     anchors_at_search: Vec<u8>,
-    /// [`VISITED`], [`DEFERRED`] and [`QUEUED`] bits per node.
+    /// [`VISITED`], [`DEFERRED`], [`QUEUED`] and [`OUTSIDE`] bits per node.
     flags: Vec<u8>,
 }
 
@@ -290,6 +318,8 @@ const VISITED: u8 = 1;
 const DEFERRED: u8 = 2;
 /// Scratch mark of [`FastState::unresolved_neighbours`].
 const QUEUED: u8 = 4;
+/// The node is outside [`Start::within`]: never searched nor reached.
+const OUTSIDE: u8 = 8;
 
 impl FastState {
     fn new(len: usize) -> Self {
@@ -299,6 +329,22 @@ impl FastState {
             anchors_at_search: vec![0; len],
             flags: vec![0; len],
         }
+    }
+
+    /// Marks the nodes where `within` has no witness [`OUTSIDE`].
+    fn exclude_outside(&mut self, within: &Candidates) {
+        for (i, flags) in self.flags.iter_mut().enumerate() {
+            if !within.witnesses.contains(within.start + i) {
+                *flags |= OUTSIDE;
+            }
+        }
+    }
+
+    /// Whether node `i` may still be found: no witness yet and not
+    /// [`OUTSIDE`].
+    #[inline]
+    fn open(&self, i: usize) -> bool {
+        self.flags[i] & OUTSIDE == 0 && !self.witnesses.contains(i)
     }
 
     /// Takes at each node the first of the `initial` candidate witnesses
@@ -314,16 +360,23 @@ impl FastState {
     ) -> Vec<usize> {
         // Witnesses are copied from node to node: consecutive nodes often
         // test the same decision, whose angle frame the cache keeps.
-        let first_feasible = |cache: &mut FrameCache, i: usize| {
-            let candidates = initial.iter().filter_map(|w| w.get(i));
-            let mut candidates = candidates.peekable();
+        // Per thread: the angle frames' cache and each candidate list's last
+        // carried witness.
+        type Scratch = (FrameCache, Vec<Option<(Witness, Witness)>>);
+        let first_feasible = |(cache, last): &mut Scratch, i: usize| {
+            if self.flags[i] & OUTSIDE != 0 {
+                return None;
+            }
+            let candidates = initial.iter().zip(last.iter_mut());
+            let mut candidates = candidates.filter_map(|(w, last)| w.get(i, last)).peekable();
             candidates.peek()?;
             let problem = setup.node(&grid.position(i));
             candidates.find(|w| problem.feasible_cached(&w.decision(), cache))
         };
+        let scratch = || (FrameCache::default(), vec![None; initial.len()]);
         let taken: Vec<Option<Witness>> = (0..grid.len())
             .into_par_iter()
-            .map_init(FrameCache::default, first_feasible)
+            .map_init(scratch, first_feasible)
             .collect();
         let kept = NodeSet::from_fn_par(grid.len(), |i| taken[i].is_some());
         for i in kept.iter() {
@@ -362,7 +415,7 @@ impl FastState {
         let mut next = Vec::new();
         for &i in nodes {
             grid.for_each_neighbour(i, false, |n| {
-                if !self.witnesses.contains(n) && self.flags[n] & QUEUED == 0 {
+                if self.open(n) && self.flags[n] & QUEUED == 0 {
                     self.flags[n] |= QUEUED;
                     next.push(n);
                 }

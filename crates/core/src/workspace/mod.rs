@@ -37,8 +37,8 @@ pub use output::{
 };
 #[cfg(feature = "parquet")]
 pub use parquet::{
-    BATCH_ROWS, GROUP_ROWS, pieces, record_batch_chunks, record_batch_of, record_batches, schema,
-    write_nodes_parquet,
+    BATCH_ROWS, GROUP_ROWS, group_rows, pieces, record_batch_of, schema, write_nodes_parquet,
+    write_nodes_parquet_in_groups,
 };
 pub use pose::reachable_at;
 pub use result::{BranchWorkspace, ProofCounts, Workspace};

@@ -1,6 +1,7 @@
 //! `nodes.parquet`: the node table of `workspace::table` as Arrow record
 //! batches, one per branch, written as Parquet (feature `parquet`).
 
+use std::collections::HashSet;
 use std::io::Write;
 use std::ops::Range;
 use std::sync::Arc;
@@ -14,13 +15,14 @@ use arrow_buffer::{BooleanBuffer, BooleanBufferBuilder, NullBuffer};
 use arrow_schema::{DataType, Field, Schema};
 
 use super::bitset::NodeSet;
+use super::grid::Grid;
 use super::result::BranchWorkspace;
 use super::table::{COLUMNS, STATUSES, fixed_alpha_b, status_index};
 use parquet::basic::Encoding;
 use parquet::file::properties::{EnabledStatistics, WriterProperties};
 use parquet::schema::types::ColumnPath;
 
-use crate::files::{parquet_properties, write_parquet};
+use crate::files::{ChunkKey, Column, Values, parquet_properties, write_parquet};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 
@@ -67,19 +69,55 @@ fn branch_columns(
     b: &BranchWorkspace,
     rows: Range<usize>,
 ) -> Vec<ArrayRef> {
-    let grid = &ws.slice.grid;
     let n = rows.len();
-    let at = rows.start;
     let bools = |set: &NodeSet| -> ArrayRef {
-        Arc::new(BooleanArray::from(BooleanBuffer::collect_bool(n, |i| {
-            set.contains(at + i)
-        })))
+        Arc::new(BooleanArray::from(BooleanBuffer::from_iter(flag_bits(
+            set,
+            rows.clone(),
+        ))))
     };
+    let [phi1_b, psi_b, alpha_b] = witness_columns(ws, robot, b, rows.clone());
+    let [ix, iy, iz, px, py, pz, iw, gamma] = coordinate_columns(ws, rows.clone());
+    let mut out: Vec<ArrayRef> = vec![ix, iy, iz, px, py, pz];
+    out.push(Arc::new(Int8Array::from_value(
+        b.branch.sigma1_or_zero(),
+        n,
+    )));
+    out.push(Arc::new(Int8Array::from_value(b.branch.sigma2(), n)));
+    out.extend([bools(&b.reachable), bools(&b.boundary), bools(&b.barrier)]);
+    out.push(component_column(b, rows.clone()));
+    out.extend([phi1_b, psi_b, alpha_b]);
+    out.push(bools(&b.closed_by_structure));
+    out.extend([iw, gamma]);
+    out.push(Arc::new(status_column(ws, b, rows.clone())));
+    out.push(bools(&b.uncertain_barrier));
+    out
+}
+
+/// Whether each node of `rows` is in `set`.
+fn flag_bits(set: &NodeSet, rows: Range<usize>) -> Vec<bool> {
+    rows.map(|i| set.contains(i)).collect()
+}
+
+/// The component labels of `rows` (null where unreachable).
+fn component_column(b: &BranchWorkspace, rows: Range<usize>) -> ArrayRef {
+    Arc::new(UInt32Array::from_iter(rows.map(|i| b.component(i))))
+}
+
+/// The witness columns φ1B (deg), ψB (cm), αB (deg) of `rows`, null where
+/// the node is unreachable; αB computed where the branch fixes it (case 1).
+fn witness_columns(
+    ws: &Workspace,
+    robot: &Robot,
+    b: &BranchWorkspace,
+    rows: Range<usize>,
+) -> [ArrayRef; 3] {
+    let n = rows.len();
     let fixed_alpha_b = fixed_alpha_b(ws, robot, b);
-    let layer_len = grid.layer_len();
+    let layer_len = ws.slice.grid.layer_len();
     let mut witness: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
     let mut valid = BooleanBufferBuilder::new(n);
-    for i in rows.clone() {
+    for i in rows {
         let dv = b.witness(i);
         valid.append(dv.is_some());
         let [phi1_b, psi_b, alpha_b] = match dv {
@@ -97,30 +135,12 @@ fn branch_columns(
         witness[2].push(alpha_b);
     }
     let valid = NullBuffer::new(valid.finish());
-    let [phi1_b, psi_b, alpha_b] =
-        witness.map(|v| Arc::new(Float64Array::new(v.into(), Some(valid.clone()))) as ArrayRef);
-    let [ix, iy, iz, px, py, pz, iw, gamma] = coordinate_columns(ws, rows.clone());
-    let mut out: Vec<ArrayRef> = vec![ix, iy, iz, px, py, pz];
-    out.push(Arc::new(Int8Array::from_value(
-        b.branch.sigma1_or_zero(),
-        n,
-    )));
-    out.push(Arc::new(Int8Array::from_value(b.branch.sigma2(), n)));
-    out.extend([bools(&b.reachable), bools(&b.boundary), bools(&b.barrier)]);
-    out.push(Arc::new(UInt32Array::from_iter(
-        rows.clone().map(|i| b.component(i)),
-    )));
-    out.extend([phi1_b, psi_b, alpha_b]);
-    out.push(bools(&b.closed_by_structure));
-    out.extend([iw, gamma]);
-    out.push(Arc::new(status_column(ws, b, rows)));
-    out.push(bools(&b.uncertain_barrier));
-    out
+    witness.map(|v| Arc::new(Float64Array::new(v.into(), Some(valid.clone()))) as ArrayRef)
 }
 
-/// The columns of the node indices and coordinates of `rows`, in one pass
-/// (no division per value): ix, iy, iz, px, py, pz, iw, gamma_deg.
-fn coordinate_columns(ws: &Workspace, rows: Range<usize>) -> [ArrayRef; 8] {
+/// The node indices (ix, iy, iz, iw) and coordinates (px, py, pz in cm,
+/// gamma_deg) of `rows`, in one pass (no division per value).
+fn coordinates(ws: &Workspace, rows: Range<usize>) -> ([Vec<u32>; 4], [Vec<f64>; 4]) {
     let grid = &ws.slice.grid;
     let n = rows.len();
     let values: Vec<Vec<f64>> = grid
@@ -155,6 +175,12 @@ fn coordinate_columns(ws: &Workspace, rows: Range<usize>) -> [ArrayRef; 8] {
             layer += 1;
         }
     }
+    (index, value)
+}
+
+/// [`coordinates`] as the columns ix, iy, iz, px, py, pz, iw, gamma_deg.
+fn coordinate_columns(ws: &Workspace, rows: Range<usize>) -> [ArrayRef; 8] {
+    let (index, value) = coordinates(ws, rows);
     let [ix, iy, iz, iw] = index.map(|v| Arc::new(UInt32Array::from(v)) as ArrayRef);
     let [px, py, pz, gamma] = value.map(|v| Arc::new(Float64Array::from(v)) as ArrayRef);
     [ix, iy, iz, px, py, pz, iw, gamma]
@@ -182,46 +208,13 @@ fn status_column(
     DictionaryArray::new(Int8Array::from(keys), Arc::new(StringArray::from(values)))
 }
 
-/// Rows per record batch of [`record_batch_chunks`] (about 16 MB of
-/// columns).
+/// Rows per record batch that [`record_batch_of`]'s callers ask for at a
+/// time (about 16 MB of columns; the Python module's batches).
 pub const BATCH_ROWS: usize = 1 << 18;
 
-/// Rows per row group of nodes.parquet: what the writer holds of the table
-/// at once (four batches).
+/// Most rows in a row group of nodes.parquet: what the writer holds of the
+/// table at once ([`group_rows`] takes whole planes up to it).
 pub const GROUP_ROWS: usize = 1 << 20;
-
-/// The table as Arrow record batches, one per branch.
-pub fn record_batches(ws: &Workspace, robot: &Robot) -> Vec<RecordBatch> {
-    let schema = Arc::new(schema());
-    let n = ws.slice.grid.len();
-    ws.branches
-        .iter()
-        .map(|b| batch(&schema, ws, robot, b, 0..n))
-        .collect()
-}
-
-/// The table as row groups of at most `group` rows, each record batches
-/// of at most `rows` rows (built in parallel), made as they are asked for:
-/// branches in order, nodes in grid order, no group across two branches.
-pub fn record_batch_chunks<'a>(
-    ws: &'a Workspace,
-    robot: &'a Robot,
-    rows: usize,
-    group: usize,
-) -> impl Iterator<Item = Vec<RecordBatch>> + 'a {
-    use rayon::prelude::*;
-    let schema = Arc::new(schema());
-    let n = ws.slice.grid.len();
-    ws.branches.iter().flat_map(move |b| {
-        let schema = schema.clone();
-        pieces(0..n, group).into_iter().map(move |g| {
-            pieces(g, rows)
-                .into_par_iter()
-                .map(|r| batch(&schema, ws, robot, b, r))
-                .collect()
-        })
-    })
-}
 
 /// `range` cut into consecutive pieces of at most `len` (≥ 1) indices.
 pub fn pieces(range: Range<usize>, len: usize) -> Vec<Range<usize>> {
@@ -251,15 +244,203 @@ fn batch(
 }
 
 /// Writes `nodes.parquet` (Snappy-compressed), streamed: row groups of
-/// [`GROUP_ROWS`] rows (none across two branches), each built in batches
-/// of [`BATCH_ROWS`] and its columns encoded in parallel.
+/// [`group_rows`] rows (none across two branches), each built column by
+/// column and its columns encoded in parallel ([`row_group`]).
 pub fn write_nodes_parquet(
     out: &mut (dyn Write + Send),
     ws: &Workspace,
     robot: &Robot,
 ) -> std::io::Result<()> {
-    let groups = record_batch_chunks(ws, robot, BATCH_ROWS, GROUP_ROWS);
+    write_nodes_parquet_in_groups(out, ws, robot, group_rows(&ws.slice.grid))
+}
+
+/// Rows per row group of the node table of `grid`: as many whole planes
+/// (the nodes of one p_z and layer) as [`GROUP_ROWS`] holds, or
+/// [`GROUP_ROWS`] when a plane is larger. Groups of whole planes repeat
+/// the same p_x and p_y columns, which are then encoded once.
+pub fn group_rows(grid: &Grid) -> usize {
+    let [nx, ny, _] = grid.dims();
+    let plane = nx * ny;
+    match GROUP_ROWS / plane.max(1) {
+        0 => GROUP_ROWS,
+        planes => planes * plane,
+    }
+}
+
+/// [`write_nodes_parquet`] in row groups of at most `group_rows` (≥ 1)
+/// rows: what a reader holds or skips at once. Only the writer's memory
+/// and the file's layout change, not its rows.
+pub fn write_nodes_parquet_in_groups(
+    out: &mut (dyn Write + Send),
+    ws: &Workspace,
+    robot: &Robot,
+    group_rows: usize,
+) -> std::io::Result<()> {
+    let n = ws.slice.grid.len();
+    let group_rows = group_rows.max(1);
+    let mut encoded = HashSet::new();
+    let groups = (0..ws.branches.len())
+        .flat_map(|b| pieces(0..n, group_rows).into_iter().map(move |g| (b, g)))
+        .map(|(b, rows)| row_group(ws, robot, b, rows, &mut encoded));
     write_parquet(out, Arc::new(schema()), properties(), groups)
+}
+
+/// The index of column `name` in [`COLUMNS`].
+fn column(name: &str) -> usize {
+    COLUMNS
+        .iter()
+        .position(|c| *c == name)
+        .expect("a column of the table")
+}
+
+/// The node index columns and the coordinate columns computed from them,
+/// in the order of [`coordinates`].
+const INDICES: [&str; 4] = ["ix", "iy", "iz", "iw"];
+const POSITIONS: [&str; 4] = ["px", "py", "pz", "gamma_deg"];
+
+/// What the values of coordinate `k` (0–2: x, y, z; 3: the layer) over
+/// the nodes `rows` depend on, as a [`ChunkKey::from`]: where the rows
+/// start within the period of the axis (x: a row of n_x nodes, y: a plane,
+/// z: a layer), or for the layer the layer itself when the rows lie in one
+/// (then the column is constant), else where they start.
+fn coordinate_origin(grid: &Grid, k: usize, rows: &Range<usize>) -> u64 {
+    let [nx, ny, nz] = grid.dims();
+    let period = [nx, nx * ny, nx * ny * nz];
+    if k < 3 {
+        return (rows.start % period[k]) as u64;
+    }
+    let (first, last) = (grid.layer(rows.start), grid.layer(rows.end - 1));
+    if first == last {
+        first as u64
+    } else {
+        (grid.layers + rows.start) as u64
+    }
+}
+
+/// The row group of branch `b` (index in [`Workspace::branches`]) over
+/// nodes `rows`, in [`COLUMNS`] order. A chunk whose values an earlier row
+/// group already had (its [`ChunkKey`] in `encoded`) is not encoded again:
+/// the node indices and coordinates repeat across branches and planes
+/// ([`coordinate_origin`]), σ1 and σ2 across a branch's row groups.
+fn row_group(
+    ws: &Workspace,
+    robot: &Robot,
+    b: usize,
+    rows: Range<usize>,
+    encoded: &mut HashSet<ChunkKey>,
+) -> Vec<Column> {
+    let grid = &ws.slice.grid;
+    let branch = &ws.branches[b];
+    let n = rows.len();
+    let key = |name: &str, from: u64| ChunkKey {
+        column: column(name),
+        from,
+        rows: n,
+    };
+    // Per coordinate, the index's and the position's keys, and whether new.
+    let keys: Vec<(ChunkKey, ChunkKey)> = (0..4)
+        .map(|k| {
+            let from = coordinate_origin(grid, k, &rows);
+            (key(INDICES[k], from), key(POSITIONS[k], from))
+        })
+        .collect();
+    let new: Vec<bool> = keys.iter().map(|(i, _)| !encoded.contains(i)).collect();
+    let ((coordinates, flags), (witnesses, (component, status))) = rayon::join(
+        || {
+            rayon::join(
+                || {
+                    new.contains(&true)
+                        .then(|| self::coordinates(ws, rows.clone()))
+                },
+                || branch_flags(branch, rows.clone()),
+            )
+        },
+        || {
+            rayon::join(
+                || witness_columns(ws, robot, branch, rows.clone()),
+                || {
+                    rayon::join(
+                        || component_column(branch, rows.clone()),
+                        || status_column(ws, branch, rows.clone()),
+                    )
+                },
+            )
+        },
+    );
+    let mut columns: Vec<Option<Column>> = (0..COLUMNS.len()).map(|_| None).collect();
+    let mut put = |key: ChunkKey, c: Column| columns[key.column] = Some(c);
+    let mut coordinates = coordinates.map(|(index, value)| (index.map(Some), value.map(Some)));
+    for (k, &(index_key, position_key)) in keys.iter().enumerate() {
+        let Some((index, value)) = coordinates.as_mut().filter(|_| new[k]) else {
+            put(index_key, Column::Reuse(index_key));
+            put(position_key, Column::Reuse(position_key));
+            continue;
+        };
+        let index: Vec<i32> = index[k]
+            .take()
+            .expect("once")
+            .into_iter()
+            .map(|x| x as i32)
+            .collect();
+        put(
+            index_key,
+            Column::Values(Values::Int32(index), Some(index_key)),
+        );
+        let value = value[k].take().expect("once");
+        put(
+            position_key,
+            Column::Values(Values::Double(value), Some(position_key)),
+        );
+        encoded.extend([index_key, position_key]);
+    }
+    for (name, sigma) in [
+        ("sigma1", branch.branch.sigma1_or_zero()),
+        ("sigma2", branch.branch.sigma2()),
+    ] {
+        let key = key(name, sigma as i64 as u64);
+        let column = match encoded.insert(key) {
+            true => Column::Values(Values::Int32(vec![i32::from(sigma); n]), Some(key)),
+            false => Column::Reuse(key),
+        };
+        put(key, column);
+    }
+    let plain = |name: &str| key(name, 0);
+    for (name, bits) in FLAGS.into_iter().zip(flags) {
+        put(plain(name), Column::Values(Values::Bool(bits), None));
+    }
+    for (name, array) in ["phi1_b", "psi_b", "alpha_b"].into_iter().zip(witnesses) {
+        put(plain(name), Column::Arrow(vec![array]));
+    }
+    put(plain("component"), Column::Arrow(vec![component]));
+    put(
+        plain("status"),
+        Column::Arrow(vec![Arc::new(status) as ArrayRef]),
+    );
+    columns
+        .into_iter()
+        .map(|c| c.expect("every column built"))
+        .collect()
+}
+
+/// The boolean columns of a branch, in the order of [`branch_flags`].
+const FLAGS: [&str; 5] = [
+    "reachable",
+    "boundary",
+    "barrier",
+    "closed_by_structure",
+    "uncertain_barrier",
+];
+
+/// The [`FLAGS`] of `rows`.
+fn branch_flags(b: &BranchWorkspace, rows: Range<usize>) -> [Vec<bool>; 5] {
+    [
+        &b.reachable,
+        &b.boundary,
+        &b.barrier,
+        &b.closed_by_structure,
+        &b.uncertain_barrier,
+    ]
+    .map(|set| flag_bits(set, rows.clone()))
 }
 
 /// The integer columns that are runs or steps of one value (node indices,

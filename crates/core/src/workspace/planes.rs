@@ -8,7 +8,7 @@
 //! plane's witnesses reaches; its seeds are the slice's, and every node it
 //! searches gets the slice's Monte-Carlo-matched budget.
 
-use super::fast::{Candidates, fast_branch};
+use super::fast::{Candidates, Start, fast_branch};
 use super::grid::{Axis, Grid};
 use super::{Options, Progress, Slice};
 use crate::feasibility::Witnesses;
@@ -110,12 +110,17 @@ pub(crate) fn fast_by_plane(
                 candidates.push(Candidates::at(&out, start));
             }
         }
+        let start = Start {
+            candidates: &candidates,
+            first: plane.start,
+            within: initial.map(|w| Candidates::at(w, plane.start)),
+        };
         let found = fast_branch(
             &setups[plane.layer],
             &plane.grid,
             b,
             options,
-            (&candidates, plane.start),
+            &start,
             progress,
         );
         for i in 0..plane.grid.len() {
