@@ -77,7 +77,9 @@ pub(crate) fn by_plane(grid: &Grid) -> bool {
 /// the plane it starts from, carried to this plane's orientation
 /// ([`crate::kinematics::Decision::carried`]: leg B's body and the hip kept where they were);
 /// across a change of orientation, that witness as it is as well (leg B's
-/// joints kept).
+/// joints kept). With `initial`, only the nodes where it has a witness are
+/// searched (among obstacles the robot reaches no node it does not reach
+/// alone).
 pub(crate) fn fast_by_plane(
     setups: &[BranchSetup],
     slice: &Slice,
