@@ -138,9 +138,13 @@ fn witness_columns(
     witness.map(|v| Arc::new(Float64Array::new(v.into(), Some(valid.clone()))) as ArrayRef)
 }
 
+/// The node indices (ix, iy, iz, iw) and the coordinates (px, py, pz in
+/// cm, gamma_deg in degrees) of consecutive nodes, one vector each.
+type Coordinates = ([Vec<u32>; 4], [Vec<f64>; 4]);
+
 /// The node indices (ix, iy, iz, iw) and coordinates (px, py, pz in cm,
 /// gamma_deg) of `rows`, in one pass (no division per value).
-fn coordinates(ws: &Workspace, rows: Range<usize>) -> ([Vec<u32>; 4], [Vec<f64>; 4]) {
+fn coordinates(ws: &Workspace, rows: Range<usize>) -> Coordinates {
     let grid = &ws.slice.grid;
     let n = rows.len();
     let values: Vec<Vec<f64>> = grid
@@ -337,21 +341,18 @@ fn row_group(
         from,
         rows: n,
     };
-    // Per coordinate, the index's and the position's keys, and whether new.
+    // Per coordinate, the index's and the position's keys.
     let keys: Vec<(ChunkKey, ChunkKey)> = (0..4)
         .map(|k| {
             let from = coordinate_origin(grid, k, &rows);
             (key(INDICES[k], from), key(POSITIONS[k], from))
         })
         .collect();
-    let new: Vec<bool> = keys.iter().map(|(i, _)| !encoded.contains(i)).collect();
+    let any_new = keys.iter().any(|(i, _)| !encoded.contains(i));
     let ((coordinates, flags), (witnesses, (component, status))) = rayon::join(
         || {
             rayon::join(
-                || {
-                    new.contains(&true)
-                        .then(|| self::coordinates(ws, rows.clone()))
-                },
+                || any_new.then(|| self::coordinates(ws, rows.clone())),
                 || branch_flags(branch, rows.clone()),
             )
         },
@@ -369,29 +370,8 @@ fn row_group(
     );
     let mut columns: Vec<Option<Column>> = (0..COLUMNS.len()).map(|_| None).collect();
     let mut put = |key: ChunkKey, c: Column| columns[key.column] = Some(c);
-    let mut coordinates = coordinates.map(|(index, value)| (index.map(Some), value.map(Some)));
-    for (k, &(index_key, position_key)) in keys.iter().enumerate() {
-        let Some((index, value)) = coordinates.as_mut().filter(|_| new[k]) else {
-            put(index_key, Column::Reuse(index_key));
-            put(position_key, Column::Reuse(position_key));
-            continue;
-        };
-        let index: Vec<i32> = index[k]
-            .take()
-            .expect("once")
-            .into_iter()
-            .map(|x| x as i32)
-            .collect();
-        put(
-            index_key,
-            Column::Values(Values::Int32(index), Some(index_key)),
-        );
-        let value = value[k].take().expect("once");
-        put(
-            position_key,
-            Column::Values(Values::Double(value), Some(position_key)),
-        );
-        encoded.extend([index_key, position_key]);
+    for (key, column) in coordinate_chunks(&keys, coordinates, encoded) {
+        put(key, column);
     }
     for (name, sigma) in [
         ("sigma1", branch.branch.sigma1_or_zero()),
@@ -420,6 +400,43 @@ fn row_group(
         .into_iter()
         .map(|c| c.expect("every column built"))
         .collect()
+}
+
+/// The index and position chunks of the four coordinates under their
+/// `keys` (from [`coordinate_origin`]): those not `encoded` yet from
+/// `values` ([`coordinates`] of the rows, computed when any is new), the
+/// others reused.
+fn coordinate_chunks(
+    keys: &[(ChunkKey, ChunkKey)],
+    values: Option<Coordinates>,
+    encoded: &mut HashSet<ChunkKey>,
+) -> Vec<(ChunkKey, Column)> {
+    let (index, value) = match values {
+        Some((index, value)) => (index.map(Some), value.map(Some)),
+        None => ([const { None }; 4], [const { None }; 4]),
+    };
+    let mut out = Vec::with_capacity(2 * keys.len());
+    for ((&(index_key, value_key), index), value) in keys.iter().zip(index).zip(value) {
+        match (index, value) {
+            (Some(index), Some(value)) if !encoded.contains(&index_key) => {
+                let index = index.into_iter().map(|x| x as i32).collect();
+                out.push((
+                    index_key,
+                    Column::Values(Values::Int32(index), Some(index_key)),
+                ));
+                out.push((
+                    value_key,
+                    Column::Values(Values::Double(value), Some(value_key)),
+                ));
+                encoded.extend([index_key, value_key]);
+            }
+            _ => {
+                out.push((index_key, Column::Reuse(index_key)));
+                out.push((value_key, Column::Reuse(value_key)));
+            }
+        }
+    }
+    out
 }
 
 /// The boolean columns of a branch, in the order of [`branch_flags`].
