@@ -57,7 +57,8 @@ pub fn memory_estimate(grid: &Grid, branches: usize, structure: bool) -> u64 {
 /// tested with `options.method`, then boundaries, barriers and components.
 /// With a structure (colliding beams) the robot alone is computed first,
 /// with the same method and seed; its witnesses that clear the structure
-/// are witnesses with it, and the nodes it reaches that the structure
+/// are witnesses with it (the fast method searches among the beams only
+/// the nodes it reaches), and the nodes it reaches that the structure
 /// leaves unreachable are the branch's `closed_by_structure`.
 ///
 /// Errors before any work when the options or the structure are invalid
