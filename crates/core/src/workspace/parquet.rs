@@ -249,7 +249,7 @@ fn batch(
 
 /// Writes `nodes.parquet` (Snappy-compressed), streamed: row groups of
 /// [`group_rows`] rows (none across two branches), each built column by
-/// column and its columns encoded in parallel ([`row_group`]).
+/// column and its columns encoded in parallel.
 pub fn write_nodes_parquet(
     out: &mut (dyn Write + Send),
     ws: &Workspace,
