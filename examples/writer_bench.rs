@@ -33,6 +33,7 @@ fn cpu_seconds() -> Option<f64> {
     let rest = &stat[stat.rfind(')')? + 2..];
     let fields: Vec<&str> = rest.split_whitespace().collect();
     let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    // Clock ticks of USER_HZ, 100 a second on Linux.
     Some(ticks / 100.0)
 }
 

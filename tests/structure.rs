@@ -1,5 +1,7 @@
 //! The climbed structure as an obstacle and the hip as a body (paper Fig. 7).
 
+mod common;
+
 use hyrecro::collision::{Obb, Part, RobotBoxes};
 use hyrecro::structure::{PENETRATION_DEPTH, Structure};
 use hyrecro::workspace::NodeSet;
@@ -147,14 +149,7 @@ fn closed_nodes_are_the_difference_of_the_runs_with_and_without_the_structure() 
 #[test]
 fn among_the_beams_the_robot_reaches_only_nodes_it_reaches_alone() {
     let robot = Robot::default();
-    let mut volume = Scene::from_file(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/scenes/example1_volume.toml"
-    )))
-    .unwrap();
-    volume.slice.grid.axes[0].n = 41;
-    volume.slice.grid.axes[1].n = 26;
-    volume.slice.grid.axes[2].n = 9;
+    let volume = common::asset_scene("example1_volume.toml", &[41, 26, 9]);
     for scene in [Scene::example(2).unwrap(), volume] {
         assert!(!scene.slice.beams.is_empty(), "{}", scene.name);
         let with = compute(&robot, &scene.slice, &scene.options()).unwrap();

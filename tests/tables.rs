@@ -1,6 +1,8 @@
 //! The node table: nodes.parquet read back with the `parquet` crate equals
 //! nodes.csv, row by row and column by column (`docs/tables.md`).
 
+mod common;
+
 use std::fs::File;
 
 use arrow_array::cast::AsArray;
@@ -90,13 +92,7 @@ fn parquet_equals_csv_with_a_structure() {
 
 #[test]
 fn parquet_equals_csv_for_a_stack_and_a_certified_slice() {
-    let mut stack = Scene::from_file(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/scenes/example1_sweep_z.toml"
-    )))
-    .unwrap();
-    stack.slice.grid.axes[0].n = 21;
-    stack.slice.grid.axes[1].n = 13;
+    let stack = common::asset_scene("example1_sweep_z.toml", &[21, 13]);
     // Small row groups: a branch's σ columns and the coordinates shared by
     // the branches are encoded once and repeated (files::write_parquet).
     assert_parquet_equals_csv(&stack, Method::Fast, 1000);

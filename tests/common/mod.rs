@@ -161,3 +161,16 @@ pub fn assert_witnesses_valid(ws: &hyrecro::Workspace) {
         }
     }
 }
+
+/// The scene `assets/scenes/FILE` with `nodes` nodes along its first axes
+/// (p_x, then p_y, then p_z; the others as the file has them).
+pub fn asset_scene(file: &str, nodes: &[usize]) -> hyrecro::Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("assets/scenes")
+        .join(file);
+    let mut scene = hyrecro::Scene::from_file(&path).unwrap();
+    for (axis, &n) in scene.slice.grid.axes.iter_mut().zip(nodes) {
+        axis.n = n;
+    }
+    scene
+}

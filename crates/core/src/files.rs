@@ -93,7 +93,9 @@ mod columns {
     pub(crate) struct ChunkKey {
         /// The column's index in the schema.
         pub column: usize,
-        /// First node of the rows, or the constant value's bits.
+        /// What else fixes the values: for a coordinate, where the rows
+        /// start within its axis' period (or its layer); for a constant
+        /// column, the constant's bits.
         pub from: u64,
         /// Number of rows.
         pub rows: usize,

@@ -70,11 +70,11 @@ fn branch_columns(
     rows: Range<usize>,
 ) -> Vec<ArrayRef> {
     let n = rows.len();
+    let at = rows.start;
     let bools = |set: &NodeSet| -> ArrayRef {
-        Arc::new(BooleanArray::from(BooleanBuffer::from_iter(flag_bits(
-            set,
-            rows.clone(),
-        ))))
+        Arc::new(BooleanArray::from(BooleanBuffer::collect_bool(n, |i| {
+            set.contains(at + i)
+        })))
     };
     let [phi1_b, psi_b, alpha_b] = witness_columns(ws, robot, b, rows.clone());
     let [ix, iy, iz, px, py, pz, iw, gamma] = coordinate_columns(ws, rows.clone());
@@ -92,11 +92,6 @@ fn branch_columns(
     out.push(Arc::new(status_column(ws, b, rows.clone())));
     out.push(bools(&b.uncertain_barrier));
     out
-}
-
-/// Whether each node of `rows` is in `set`.
-fn flag_bits(set: &NodeSet, rows: Range<usize>) -> Vec<bool> {
-    rows.map(|i| set.contains(i)).collect()
 }
 
 /// The component labels of `rows` (null where unreachable).
@@ -369,33 +364,29 @@ fn row_group(
         },
     );
     let mut columns: Vec<Option<Column>> = (0..COLUMNS.len()).map(|_| None).collect();
-    let mut put = |key: ChunkKey, c: Column| columns[key.column] = Some(c);
-    for (key, column) in coordinate_chunks(&keys, coordinates, encoded) {
-        put(key, column);
+    let mut put = |column: usize, c: Column| columns[column] = Some(c);
+    for (key, chunk) in coordinate_chunks(&keys, coordinates, encoded) {
+        put(key.column, chunk);
     }
     for (name, sigma) in [
         ("sigma1", branch.branch.sigma1_or_zero()),
         ("sigma2", branch.branch.sigma2()),
     ] {
         let key = key(name, sigma as i64 as u64);
-        let column = match encoded.insert(key) {
+        let chunk = match encoded.insert(key) {
             true => Column::Values(Values::Int32(vec![i32::from(sigma); n]), Some(key)),
             false => Column::Reuse(key),
         };
-        put(key, column);
+        put(key.column, chunk);
     }
-    let plain = |name: &str| key(name, 0);
     for (name, bits) in FLAGS.into_iter().zip(flags) {
-        put(plain(name), Column::Values(Values::Bool(bits), None));
+        put(column(name), Column::Values(Values::Bool(bits), None));
     }
     for (name, array) in ["phi1_b", "psi_b", "alpha_b"].into_iter().zip(witnesses) {
-        put(plain(name), Column::Arrow(vec![array]));
+        put(column(name), Column::Arrow(vec![array]));
     }
-    put(plain("component"), Column::Arrow(vec![component]));
-    put(
-        plain("status"),
-        Column::Arrow(vec![Arc::new(status) as ArrayRef]),
-    );
+    put(column("component"), Column::Arrow(vec![component]));
+    put(column("status"), Column::Arrow(vec![Arc::new(status)]));
     columns
         .into_iter()
         .map(|c| c.expect("every column built"))
@@ -457,7 +448,7 @@ fn branch_flags(b: &BranchWorkspace, rows: Range<usize>) -> [Vec<bool>; 5] {
         &b.closed_by_structure,
         &b.uncertain_barrier,
     ]
-    .map(|set| flag_bits(set, rows.clone()))
+    .map(|set| rows.clone().map(|i| set.contains(i)).collect())
 }
 
 /// The integer columns that are runs or steps of one value (node indices,

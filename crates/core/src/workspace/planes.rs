@@ -91,10 +91,10 @@ pub(crate) fn fast_by_plane(
     let planes = planes(&slice.grid);
     let mut out = Witnesses::new(slice.grid.len());
     for plane in &planes {
-        let mut candidates: Vec<Candidates> = initial
-            .map(|w| Candidates::at(w, plane.start))
-            .into_iter()
-            .collect();
+        // The robot alone's witnesses: the first candidates, and the nodes
+        // searched.
+        let within = initial.map(|w| Candidates::at(w, plane.start));
+        let mut candidates: Vec<Candidates> = within.into_iter().collect();
         let source = plane.from.map(|p| {
             let source = &planes[p];
             let turn = (source.layer != plane.layer).then(|| {
@@ -115,7 +115,7 @@ pub(crate) fn fast_by_plane(
         let start = Start {
             candidates: &candidates,
             first: plane.start,
-            within: initial.map(|w| Candidates::at(w, plane.start)),
+            within,
         };
         let found = fast_branch(
             &setups[plane.layer],
