@@ -14,10 +14,11 @@
 //! (deepest first), else by clipping lines of one middle box against the
 //! other. Failing that, the overlap on every separating axis over the
 //! family is tried; against a beam, also the robot boxes' axes clipped
-//! against it ([`segment_in_beam`]). A margin of [`CERTAIN_MARGIN`] inside every face covers
-//! the difference between the float frames (orthonormal to 1e-6, as
-//! validated) and exact ones; for a beam, a point that deep inside both
-//! boxes holds a ball of that radius, so the overlap along every axis
+//! against it ([`segment_in_beam`]). Candidate points are screened in
+//! floats first (`chord`). A margin of [`CERTAIN_MARGIN`] inside every
+//! face covers the float frames (orthonormal to 1e-6, as validated)
+//! against exact ones; for a beam, a point that deep inside both boxes
+//! holds a ball of that radius, so the overlap along every axis
 //! exceeds the penetration tolerance τ.
 
 use nalgebra::{Matrix3, Vector3};
@@ -26,6 +27,8 @@ use super::interval::Iv;
 use crate::collision::Obb;
 use crate::robot::Robot;
 use crate::structure::PENETRATION_DEPTH;
+use chord::TurnChord;
+mod chord;
 
 /// How deep inside every face (cm) the common point must be.
 pub const CERTAIN_MARGIN: f64 = 1e-4;
@@ -339,7 +342,12 @@ fn middles_meet(a: &IvBox, b: &IvBox, margin: f64) -> Option<(Obb, Obb)> {
 fn share_at(a: &IvBox, b: &IvBox, ma: &Obb, mb: &Obb, margin: f64) -> bool {
     let (ma, mb) = (*ma, *mb);
     let smallest = ma.half_extents.min().min(mb.half_extents.min());
-    let holds = |x: &Vector3<f64>| a.certainly_holds(x, margin) && b.certainly_holds(x, margin);
+    let Some(chords) = TurnChord::both(a, b, margin) else {
+        return false;
+    };
+    let holds = |x: &Vector3<f64>| {
+        chords.iter().all(|c| c.may_hold(x)) && [a, b].iter().all(|f| f.certainly_holds(x, margin))
+    };
     for fraction in [0.3, 0.1] {
         let depth = (fraction * smallest).max(margin);
         if let Some(x) = common_point(&ma, &mb, depth)

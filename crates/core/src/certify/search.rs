@@ -18,22 +18,37 @@ pub struct CertifyOptions {
     /// undecided.
     pub max_boxes: usize,
     /// Boxes examined at most for a block of nodes at once, before it is
-    /// halved.
+    /// halved: the largest blocks' budget ([`CertifyOptions::block_budget`]).
     pub block_boxes: usize,
 }
 
+/// Boxes a block of nodes may examine per node it holds (within the
+/// bounds of [`CertifyOptions::block_budget`]).
+pub const BLOCK_BOXES_PER_NODE: usize = 64;
+
 impl Default for CertifyOptions {
-    /// 0.01° / 0.01 cm, 2 000 boxes a node, 250 a block.
+    /// 0.01° / 0.01 cm, 2 000 boxes a node, at most 500 a block.
     fn default() -> Self {
         CertifyOptions {
             min_width: 0.01,
             max_boxes: 2_000,
-            block_boxes: 250,
+            block_boxes: 500,
         }
     }
 }
 
 impl CertifyOptions {
+    /// The budget of a block of `nodes` nodes: [`BLOCK_BOXES_PER_NODE`] a
+    /// node, at least a quarter of [`CertifyOptions::block_boxes`] and at
+    /// most all of it. A proof over a block stands for as many node proofs
+    /// as it holds nodes, so a larger block may spend more before it is
+    /// halved; a small one gives up sooner, since its halves' proofs cost
+    /// little more.
+    pub fn block_budget(&self, nodes: usize) -> usize {
+        let floor = self.block_boxes / 4;
+        (BLOCK_BOXES_PER_NODE * nodes).clamp(floor, self.block_boxes)
+    }
+
     /// Checks the limits: a positive, finite width and non-zero budgets;
     /// the error names the option.
     pub fn validate(&self) -> crate::error::Result<()> {

@@ -29,7 +29,7 @@ use crate::workspace::Slice;
 use crate::workspace::bitset::NodeSet;
 
 /// Side (nodes) of the tiles the grid is cut into for the threads.
-const TILE: usize = 32;
+const TILE: usize = 16;
 
 /// What certifying one branch found.
 #[derive(Debug, Clone)]
@@ -46,6 +46,8 @@ pub struct BranchProof {
     /// Total volume of the undecided leaves (deg²·cm in case 2, deg·cm in
     /// case 1), over every undecided node.
     pub undecided_volume: f64,
+    /// Time the threads spent on this branch's proofs, summed (s).
+    pub seconds: f64,
 }
 
 /// The outcome of one block or node.
@@ -69,45 +71,85 @@ impl Tally {
     }
 }
 
-/// Certifies every node of `branch` without a witness in `witnesses`,
-/// against `structure`, layer by layer.
-pub fn certify_branch(
+/// Certifies every node of every branch of `branches` without a witness
+/// in its `witnesses`, against `structure`: the tiles of every branch and
+/// layer go to the threads together (one branch's tiles alone leave a
+/// thread idle behind the slowest), each tile's result independent of
+/// the others.
+pub fn certify_branches(
     robot: &Robot,
     slice: &Slice,
     structure: &Structure,
-    branch: Branch,
-    witnesses: &Witnesses,
+    branches: &[Branch],
+    witnesses: &[Witnesses],
     options: &CertifyOptions,
     progress: &dyn Progress,
-) -> BranchProof {
+) -> Vec<BranchProof> {
     let grid = slice.grid;
     let psi_range = leg_length_range(robot);
-    let dims = grid.dims();
-    let mut total = Tally::default();
-    let tiles = tiles(dims);
-    for layer in 0..grid.layers {
-        let rotation = slice.layer_rotation(layer);
-        let setup =
-            BranchSetup::with_psi_range(robot, rotation.matrix(), branch, structure, psi_range);
-        let job = Job {
-            robot,
-            structure,
-            slice,
-            layer,
-            rotation: *rotation.matrix(),
-            branch,
-            setup: &setup,
-            witnesses,
-            options,
-            progress,
-        };
-        let tally = tiles
-            .par_iter()
-            .map(|t| job.block(t.clone(), None))
-            .reduce(Tally::default, Tally::join);
-        total = total.join(tally);
+    let setups: Vec<(usize, usize, BranchSetup)> = (0..branches.len())
+        .flat_map(|b| (0..grid.layers).map(move |layer| (b, layer)))
+        .map(|(b, layer)| {
+            let rotation = slice.layer_rotation(layer);
+            let setup = BranchSetup::with_psi_range(
+                robot,
+                rotation.matrix(),
+                branches[b],
+                structure,
+                psi_range,
+            );
+            (b, layer, setup)
+        })
+        .collect();
+    let jobs: Vec<(usize, Job)> = setups
+        .iter()
+        .map(|(b, layer, setup)| {
+            let job = Job {
+                robot,
+                structure,
+                slice,
+                layer: *layer,
+                rotation: *slice.layer_rotation(*layer).matrix(),
+                branch: branches[*b],
+                setup,
+                witnesses: &witnesses[*b],
+                options,
+                progress,
+            };
+            (*b, job)
+        })
+        .collect();
+    let tiles = tiles(grid.dims());
+    let work: Vec<(usize, &Job, &[Range<usize>; 3])> = jobs
+        .iter()
+        .flat_map(|(b, job)| tiles.iter().map(move |t| (*b, job, t)))
+        .collect();
+    let tallies: Vec<(usize, Tally, f64)> = work
+        .par_iter()
+        .map(|&(b, job, tile)| {
+            let start = Instant::now();
+            let tally = job.block(tile.clone(), None);
+            (b, tally, start.elapsed().as_secs_f64())
+        })
+        .collect();
+    let mut totals: Vec<(Tally, f64)> = (0..branches.len())
+        .map(|_| (Tally::default(), 0.0))
+        .collect();
+    for (b, tally, seconds) in tallies {
+        let (total, time) = &mut totals[b];
+        *total = std::mem::take(total).join(tally);
+        *time += seconds;
     }
-    let mut undecided = NodeSet::new(grid.len());
+    totals
+        .into_iter()
+        .map(|(total, seconds)| branch_proof(grid.len(), total, seconds))
+        .collect()
+}
+
+/// One branch's proof from the tallies of its tiles (`seconds`: their
+/// work, summed over the threads).
+fn branch_proof(nodes: usize, mut total: Tally, seconds: f64) -> BranchProof {
+    let mut undecided = NodeSet::new(nodes);
     for i in &total.undecided {
         undecided.insert(*i);
     }
@@ -118,6 +160,7 @@ pub fn certify_branch(
         proved: total.proved,
         boxes: total.boxes,
         undecided_volume: total.volume,
+        seconds,
     }
 }
 
@@ -204,7 +247,7 @@ impl Job<'_> {
             // positions' spread dominates their enclosures.
             let spread = (hi - lo).max();
             let options = CertifyOptions {
-                max_boxes: self.options.block_boxes,
+                max_boxes: self.options.block_budget(nodes.len()),
                 min_width: self.options.min_width.max(spread),
                 ..*self.options
             };
@@ -313,18 +356,17 @@ pub(super) fn certify_all(
         .map(|w| (0..w.len()).filter(|&i| !w.contains(i)).count())
         .sum();
     progress.start("certifying", open as u64);
+    let proved = certify_branches(
+        robot,
+        slice,
+        structure,
+        branches,
+        &witnesses,
+        &options.certify,
+        progress,
+    );
     let mut proofs = Vec::new();
-    for (b, &branch) in branches.iter().enumerate() {
-        let start = Instant::now();
-        let proof = certify_branch(
-            robot,
-            slice,
-            structure,
-            branch,
-            &witnesses[b],
-            &options.certify,
-            progress,
-        );
+    for (b, proof) in proved.into_iter().enumerate() {
         for (i, dv) in &proof.found {
             witnesses[b].set(*i, Witness::new(dv));
         }
@@ -334,7 +376,7 @@ pub(super) fn certify_all(
             found: proof.found.len(),
             boxes: proof.boxes,
             undecided_volume: proof.undecided_volume,
-            time_s: start.elapsed().as_secs_f64(),
+            time_s: proof.seconds,
         };
         proofs.push(Some((proof.undecided, counts)));
     }

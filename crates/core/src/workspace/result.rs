@@ -61,7 +61,8 @@ pub struct ProofCounts {
     /// Total volume of the undecided leaves (deg²·cm in case 2, deg·cm in
     /// case 1).
     pub undecided_volume: f64,
-    /// Wall time of this branch's proofs (s).
+    /// Time the threads spent on this branch's proofs, summed (s): the
+    /// branches are certified together.
     pub time_s: f64,
 }
 
@@ -166,7 +167,7 @@ impl Workspace {
             );
             if let Some(p) = &b.proof {
                 s += &format!(
-                    "  {:<22} proved unreachable {:>6}  undecided {:>4}  found reachable {:>4}  uncertain barrier {:>4}  ({} boxes, {:.2} s)\n",
+                    "  {:<22} proved unreachable {:>6}  undecided {:>4}  found reachable {:>4}  uncertain barrier {:>4}  ({} boxes, {:.2} s of threads)\n",
                     "",
                     p.unreachable,
                     p.undecided,
