@@ -139,14 +139,15 @@ mod columns {
 
     /// Writes row groups as a Parquet file with `props` (from
     /// [`super::parquet_properties`]), streamed: each row group is encoded
-    /// as it comes — its columns in parallel — appended to `out`, and
-    /// dropped. The schema must be flat (one Parquet column per field). The
-    /// one Parquet writer of the crate's tables.
+    /// — its columns in parallel, while the iterator builds the next one —
+    /// appended to `out`, and dropped (at most two are held at once). The
+    /// schema must be flat (one Parquet column per field). The one Parquet
+    /// writer of the crate's tables.
     pub(crate) fn write_parquet(
         out: &mut (dyn Write + Send),
         schema: arrow_schema::SchemaRef,
         props: WriterProperties,
-        row_groups: impl IntoIterator<Item = Vec<Column>>,
+        row_groups: impl IntoIterator<Item = Vec<Column>, IntoIter: Send>,
     ) -> std::io::Result<()> {
         let other = std::io::Error::other;
         // ArrowWriter puts the Arrow schema in the file's metadata; its parts
@@ -156,31 +157,39 @@ mod columns {
         let descriptors: Vec<ColumnDescPtr> = file.schema_descr().columns().to_vec();
         let props = file.properties().clone();
         let mut kept: HashMap<ChunkKey, Chunk> = HashMap::new();
-        for (k, columns) in row_groups.into_iter().enumerate() {
+        let mut groups = row_groups.into_iter();
+        let mut next = groups.next();
+        let mut k = 0;
+        while let Some(columns) = next.take() {
             assert_eq!(columns.len(), descriptors.len(), "a flat schema");
             let writers = factory.create_column_writers(k).map_err(other)?;
-            let encoded: Vec<Encoded> = writers
-                .into_par_iter()
-                .zip(columns)
-                .enumerate()
-                .map(|(c, (mut w, column))| {
-                    Ok(match column {
-                        Column::Arrow(arrays) => {
-                            for array in &arrays {
-                                for leaf in compute_leaves(&schema.fields()[c], array)? {
-                                    w.write(&leaf)?;
+            k += 1;
+            let encode = || {
+                writers
+                    .into_par_iter()
+                    .zip(columns)
+                    .enumerate()
+                    .map(|(c, (mut w, column))| {
+                        Ok(match column {
+                            Column::Arrow(arrays) => {
+                                for array in &arrays {
+                                    for leaf in compute_leaves(&schema.fields()[c], array)? {
+                                        w.write(&leaf)?;
+                                    }
                                 }
+                                Encoded::Arrow(w.close()?)
                             }
-                            Encoded::Arrow(w.close()?)
-                        }
-                        Column::Values(values, key) => {
-                            Encoded::Plain(encode(&descriptors[c], &props, &values)?, key)
-                        }
-                        Column::Reuse(key) => Encoded::Reuse(key),
+                            Column::Values(values, key) => {
+                                Encoded::Plain(encode(&descriptors[c], &props, &values)?, key)
+                            }
+                            Column::Reuse(key) => Encoded::Reuse(key),
+                        })
                     })
-                })
-                .collect::<ParquetResult<_>>()
-                .map_err(other)?;
+                    .collect::<ParquetResult<Vec<Encoded>>>()
+            };
+            let (encoded, following) = rayon::join(encode, || groups.next());
+            next = following;
+            let encoded = encoded.map_err(other)?;
             let mut group = file.next_row_group().map_err(other)?;
             for column in encoded {
                 let chunk = match column {

@@ -138,28 +138,32 @@ fn witness_columns(
 type Coordinates = ([Vec<u32>; 4], [Vec<f64>; 4]);
 
 /// The node indices (ix, iy, iz, iw) and coordinates (px, py, pz in cm,
-/// gamma_deg) of `rows`, in one pass (no division per value).
-fn coordinates(ws: &Workspace, rows: Range<usize>) -> Coordinates {
+/// gamma_deg) of `rows`, in one pass (no division per value); the vectors
+/// of coordinate k stay empty unless `wanted[k]`.
+fn coordinates(ws: &Workspace, rows: Range<usize>, wanted: [bool; 4]) -> Coordinates {
     let grid = &ws.slice.grid;
     let n = rows.len();
+    let capacity = |k: usize| if wanted[k] { n } else { 0 };
     let values: Vec<Vec<f64>> = grid
         .axes
         .iter()
         .map(|a| (0..a.n).map(|k| a.value(k)).collect())
         .collect();
     let gamma: Vec<f64> = (0..grid.layers).map(|k| ws.slice.gamma_deg(k)).collect();
-    let mut index: [Vec<u32>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
-    let mut value: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
+    let mut index: [Vec<u32>; 4] = std::array::from_fn(|k| Vec::with_capacity(capacity(k)));
+    let mut value: [Vec<f64>; 4] = std::array::from_fn(|k| Vec::with_capacity(capacity(k)));
     let dims = grid.dims();
     let mut c = grid.coords(rows.start);
     let mut layer = grid.layer(rows.start);
     for _ in rows {
-        for k in 0..3 {
+        for k in (0..3).filter(|&k| wanted[k]) {
             index[k].push(c[k] as u32);
             value[k].push(values[k][c[k]]);
         }
-        index[3].push(layer as u32);
-        value[3].push(gamma[layer]);
+        if wanted[3] {
+            index[3].push(layer as u32);
+            value[3].push(gamma[layer]);
+        }
         // The next node: x fastest, then y, z and the layer.
         let mut k = 0;
         while k < 3 {
@@ -179,7 +183,7 @@ fn coordinates(ws: &Workspace, rows: Range<usize>) -> Coordinates {
 
 /// [`coordinates`] as the columns ix, iy, iz, px, py, pz, iw, gamma_deg.
 fn coordinate_columns(ws: &Workspace, rows: Range<usize>) -> [ArrayRef; 8] {
-    let (index, value) = coordinates(ws, rows);
+    let (index, value) = coordinates(ws, rows, [true; 4]);
     let [ix, iy, iz, iw] = index.map(|v| Arc::new(UInt32Array::from(v)) as ArrayRef);
     let [px, py, pz, gamma] = value.map(|v| Arc::new(Float64Array::from(v)) as ArrayRef);
     [ix, iy, iz, px, py, pz, iw, gamma]
@@ -244,7 +248,7 @@ fn batch(
 
 /// Writes `nodes.parquet` (Snappy-compressed), streamed: row groups of
 /// [`group_rows`] rows (none across two branches), each built column by
-/// column and its columns encoded in parallel.
+/// column while the one before is encoded, its columns in parallel.
 pub fn write_nodes_parquet(
     out: &mut (dyn Write + Send),
     ws: &Workspace,
@@ -343,11 +347,14 @@ fn row_group(
             (key(INDICES[k], from), key(POSITIONS[k], from))
         })
         .collect();
-    let any_new = keys.iter().any(|(i, _)| !encoded.contains(i));
+    let new: [bool; 4] = std::array::from_fn(|k| !encoded.contains(&keys[k].0));
     let ((coordinates, flags), (witnesses, (component, status))) = rayon::join(
         || {
             rayon::join(
-                || any_new.then(|| self::coordinates(ws, rows.clone())),
+                || {
+                    new.contains(&true)
+                        .then(|| self::coordinates(ws, rows.clone(), new))
+                },
                 || branch_flags(branch, rows.clone()),
             )
         },
@@ -395,7 +402,7 @@ fn row_group(
 
 /// The index and position chunks of the four coordinates under their
 /// `keys` (from [`coordinate_origin`]): those not `encoded` yet from
-/// `values` ([`coordinates`] of the rows, computed when any is new), the
+/// `values` ([`coordinates`] of the rows: those of the new ones), the
 /// others reused.
 fn coordinate_chunks(
     keys: &[(ChunkKey, ChunkKey)],
