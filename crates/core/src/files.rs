@@ -65,6 +65,11 @@ pub(crate) fn parquet_properties() -> parquet::file::properties::WriterPropertie
 
 #[cfg(feature = "parquet")]
 pub(crate) use columns::{ChunkKey, Column, Values, write_parquet};
+#[cfg(feature = "parquet")]
+pub(crate) use dictionary::{Dictionary, DoubleKeys, Keyed, NULL_KEY};
+
+#[cfg(feature = "parquet")]
+mod dictionary;
 
 /// The Parquet writer of the crate's tables: row groups whose columns are
 /// encoded in parallel, from Arrow arrays or straight from plain values,
@@ -101,7 +106,8 @@ mod columns {
         pub rows: usize,
     }
 
-    /// Values of a column without nulls, in the column's physical type.
+    /// Values of a column in the column's physical type: plain, without
+    /// nulls, or as dictionary keys.
     pub(crate) enum Values {
         /// BOOLEAN.
         Bool(Vec<bool>),
@@ -109,6 +115,8 @@ mod columns {
         Int32(Vec<i32>),
         /// DOUBLE.
         Double(Vec<f64>),
+        /// Dictionary keys (nulls allowed where the column is nullable).
+        Keyed(super::Keyed),
     }
 
     /// One column of a row group.
@@ -223,6 +231,10 @@ mod columns {
         props: &WriterPropertiesPtr,
         values: &Values,
     ) -> ParquetResult<Chunk> {
+        if let Values::Keyed(keyed) = values {
+            let (bytes, close) = super::dictionary::encode_keyed(descr, props, keyed)?;
+            return Ok(Chunk { bytes, close });
+        }
         let mut sink = TrackedWrite::new(Vec::new());
         let close = {
             let pages = Box::new(SerializedPageWriter::new(&mut sink));

@@ -6,25 +6,23 @@ use std::io::Write;
 use std::ops::Range;
 use std::sync::Arc;
 
-use arrow_array::types::Int8Type;
-use arrow_array::{
-    ArrayRef, BooleanArray, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray,
-    UInt32Array,
-};
-use arrow_buffer::{BooleanBuffer, BooleanBufferBuilder, NullBuffer};
+use arrow_array::RecordBatch;
 use arrow_schema::{DataType, Field, Schema};
-
-use super::bitset::NodeSet;
-use super::grid::Grid;
-use super::result::BranchWorkspace;
-use super::table::{COLUMNS, STATUSES, fixed_alpha_b, status_index};
 use parquet::basic::Encoding;
 use parquet::file::properties::{EnabledStatistics, WriterProperties};
 use parquet::schema::types::ColumnPath;
 
-use crate::files::{ChunkKey, Column, Values, parquet_properties, write_parquet};
+use super::grid::Grid;
+use super::result::BranchWorkspace;
+use super::table::COLUMNS;
+use crate::files::{
+    ChunkKey, Column, Dictionary, Keyed, Values, parquet_properties, write_parquet,
+};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
+use columns::{Coordinates, branch_columns, component_column, status_keys, witness_keys};
+
+mod columns;
 
 /// The Arrow schema of the table (types as in the module's table).
 pub fn schema() -> Schema {
@@ -59,156 +57,6 @@ pub fn schema() -> Schema {
             .map(|(name, (t, nullable))| Field::new(*name, t, nullable))
             .collect::<Vec<_>>(),
     )
-}
-
-/// The columns of one branch's rows, built column by column (the values
-/// of [`for_each_row`], which the CSV writes row by row).
-fn branch_columns(
-    ws: &Workspace,
-    robot: &Robot,
-    b: &BranchWorkspace,
-    rows: Range<usize>,
-) -> Vec<ArrayRef> {
-    let n = rows.len();
-    let at = rows.start;
-    let bools = |set: &NodeSet| -> ArrayRef {
-        Arc::new(BooleanArray::from(BooleanBuffer::collect_bool(n, |i| {
-            set.contains(at + i)
-        })))
-    };
-    let [phi1_b, psi_b, alpha_b] = witness_columns(ws, robot, b, rows.clone());
-    let [ix, iy, iz, px, py, pz, iw, gamma] = coordinate_columns(ws, rows.clone());
-    let mut out: Vec<ArrayRef> = vec![ix, iy, iz, px, py, pz];
-    out.push(Arc::new(Int8Array::from_value(
-        b.branch.sigma1_or_zero(),
-        n,
-    )));
-    out.push(Arc::new(Int8Array::from_value(b.branch.sigma2(), n)));
-    out.extend([bools(&b.reachable), bools(&b.boundary), bools(&b.barrier)]);
-    out.push(component_column(b, rows.clone()));
-    out.extend([phi1_b, psi_b, alpha_b]);
-    out.push(bools(&b.closed_by_structure));
-    out.extend([iw, gamma]);
-    out.push(Arc::new(status_column(ws, b, rows.clone())));
-    out.push(bools(&b.uncertain_barrier));
-    out
-}
-
-/// The component labels of `rows` (null where unreachable).
-fn component_column(b: &BranchWorkspace, rows: Range<usize>) -> ArrayRef {
-    Arc::new(UInt32Array::from_iter(rows.map(|i| b.component(i))))
-}
-
-/// The witness columns φ1B (deg), ψB (cm), αB (deg) of `rows`, null where
-/// the node is unreachable; αB computed where the branch fixes it (case 1).
-fn witness_columns(
-    ws: &Workspace,
-    robot: &Robot,
-    b: &BranchWorkspace,
-    rows: Range<usize>,
-) -> [ArrayRef; 3] {
-    let n = rows.len();
-    let fixed_alpha_b = fixed_alpha_b(ws, robot, b);
-    let layer_len = ws.slice.grid.layer_len();
-    let mut witness: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
-    let mut valid = BooleanBufferBuilder::new(n);
-    for i in rows {
-        let dv = b.witness(i);
-        valid.append(dv.is_some());
-        let [phi1_b, psi_b, alpha_b] = match dv {
-            Some(dv) => [
-                dv.phi1_b.to_degrees(),
-                dv.psi_b,
-                fixed_alpha_b[i / layer_len]
-                    .unwrap_or(dv.alpha_b)
-                    .to_degrees(),
-            ],
-            None => [0.0; 3],
-        };
-        witness[0].push(phi1_b);
-        witness[1].push(psi_b);
-        witness[2].push(alpha_b);
-    }
-    let valid = NullBuffer::new(valid.finish());
-    witness.map(|v| Arc::new(Float64Array::new(v.into(), Some(valid.clone()))) as ArrayRef)
-}
-
-/// The node indices (ix, iy, iz, iw) and the coordinates (px, py, pz in
-/// cm, gamma_deg in degrees) of consecutive nodes, one vector each.
-type Coordinates = ([Vec<u32>; 4], [Vec<f64>; 4]);
-
-/// The node indices (ix, iy, iz, iw) and coordinates (px, py, pz in cm,
-/// gamma_deg) of `rows`, in one pass (no division per value); the vectors
-/// of coordinate k stay empty unless `wanted[k]`.
-fn coordinates(ws: &Workspace, rows: Range<usize>, wanted: [bool; 4]) -> Coordinates {
-    let grid = &ws.slice.grid;
-    let n = rows.len();
-    let capacity = |k: usize| if wanted[k] { n } else { 0 };
-    let values: Vec<Vec<f64>> = grid
-        .axes
-        .iter()
-        .map(|a| (0..a.n).map(|k| a.value(k)).collect())
-        .collect();
-    let gamma: Vec<f64> = (0..grid.layers).map(|k| ws.slice.gamma_deg(k)).collect();
-    let mut index: [Vec<u32>; 4] = std::array::from_fn(|k| Vec::with_capacity(capacity(k)));
-    let mut value: [Vec<f64>; 4] = std::array::from_fn(|k| Vec::with_capacity(capacity(k)));
-    let dims = grid.dims();
-    let mut c = grid.coords(rows.start);
-    let mut layer = grid.layer(rows.start);
-    for _ in rows {
-        for k in (0..3).filter(|&k| wanted[k]) {
-            index[k].push(c[k] as u32);
-            value[k].push(values[k][c[k]]);
-        }
-        if wanted[3] {
-            index[3].push(layer as u32);
-            value[3].push(gamma[layer]);
-        }
-        // The next node: x fastest, then y, z and the layer.
-        let mut k = 0;
-        while k < 3 {
-            c[k] += 1;
-            if c[k] < dims[k] {
-                break;
-            }
-            c[k] = 0;
-            k += 1;
-        }
-        if k == 3 {
-            layer += 1;
-        }
-    }
-    (index, value)
-}
-
-/// [`coordinates`] as the columns ix, iy, iz, px, py, pz, iw, gamma_deg.
-fn coordinate_columns(ws: &Workspace, rows: Range<usize>) -> [ArrayRef; 8] {
-    let (index, value) = coordinates(ws, rows, [true; 4]);
-    let [ix, iy, iz, iw] = index.map(|v| Arc::new(UInt32Array::from(v)) as ArrayRef);
-    let [px, py, pz, gamma] = value.map(|v| Arc::new(Float64Array::from(v)) as ArrayRef);
-    [ix, iy, iz, px, py, pz, iw, gamma]
-}
-
-/// The `status` column, its dictionary in the order the values first
-/// appear (as a dictionary builder fed row by row makes it).
-fn status_column(
-    ws: &Workspace,
-    b: &BranchWorkspace,
-    rows: Range<usize>,
-) -> DictionaryArray<Int8Type> {
-    let mut values: Vec<&'static str> = Vec::with_capacity(STATUSES.len());
-    let mut key_of = [-1i8; STATUSES.len()];
-    let keys: Vec<i8> = rows
-        .map(|i| {
-            let s = status_index(ws, b, i);
-            if key_of[s] < 0 {
-                key_of[s] = values.len() as i8;
-                values.push(STATUSES[s]);
-            }
-            key_of[s]
-        })
-        .collect();
-    DictionaryArray::new(Int8Array::from(keys), Arc::new(StringArray::from(values)))
 }
 
 /// Rows per record batch that [`record_batch_of`]'s callers ask for at a
@@ -353,18 +201,18 @@ fn row_group(
             rayon::join(
                 || {
                     new.contains(&true)
-                        .then(|| self::coordinates(ws, rows.clone(), new))
+                        .then(|| columns::coordinates(ws, rows.clone(), new))
                 },
                 || branch_flags(branch, rows.clone()),
             )
         },
         || {
             rayon::join(
-                || witness_columns(ws, robot, branch, rows.clone()),
+                || witness_keys(ws, robot, branch, rows.clone()),
                 || {
                     rayon::join(
                         || component_column(branch, rows.clone()),
-                        || status_column(ws, branch, rows.clone()),
+                        || status_keys(ws, branch, rows.clone()),
                     )
                 },
             )
@@ -389,11 +237,19 @@ fn row_group(
     for (name, bits) in FLAGS.into_iter().zip(flags) {
         put(column(name), Column::Values(Values::Bool(bits), None));
     }
-    for (name, array) in ["phi1_b", "psi_b", "alpha_b"].into_iter().zip(witnesses) {
-        put(column(name), Column::Arrow(vec![array]));
+    for (name, keyed) in ["phi1_b", "psi_b", "alpha_b"].into_iter().zip(witnesses) {
+        put(column(name), Column::Values(Values::Keyed(keyed), None));
     }
     put(column("component"), Column::Arrow(vec![component]));
-    put(column("status"), Column::Arrow(vec![Arc::new(status)]));
+    let (values, keys) = status;
+    let status = Keyed {
+        values: Dictionary::Text(values),
+        keys,
+    };
+    put(
+        column("status"),
+        Column::Values(Values::Keyed(status), None),
+    );
     columns
         .into_iter()
         .map(|c| c.expect("every column built"))
