@@ -38,7 +38,7 @@ impl Default for CertifyOptions {
 }
 
 impl CertifyOptions {
-    /// The budget of a block of `nodes` nodes: [`BLOCK_BOXES_PER_NODE`] a
+    /// The budget of a block of `nodes` nodes: `BLOCK_BOXES_PER_NODE` (64) a
     /// node, at least a quarter of [`CertifyOptions::block_boxes`] and at
     /// most all of it. A proof over a block stands for as many node proofs
     /// as it holds nodes, so a larger block may spend more before it is
