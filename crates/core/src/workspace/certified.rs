@@ -87,36 +87,25 @@ pub fn certify_branches(
 ) -> Vec<BranchProof> {
     let grid = slice.grid;
     let psi_range = leg_length_range(robot);
-    let setups: Vec<(usize, usize, BranchSetup)> = (0..branches.len())
+    let jobs: Vec<(usize, Job)> = (0..branches.len())
         .flat_map(|b| (0..grid.layers).map(move |layer| (b, layer)))
         .map(|(b, layer)| {
-            let rotation = slice.layer_rotation(layer);
-            let setup = BranchSetup::with_psi_range(
-                robot,
-                rotation.matrix(),
-                branches[b],
-                structure,
-                psi_range,
-            );
-            (b, layer, setup)
-        })
-        .collect();
-    let jobs: Vec<(usize, Job)> = setups
-        .iter()
-        .map(|(b, layer, setup)| {
+            let rotation = *slice.layer_rotation(layer).matrix();
+            let branch = branches[b];
+            let setup = BranchSetup::with_psi_range(robot, &rotation, branch, structure, psi_range);
             let job = Job {
                 robot,
                 structure,
                 slice,
-                layer: *layer,
-                rotation: *slice.layer_rotation(*layer).matrix(),
-                branch: branches[*b],
+                layer,
+                rotation,
+                branch,
                 setup,
-                witnesses: &witnesses[*b],
+                witnesses: &witnesses[b],
                 options,
                 progress,
             };
-            (*b, job)
+            (b, job)
         })
         .collect();
     let tiles = tiles(grid.dims());
@@ -192,7 +181,7 @@ struct Job<'a> {
     /// The layer's orientation R_k.
     rotation: Matrix3<f64>,
     branch: Branch,
-    setup: &'a BranchSetup<'a>,
+    setup: BranchSetup<'a>,
     witnesses: &'a Witnesses,
     options: &'a CertifyOptions,
     progress: &'a dyn Progress,

@@ -9,15 +9,20 @@ use nalgebra::{Matrix3, Vector3};
 use super::IvBox;
 
 /// A necessary condition of [`IvBox::certainly_holds`] in floats, from the
-/// family's turn alone. At the middle origin o and turns θ over [θ0, θ1]
+/// family's turn and the spread of its origin. At the middle origin o and
+/// turns θ over [θ0, θ1]
 /// (width Δ), x's coordinates v(θ) = Rz(θ)ᵀ·frameᵀ·(x − o) move by
 /// v0(θ1) − v0(θ0) = 2·sin(Δ/2)·v1(θ̄) and v1(θ1) − v1(θ0) =
 /// −2·sin(Δ/2)·v0(θ̄) (θ̄ the middle turn). Every enclosure of the local
 /// coordinates is at least that wide, and lying inside by the margin
 /// leaves it at most `room` wide: a point where 2·sin(Δ/2)·|v1(θ̄)|
 /// exceeds the room along x (or |v0(θ̄)| the room along y) never holds,
-/// and is rejected without the interval arithmetic. The tilt of the hip
-/// mixes local x and z, so for it only the y bound is used.
+/// and is rejected without the interval arithmetic. Likewise at the middle
+/// turn, v_k spans Σᵢ |axesᵢₖ|·w(oᵢ) over the enclosed origins: wider than
+/// the room, no point holds (`never`). The tilt of the hip mixes local x
+/// and z, so for it only local y is bounded. Both bounds hold for the
+/// enclosures `certainly_holds` computes from the same intervals, so its
+/// answers are unchanged.
 pub(super) struct TurnChord {
     origin: Vector3<f64>,
     /// frame · Rz(θ̄).
@@ -32,11 +37,10 @@ pub(super) struct TurnChord {
 }
 
 impl TurnChord {
+    /// The bounds of family `b`, for points `margin` inside its faces.
     pub(super) fn of(b: &IvBox, margin: f64) -> TurnChord {
         let room = |k: usize| b.hi[k].lo - b.lo[k].hi - 2.0 * margin + 1e-9;
         let axes = b.frame * Matrix3::new_rotation(b.turn.mid());
-        // At a fixed turn, v_k = axes_kᵀ·(x − o) spans Σ_i |axes_ik|·w(o_i)
-        // over the origins; the tilt leaves only local y unmixed.
         let spread = |k: usize| {
             (0..3)
                 .map(|i| axes[(i, k)].abs() * b.origin[i].width())
