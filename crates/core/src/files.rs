@@ -66,7 +66,7 @@ pub(crate) fn parquet_properties() -> parquet::file::properties::WriterPropertie
 #[cfg(feature = "parquet")]
 pub(crate) use columns::{ChunkKey, Column, Values, write_parquet};
 #[cfg(feature = "parquet")]
-pub(crate) use dictionary::{Dictionary, DoubleKeys, Keyed, NULL_KEY};
+pub(crate) use dictionary::{Dictionary, DoubleColumn, Keyed};
 
 #[cfg(feature = "parquet")]
 mod dictionary;

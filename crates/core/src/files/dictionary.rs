@@ -45,19 +45,35 @@ pub(crate) enum Dictionary {
     Text(Vec<&'static str>),
 }
 
-/// Keys for f64 values in the order they first appear: the last value's
-/// key is kept, so a run of one value is looked up once.
+/// A DOUBLE column built row by row as a [`Keyed`] chunk: each value's key
+/// in the order the values first appear, the last value's key kept, so a
+/// run of one value is looked up once.
 #[derive(Default)]
-pub(crate) struct DoubleKeys {
+pub(crate) struct DoubleColumn {
     values: Vec<f64>,
     index: HashMap<u64, u32>,
     last: Option<(u64, u32)>,
+    keys: Vec<u32>,
 }
 
-impl DoubleKeys {
-    /// The key of `value` (its bits: −0.0 and 0.0 are two values).
+impl DoubleColumn {
+    /// An empty column with room for `rows` rows.
+    pub fn with_capacity(rows: usize) -> Self {
+        DoubleColumn {
+            keys: Vec::with_capacity(rows),
+            ..DoubleColumn::default()
+        }
+    }
+
+    /// Appends a row: `value`, or a null (its bits are the key: −0.0 and
+    /// 0.0 are two values).
     #[inline]
-    pub fn key(&mut self, value: f64) -> u32 {
+    pub fn push(&mut self, value: Option<f64>) {
+        let key = value.map_or(NULL_KEY, |v| self.key(v));
+        self.keys.push(key);
+    }
+
+    fn key(&mut self, value: f64) -> u32 {
         let bits = value.to_bits();
         if let Some((last, key)) = self.last
             && last == bits
@@ -73,9 +89,12 @@ impl DoubleKeys {
         key
     }
 
-    /// The distinct values, in key order.
-    pub fn into_values(self) -> Vec<f64> {
-        self.values
+    /// The rows as a chunk to encode.
+    pub fn finish(self) -> Keyed {
+        Keyed {
+            values: Dictionary::Double(self.values),
+            keys: self.keys,
+        }
     }
 }
 
@@ -325,7 +344,7 @@ mod tests {
     use rand::rngs::SmallRng;
     use rand::{Rng, SeedableRng};
 
-    use super::{Dictionary, DoubleKeys, Keyed, NULL_KEY};
+    use super::{Dictionary, DoubleColumn, Keyed, NULL_KEY};
     use crate::files::{Column, Values, parquet_properties, write_parquet};
 
     const WORDS: [&str; 5] = ["reachable", "not_found", "", "undecided", "é"];
@@ -353,22 +372,15 @@ mod tests {
         out
     }
 
-    /// The values of `keys` through [`DoubleKeys`] (value k ↦ k/2 − 3).
+    /// The values of `keys` (key k ↦ k/2 − 3) through [`DoubleColumn`].
     fn keyed_doubles(keys: &[u32]) -> (Keyed, Vec<Option<f64>>) {
-        let mut dictionary = DoubleKeys::default();
         let values: Vec<Option<f64>> = keys
             .iter()
             .map(|&k| (k != NULL_KEY).then(|| 0.5 * f64::from(k) - 3.0))
             .collect();
-        let keys = values
-            .iter()
-            .map(|v| v.map_or(NULL_KEY, |v| dictionary.key(v)))
-            .collect();
-        let keyed = Keyed {
-            values: Dictionary::Double(dictionary.into_values()),
-            keys,
-        };
-        (keyed, values)
+        let mut column = DoubleColumn::with_capacity(values.len());
+        values.iter().for_each(|&v| column.push(v));
+        (column.finish(), values)
     }
 
     /// Chunks written from keys read back equal through the Parquet crate's

@@ -12,7 +12,7 @@ use arrow_array::{
 };
 use arrow_buffer::{BooleanBuffer, BooleanBufferBuilder, NullBuffer};
 
-use crate::files::{Dictionary, DoubleKeys, Keyed, NULL_KEY};
+use crate::files::{DoubleColumn, Keyed};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
 use crate::workspace::bitset::NodeSet;
@@ -78,7 +78,7 @@ pub(super) fn witness_columns(
     witness.map(|v| Arc::new(Float64Array::new(v.into(), Some(valid.clone()))) as ArrayRef)
 }
 
-/// [`witness_columns`] as dictionary keys (the values repeat in runs:
+/// [`witness_columns`] as dictionary chunks (the values repeat in runs:
 /// neighbouring nodes hold copies of one witness).
 pub(super) fn witness_keys(
     ws: &Workspace,
@@ -86,22 +86,17 @@ pub(super) fn witness_keys(
     b: &BranchWorkspace,
     rows: Range<usize>,
 ) -> [Keyed; 3] {
-    let n = rows.len();
-    let mut dictionaries: [DoubleKeys; 3] = Default::default();
-    let mut keys: [Vec<u32>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
+    let mut columns: [DoubleColumn; 3] =
+        std::array::from_fn(|_| DoubleColumn::with_capacity(rows.len()));
     for_each_witness(ws, robot, b, rows, |w| match w {
         Some(values) => {
-            for ((keys, dictionary), value) in keys.iter_mut().zip(&mut dictionaries).zip(values) {
-                keys.push(dictionary.key(value));
+            for (column, value) in columns.iter_mut().zip(values) {
+                column.push(Some(value));
             }
         }
-        None => keys.iter_mut().for_each(|k| k.push(NULL_KEY)),
+        None => columns.iter_mut().for_each(|c| c.push(None)),
     });
-    let mut keys = keys.into_iter();
-    dictionaries.map(|d| Keyed {
-        values: Dictionary::Double(d.into_values()),
-        keys: keys.next().expect("three columns"),
-    })
+    columns.map(DoubleColumn::finish)
 }
 
 /// Calls `f` with the witness φ1B (deg), ψB (cm), αB (deg) of each node of
