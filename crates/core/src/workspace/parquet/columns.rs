@@ -111,16 +111,23 @@ pub(super) fn for_each_witness(
 ) {
     let fixed_alpha_b = fixed_alpha_b(ws, robot, b);
     let layer_len = ws.slice.grid.layer_len();
-    for i in rows {
-        f(b.witness(i).map(|dv| {
-            [
-                dv.phi1_b.to_degrees(),
-                dv.psi_b,
-                fixed_alpha_b[i / layer_len]
-                    .unwrap_or(dv.alpha_b)
-                    .to_degrees(),
-            ]
-        }));
+    // Layer by layer: αB's fixed value is looked up once per layer, not
+    // by a division per row.
+    let mut from = rows.start;
+    while from < rows.end {
+        let layer = from / layer_len;
+        let end = rows.end.min((layer + 1) * layer_len);
+        let fixed = fixed_alpha_b[layer];
+        for i in from..end {
+            f(b.witness(i).map(|dv| {
+                [
+                    dv.phi1_b.to_degrees(),
+                    dv.psi_b,
+                    fixed.unwrap_or(dv.alpha_b).to_degrees(),
+                ]
+            }));
+        }
+        from = end;
     }
 }
 
@@ -200,15 +207,14 @@ pub(super) fn status_keys(
     rows: Range<usize>,
 ) -> (Vec<&'static str>, Vec<u32>) {
     let mut values: Vec<&'static str> = Vec::with_capacity(STATUSES.len());
-    let mut key_of = [u32::MAX; STATUSES.len()];
+    let mut key_of: [Option<u32>; STATUSES.len()] = [None; STATUSES.len()];
     let keys = rows
         .map(|i| {
             let s = status_index(ws, b, i);
-            if key_of[s] == u32::MAX {
-                key_of[s] = values.len() as u32;
+            *key_of[s].get_or_insert_with(|| {
                 values.push(STATUSES[s]);
-            }
-            key_of[s]
+                (values.len() - 1) as u32
+            })
         })
         .collect();
     (values, keys)
