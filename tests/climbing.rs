@@ -346,7 +346,8 @@ fn bfs_steps(
         let answers: Vec<bool> = pairs
             .par_iter()
             .map(|&(i, j)| {
-                let seed = o.pair_seed(i, j);
+                let (fixed, _, seed) = o.pair_test(holds[i], holds[j]);
+                let (i, j) = if fixed == holds[i] { (i, j) } else { (j, i) };
                 foothold_reach(robot, &s.beams, &poses[i], &poses[j], o.samples, seed)
                     == Reach::Reachable
             })

@@ -33,6 +33,7 @@ pub fn run_climb(args: &ClimbArgs) -> Result<()> {
     options.max_steps = args.max_steps;
     options.seed = args.seed;
     options.proof_boxes = args.proof_boxes;
+    options.max_memory_mib = args.max_memory;
     options.motion.joint.seed = args.seed;
     let names = [
         ("spacing", "--spacing"),

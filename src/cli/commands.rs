@@ -220,9 +220,15 @@ pub struct ClimbArgs {
     /// foothold pair.
     #[arg(long, value_name = "N", default_value_t = 500)]
     pub samples: usize,
-    /// Most steps of the climb.
+    /// Most steps of the climb: this, or three times the fewest steps the
+    /// distance to the goal allows, whichever is more.
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub max_steps: usize,
+    /// Most memory the footholds may take (MiB): a lattice (--spacing,
+    /// --yaw-step) whose footholds on the whole structure could take more
+    /// is refused before any is made.
+    #[arg(long, value_name = "MIB", default_value_t = 4096)]
+    pub max_memory: u64,
     /// Decision boxes per branch the certified method may examine to prove
     /// a foothold the test rejected unreachable (0: no proofs; proved
     /// footholds are drawn red, and a `no_path` is a proof only when every

@@ -367,6 +367,9 @@ impl SceneFile {
             .enumerate()
             .map(|(i, b)| b.validate(i))
             .collect::<Result<Vec<_>>>()?;
+        unique_names(beams.iter().map(|b| b.name.as_str()), |i| {
+            format!("beam[{i}].name")
+        })?;
         if beams.iter().filter(|b| b.support).count() > 1 {
             return Err(Error::invalid(
                 "beam",
@@ -409,16 +412,51 @@ impl TrajectoryFile {
     }
 }
 
+/// The largest size or coordinate (cm) a structure may have: 10 km, far
+/// beyond any bridge, far below where f64 loses the robot's millimetres.
+pub const MAX_COORDINATE_CM: f64 = 1e6;
+
+/// `v` (cm) finite and within ±[`MAX_COORDINATE_CM`]; the error names
+/// `field`.
+pub(crate) fn coordinate(field: &str, v: f64) -> Result<f64> {
+    finite(field, v)?;
+    if v.abs() > MAX_COORDINATE_CM {
+        return Err(Error::invalid(
+            field,
+            format!("{v} cm is beyond ±{MAX_COORDINATE_CM} cm (10 km)"),
+        ));
+    }
+    Ok(v)
+}
+
+/// An error naming `key` when two of `names` are equal.
+pub(crate) fn unique_names<'a>(
+    names: impl IntoIterator<Item = &'a str>,
+    key: impl Fn(usize) -> String,
+) -> Result<()> {
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, name) in names.into_iter().enumerate() {
+        if let Some(first) = seen.insert(name, i) {
+            return Err(Error::invalid(
+                key(i),
+                format!("the name `{name}` is already that of entry {first}: names must be unique"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl BeamFile {
     pub(crate) fn validate(self, i: usize) -> Result<Beam> {
         let field = format!("beam[{i}].size");
         for v in self.size {
-            if !(v.is_finite() && v > 0.0) {
+            coordinate(&field, v)?;
+            if v <= 0.0 {
                 return Err(Error::invalid(field, format!("{v} cm must be > 0")));
             }
         }
         for v in self.centre {
-            finite(&format!("beam[{i}].centre"), v)?;
+            coordinate(&format!("beam[{i}].centre"), v)?;
         }
         let rotation = match (self.matrix, self.euler_zyx_deg) {
             (None, None) => Rotation3::identity(),

@@ -253,7 +253,8 @@ pub fn certify_pose(
     let position = pose.translation.vector;
     let setup = crate::feasibility::kernel::BranchSetup::new(robot, rotation, branch, structure);
     let point = setup.node(&position);
-    let node = IntervalNode::new(robot, structure, rotation, &position, branch);
+    let node = IntervalNode::new(robot, structure, rotation, &position, branch)
+        .among(setup.beams_near_block([&position, &position]));
     certify(&node, Some(&point), options, keep)
 }
 

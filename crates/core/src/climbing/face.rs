@@ -186,6 +186,19 @@ impl Foothold {
             .all(|(a, b)| f.holds(&(centre + x * (a * hx) + z * (b * hz))))
     }
 
+    /// A total order of footholds (beam, face, then the bits of u, v and
+    /// the yaw): which of two footholds holds in their pair's test.
+    pub fn order_key(&self) -> (usize, Face, u64, u64, u64) {
+        let bits = |v: f64| (v + 0.0).to_bits();
+        (
+            self.beam,
+            self.face,
+            bits(self.at[0]),
+            bits(self.at[1]),
+            bits(self.yaw_deg),
+        )
+    }
+
     /// A label such as `beam 2 +y (10.0, 0.0) yaw 90°`.
     pub fn label(&self, beams: &[Beam]) -> String {
         format!(
@@ -244,28 +257,60 @@ impl Lattice {
     /// Every foothold of the lattice on the colliding beams' faces whose
     /// sole lies wholly on its face, beam by beam, face by face.
     pub fn footholds(&self, robot: &Robot, beams: &[Beam]) -> Vec<Foothold> {
-        let yaws = (360.0 / self.yaw_step_deg).round().max(1.0) as usize;
+        (0..beams.len())
+            .filter(|&b| beams[b].collide)
+            .flat_map(|b| self.footholds_on(robot, beams, b))
+            .collect()
+    }
+
+    /// The footholds of [`Lattice::footholds`] on beam `b` alone (none
+    /// on a beam that does not collide), face by face.
+    pub fn footholds_on(&self, robot: &Robot, beams: &[Beam], b: usize) -> Vec<Foothold> {
         let mut out = Vec::new();
-        for (b, beam) in beams.iter().enumerate().filter(|(_, b)| b.collide) {
-            for face in Face::ALL {
-                let f = FaceFrame::of(beam, face);
-                for u in self.points(f.half[0]) {
-                    for v in self.points(f.half[1]) {
-                        for k in 0..yaws {
-                            let h = Foothold {
-                                beam: b,
-                                face,
-                                at: [u, v],
-                                yaw_deg: k as f64 * self.yaw_step_deg,
-                            };
-                            if h.sole_on_face(robot, beams) {
-                                out.push(h);
-                            }
+        if !beams[b].collide {
+            return out;
+        }
+        for face in Face::ALL {
+            let f = FaceFrame::of(&beams[b], face);
+            for u in self.points(f.half[0]) {
+                for v in self.points(f.half[1]) {
+                    for k in 0..self.yaws() {
+                        let h = Foothold {
+                            beam: b,
+                            face,
+                            at: [u, v],
+                            yaw_deg: k as f64 * self.yaw_step_deg,
+                        };
+                        if h.sole_on_face(robot, beams) {
+                            out.push(h);
                         }
                     }
                 }
             }
         }
         out
+    }
+
+    /// The yaws per point: 360° over the step, at least 1.
+    fn yaws(&self) -> usize {
+        (360.0 / self.yaw_step_deg).round().max(1.0) as usize
+    }
+
+    /// An upper bound on the lattice's footholds on the colliding beams
+    /// (points × yaws on every face, before the sole test), counted
+    /// without making them: what a climb may have to hold.
+    pub fn count_bound(&self, beams: &[Beam]) -> f64 {
+        let along = |half: f64| 2.0 * (half / self.spacing + 1e-9).floor() + 1.0;
+        let per_beam = |b: &Beam| -> f64 {
+            Face::ALL
+                .iter()
+                .map(|&face| {
+                    let f = FaceFrame::of(b, face);
+                    along(f.half[0]) * along(f.half[1])
+                })
+                .sum()
+        };
+        let points: f64 = beams.iter().filter(|b| b.collide).map(per_beam).sum();
+        points * self.yaws() as f64
     }
 }

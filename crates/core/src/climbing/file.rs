@@ -8,11 +8,12 @@
 use serde::Deserialize;
 
 use super::face::{Face, Foothold};
+use super::members::{Frame, MemberFile, NodeFile, member_beams};
 use crate::collision::Obb;
 use crate::error::{Error, Result};
 use crate::robot::Robot;
-use crate::scene::BeamFile;
-use crate::structure::{Beam, PENETRATION_DEPTH};
+use crate::scene::{BeamFile, unique_names};
+use crate::structure::{Beam, BeamSet};
 
 /// Which physical foot: the one labelled A at the start, or B.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -39,8 +40,8 @@ pub struct ClimbStructure {
     pub name: String,
     /// Free text.
     pub description: String,
-    /// The beams, in the world frame.
-    pub beams: Vec<Beam>,
+    /// The beams, in the world frame, with their broad phase.
+    pub beams: BeamSet,
     /// The start: feet A and B on their footholds.
     pub start: [Foothold; 2],
     /// The goal.
@@ -53,8 +54,16 @@ struct StructureFile {
     name: String,
     #[serde(default)]
     description: String,
+    /// The members' depth direction (`members.rs`).
+    up: Option<[f64; 3]>,
     #[serde(default)]
     beam: Vec<BeamFile>,
+    #[serde(default)]
+    node: Vec<NodeFile>,
+    #[serde(default)]
+    member: Vec<MemberFile>,
+    #[serde(default)]
+    sections: std::collections::BTreeMap<String, toml::Value>,
     climb: ClimbFile,
 }
 
@@ -107,7 +116,7 @@ fn beam_index(beams: &[Beam], name: &str, field: &str) -> Result<usize> {
 /// finite, the whole sole on the face, no beam inside the foot's box.
 fn foothold(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     (beam, face, at, yaw_deg): (&str, &str, [f64; 2], f64),
     field: &str,
 ) -> Result<Foothold> {
@@ -138,19 +147,17 @@ fn foothold(
     }
     let pose = h.pose(robot, beams);
     let foot = Obb::foot(robot, &pose.translation.vector, pose.rotation.matrix());
-    for b in beams.iter().filter(|b| b.collide) {
-        if foot.penetrates(&b.obb(), PENETRATION_DEPTH) {
-            return Err(Error::invalid(
-                field,
-                format!("`{}` overlaps the foot's box", b.name),
-            ));
-        }
+    if let Some(&k) = beams.penetrated_by(&foot).first() {
+        return Err(Error::invalid(
+            field,
+            format!("`{}` overlaps the foot's box", beams[k as usize].name),
+        ));
     }
     Ok(h)
 }
 
 /// The goal of `g`; errors name `field` and its keys.
-fn goal_of(robot: &Robot, beams: &[Beam], g: &GoalFile, field: &str) -> Result<Goal> {
+fn goal_of(robot: &Robot, beams: &BeamSet, g: &GoalFile, field: &str) -> Result<Goal> {
     match (&g.foot, &g.face, g.at) {
         (None, None, None) => Ok(Goal::Beam(beam_index(
             beams,
@@ -231,12 +238,40 @@ impl ClimbStructure {
             origin: origin.to_string(),
             source,
         })?;
-        let beams = file
+        let mut beams = file
             .beam
             .into_iter()
             .enumerate()
             .map(|(i, b)| b.validate(i))
             .collect::<Result<Vec<Beam>>>()?;
+        let frame = Frame {
+            up: file.up,
+            nodes: &file.node,
+            members: &file.member,
+            sections: &file.sections,
+        };
+        let from_members = member_beams(&frame, robot)?;
+        let first_part = beams.len();
+        beams.extend(from_members);
+        if beams.is_empty() {
+            return Err(Error::invalid(
+                "beam",
+                "the structure has no beam and no member",
+            ));
+        }
+        unique_names(beams.iter().map(|b| b.name.as_str()), |i| {
+            if i < first_part {
+                format!("beam[{i}].name")
+            } else {
+                let part = &beams[i].name;
+                let member = part.split('/').next().unwrap_or(part);
+                match file.member.iter().position(|m| m.name == member) {
+                    Some(k) => format!("member[{k}].name"),
+                    None => "member".to_string(),
+                }
+            }
+        })?;
+        let beams = BeamSet::new(beams);
         let c = file.climb;
         let end = |f: &FootholdFile, field: &str| {
             foothold(robot, &beams, (&f.beam, &f.face, f.at, f.yaw_deg), field)

@@ -3,13 +3,13 @@
 //! tests of foothold pairs (cached, in parallel), and the proof that a
 //! goal is out of reach when no chain of plausible footholds gets there.
 
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 
-use super::face::Foothold;
 use super::file::{ClimbStructure, Foot, Goal};
+use super::open::{Key, Open, Popped};
 use super::search::ClimbOptions;
 use super::stance::{Reach, certify_reach, foothold_reach};
+use super::store::Holds;
 use crate::kinematics::Pose;
 use crate::robot::Robot;
 
@@ -24,11 +24,9 @@ const PREFETCH: usize = 32;
 pub(super) struct Graph<'a> {
     pub(super) robot: &'a Robot,
     pub(super) s: &'a ClimbStructure,
-    pub(super) holds: Vec<Foothold>,
-    pub(super) poses: Vec<Pose>,
-    /// Each foothold's pivot's distance to the goal, less the pivot's
-    /// height over a face (cm, ≥ 0).
-    pub(super) to_goal: Vec<f64>,
+    /// The footholds made so far (lazily, near the stances expanded), their
+    /// poses and distances to the goal.
+    pub(super) holds: Holds<'a>,
     pub(super) reach: f64,
     /// The longest leg, ψ_max (cm).
     pub(super) psi_max: f64,
@@ -39,17 +37,14 @@ pub(super) struct Graph<'a> {
     /// Whether the last search stopped at [`ClimbOptions::max_stances`].
     pub(super) exhausted: bool,
     /// Whether the last search left a stance unexpanded at
-    /// [`ClimbOptions::max_steps`].
+    /// [`Graph::max_steps`].
     pub(super) depth_cut: bool,
+    /// Most steps: [`ClimbOptions::max_steps`] or three times the start's
+    /// heuristic, whichever is more.
+    pub(super) max_steps: usize,
     /// Stances the last search expanded.
     pub(super) expanded: usize,
 }
-
-/// An entry of the open list: f = g + h, then h (deeper first among
-/// equals), then the moving feet's travel so far (µm: the shorter motion
-/// first among routes of as many steps), g, the stance and the one it is
-/// reached from.
-type Entry = Reverse<(usize, usize, u64, usize, Stance, Option<Stance>)>;
 
 impl Graph<'_> {
     /// Whether foothold `j` is reachable by the moving foot while the other
@@ -68,8 +63,14 @@ impl Graph<'_> {
     /// The emptiness test of the pair `key` (the lower index fixed),
     /// seeded by the pair.
     fn test(&self, key: (usize, usize)) -> Reach {
-        let (a, b) = (&self.poses[key.0], &self.poses[key.1]);
-        let seed = self.options.pair_seed(key.0, key.1);
+        let list = &self.holds.list;
+        let (i, j) = if list[key.0].order_key() <= list[key.1].order_key() {
+            key
+        } else {
+            (key.1, key.0)
+        };
+        let (_, _, seed) = self.options.pair_test(list[i], list[j]);
+        let (a, b) = (&self.holds.poses[i], &self.holds.poses[j]);
         foothold_reach(self.robot, &self.s.beams, a, b, self.options.samples, seed)
     }
 
@@ -93,7 +94,7 @@ impl Graph<'_> {
         let answers: Vec<((usize, usize), Reach)> = todo
             .into_par_iter()
             .map(|k| {
-                let (a, b) = (&this.poses[k.0], &this.poses[k.1]);
+                let (a, b) = (&this.holds.poses[k.0], &this.holds.poses[k.1]);
                 (k, certify_reach(this.robot, &this.s.beams, a, b, &options))
             })
             .collect();
@@ -126,10 +127,10 @@ impl Graph<'_> {
     /// Whether a stance is a goal.
     fn is_goal(&self, st: Stance) -> bool {
         match &self.s.goal {
-            Goal::Beam(b) => st.iter().any(|&i| self.holds[i].beam == *b),
+            Goal::Beam(b) => st.iter().any(|&i| self.holds.list[i].beam == *b),
             Goal::Foothold(foot, h) => {
                 let i = st[usize::from(*foot == Foot::B)];
-                self.holds[i] == *h
+                self.holds.list[i] == *h
             }
         }
     }
@@ -137,11 +138,11 @@ impl Graph<'_> {
     /// A lower bound on the steps from `st` to a goal: a step puts the
     /// moving foot within `reach` of the fixed one, so the nearer foot's
     /// distance to the goal falls by at most `reach` per step.
-    fn heuristic(&self, st: Stance) -> usize {
+    pub(super) fn heuristic(&self, st: Stance) -> usize {
         if self.is_goal(st) {
             return 0;
         }
-        let d = self.to_goal[st[0]].min(self.to_goal[st[1]]);
+        let d = self.holds.to_goal[st[0]].min(self.holds.to_goal[st[1]]);
         ((d / self.reach).ceil() as usize).max(1)
     }
 
@@ -160,70 +161,84 @@ impl Graph<'_> {
         z(a) <= off_plane && z(b) <= off_plane
     }
 
-    /// The stances one step from `st` that the distance allows (their
-    /// edges are tested when popped).
-    fn candidates(&self, st: Stance) -> Vec<Stance> {
+    /// The stances one step from `st` that the distance allows, as
+    /// [`Open::expand`]'s codes (foothold << 1 | moving foot; their edges
+    /// are tested when popped); the footholds within a step of either foot
+    /// are made first if they were not.
+    fn candidates(&mut self, st: Stance, closed: &HashSet<Stance>) -> Vec<u32> {
         let mut out = Vec::new();
+        let grow = self.reach + self.robot.collision.foot_height + 1e-6;
         for moving in 0..2 {
-            let fixed = &self.poses[st[1 - moving]];
-            for (j, p) in self.poses.iter().enumerate() {
-                if j == st[0] || j == st[1] || !self.plausible(fixed, p) {
+            let fixed = self.holds.poses[st[1 - moving]];
+            let pivot = fixed.translation.vector;
+            self.holds.grow(&pivot, grow);
+            for j in self.holds.near(&pivot, self.reach) {
+                if j == st[0] || j == st[1] || !self.plausible(&fixed, &self.holds.poses[j]) {
                     continue;
                 }
                 let mut to = st;
                 to[moving] = j;
-                if !self.failed.contains(&(st, to)) {
-                    out.push(to);
+                if !closed.contains(&to) && !self.failed.contains(&(st, to)) {
+                    out.push(((j as u32) << 1) | moving as u32);
                 }
             }
         }
         out
     }
 
+    /// The open-list key of stance `to` reached in one step from `st`
+    /// (g, travel so far).
+    fn key(&self, st: Stance, g: usize, travel: u64, to: Stance) -> Key {
+        let h = self.heuristic(to);
+        let near = self.holds.to_goal[to[0]].min(self.holds.to_goal[to[1]]);
+        let t = travel + self.travel_um(st, to);
+        (g + 1 + h, h, (near * 1e4).round() as u64, t, g + 1)
+    }
+
     /// How far (µm) the moving foot's origin goes from stance `st` to `to`.
     fn travel_um(&self, st: Stance, to: Stance) -> u64 {
         let m = usize::from(st[0] == to[0]);
-        let d = self.poses[to[m]].translation.vector - self.poses[st[m]].translation.vector;
+        let poses = &self.holds.poses;
+        let d = poses[to[m]].translation.vector - poses[st[m]].translation.vector;
         (d.norm() * 1e4).round() as u64
     }
 
     /// The pair an entry's edge tests (`None` for the start).
-    fn edge_key(entry: &Entry) -> Option<(usize, usize)> {
-        let Reverse((_, _, _, _, st, from)) = entry;
-        from.map(|p| {
-            let moving = usize::from(p[0] == st[0]);
-            let (i, j) = (st[1 - moving], st[moving]);
+    fn edge_key(p: &Popped) -> Option<(usize, usize)> {
+        p.from.map(|from| {
+            let moving = usize::from(from[0] == p.to[0]);
+            let (i, j) = (p.to[1 - moving], p.to[moving]);
             (i.min(j), i.max(j))
         })
     }
 
     /// Tests, in parallel, the untested edges of the next [`PREFETCH`]
-    /// entries of `open` (popped and pushed back: the order of the search
-    /// is unchanged, the answers only cached before they are asked for).
-    fn prefetch(&mut self, open: &mut BinaryHeap<Entry>, closed: &HashSet<Stance>) {
+    /// entries of `open` (popped and put back: the order of the search is
+    /// unchanged, the answers only cached before they are asked for).
+    fn prefetch(&mut self, open: &mut Open, closed: &HashSet<Stance>) {
         use rayon::prelude::*;
-        let untested =
-            |g: &Self, e: &Entry| Self::edge_key(e).filter(|k| !g.tested.contains_key(k));
-        if open.peek().is_none_or(|e| untested(self, e).is_none()) {
-            return;
-        }
-        let mut batch: Vec<Entry> = Vec::with_capacity(PREFETCH);
+        let mut batch: Vec<Popped> = Vec::with_capacity(PREFETCH);
         while batch.len() < PREFETCH
-            && let Some(e) = open.pop()
+            && let Some(p) = open.pop(|st, g, t, to| self.key(st, g, t, to))
         {
-            batch.push(e);
+            batch.push(p);
         }
         let mut keys: Vec<(usize, usize)> = batch
             .iter()
-            .filter(|e| !closed.contains(&e.0.4))
-            .filter_map(|e| untested(self, e))
+            .filter(|p| !closed.contains(&p.to))
+            .filter_map(Self::edge_key)
+            .filter(|k| !self.tested.contains_key(k))
             .collect();
         keys.sort_unstable();
         keys.dedup();
-        let this = &*self;
-        let answers: Vec<Reach> = keys.par_iter().map(|&k| this.test(k)).collect();
-        self.tested.extend(keys.into_iter().zip(answers));
-        open.extend(batch);
+        if !keys.is_empty() {
+            let this = &*self;
+            let answers: Vec<Reach> = keys.par_iter().map(|&k| this.test(k)).collect();
+            self.tested.extend(keys.into_iter().zip(answers));
+        }
+        for p in batch {
+            open.put_back(p);
+        }
     }
 
     /// Lazy A* for the fewest steps from `start`: an edge is tested by the
@@ -232,22 +247,27 @@ impl Graph<'_> {
         let mut parent: HashMap<Stance, Stance> = HashMap::new();
         let mut closed: HashSet<Stance> = HashSet::new();
         let h0 = self.heuristic(start);
-        let mut open: BinaryHeap<Entry> = BinaryHeap::from([Reverse((h0, h0, 0, 0, start, None))]);
+        let near0 = self.holds.to_goal[start[0]].min(self.holds.to_goal[start[1]]);
+        let mut open = Open::new(start, (h0, h0, (near0 * 1e4).round() as u64, 0, 0));
         self.depth_cut = false;
         loop {
+            if open.is_empty() {
+                break;
+            }
             self.prefetch(&mut open, &closed);
-            let Some(Reverse((_, _, travel, g, st, from))) = open.pop() else {
+            let Some(p) = open.pop(|st, g, t, to| self.key(st, g, t, to)) else {
                 break;
             };
+            let st = p.to;
             if closed.contains(&st) {
                 continue;
             }
-            if let Some(p) = from {
-                let moving = usize::from(p[0] == st[0]);
+            if let Some(from) = p.from {
+                let moving = usize::from(from[0] == st[0]);
                 if !self.reachable(st[1 - moving], st[moving]) {
                     continue;
                 }
-                parent.insert(st, p);
+                parent.insert(st, from);
             }
             closed.insert(st);
             self.expanded = closed.len();
@@ -263,51 +283,59 @@ impl Graph<'_> {
                 path.reverse();
                 return Some(path);
             }
-            if g >= self.options.max_steps {
+            if p.g() >= self.max_steps {
                 self.depth_cut = true;
                 continue;
             }
-            for to in self.candidates(st) {
-                if !closed.contains(&to) {
-                    let h = self.heuristic(to);
-                    let t = travel + self.travel_um(st, to);
-                    open.push(Reverse((g + 1 + h, h, t, g + 1, to, Some(st))));
-                }
-            }
+            let codes = self.candidates(st, &closed);
+            let (g, travel) = (p.g(), p.travel());
+            let this = &*self;
+            open.expand(st, g, travel, codes, |to| this.key(st, g, travel, to));
         }
         None
     }
 }
 
 /// Why the goal is out of reach of every climb, when a necessary condition
-/// shows it: no chain of footholds from a start foothold to one on the goal
-/// in which consecutive footholds pass [`Graph::plausible`] (every step
-/// moves a foot to a foothold plausible from the other's). `None` when
-/// such a chain exists.
+/// shows it: no chain of colliding beams from a start foothold's beam to
+/// the goal's in which consecutive beams are within `reach` + 2·foot
+/// height of each other (two footholds one step apart have their pivots
+/// within `reach`, each `foot_height` off its face). Found through the
+/// broad phase, beam by beam. `None` when such a chain exists.
 pub(super) fn out_of_reach(graph: &Graph) -> Option<String> {
-    let n = graph.holds.len();
-    let mut seen = vec![false; n];
-    let mut queue: std::collections::VecDeque<usize> = [0, 1].into_iter().collect();
-    seen[0] = true;
-    seen[1] = true;
+    let beams = &graph.s.beams;
+    let gap = graph.reach + 2.0 * graph.robot.collision.foot_height + 1e-6;
+    let goal = match &graph.s.goal {
+        Goal::Beam(b) => *b,
+        Goal::Foothold(_, h) => h.beam,
+    };
+    let mut seen = vec![false; beams.len()];
+    let mut queue: std::collections::VecDeque<usize> = std::collections::VecDeque::new();
+    for h in &graph.s.start {
+        if !seen[h.beam] {
+            seen[h.beam] = true;
+            queue.push_back(h.beam);
+        }
+    }
     while let Some(i) = queue.pop_front() {
-        let on_goal = match &graph.s.goal {
-            Goal::Beam(b) => graph.holds[i].beam == *b,
-            Goal::Foothold(_, h) => graph.holds[i] == *h,
-        };
-        if on_goal {
+        if i == goal {
             return None;
         }
-        for (j, (seen_j, pose)) in seen.iter_mut().zip(&graph.poses).enumerate() {
-            if !*seen_j && graph.plausible(&graph.poses[i], pose) {
-                *seen_j = true;
+        let obb = beams[i].obb();
+        let mut around = obb;
+        around.half_extents.add_scalar_mut(gap);
+        for j in beams.touching(&around) {
+            let j = j as usize;
+            if !seen[j] && beams[j].collide && obb.distance(&beams[j].obb()) <= gap {
+                seen[j] = true;
                 queue.push_back(j);
             }
         }
     }
     let joined = seen.iter().filter(|&&v| v).count();
     Some(format!(
-        "proven out of reach: no chain of the {n} footholds joins the start to the goal with consecutive footholds within one step's reach (pivots within 2·ψ_max + t = {:.1} cm, each within ψ_max + t of the other leg's plane); the start's chains reach {joined} footholds",
+        "proven out of reach: no chain of the {} beams joins the start to the goal with consecutive beams within one step's reach (footholds' pivots within 2·ψ_max + t = {:.1} cm, so beams within {gap:.1} cm); the start's chains reach {joined} beams",
+        beams.len(),
         graph.reach
     ))
 }

@@ -11,20 +11,28 @@
 mod face;
 mod file;
 mod graph;
+mod members;
+mod open;
 mod report;
 mod search;
+mod sections;
 mod stance;
 mod step;
+mod store;
 mod swap;
 #[cfg(test)]
 mod tests;
 
 pub use face::{Face, FaceFrame, Foothold, Lattice};
 pub use file::{ClimbStructure, Foot, Goal};
+pub use members::member_axes;
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
 pub use search::{
     Climb, ClimbOptions, ClimbOutcome, ClimbStep, candidate_footholds, climb, face_of,
 };
-pub use stance::{Reach, beams_in, certify_reach, foothold_reach, postures_at, structure_in};
+pub use sections::Section;
+pub use stance::{
+    Reach, beams_in, certify_reach, foothold_reach, postures_at, stance_reach, structure_in,
+};
 pub use step::{plan_step, plan_step_from, world_pose};
 pub use swap::{relative_pose, swap_roles};

@@ -18,8 +18,9 @@ use std::time::Instant;
 use super::face::{FaceFrame, Foothold, Lattice};
 use super::file::{ClimbStructure, Foot, Goal};
 use super::graph::{Graph, Stance, goal_distance, out_of_reach};
-use super::stance::{Reach, structure_in};
+use super::stance::Reach;
 use super::step::plan_step_from;
+use super::store::{BYTES_PER_FOOTHOLD, Holds};
 use super::swap::{relative_pose, swap_roles};
 use crate::certify::CertifyOptions;
 use crate::error::{Error, Result};
@@ -40,7 +41,9 @@ pub struct ClimbOptions {
     pub samples: usize,
     /// Each step's motion: the joint-space planner, approach and retreat.
     pub motion: PosePlanOptions,
-    /// Most steps of a climb.
+    /// Most steps of a climb: this, or three times the fewest steps the
+    /// distance from the start to the goal allows (2·ψ_max + t a step),
+    /// whichever is more, so that a long span is not cut by the default.
     pub max_steps: usize,
     /// Most motions planned (failed ones included).
     pub max_motions: usize,
@@ -52,13 +55,34 @@ pub struct ClimbOptions {
     /// a foothold unreachable when the emptiness test found no posture
     /// (0: no proofs).
     pub proof_boxes: usize,
+    /// Most memory (MiB) the footholds may take: a lattice whose footholds
+    /// on the whole structure could exceed it is refused before any is
+    /// made ([`Lattice::count_bound`] × [`BYTES_PER_FOOTHOLD`]).
+    pub max_memory_mib: u64,
 }
 
 impl ClimbOptions {
-    /// The seed of the emptiness test of the candidates `i < j` (indices
-    /// in [`candidate_footholds`]).
-    pub fn pair_seed(&self, i: usize, j: usize) -> u64 {
-        self.seed ^ ((i as u64) << 20) ^ j as u64
+    /// The emptiness test of the footholds `a` and `b`, whichever order
+    /// they come in: the foothold that holds (the first of the two by
+    /// [`Foothold::order_key`]), the one that moves, and the test's seed,
+    /// from [`ClimbOptions::seed`] and both footholds (not from the order
+    /// in which a search met them).
+    pub fn pair_test(&self, a: Foothold, b: Foothold) -> (Foothold, Foothold, u64) {
+        let (fixed, moving) = if a.order_key() <= b.order_key() {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        let mut bytes = Vec::with_capacity(80);
+        for h in [&fixed, &moving] {
+            let (beam, face, u, v, yaw) = h.order_key();
+            bytes.extend((beam as u64).to_le_bytes());
+            bytes.push(face as u8);
+            for x in [u, v, yaw] {
+                bytes.extend(x.to_le_bytes());
+            }
+        }
+        (fixed, moving, self.seed ^ crate::cache::fnv64(&bytes))
     }
 
     /// The certified method's budget of a foothold's proof (`None`: no
@@ -74,7 +98,8 @@ impl ClimbOptions {
 impl Default for ClimbOptions {
     /// The default lattice (5 cm, 90°), 500 samples per test, the pose
     /// planner's defaults, at most 16 steps, 64 motions and 20 000 stances
-    /// expanded, seed 1, proofs of at most 300 boxes per branch.
+    /// expanded, seed 1, proofs of at most 300 boxes per branch, footholds
+    /// within 4096 MiB.
     fn default() -> Self {
         ClimbOptions {
             lattice: Lattice::default(),
@@ -85,6 +110,7 @@ impl Default for ClimbOptions {
             max_stances: 20_000,
             seed: 1,
             proof_boxes: 300,
+            max_memory_mib: 4096,
         }
     }
 }
@@ -182,7 +208,7 @@ pub fn candidate_footholds(robot: &Robot, s: &ClimbStructure, lattice: &Lattice)
     }
     // A foothold whose foot box is inside a beam (at a joint of two beams)
     // can hold no foot.
-    let free = |h: &Foothold| structure_in(robot, &h.pose(robot, &s.beams), &s.beams).is_ok();
+    let free = |h: &Foothold| Holds::is_free(robot, &s.beams, h);
     out.extend(lattice.footholds(robot, &s.beams).into_iter().filter(free));
     out
 }
@@ -198,17 +224,20 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
             "0: the test needs at least one draw",
         ));
     }
+    check_memory(&options.lattice, &s.beams, options.max_memory_mib)?;
     let clock = Instant::now();
-    let holds = candidate_footholds(robot, s, &options.lattice);
-    let poses: Vec<Pose> = holds.iter().map(|h| h.pose(robot, &s.beams)).collect();
     let reach = 2.0 * leg_length_range(robot).hi + robot.geometry.t;
-    let to_goal = poses.iter().map(|p| goal_distance(robot, s, p)).collect();
+    let mut fixed = s.start.to_vec();
+    if let Goal::Foothold(_, h) = &s.goal {
+        fixed.push(*h);
+    }
+    let holds = Holds::new(robot, &s.beams, options.lattice, &fixed, 0.5 * reach, |p| {
+        goal_distance(robot, s, p)
+    });
     let mut graph = Graph {
         robot,
         s,
         holds,
-        poses,
-        to_goal,
         reach,
         psi_max: leg_length_range(robot).hi,
         options,
@@ -216,6 +245,7 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         failed: HashSet::new(),
         exhausted: false,
         depth_cut: false,
+        max_steps: options.max_steps,
         expanded: 0,
     };
     let mut out = Climb {
@@ -229,6 +259,7 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         time_s: 0.0,
     };
     let start: Stance = [0, 1];
+    graph.max_steps = options.max_steps.max(3 * graph.heuristic(start));
     if let Some(why) = out_of_reach(&graph) {
         out.outcome = ClimbOutcome::NoPath { reason: why };
         out.time_s = clock.elapsed().as_secs_f64();
@@ -272,6 +303,26 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
     Ok(out)
 }
 
+/// `Err` naming the lattice's options when the footholds of `lattice` on
+/// `beams` could take more than `max_mib` MiB.
+fn check_memory(lattice: &Lattice, beams: &[crate::structure::Beam], max_mib: u64) -> Result<()> {
+    let count = lattice.count_bound(beams);
+    let bytes = count * BYTES_PER_FOOTHOLD as f64;
+    let limit = max_mib as f64 * 1024.0 * 1024.0;
+    if bytes > limit {
+        return Err(Error::invalid(
+            "spacing",
+            format!(
+                "a lattice of {} cm and {}° could make {count:.3e} footholds ({:.0} MiB), more than --max-memory {max_mib} MiB: raise --spacing or --yaw-step (or --max-memory)",
+                lattice.spacing,
+                lattice.yaw_step_deg,
+                bytes / 1024.0 / 1024.0
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Each step's candidates: the footholds tested from its fixed foothold,
 /// the rejected ones submitted to the certified method first.
 fn add_candidates(graph: &mut Graph, route: &[Stance], steps: &mut [ClimbStep]) {
@@ -281,13 +332,14 @@ fn add_candidates(graph: &mut Graph, route: &[Stance], steps: &mut [ClimbStep]) 
         step.candidates = graph
             .tested_from(fixed)
             .into_iter()
-            .map(|(j, r)| (graph.holds[j], r))
+            .map(|(j, r)| (graph.holds.list[j], r))
             .collect();
     }
 }
 
 /// The pairs tested and proved.
 fn tally(graph: &Graph, out: &mut Climb) {
+    out.footholds = graph.holds.len();
     out.footholds_tried = graph.tested.len();
     out.footholds_proved = graph
         .tested
@@ -312,7 +364,7 @@ fn no_route(graph: &Graph, out: &Climb, last_failure: &str) -> String {
     if graph.depth_cut {
         return format!(
             "no stance with a foot on the goal within {} steps of the start among {holds} footholds ({tested} pairs tested); not proven beyond that depth",
-            graph.options.max_steps
+            graph.max_steps
         );
     }
     if out.motions_failed > 0 {
@@ -359,9 +411,13 @@ fn execute(
         let start = match posture {
             Some((held, q)) if held == fixed_foot => Start::Postures(vec![q]),
             Some((_, q)) => Start::Postures(vec![swap_roles(&q)]),
-            None => Start::Pose(relative_pose(&graph.poses[st[f]], &graph.poses[st[m]])),
+            None => Start::Pose(relative_pose(
+                &graph.holds.poses[st[f]],
+                &graph.holds.poses[st[m]],
+            )),
         };
-        let (fixed, from, target) = (graph.holds[st[f]], graph.holds[st[m]], graph.holds[to[m]]);
+        let list = &graph.holds.list;
+        let (fixed, from, target) = (list[st[f]], list[st[m]], list[to[m]]);
         out.motions_planned += 1;
         let planned = plan_step_from(robot, beams, &fixed, &start, &target, &graph.options.motion);
         let motion = match planned {
@@ -380,7 +436,7 @@ fn execute(
         steps.push(ClimbStep {
             moving,
             fixed,
-            fixed_pose: graph.poses[st[f]],
+            fixed_pose: graph.holds.poses[st[f]],
             from,
             to: target,
             motion,

@@ -11,13 +11,14 @@ use super::swap::relative_pose;
 use crate::certify::{CertifyOptions, Verdict, certify_pose};
 use crate::collision::Obb;
 use crate::error::Result;
+use crate::feasibility::robot_reach;
 use crate::kinematics::{InverseKinematics, Pose};
 use crate::motion::{
     ContinuityBound, NoPosture, PosePosture, PoseSetError, PoseSetOptions, StanceSpace,
     pose_postures,
 };
 use crate::robot::Robot;
-use crate::structure::{Beam, Structure};
+use crate::structure::{Beam, BeamSet, Structure};
 use crate::workspace::reachable_at;
 
 /// What the climb's test found of a foothold seen from a stance (the
@@ -43,7 +44,7 @@ pub enum Reach {
 /// for a fixed foot inside a beam).
 pub fn foothold_reach(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Pose,
     target: &Pose,
     samples: usize,
@@ -67,7 +68,7 @@ pub fn foothold_reach(
 /// beam: no claim).
 pub fn certify_reach(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Pose,
     target: &Pose,
     options: &CertifyOptions,
@@ -95,7 +96,7 @@ pub fn certify_reach(
 /// box is inside a beam.
 fn seen_from(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Pose,
     target: &Pose,
 ) -> Option<(Structure, Pose)> {
@@ -118,11 +119,26 @@ pub fn beams_in(fixed: &Pose, beams: &[Beam]) -> Vec<Beam> {
 }
 
 /// The structure as the obstacle of the stance whose fixed foot is at
-/// world pose `fixed`. `Err` when that foot's box is inside a beam (it
-/// must stand on a face).
-pub fn structure_in(robot: &Robot, fixed: &Pose, beams: &[Beam]) -> Result<Structure> {
+/// world pose `fixed`: the beams within [`stance_reach`] of the fixed
+/// foot's pivot (found by the broad phase; no box of the robot can meet
+/// the others), in its frame. `Err` when that foot's box is inside a beam
+/// (it must stand on a face).
+pub fn structure_in(robot: &Robot, fixed: &Pose, beams: &BeamSet) -> Result<Structure> {
+    let near: Vec<Beam> = beams
+        .near(&fixed.translation.vector, stance_reach(robot))
+        .into_iter()
+        .map(|k| beams[k as usize].clone())
+        .collect();
     let foot_a = Obb::foot(robot, &Vector3::zeros(), &Matrix3::identity());
-    Structure::new(&beams_in(fixed, beams), &foot_a)
+    Structure::new(&beams_in(fixed, &near), &foot_a)
+}
+
+/// A radius (cm) around the fixed foot's pivot that holds every box of the
+/// robot in any posture: [`robot_reach`] for legs no longer than h + 2·L1
+/// (each mechanism's ψ ≤ √(L1² − K) ≤ L1, MODEL.md's I(φ)), plus 1 cm.
+pub fn stance_reach(robot: &Robot) -> f64 {
+    let psi_bound = robot.geometry.h + 2.0 * robot.l_max();
+    robot_reach(robot, psi_bound) + 1.0
 }
 
 /// `Err` naming `field` when no feasible posture holds the feet on
@@ -131,7 +147,7 @@ pub fn structure_in(robot: &Robot, fixed: &Pose, beams: &[Beam]) -> Result<Struc
 /// stance the robot cannot stand in.
 pub fn check_stance(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Pose,
     target: &Foothold,
     field: &str,
@@ -153,7 +169,7 @@ pub fn check_stance(
 /// this stance, within the draws of `sets`).
 pub fn postures_at(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Pose,
     target: &Foothold,
     sets: &PoseSetOptions,
@@ -166,7 +182,7 @@ pub fn postures_at(
 /// posture is feasible there, with the furthest constraint reached.
 fn pose_set(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Pose,
     target: &Foothold,
     sets: &PoseSetOptions,

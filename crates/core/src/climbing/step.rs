@@ -12,7 +12,7 @@ use crate::kinematics::{Pose, Posture, forward};
 use crate::motion::Start;
 use crate::planning::{PosePlan, PosePlanOptions, plan_from};
 use crate::robot::Robot;
-use crate::structure::Beam;
+use crate::structure::BeamSet;
 
 /// Plans the moving foot from `from` to `to` while the other foot holds on
 /// `fixed` (footholds on `beams`, in the world); the steps' postures are
@@ -20,7 +20,7 @@ use crate::structure::Beam;
 /// fixed foot's frame ([`world_pose`] gives the world's).
 pub fn plan_step(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Foothold,
     from: &Foothold,
     to: &Foothold,
@@ -36,7 +36,7 @@ pub fn plan_step(
 /// moving foot relative to the fixed one.
 pub fn plan_step_from(
     robot: &Robot,
-    beams: &[Beam],
+    beams: &BeamSet,
     fixed: &Foothold,
     start: &Start,
     to: &Foothold,

@@ -144,7 +144,8 @@ fn a_foothold_in_reach_has_postures_and_one_out_of_reach_has_none() {
         at: [-5.0, 0.0],
         yaw_deg: 0.0,
     };
-    let found = postures_at(&robot, &beams, &fixed, &near, &sets, 1).unwrap();
+    let set_of = |b: &Vec<Beam>| crate::structure::BeamSet::new(b.clone());
+    let found = postures_at(&robot, &set_of(&beams), &fixed, &near, &sets, 1).unwrap();
     let set = found.expect("beam 2's face at y = 40 is in reach");
     let target = relative_pose(&fixed, &near.pose(&robot, &beams));
     for p in set {
@@ -164,7 +165,7 @@ fn a_foothold_in_reach_has_postures_and_one_out_of_reach_has_none() {
         yaw_deg: 90.0,
     };
     assert!(
-        postures_at(&robot, &beams, &fixed, &far, &sets, 1)
+        postures_at(&robot, &set_of(&beams), &fixed, &far, &sets, 1)
             .unwrap()
             .is_none()
     );

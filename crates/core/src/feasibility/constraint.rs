@@ -7,7 +7,7 @@ use crate::collision::{Pair, Part, RobotBoxes};
 use crate::kinematics::{Branch, BranchIk, Decision, InverseKinematics, Pose, Posture, wrap_angle};
 use crate::leg::{Leg, LegLimit};
 use crate::robot::Robot;
-use crate::structure::{PENETRATION_DEPTH, Structure};
+use crate::structure::Structure;
 
 /// The first constraint a decision point fails, checked in this order:
 /// leg B's angles, leg B's length, the hip's reach, leg A's angles and
@@ -139,10 +139,8 @@ fn boxes_constraint(robot: &Robot, structure: &Structure, pose: &Pose, q: &Postu
         return Constraint::Collision(k);
     }
     for part in Part::ALL {
-        for (k, (_, beam)) in structure.beams().iter().enumerate() {
-            if boxes.part(part).penetrates(beam, PENETRATION_DEPTH) {
-                return Constraint::Beam(part, k);
-            }
+        if let Some(k) = structure.penetrated_by(boxes.part(part)) {
+            return Constraint::Beam(part, k);
         }
     }
     Constraint::Feasible

@@ -9,7 +9,7 @@
 use crate::collision::{Part, RobotBoxes};
 use crate::kinematics::Posture;
 use crate::robot::Robot;
-use crate::structure::{PENETRATION_DEPTH, Structure};
+use crate::structure::Structure;
 
 /// True when posture `q` of `robot` is feasible among `structure`'s beams:
 /// both legs within their passive-joint and actuator limits (the exact
@@ -26,15 +26,12 @@ pub fn posture_is_feasible(robot: &Robot, structure: &Structure, q: &Posture) ->
 }
 
 /// Whether a box of the robot penetrates a beam of `structure` (beyond τ),
-/// beams out of a box's bounding sphere rejected first.
+/// through the structure's broad phase.
 fn penetrates_structure(boxes: &RobotBoxes, structure: &Structure) -> bool {
-    Part::ALL.iter().any(|&part| {
-        let b = boxes.part(part);
-        let radius = b.bounding_radius();
-        structure.beams().iter().any(|(_, beam)| {
-            beam.distance_to_point(&b.centre) <= radius && b.penetrates(beam, PENETRATION_DEPTH)
-        })
-    })
+    !structure.is_empty()
+        && Part::ALL
+            .iter()
+            .any(|&part| structure.penetrated_by(boxes.part(part)).is_some())
 }
 
 #[cfg(test)]

@@ -30,4 +30,5 @@ mod witness;
 pub use assessment::{Assessment, JointCoordinates, assess, assess_in};
 pub use constraint::{Constraint, first_failure, first_failure_of};
 pub use fast::posture_is_feasible;
+pub use obstacles::robot_reach;
 pub use witness::{Witness, Witnesses};

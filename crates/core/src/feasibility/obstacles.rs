@@ -3,91 +3,150 @@
 //! tests of the hip and of the beams for one posture.
 
 use nalgebra::{Matrix3, Vector3};
+use smallvec::SmallVec;
 
 use crate::collision::Obb;
 use crate::robot::Robot;
 use crate::structure::{PENETRATION_DEPTH, Structure};
 
+/// A short list of beam indices (ascending): the beams a box can reach.
+/// Inline up to 8, so that a node near a few beams allocates nothing.
+pub(crate) type BeamList = SmallVec<[u32; 8]>;
+
 /// The beams of a slice and the radii within which the robot's boxes stay
 /// around the feet pivots, whatever the posture.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct SlicePieces<'a> {
-    beams: &'a [(String, Obb)],
+    structure: &'a Structure,
     /// Beams that body A can reach (within `body_reach` of foot A's pivot).
-    body_a: u64,
+    body_a: Vec<u32>,
     /// Beams that the hip can reach from foot A's side.
-    hip_a: u64,
+    hip_a: Vec<u32>,
     /// Radius around a foot pivot that holds its leg's body box (cm).
     body_reach: f64,
     /// Radius around either foot pivot that holds the hip box (cm).
     hip_reach: f64,
+    /// Radius around a foot pivot that holds the foot's box (cm).
+    foot_reach: f64,
     /// Whether the hip box can reach a foot box at all.
     pub(crate) hip_meets_feet: bool,
+}
+
+/// The radii (cm) around a foot pivot that hold its leg's body box and the
+/// hip box, for legs never longer than `psi_max`, and the hip's span from
+/// a hip pivot.
+fn reaches(robot: &Robot, psi_max: f64) -> (f64, f64, f64) {
+    let c = &robot.collision;
+    let body_half = 0.5 * c.body_width.hypot(c.body_depth);
+    // The hip box spans t from hip pivot A (or B), ±h_h/2, ±d_h/2 across.
+    let hip_span = robot
+        .geometry
+        .t
+        .hypot(0.5 * c.hip_height.hypot(c.hip_depth));
+    (psi_max.hypot(body_half), psi_max + hip_span, hip_span)
+}
+
+/// A radius (cm) around foot A's pivot that holds every box of the robot,
+/// whatever the posture, for legs never longer than `psi_max`: the beams
+/// farther than this from the fixed foot can never be met.
+pub fn robot_reach(robot: &Robot, psi_max: f64) -> f64 {
+    let (body_reach, hip_reach, _) = reaches(robot, psi_max);
+    let foot = foot_reach(robot);
+    // Foot B's pivot is at most ψ_max + t + ψ_max from foot A's; its own
+    // boxes stay within the largest of these of it.
+    let pivot_b = 2.0 * psi_max + robot.geometry.t;
+    (pivot_b + foot.max(body_reach)).max(hip_reach)
+}
+
+/// The radius (cm) around a foot's pivot that holds the foot's box.
+fn foot_reach(robot: &Robot) -> f64 {
+    let c = &robot.collision;
+    Vector3::new(0.5 * robot.geometry.p, c.foot_height, 0.5 * c.foot_depth).norm()
 }
 
 impl<'a> SlicePieces<'a> {
     /// The bounds of `structure` for `robot`, whose legs are never longer
     /// than `psi_max` (cm) nor shorter than `psi_min`.
     pub(crate) fn new(robot: &Robot, structure: &'a Structure, psi_min: f64, psi_max: f64) -> Self {
-        let c = &robot.collision;
-        let body_half = 0.5 * c.body_width.hypot(c.body_depth);
-        let body_reach = psi_max.hypot(body_half);
-        // The hip box spans t from hip pivot A (or B), ±h_h/2, ±d_h/2 across.
-        let hip_span = robot
-            .geometry
-            .t
-            .hypot(0.5 * c.hip_height.hypot(c.hip_depth));
-        let hip_reach = psi_max + hip_span;
-        // A foot box lies within this of its pivot.
-        let foot_reach =
-            Vector3::new(0.5 * robot.geometry.p, c.foot_height, 0.5 * c.foot_depth).norm();
+        let (body_reach, hip_reach, hip_span) = reaches(robot, psi_max);
         let origin = Vector3::zeros();
-        let within = |r: f64| mask(structure.beams(), |b| b.distance_to_point(&origin) <= r);
         SlicePieces {
-            beams: structure.beams(),
-            body_a: within(body_reach),
-            hip_a: within(hip_reach),
+            structure,
+            body_a: structure.near(&origin, body_reach),
+            hip_a: structure.near(&origin, hip_reach),
             body_reach,
             hip_reach,
-            hip_meets_feet: psi_min - hip_span <= foot_reach,
+            foot_reach: foot_reach(robot),
+            hip_meets_feet: psi_min - hip_span <= foot_reach(robot),
         }
     }
 
     /// The beams foot B's box penetrates, and those its body and the hip
     /// can reach, at the node where foot B's pivot is at `position`.
     pub(crate) fn node(&self, position: &Vector3<f64>, foot_b: &Obb) -> NodePieces {
-        let near = |r: f64| mask(self.beams, |b| b.distance_to_point(position) <= r);
-        NodePieces {
-            foot_b_blocked: self
-                .beams
-                .iter()
-                .any(|(_, b)| foot_b.penetrates(b, PENETRATION_DEPTH)),
-            body_b: near(self.body_reach),
-            hip: near(self.hip_reach) & self.hip_a,
+        let s = self.structure;
+        if s.is_empty() {
+            return NodePieces::default();
         }
+        let mut body_b = BeamList::new();
+        s.near_into(position, self.body_reach, &mut body_b);
+        let mut hip = BeamList::new();
+        if !self.hip_a.is_empty() {
+            let mut near = BeamList::new();
+            s.near_into(position, self.hip_reach, &mut near);
+            hip.extend(
+                near.into_iter()
+                    .filter(|k| self.hip_a.binary_search(k).is_ok()),
+            );
+        }
+        NodePieces {
+            foot_b_blocked: s.penetrated_by(foot_b).is_some(),
+            body_b,
+            hip,
+        }
+    }
+
+    /// The beams (ascending) that any box of the robot can meet while foot
+    /// B's pivot lies in the axis-aligned box `corners` (cm, {A}; lower and
+    /// upper corner): those leg A's body and the hip reach from foot A, and
+    /// those within reach of foot B's box and body anywhere in the block.
+    pub(crate) fn near_block(&self, corners: [&Vector3<f64>; 2]) -> Vec<u32> {
+        let s = self.structure;
+        if s.is_empty() {
+            return Vec::new();
+        }
+        let centre = 0.5 * (corners[0] + corners[1]);
+        let half_diagonal = 0.5 * (corners[1] - corners[0]).norm();
+        let mut out: Vec<u32> = self.body_a.iter().chain(&self.hip_a).copied().collect();
+        let radius = self.body_reach.max(self.foot_reach) + half_diagonal;
+        s.near_into(&centre, radius, &mut out);
+        out.sort_unstable();
+        out.dedup();
+        out
     }
 
     /// Whether a box penetrates one of the beams of `set`: each beam farther
     /// from the box's centre than its bounding radius is rejected first.
     #[inline]
-    fn hits(&self, set: u64, b: &Obb) -> bool {
+    fn hits(&self, set: &[u32], b: &Obb) -> bool {
         let radius = b.bounding_radius();
-        bits(set).any(|k| {
-            let beam = &self.beams[k].1;
+        let beams = self.structure.beams();
+        set.iter().any(|&k| {
+            let beam = &beams[k as usize].1;
             beam.distance_to_point(&b.centre) <= radius && b.penetrates(beam, PENETRATION_DEPTH)
         })
     }
 }
 
 /// What [`SlicePieces::node`] decides once per node.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct NodePieces {
     /// Foot B's box penetrates a beam: no posture is feasible.
     pub(crate) foot_b_blocked: bool,
     /// Beams that body B can reach.
-    body_b: u64,
+    body_b: BeamList,
     /// Beams that the hip can reach.
-    hip: u64,
+    hip: BeamList,
 }
 
 impl NodePieces {
@@ -103,39 +162,23 @@ impl NodePieces {
         body_b: &Obb,
         hip: impl FnOnce() -> Obb,
     ) -> bool {
-        if slice.body_a == 0 && self.body_b == 0 && self.hip == 0 && !slice.hip_meets_feet {
+        if slice.body_a.is_empty()
+            && self.body_b.is_empty()
+            && self.hip.is_empty()
+            && !slice.hip_meets_feet
+        {
             return false;
         }
-        if slice.hits(slice.body_a, body_a) || slice.hits(self.body_b, body_b) {
+        if slice.hits(&slice.body_a, body_a) || slice.hits(&self.body_b, body_b) {
             return true;
         }
-        if self.hip == 0 && !slice.hip_meets_feet {
+        if self.hip.is_empty() && !slice.hip_meets_feet {
             return false;
         }
         let hip = hip();
         (slice.hip_meets_feet && feet.iter().any(|f| hip.intersects(f)))
-            || slice.hits(self.hip, &hip)
+            || slice.hits(&self.hip, &hip)
     }
-}
-
-/// The beams of `beams` for which `keep` holds, one bit each.
-fn mask(beams: &[(String, Obb)], keep: impl Fn(&Obb) -> bool) -> u64 {
-    beams
-        .iter()
-        .enumerate()
-        .filter(|(_, (_, b))| keep(b))
-        .fold(0, |m, (k, _)| m | 1 << k)
-}
-
-/// The indices of the set bits of `m`.
-fn bits(mut m: u64) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (m != 0).then(|| {
-            let k = m.trailing_zeros() as usize;
-            m &= m - 1;
-            k
-        })
-    })
 }
 
 /// The axes of the hip frame {H} from (cos θA, sin θA) and (cos αA, sin

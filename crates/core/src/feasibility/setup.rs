@@ -15,7 +15,7 @@ use crate::structure::Structure;
 
 /// Everything of the IK that depends on the orientation and the branch but
 /// not on foot B's position: shared by every node of a slice.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct BranchSetup<'a> {
     pub(super) robot: &'a Robot,
     pub(super) branch: Branch,
@@ -110,6 +110,13 @@ impl<'a> BranchSetup<'a> {
     /// ψB range.
     pub fn psi_range(&self) -> Interval {
         self.psi_range
+    }
+
+    /// The beams (indices into the structure's, ascending) that any box of
+    /// the robot can meet while foot B's pivot lies in the axis-aligned box
+    /// `corners` (cm, {A}): the certified method's beams for a block.
+    pub fn beams_near_block(&self, corners: [&Vector3<f64>; 2]) -> Vec<u32> {
+        self.pieces.near_block(corners)
     }
 
     /// The problem of the node where foot B's pivot is at `position` (cm, {A}).

@@ -306,6 +306,7 @@ impl Job<'_> {
             corners,
             self.branch,
         )
+        .among(self.setup.beams_near_block(corners))
     }
 
     fn advance(&self, n: usize) {

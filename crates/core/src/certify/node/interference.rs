@@ -44,11 +44,9 @@ impl IntervalNode<'_> {
         if certainly_intersect(&foot_a, &foot_b) {
             return Some(Violation::Feet);
         }
-        self.structure
-            .beams()
-            .iter()
-            .position(|(_, beam)| certainly_penetrate(&foot_b, &IvBox::from_obb(beam)))
-            .map(Violation::Beam)
+        self.beams()
+            .find(|(_, beam)| certainly_penetrate(&foot_b, &IvBox::from_obb(beam)))
+            .map(|(k, _)| Violation::Beam(k))
     }
 
     /// The crossing test of the two bodies (`crossing.rs`), when R keeps
@@ -85,7 +83,7 @@ impl IntervalNode<'_> {
             }
         }
         let segments = self.axes_of_bodies(q);
-        for (k, (_, obb)) in self.structure.beams().iter().enumerate() {
+        for (k, obb) in self.beams() {
             if segments
                 .iter()
                 .any(|(e0, e1, half, length)| segment_in_beam(obb, e0, e1, *half, *length))

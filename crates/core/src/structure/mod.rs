@@ -3,9 +3,15 @@
 //! the robot (both feet, both bodies, the hip) is tested against every
 //! colliding beam. A box collides with a beam when they overlap by more than
 //! [`PENETRATION_DEPTH`]: a foot whose sole lies flush on a beam's face
-//! stands on it, penetration always counts.
+//! stands on it, penetration always counts. Any number of beams: every
+//! query goes through the broad phase (`broad_phase.rs`), a BVH over the
+//! beams, and visits only the beams near the box or point asked about.
+
+mod broad_phase;
 
 use nalgebra::{Rotation3, Vector3};
+
+pub use broad_phase::{BeamTree, aabb_of};
 
 use crate::collision::{Obb, Part, RobotBoxes};
 use crate::error::{Error, Result};
@@ -13,10 +19,6 @@ use crate::error::{Error, Result};
 /// τ (cm): a robot box collides with a beam when their penetration depth
 /// exceeds this. Far above rounding (1e-12 cm), far below any real overlap.
 pub const PENETRATION_DEPTH: f64 = 1e-6;
-
-/// Most colliding beams a structure may have (the engine keeps one bit per
-/// beam and node).
-pub const MAX_COLLIDING_BEAMS: usize = 64;
 
 /// A beam of the climbed structure: a cuboid in frame {A}.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,6 +44,88 @@ impl Beam {
     }
 }
 
+/// The beams of a climbed structure in its own (world) frame, with their
+/// broad phase: dereferences to the beams' slice, in the file's order.
+#[derive(Debug, Clone, Default)]
+pub struct BeamSet {
+    beams: Vec<Beam>,
+    tree: BeamTree,
+}
+
+impl PartialEq for BeamSet {
+    /// The same beams in the same order.
+    fn eq(&self, other: &Self) -> bool {
+        self.beams == other.beams
+    }
+}
+
+impl std::ops::Deref for BeamSet {
+    type Target = [Beam];
+    fn deref(&self) -> &[Beam] {
+        &self.beams
+    }
+}
+
+impl<'a> IntoIterator for &'a BeamSet {
+    type Item = &'a Beam;
+    type IntoIter = std::slice::Iter<'a, Beam>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.beams.iter()
+    }
+}
+
+impl From<Vec<Beam>> for BeamSet {
+    fn from(beams: Vec<Beam>) -> Self {
+        BeamSet::new(beams)
+    }
+}
+
+impl BeamSet {
+    /// The set of `beams` (indices as in the list).
+    pub fn new(beams: Vec<Beam>) -> Self {
+        let boxes: Vec<Obb> = beams.iter().map(Beam::obb).collect();
+        BeamSet {
+            tree: BeamTree::new(&boxes),
+            beams,
+        }
+    }
+
+    /// The beams, in order.
+    pub fn as_slice(&self) -> &[Beam] {
+        &self.beams
+    }
+
+    /// The indices, ascending, of the beams (colliding or not) within
+    /// `radius` (cm) of the world point `point`: exactly those whose box is
+    /// at most `radius` from it.
+    pub fn near(&self, point: &Vector3<f64>, radius: f64) -> Vec<u32> {
+        let mut out = Vec::new();
+        let keep = |k: usize| self.beams[k].obb().distance_to_point(point) <= radius;
+        self.tree.near_into(point, radius, keep, &mut out);
+        out
+    }
+
+    /// The indices, ascending, of the beams (colliding or not) whose
+    /// bounding box meets that of `b` (world frame): a superset of those
+    /// `b` meets.
+    pub fn touching(&self, b: &Obb) -> Vec<u32> {
+        self.tree.touching(b).into_vec()
+    }
+
+    /// The indices, ascending, of the colliding beams that box `b` (world
+    /// frame) penetrates beyond τ ([`PENETRATION_DEPTH`]).
+    pub fn penetrated_by(&self, b: &Obb) -> Vec<u32> {
+        self.tree
+            .touching(b)
+            .into_iter()
+            .filter(|&k| {
+                let beam = &self.beams[k as usize];
+                beam.collide && b.penetrates(&beam.obb(), PENETRATION_DEPTH)
+            })
+            .collect()
+    }
+}
+
 /// A box of the robot penetrating a beam.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BeamHit {
@@ -61,10 +145,19 @@ impl BeamHit {
 }
 
 /// The obstacles a workspace is computed against: the colliding beams of a
-/// scene (none for the robot alone).
-#[derive(Debug, Clone, Default, PartialEq)]
+/// scene (none for the robot alone), in frame {A}, with their broad phase.
+#[derive(Debug, Clone, Default)]
 pub struct Structure {
     beams: Vec<(String, Obb)>,
+    tree: BeamTree,
+}
+
+impl PartialEq for Structure {
+    /// The same beams (names and boxes) in the same order; the tree
+    /// follows from them.
+    fn eq(&self, other: &Self) -> bool {
+        self.beams == other.beams
+    }
 }
 
 impl Structure {
@@ -73,37 +166,60 @@ impl Structure {
         Structure::default()
     }
 
-    /// The colliding beams of `beams`. Errors when there are more than
-    /// [`MAX_COLLIDING_BEAMS`], or when foot A's box penetrates one (foot A
-    /// must stand on the structure, not in it) — `foot_a` is its box.
+    /// The colliding beams of `beams`. Errors when foot A's box
+    /// penetrates one (foot A must stand on the structure, not in it) —
+    /// `foot_a` is its box.
     pub fn new(beams: &[Beam], foot_a: &Obb) -> Result<Self> {
-        let colliding: Vec<&Beam> = beams.iter().filter(|b| b.collide).collect();
-        if colliding.len() > MAX_COLLIDING_BEAMS {
+        let structure = Structure::of_boxes(
+            beams
+                .iter()
+                .filter(|b| b.collide)
+                .map(|b| (b.name.clone(), b.obb()))
+                .collect(),
+        );
+        if let Some(k) = structure.penetrated_by(foot_a) {
+            let (name, _) = &structure.beams[k];
+            let index = beams.iter().position(|b| b.collide && &b.name == name);
             return Err(Error::invalid(
-                "beam",
+                format!("beam[{}]", index.unwrap_or(k)),
                 format!(
-                    "{} colliding beams, at most {MAX_COLLIDING_BEAMS} are supported (set `collide = false` on the others)",
-                    colliding.len()
+                    "`{name}` holds foot A's box inside it: foot A must stand on a beam's face (its sole is the plane y = −foot_height of frame A)"
                 ),
             ));
         }
-        for (k, b) in beams.iter().enumerate() {
-            if b.collide && foot_a.penetrates(&b.obb(), PENETRATION_DEPTH) {
-                return Err(Error::invalid(
-                    format!("beam[{k}]"),
-                    format!(
-                        "`{}` holds foot A's box inside it: foot A must stand on a beam's face (its sole is the plane y = −foot_height of frame A)",
-                        b.name
-                    ),
-                ));
-            }
-        }
-        Ok(Structure {
-            beams: colliding
-                .iter()
-                .map(|b| (b.name.clone(), b.obb()))
-                .collect(),
-        })
+        Ok(structure)
+    }
+
+    /// The structure of the named boxes `beams` (all colliding), in their
+    /// order.
+    pub fn of_boxes(beams: Vec<(String, Obb)>) -> Self {
+        let tree = BeamTree::new(beams.iter().map(|(_, b)| b));
+        Structure { beams, tree }
+    }
+
+    /// The indices, ascending, of the beams within `radius` (cm) of
+    /// `point` (a point of {A}): exactly the beams `b` with
+    /// `b.distance_to_point(point) <= radius`.
+    pub fn near(&self, point: &Vector3<f64>, radius: f64) -> Vec<u32> {
+        let mut out = Vec::new();
+        self.near_into(point, radius, &mut out);
+        out
+    }
+
+    /// [`Structure::near`] pushed onto `out`.
+    pub fn near_into(&self, point: &Vector3<f64>, radius: f64, out: &mut impl Extend<u32>) {
+        let keep = |k: usize| self.beams[k].1.distance_to_point(point) <= radius;
+        self.tree.near_into(point, radius, keep, out);
+    }
+
+    /// The first beam (lowest index) that box `b` penetrates beyond τ
+    /// ([`PENETRATION_DEPTH`]).
+    pub fn penetrated_by(&self, b: &Obb) -> Option<usize> {
+        self.tree
+            .touching(b)
+            .into_iter()
+            .map(|k| k as usize)
+            .find(|&k| b.penetrates(&self.beams[k].1, PENETRATION_DEPTH))
     }
 
     /// True when there is no colliding beam.
@@ -127,11 +243,13 @@ impl Structure {
     pub fn hits(&self, boxes: &RobotBoxes) -> Vec<BeamHit> {
         let mut hits = Vec::new();
         for part in Part::ALL {
-            for (k, (name, beam)) in self.beams.iter().enumerate() {
-                if boxes.part(part).penetrates(beam, PENETRATION_DEPTH) {
+            let b = boxes.part(part);
+            for k in self.tree.touching(b) {
+                let (name, beam) = &self.beams[k as usize];
+                if b.penetrates(beam, PENETRATION_DEPTH) {
                     hits.push(BeamHit {
                         part,
-                        beam: k,
+                        beam: k as usize,
                         name: name.clone(),
                     });
                 }
@@ -163,7 +281,10 @@ impl Structure {
     pub fn footing(&self, foot: &Obb) -> Option<Footing> {
         let normal: Vector3<f64> = foot.axes.column(1).into();
         let sole = foot.centre - foot.half_extents.y * normal;
-        self.beams.iter().enumerate().find_map(|(k, (_, beam))| {
+        let mut reach = *foot;
+        reach.half_extents.add_scalar_mut(FLUSH_TOLERANCE);
+        self.tree.touching(&reach).into_iter().find_map(|k| {
+            let (k, beam) = (k as usize, &self.beams[k as usize].1);
             (0..3).find_map(|i| {
                 let axis: Vector3<f64> = beam.axes.column(i).into();
                 let side = axis.dot(&normal);
