@@ -3,6 +3,7 @@
 //!
 //!     cargo run --release --example climb_bench              # 20 seeds per structure
 //!     cargo run --release --example climb_bench -- --seeds 5
+//!     cargo run --release --example climb_bench -- --targets # issue 31's (10 seeds)
 //!
 //! The planner: steps, beams visited, planning time, footholds, pairs
 //! tested, motions planned and failed (seed 1, and the success rate over
@@ -13,6 +14,9 @@
 //! (or 16 steps); success rate and time over the same seeds.
 
 use std::time::Instant;
+
+#[path = "climb_bench/targets.rs"]
+mod targets;
 
 use hyrecro::Robot;
 use hyrecro::climbing::{
@@ -77,6 +81,14 @@ fn main() {
         .and_then(|k| args.get(k + 1))
         .and_then(|v| v.parse().ok())
         .unwrap_or(20);
+    if args.iter().any(|a| a == "--targets") {
+        targets::run(if args.iter().any(|a| a == "--seeds") {
+            seeds
+        } else {
+            10
+        });
+        return;
+    }
     let robot = Robot::default();
     println!(
         "machine: {} logical CPUs; {seeds} seeds per structure; default lattice (5 cm, 90°), 500 samples per test",

@@ -143,6 +143,8 @@ fn climb_and_check(structure: &Path, extra: &[&str]) -> usize {
         .arg(structure)
         .arg("--out")
         .arg(&out)
+        .arg("--save")
+        .arg(dir.path().join("climb.rrd"))
         .args(extra)
         .status()
         .unwrap();
@@ -230,4 +232,19 @@ fn climb_json_of_a_long_beam_with_role_swaps_rechecks() {
     let path = manifest("assets/structures/long_beam.toml");
     let steps = climb_and_check(&path, &["--spacing", "30", "--yaw-step", "180"]);
     assert!(steps >= 3, "{steps} steps");
+}
+
+#[test]
+fn climb_json_of_the_72_bar_truss_bottom_to_top_rechecks() {
+    let path = manifest("assets/structures/fox_schmit_72_bar.toml");
+    let steps = climb_and_check(&path, &[]);
+    assert!(steps >= 4, "{steps} steps up 6 m");
+}
+
+#[test]
+fn climb_json_of_the_bridge_end_to_end_rechecks() {
+    // The shipped Pratt span, along its top chord (18 m): planned in legs.
+    let path = manifest("assets/structures/pratt_bridge.toml");
+    let steps = climb_and_check(&path, &[]);
+    assert!(steps >= 12, "{steps} steps along 18 m");
 }

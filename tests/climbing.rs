@@ -440,6 +440,9 @@ fn certified_witnesses_reopen_steps_the_sampled_test_missed() {
     let mut o = ClimbOptions::default();
     o.lattice.spacing = 20.0;
     o.lattice.yaw_step_deg = 180.0;
+    // Few draws a pair, so that the sampled test misses the steps at the
+    // limit of reach whatever the seeds.
+    o.samples = 20;
     let with = climb(&robot, &s, &o).unwrap();
     o.proof_boxes = 0;
     let without = climb(&robot, &s, &o).unwrap();

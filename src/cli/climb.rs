@@ -34,6 +34,7 @@ pub fn run_climb(args: &ClimbArgs) -> Result<()> {
     options.seed = args.seed;
     options.proof_boxes = args.proof_boxes;
     options.max_memory_mib = args.max_memory;
+    options.exact_pairs = args.exact_pairs;
     options.motion.joint.seed = args.seed;
     let names = [
         ("spacing", "--spacing"),

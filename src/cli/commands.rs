@@ -229,6 +229,11 @@ pub struct ClimbArgs {
     /// is refused before any is made.
     #[arg(long, value_name = "MIB", default_value_t = 4096)]
     pub max_memory: u64,
+    /// Pairs the search for the fewest steps over the whole climb may test
+    /// before the climb is planned in legs (each the fewest steps to half a
+    /// step's reach nearer the goal; docs/climbing.md); 0: no limit.
+    #[arg(long, value_name = "N", default_value_t = 4000)]
+    pub exact_pairs: usize,
     /// Decision boxes per branch the certified method may examine to prove
     /// a foothold the test rejected unreachable (0: no proofs; proved
     /// footholds are drawn red, and a `no_path` is a proof only when every

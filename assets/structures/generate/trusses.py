@@ -26,7 +26,7 @@ def member_lines(members):
 
 
 def pratt_bridge():
-    panels, panel, height, width = 12, 150.0, 150.0, 170.0
+    panels, panel, height, width = 14, 150.0, 150.0, 170.0
     span = panels * panel
     nodes, members = [], []
     trusses = [("south", 0.0), ("north", width)]
@@ -81,10 +81,13 @@ def pratt_bridge():
 # diagonals 12 x 12 cm, top struts 10 x 10 cm, bracing 8 x 8 cm hollow
 # sections seen as solid boxes (the robot only meets their outside).
 #
-# The climb: from the south truss's bottom chord at one end to its bottom
-# chord at the other end, {span / 100:g} m along the span.
+# The climb: along the south truss's top chord, from its first panel (next
+# to U1, where the end post meets it) to its last (U{panels - 1}), {(panels - 2) * panel / 100:g} m along
+# the span on the top flange's outer face (the verticals stop at the chord's
+# centre line, so the walkway is clear; along the bottom chord every vertical
+# stands in the way).
 name = "Pratt truss footbridge"
-description = "An {span / 100:g} m Pratt through-truss span of {len(members)} members: end to end along the south bottom chord."
+description = "A {span / 100:g} m Pratt through-truss span of {len(members)} members: end to end along the south top chord."
 up = [0.0, 1.0, 0.0]
 
 [sections]
@@ -97,9 +100,9 @@ post = {{ shape = "I", depth = 15.2, width = 16.0, flange = 0.9, web = 0.6 }}
 stringer = {{ shape = "I", depth = 16.0, width = 8.2, flange = 0.74, web = 0.5 }}
 
 [climb]
-start.a = {{ beam = "south bottom chord 0/top flange", face = "+y", at = [0.0, -10.0], yaw_deg = 90.0 }}
-start.b = {{ beam = "south bottom chord 0/top flange", face = "+y", at = [0.0, 30.0], yaw_deg = 90.0 }}
-goal = {{ beam = "south bottom chord {panels - 1}/top flange" }}
+start.a = {{ beam = "south top chord 1/top flange", face = "+y", at = [0.0, -60.0], yaw_deg = 90.0 }}
+start.b = {{ beam = "south top chord 1/top flange", face = "+y", at = [0.0, -20.0], yaw_deg = 90.0 }}
+goal = {{ beam = "south top chord {panels - 2}/top flange" }}
 
 """
     text = head + "\n".join(node_lines(nodes)) + "\n" + "\n".join(member_lines(members))

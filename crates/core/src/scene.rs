@@ -7,7 +7,7 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 use crate::kinematics::{Branch, Case, rotation_from_euler_zyx_deg, rotation_from_matrix};
-use crate::structure::Beam;
+use crate::structure::{Beam, coordinate, unique_names};
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::Sweep;
 use crate::workspace::{Axis, Grid};
@@ -410,40 +410,6 @@ impl TrajectoryFile {
             "trajectory.",
         )
     }
-}
-
-/// The largest size or coordinate (cm) a structure may have: 10 km, far
-/// beyond any bridge, far below where f64 loses the robot's millimetres.
-pub const MAX_COORDINATE_CM: f64 = 1e6;
-
-/// `v` (cm) finite and within ±[`MAX_COORDINATE_CM`]; the error names
-/// `field`.
-pub(crate) fn coordinate(field: &str, v: f64) -> Result<f64> {
-    finite(field, v)?;
-    if v.abs() > MAX_COORDINATE_CM {
-        return Err(Error::invalid(
-            field,
-            format!("{v} cm is beyond ±{MAX_COORDINATE_CM} cm (10 km)"),
-        ));
-    }
-    Ok(v)
-}
-
-/// An error naming `key` when two of `names` are equal.
-pub(crate) fn unique_names<'a>(
-    names: impl IntoIterator<Item = &'a str>,
-    key: impl Fn(usize) -> String,
-) -> Result<()> {
-    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
-    for (i, name) in names.into_iter().enumerate() {
-        if let Some(first) = seen.insert(name, i) {
-            return Err(Error::invalid(
-                key(i),
-                format!("the name `{name}` is already that of entry {first}: names must be unique"),
-            ));
-        }
-    }
-    Ok(())
 }
 
 impl BeamFile {

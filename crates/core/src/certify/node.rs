@@ -130,8 +130,7 @@ pub struct IntervalNode<'a> {
     /// R's third row and column are exactly (0, 0, ±1): both bodies are
     /// prisms along z_A (see [`crate::certify::crossing`]).
     z_prisms: bool,
-    /// The beams (indices, ascending) the robot's boxes can meet here
-    /// (every beam of the structure unless [`IntervalNode::among`] says).
+    /// The beams (indices) the boxes can meet (all unless `among` says).
     near: Vec<u32>,
 }
 
@@ -327,24 +326,6 @@ impl<'a> IntervalNode<'a> {
             z_prisms: z_prisms(rotation),
             near: (0..structure.len() as u32).collect(),
         }
-    }
-
-    /// The same problem with only the beams `near` (indices into the
-    /// structure's, e.g. [`BranchSetup::beams_near_block`]) tested: every
-    /// beam a box of the robot can meet must be among them.
-    ///
-    /// [`BranchSetup::beams_near_block`]: crate::feasibility::kernel::BranchSetup::beams_near_block
-    pub fn among(mut self, near: Vec<u32>) -> Self {
-        self.near = near;
-        self
-    }
-
-    /// The beams to test, with their indices.
-    pub(super) fn beams(&self) -> impl Iterator<Item = (usize, &crate::collision::Obb)> {
-        let all = self.structure.beams();
-        self.near
-            .iter()
-            .map(move |&k| (k as usize, &all[k as usize].1))
     }
 
     /// True in case 2 (three decision variables).

@@ -12,8 +12,8 @@ use super::members::{Frame, MemberFile, NodeFile, member_beams};
 use crate::collision::Obb;
 use crate::error::{Error, Result};
 use crate::robot::Robot;
-use crate::scene::{BeamFile, unique_names};
-use crate::structure::{Beam, BeamSet};
+use crate::scene::BeamFile;
+use crate::structure::{Beam, BeamSet, unique_names};
 
 /// Which physical foot: the one labelled A at the start, or B.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -250,6 +250,9 @@ impl ClimbStructure {
             members: &file.member,
             sections: &file.sections,
         };
+        unique_names(file.member.iter().map(|m| m.name.as_str()), |i| {
+            format!("member[{i}].name")
+        })?;
         let from_members = member_beams(&frame, robot)?;
         let first_part = beams.len();
         beams.extend(from_members);

@@ -16,6 +16,10 @@ use crate::robot::Robot;
 /// A stance: the footholds (indices) of the physical feet A and B.
 pub(super) type Stance = [usize; 2];
 
+/// What a change of plane between the feet weighs among goal stances, in
+/// the travel's µm: 1 m.
+const PLANE_CHANGE_UM: u64 = 1_000_000;
+
 /// Entries whose edges are tested together, in parallel.
 const PREFETCH: usize = 32;
 
@@ -42,6 +46,15 @@ pub(super) struct Graph<'a> {
     /// Most steps: [`ClimbOptions::max_steps`] or three times the start's
     /// heuristic, whichever is more.
     pub(super) max_steps: usize,
+    /// Most pairs the search may test (counted from `budget_from`), if any.
+    pub(super) pair_budget: Option<usize>,
+    /// The pairs tested when the search began.
+    pub(super) budget_from: usize,
+    /// Whether the last search stopped at `pair_budget`.
+    pub(super) over_budget: bool,
+    /// A leg's goal short of the climb's: any stance whose nearer foot is
+    /// within this distance (cm, as `to_goal`) of the goal.
+    pub(super) subgoal: Option<f64>,
     /// Stances the last search expanded.
     pub(super) expanded: usize,
 }
@@ -124,8 +137,19 @@ impl Graph<'_> {
             .collect()
     }
 
-    /// Whether a stance is a goal.
+    /// The nearer foot's distance to the goal (cm, as `to_goal`).
+    pub(super) fn nearer_distance(&self, st: Stance) -> f64 {
+        self.holds.to_goal[st[0]].min(self.holds.to_goal[st[1]])
+    }
+
+    /// Whether a stance is a goal of the search: the climb's, or the leg's
+    /// sub-goal.
     fn is_goal(&self, st: Stance) -> bool {
+        self.is_goal_of_climb(st) || self.subgoal.is_some_and(|d| self.nearer_distance(st) <= d)
+    }
+
+    /// Whether a stance is the climb's goal.
+    pub(super) fn is_goal_of_climb(&self, st: Stance) -> bool {
         match &self.s.goal {
             Goal::Beam(b) => st.iter().any(|&i| self.holds.list[i].beam == *b),
             Goal::Foothold(foot, h) => {
@@ -137,13 +161,14 @@ impl Graph<'_> {
 
     /// A lower bound on the steps from `st` to a goal: a step puts the
     /// moving foot within `reach` of the fixed one, so the nearer foot's
-    /// distance to the goal falls by at most `reach` per step.
+    /// distance to the goal (or to the sub-goal's distance) falls by at
+    /// most `reach` per step.
     pub(super) fn heuristic(&self, st: Stance) -> usize {
         if self.is_goal(st) {
             return 0;
         }
-        let d = self.holds.to_goal[st[0]].min(self.holds.to_goal[st[1]]);
-        ((d / self.reach).ceil() as usize).max(1)
+        let d = self.nearer_distance(st) - self.subgoal.unwrap_or(0.0);
+        ((d.max(0.0) / self.reach).ceil() as usize).max(1)
     }
 
     /// A necessary condition for feet at world poses `a` and `b` to be one
@@ -190,9 +215,19 @@ impl Graph<'_> {
     /// (g, travel so far).
     fn key(&self, st: Stance, g: usize, travel: u64, to: Stance) -> Key {
         let h = self.heuristic(to);
-        let near = self.holds.to_goal[to[0]].min(self.holds.to_goal[to[1]]);
+        let near = self.nearer_distance(to);
         let t = travel + self.travel_um(st, to);
-        (g + 1 + h, h, (near * 1e4).round() as u64, t, g + 1)
+        // Among goal stances the feet on parallel faces first (the gait of
+        // a walk; a change of plane is a harder motion), then the shortest
+        // motion; among the others the most progress.
+        let third = if h == 0 {
+            let normal = |i: usize| self.holds.poses[i].rotation.matrix().column(1).into_owned();
+            let turned = normal(to[0]).dot(&normal(to[1])) < 1.0 - 1e-9;
+            t + if turned { PLANE_CHANGE_UM } else { 0 }
+        } else {
+            (near * 1e4).round() as u64
+        };
+        (g + 1 + h, h, third, t, g + 1)
     }
 
     /// How far (µm) the moving foot's origin goes from stance `st` to `to`.
@@ -247,9 +282,10 @@ impl Graph<'_> {
         let mut parent: HashMap<Stance, Stance> = HashMap::new();
         let mut closed: HashSet<Stance> = HashSet::new();
         let h0 = self.heuristic(start);
-        let near0 = self.holds.to_goal[start[0]].min(self.holds.to_goal[start[1]]);
+        let near0 = self.nearer_distance(start);
         let mut open = Open::new(start, (h0, h0, (near0 * 1e4).round() as u64, 0, 0));
         self.depth_cut = false;
+        self.exhausted = false;
         loop {
             if open.is_empty() {
                 break;
@@ -271,6 +307,13 @@ impl Graph<'_> {
             }
             closed.insert(st);
             self.expanded = closed.len();
+            if self
+                .pair_budget
+                .is_some_and(|b| self.tested.len() - self.budget_from > b)
+            {
+                self.over_budget = true;
+                return None;
+            }
             if closed.len() > self.options.max_stances {
                 self.exhausted = true;
                 return None;

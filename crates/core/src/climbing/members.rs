@@ -20,8 +20,8 @@ use serde::Deserialize;
 use super::sections::Section;
 use crate::error::{Error, Result};
 use crate::robot::Robot;
-use crate::scene::coordinate;
 use crate::structure::Beam;
+use crate::structure::coordinate;
 
 /// A `[[node]]`: a named point of the world frame (cm).
 #[derive(Debug, Deserialize)]

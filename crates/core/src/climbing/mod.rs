@@ -13,6 +13,7 @@ mod file;
 mod graph;
 mod members;
 mod open;
+mod plan;
 mod report;
 mod search;
 mod sections;
@@ -26,10 +27,9 @@ mod tests;
 pub use face::{Face, FaceFrame, Foothold, Lattice};
 pub use file::{ClimbStructure, Foot, Goal};
 pub use members::member_axes;
+pub use plan::climb;
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
-pub use search::{
-    Climb, ClimbOptions, ClimbOutcome, ClimbStep, candidate_footholds, climb, face_of,
-};
+pub use search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, candidate_footholds, face_of};
 pub use sections::Section;
 pub use stance::{
     Reach, beams_in, certify_reach, foothold_reach, postures_at, stance_reach, structure_in,

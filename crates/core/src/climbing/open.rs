@@ -11,8 +11,9 @@ use std::collections::BinaryHeap;
 use super::graph::Stance;
 
 /// An entry's order: f = g + h, then h (deeper first among equals), then
-/// the nearer foot's distance to the goal (µm: progress first), then the
-/// moving feet's travel so far (µm: the shorter motion), then g.
+/// for a goal stance (h = 0) the moving feet's travel so far (µm: the
+/// shorter motion first), for the others the nearer foot's distance to the
+/// goal (µm: progress first), then the travel, then g.
 pub(super) type Key = (usize, usize, u64, u64, usize);
 
 /// An expanded stance and its children, best first.

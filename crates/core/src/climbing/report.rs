@@ -116,8 +116,14 @@ pub struct ClimbReport {
     pub reason: Option<String>,
     /// Planning time (s).
     pub time_s: f64,
-    /// Candidate footholds.
+    /// Candidate footholds generated: made lazily on the beams within a
+    /// step of the stances the search expanded, not on the whole structure.
     pub footholds: usize,
+    /// The same number, under the name that says what it counts.
+    pub footholds_generated: usize,
+    /// Legs the climb was planned in (1: the fewest steps over the whole
+    /// climb; more: one per half step's reach of progress, docs/climbing.md).
+    pub legs: usize,
     /// Foothold pairs tested.
     pub footholds_tried: usize,
     /// Of these, the pairs the certified method proved unreachable.
@@ -182,6 +188,8 @@ impl ClimbReport {
             },
             time_s: climb.time_s,
             footholds: climb.footholds,
+            footholds_generated: climb.footholds,
+            legs: climb.legs,
             footholds_tried: climb.footholds_tried,
             footholds_proved: climb.footholds_proved,
             motions_planned: climb.motions_planned,

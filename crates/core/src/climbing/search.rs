@@ -12,22 +12,14 @@
 //! previous one ended with (swapped when the other foot moves); an edge
 //! whose motion fails is removed and the search resumed.
 
-use std::collections::{HashMap, HashSet};
-use std::time::Instant;
-
 use super::face::{FaceFrame, Foothold, Lattice};
 use super::file::{ClimbStructure, Foot, Goal};
-use super::graph::{Graph, Stance, goal_distance, out_of_reach};
 use super::stance::Reach;
-use super::step::plan_step_from;
 use super::store::{BYTES_PER_FOOTHOLD, Holds};
-use super::swap::{relative_pose, swap_roles};
 use crate::certify::CertifyOptions;
 use crate::error::{Error, Result};
-use crate::kinematics::{Pose, Posture};
-use crate::mechanism::leg_length_range;
-use crate::motion::Start;
-use crate::planning::{Plan, PlanOutcome, PosePlanOptions};
+use crate::kinematics::Pose;
+use crate::planning::{Plan, PosePlanOptions};
 use crate::robot::Robot;
 
 /// How a climb is searched and planned.
@@ -59,6 +51,10 @@ pub struct ClimbOptions {
     /// on the whole structure could exceed it is refused before any is
     /// made ([`Lattice::count_bound`] × [`BYTES_PER_FOOTHOLD`]).
     pub max_memory_mib: u64,
+    /// Pairs the search for the fewest steps over the whole climb may test
+    /// before the climb is planned in legs (each leg the fewest steps to
+    /// one reach nearer the goal); 0: no limit, the fewest steps always.
+    pub exact_pairs: usize,
 }
 
 impl ClimbOptions {
@@ -99,7 +95,7 @@ impl Default for ClimbOptions {
     /// The default lattice (5 cm, 90°), 500 samples per test, the pose
     /// planner's defaults, at most 16 steps, 64 motions and 20 000 stances
     /// expanded, seed 1, proofs of at most 300 boxes per branch, footholds
-    /// within 4096 MiB.
+    /// within 4096 MiB, legs past 4000 pairs tested.
     fn default() -> Self {
         ClimbOptions {
             lattice: Lattice::default(),
@@ -111,6 +107,7 @@ impl Default for ClimbOptions {
             seed: 1,
             proof_boxes: 300,
             max_memory_mib: 4096,
+            exact_pairs: 4000,
         }
     }
 }
@@ -166,6 +163,10 @@ pub struct Climb {
     pub motions_planned: usize,
     /// Motions that failed.
     pub motions_failed: usize,
+    /// Legs the climb was planned in: 1 when the search for the fewest
+    /// steps over the whole climb ended within
+    /// [`ClimbOptions::exact_pairs`], else one per reach of progress.
+    pub legs: usize,
     /// Wall time (s).
     pub time_s: f64,
 }
@@ -213,99 +214,13 @@ pub fn candidate_footholds(robot: &Robot, s: &ClimbStructure, lattice: &Lattice)
     out
 }
 
-/// Plans a climb of `s` (see the module docs). `Err` for invalid options;
-/// no climb is [`ClimbOutcome::NoPath`] with the reason.
-pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Result<Climb> {
-    options.lattice.validate()?;
-    options.motion.validate()?;
-    if options.samples == 0 {
-        return Err(Error::invalid(
-            "samples",
-            "0: the test needs at least one draw",
-        ));
-    }
-    check_memory(&options.lattice, &s.beams, options.max_memory_mib)?;
-    let clock = Instant::now();
-    let reach = 2.0 * leg_length_range(robot).hi + robot.geometry.t;
-    let mut fixed = s.start.to_vec();
-    if let Goal::Foothold(_, h) = &s.goal {
-        fixed.push(*h);
-    }
-    let holds = Holds::new(robot, &s.beams, options.lattice, &fixed, 0.5 * reach, |p| {
-        goal_distance(robot, s, p)
-    });
-    let mut graph = Graph {
-        robot,
-        s,
-        holds,
-        reach,
-        psi_max: leg_length_range(robot).hi,
-        options,
-        tested: HashMap::new(),
-        failed: HashSet::new(),
-        exhausted: false,
-        depth_cut: false,
-        max_steps: options.max_steps,
-        expanded: 0,
-    };
-    let mut out = Climb {
-        outcome: ClimbOutcome::Found,
-        steps: Vec::new(),
-        footholds: graph.holds.len(),
-        footholds_tried: 0,
-        footholds_proved: 0,
-        motions_planned: 0,
-        motions_failed: 0,
-        time_s: 0.0,
-    };
-    let start: Stance = [0, 1];
-    graph.max_steps = options.max_steps.max(3 * graph.heuristic(start));
-    if let Some(why) = out_of_reach(&graph) {
-        out.outcome = ClimbOutcome::NoPath { reason: why };
-        out.time_s = clock.elapsed().as_secs_f64();
-        return Ok(out);
-    }
-    let mut last_failure = String::new();
-    let reason = loop {
-        let Some(route) = graph.route(start) else {
-            // A search that ended for want of edges may have missed some:
-            // the certified method proves the rejected pairs or finds them
-            // reachable, and the search resumes with those.
-            let complete = !graph.exhausted && !graph.depth_cut && out.motions_failed == 0;
-            if complete && graph.prove(None) > 0 {
-                continue;
-            }
-            break no_route(&graph, &out, &last_failure);
-        };
-        match execute(&mut graph, &route, &mut out) {
-            Ok(mut steps) => {
-                add_candidates(&mut graph, &route, &mut steps);
-                out.steps = steps;
-                tally(&graph, &mut out);
-                out.time_s = clock.elapsed().as_secs_f64();
-                return Ok(out);
-            }
-            Err((edge, why)) => {
-                last_failure = why;
-                graph.failed.insert(edge);
-                if out.motions_planned >= options.max_motions {
-                    break format!(
-                        "the motions' budget is used up ({} planned, {} failed); the last failure: {last_failure}",
-                        out.motions_planned, out.motions_failed
-                    );
-                }
-            }
-        }
-    };
-    out.outcome = ClimbOutcome::NoPath { reason };
-    tally(&graph, &mut out);
-    out.time_s = clock.elapsed().as_secs_f64();
-    Ok(out)
-}
-
 /// `Err` naming the lattice's options when the footholds of `lattice` on
 /// `beams` could take more than `max_mib` MiB.
-fn check_memory(lattice: &Lattice, beams: &[crate::structure::Beam], max_mib: u64) -> Result<()> {
+pub(super) fn check_memory(
+    lattice: &Lattice,
+    beams: &[crate::structure::Beam],
+    max_mib: u64,
+) -> Result<()> {
     let count = lattice.count_bound(beams);
     let bytes = count * BYTES_PER_FOOTHOLD as f64;
     let limit = max_mib as f64 * 1024.0 * 1024.0;
@@ -321,129 +236,6 @@ fn check_memory(lattice: &Lattice, beams: &[crate::structure::Beam], max_mib: u6
         ));
     }
     Ok(())
-}
-
-/// Each step's candidates: the footholds tested from its fixed foothold,
-/// the rejected ones submitted to the certified method first.
-fn add_candidates(graph: &mut Graph, route: &[Stance], steps: &mut [ClimbStep]) {
-    for (w, step) in route.windows(2).zip(steps.iter_mut()) {
-        let fixed = if w[0][0] == w[1][0] { w[0][0] } else { w[0][1] };
-        graph.prove(Some(&graph.tested_with(fixed)));
-        step.candidates = graph
-            .tested_from(fixed)
-            .into_iter()
-            .map(|(j, r)| (graph.holds.list[j], r))
-            .collect();
-    }
-}
-
-/// The pairs tested and proved.
-fn tally(graph: &Graph, out: &mut Climb) {
-    out.footholds = graph.holds.len();
-    out.footholds_tried = graph.tested.len();
-    out.footholds_proved = graph
-        .tested
-        .values()
-        .filter(|&&r| r == Reach::Proved)
-        .count();
-}
-
-/// Why the search found no route: the budget, the depth, failed motions,
-/// or — when every stance reachable from the start was expanded and every
-/// pair it ruled out is proved — a proof that the goal is out of reach
-/// (for the lattice's footholds).
-fn no_route(graph: &Graph, out: &Climb, last_failure: &str) -> String {
-    let tested = graph.tested.len();
-    if graph.exhausted {
-        return format!(
-            "not found within the budget: {} stances expanded (the limit), {tested} pairs tested; the goal is not proven unreachable",
-            graph.options.max_stances
-        );
-    }
-    let holds = graph.holds.len();
-    if graph.depth_cut {
-        return format!(
-            "no stance with a foot on the goal within {} steps of the start among {holds} footholds ({tested} pairs tested); not proven beyond that depth",
-            graph.max_steps
-        );
-    }
-    if out.motions_failed > 0 {
-        return format!(
-            "every stance reachable from the start expanded ({}), but {} motions failed, the last: {last_failure}; not proven",
-            graph.expanded, out.motions_failed
-        );
-    }
-    let count = |k: Reach| graph.tested.values().filter(|&&r| r == k).count();
-    let (proved, unproved) = (count(Reach::Proved), count(Reach::Unreachable));
-    if unproved == 0 {
-        format!(
-            "proven unreachable from every stance reachable from the start (for the lattice's {holds} footholds): {} stances expanded; every foothold pair they ruled out fails the reach condition or was proved empty by the certified method ({proved} pairs)",
-            graph.expanded
-        )
-    } else {
-        format!(
-            "not found among the {} stances reachable from the start (every one expanded); not proven: {unproved} of the {} pairs ruled out were rejected by sampling only (the certified method, {} boxes per branch, proved {proved})",
-            graph.expanded,
-            proved + unproved,
-            graph.options.proof_boxes
-        )
-    }
-}
-
-/// The motions of `route`, step after step; on a failure, the edge and why.
-fn execute(
-    graph: &mut Graph,
-    route: &[Stance],
-    out: &mut Climb,
-) -> std::result::Result<Vec<ClimbStep>, ((Stance, Stance), String)> {
-    let (robot, beams) = (graph.robot, &graph.s.beams);
-    let mut steps: Vec<ClimbStep> = Vec::new();
-    // The robot's posture, with the foot (physical) that holds in it.
-    let mut posture: Option<(Foot, Posture)> = None;
-    for w in route.windows(2) {
-        let (st, to) = (w[0], w[1]);
-        let moving = if st[0] != to[0] { Foot::A } else { Foot::B };
-        let (m, f) = match moving {
-            Foot::A => (0, 1),
-            Foot::B => (1, 0),
-        };
-        let fixed_foot = if moving == Foot::A { Foot::B } else { Foot::A };
-        let start = match posture {
-            Some((held, q)) if held == fixed_foot => Start::Postures(vec![q]),
-            Some((_, q)) => Start::Postures(vec![swap_roles(&q)]),
-            None => Start::Pose(relative_pose(
-                &graph.holds.poses[st[f]],
-                &graph.holds.poses[st[m]],
-            )),
-        };
-        let list = &graph.holds.list;
-        let (fixed, from, target) = (list[st[f]], list[st[m]], list[to[m]]);
-        out.motions_planned += 1;
-        let planned = plan_step_from(robot, beams, &fixed, &start, &target, &graph.options.motion);
-        let motion = match planned {
-            Ok(p) if p.plan.outcome == PlanOutcome::Found => p.plan,
-            Ok(p) => {
-                out.motions_failed += 1;
-                return Err(((st, to), p.plan.describe()));
-            }
-            Err(e) => {
-                out.motions_failed += 1;
-                return Err(((st, to), e.to_string()));
-            }
-        };
-        let last = motion.steps.last().expect("a found plan has steps").posture;
-        posture = Some((fixed_foot, last));
-        steps.push(ClimbStep {
-            moving,
-            fixed,
-            fixed_pose: graph.holds.poses[st[f]],
-            from,
-            to: target,
-            motion,
-            candidates: Vec::new(),
-        });
-    }
-    Ok(steps)
 }
 
 /// The face frame of a foothold (for drawing).

@@ -119,7 +119,7 @@ impl Section {
             ],
         };
         for &(name, v) in dims {
-            if !(v.is_finite() && v > 0.0 && v <= crate::scene::MAX_COORDINATE_CM) {
+            if !(v.is_finite() && v > 0.0 && v <= crate::structure::MAX_COORDINATE_CM) {
                 return Err(Error::invalid(
                     format!("{key}.{name}"),
                     format!("{v} cm: a section's dimensions are finite, > 0 and at most 10 km"),

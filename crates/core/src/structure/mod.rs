@@ -20,6 +20,42 @@ use crate::error::{Error, Result};
 /// exceeds this. Far above rounding (1e-12 cm), far below any real overlap.
 pub const PENETRATION_DEPTH: f64 = 1e-6;
 
+/// The largest size or coordinate (cm) a structure may have: 10 km, far
+/// beyond any bridge, far below where f64 loses the robot's millimetres.
+pub const MAX_COORDINATE_CM: f64 = 1e6;
+
+/// `v` (cm) finite and within ±[`MAX_COORDINATE_CM`]; the error names
+/// `field`.
+pub fn coordinate(field: &str, v: f64) -> Result<f64> {
+    if !v.is_finite() {
+        return Err(Error::invalid(field, format!("{v} is not a finite number")));
+    }
+    if v.abs() > MAX_COORDINATE_CM {
+        return Err(Error::invalid(
+            field,
+            format!("{v} cm is beyond ±{MAX_COORDINATE_CM} cm (10 km)"),
+        ));
+    }
+    Ok(v)
+}
+
+/// An error naming `key` when two of `names` are equal.
+pub fn unique_names<'a>(
+    names: impl IntoIterator<Item = &'a str>,
+    key: impl Fn(usize) -> String,
+) -> Result<()> {
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, name) in names.into_iter().enumerate() {
+        if let Some(first) = seen.insert(name, i) {
+            return Err(Error::invalid(
+                key(i),
+                format!("the name `{name}` is already that of entry {first}: names must be unique"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// A beam of the climbed structure: a cuboid in frame {A}.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Beam {

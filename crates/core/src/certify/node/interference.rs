@@ -36,6 +36,22 @@ impl IntervalNode<'_> {
         [foot_a, body_a, foot_b, body_b, hip]
     }
 
+    /// The same problem with only the beams `near` (indices into the
+    /// structure's, e.g. `BranchSetup::beams_near_block`) tested: every
+    /// beam a box of the robot can meet must be among them.
+    pub fn among(mut self, near: Vec<u32>) -> Self {
+        self.near = near;
+        self
+    }
+
+    /// The beams to test, with their indices.
+    fn beams(&self) -> impl Iterator<Item = (usize, &crate::collision::Obb)> {
+        let all = self.structure.beams();
+        self.near
+            .iter()
+            .map(move |&k| (k as usize, &all[k as usize].1))
+    }
+
     /// A violation of the whole node (block), whatever the decision
     /// variables: the feet boxes intersect, or foot B is in a beam.
     pub fn node_violation(&self) -> Option<Violation> {

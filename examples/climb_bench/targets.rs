@@ -1,0 +1,212 @@
+//! Issue 31's targets, measured in one run (`climb_bench -- --targets`):
+//! the broad phase on a 2 000-box structure against the 10 boxes around a
+//! pair, the shipped bridge end to end over seeds (whole processes: time
+//! and peak memory), a climb twice as long on the same bridge, the 72-bar
+//! truss, and the tower.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use hyrecro::Robot;
+use hyrecro::climbing::{Face, Foothold, Reach, foothold_reach};
+use hyrecro::structure::{Beam, BeamSet};
+use nalgebra::{Rotation3, Vector3};
+
+/// The `hyrecro` binary next to this example (target/release).
+fn binary() -> PathBuf {
+    std::env::current_exe()
+        .expect("own path")
+        .parent()
+        .and_then(Path::parent)
+        .map(|p| p.join("hyrecro"))
+        .expect("target/release")
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// A beam along x (cm).
+fn beam(name: &str, centre: [f64; 3], size: [f64; 3]) -> Beam {
+    Beam {
+        name: name.into(),
+        centre: Vector3::from(centre),
+        size: Vector3::from(size),
+        rotation: Rotation3::identity(),
+        collide: true,
+        support: false,
+    }
+}
+
+/// The 10 boxes around the pairs: a 300 cm beam the feet stand on and
+/// nine cross pieces near it.
+fn local_beams() -> Vec<Beam> {
+    let mut v = vec![beam("deck", [0.0, -7.0, 0.0], [300.0, 10.0, 10.0])];
+    for k in 0..9 {
+        let x = -120.0 + 30.0 * k as f64;
+        v.push(beam(
+            &format!("cross {k}"),
+            [x, -7.0, 60.0],
+            [8.0, 8.0, 80.0],
+        ));
+    }
+    v
+}
+
+/// Seconds per pair test of `fixed` → `target` among `beams`, over `n`.
+fn time_pair(robot: &Robot, beams: &BeamSet, holds: [Foothold; 2], n: usize) -> (f64, Reach) {
+    let (a, b) = (holds[0].pose(robot, beams), holds[1].pose(robot, beams));
+    let mut last = Reach::Unreachable;
+    let clock = Instant::now();
+    for seed in 0..n as u64 {
+        last = foothold_reach(robot, beams, &a, &b, 500, seed + 1);
+    }
+    (clock.elapsed().as_secs_f64() / n as f64, last)
+}
+
+fn broad_phase(robot: &Robot) {
+    let local = local_beams();
+    let mut big = local.clone();
+    // 1 990 more boxes, a 10 m lattice of members 2–12 m away.
+    let mut k = 0;
+    'outer: for i in 0..40 {
+        for j in 0..50 {
+            let (x, z) = (-600.0 + 30.0 * i as f64, 200.0 + 20.0 * j as f64);
+            big.push(beam(&format!("far {k}"), [x, 0.0, z], [20.0, 10.0, 10.0]));
+            k += 1;
+            if k == 1990 {
+                break 'outer;
+            }
+        }
+    }
+    let (local, big) = (BeamSet::new(local), BeamSet::new(big));
+    let at = |u: f64| Foothold {
+        beam: 0,
+        face: Face::PosY,
+        at: [0.0, u],
+        yaw_deg: 90.0,
+    };
+    println!(
+        "Broad phase: one pair test (500 draws a branch), 10 boxes against 2 000 (same run, 40 tests each)"
+    );
+    println!();
+    println!("| pair | 10 boxes (ms) | 2 000 boxes (ms) | ratio |");
+    println!("|---|---|---|---|");
+    for (name, pair) in [
+        ("reachable (40 cm apart)", [at(-20.0), at(20.0)]),
+        (
+            "unreachable (140 cm apart, within the filter)",
+            [at(-70.0), at(70.0)],
+        ),
+    ] {
+        let (t_small, r_small) = time_pair(robot, &local, pair, 40);
+        let (t_big, r_big) = time_pair(robot, &big, pair, 40);
+        assert_eq!(r_small, r_big, "the same answer among more boxes");
+        println!(
+            "| {name}: {r_small:?} | {:.3} | {:.3} | {:.2}× |",
+            1e3 * t_small,
+            1e3 * t_big,
+            t_big / t_small
+        );
+    }
+    println!();
+}
+
+/// One `hyrecro climb` process: (wall s, peak RSS MiB, steps, footholds).
+fn climb_process(structure: &Path, extra: &[&str]) -> (f64, Option<f64>, u64, u64) {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let out = dir.path().join("climb.json");
+    let time = Path::new("/usr/bin/time");
+    let mut cmd = if time.exists() {
+        let mut c = Command::new(time);
+        c.args(["-f", "%M"]).arg(binary());
+        c
+    } else {
+        Command::new(binary())
+    };
+    cmd.args(["climb", "--quiet", "--structure"])
+        .arg(structure)
+        .arg("--out")
+        .arg(&out)
+        .arg("--save")
+        .arg(dir.path().join("climb.rrd"))
+        .args(extra);
+    let clock = Instant::now();
+    let output = cmd.output().expect("hyrecro runs");
+    let seconds = clock.elapsed().as_secs_f64();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let rss = String::from_utf8_lossy(&output.stderr)
+        .lines()
+        .last()
+        .and_then(|l| l.trim().parse::<f64>().ok())
+        .map(|kb| kb / 1024.0);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).expect("climb.json")).expect("JSON");
+    assert_eq!(json["status"], "found", "{}", json["reason"]);
+    let steps = json["steps"].as_array().map_or(0, |s| s.len() as u64);
+    (
+        seconds,
+        rss,
+        steps,
+        json["footholds_generated"].as_u64().unwrap_or(0),
+    )
+}
+
+pub fn run(seeds: u64) {
+    let robot = Robot::default();
+    broad_phase(&robot);
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/structures/");
+    let bridge = PathBuf::from(format!("{dir}pratt_bridge.toml"));
+    println!("Whole `hyrecro climb` processes, default options but the seed");
+    println!();
+    println!(
+        "| climb | seeds | found | steps (median) | footholds generated (median) | median s | slowest s | peak RSS, largest (MiB) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let half = "--goal=south top chord 6/top flange";
+    let cases: [(&str, &PathBuf, Option<&str>, u64); 4] = [
+        ("bridge, end to end (18 m)", &bridge, None, seeds),
+        ("bridge, half way (9 m)", &bridge, Some(half), seeds.min(5)),
+        (
+            "72-bar truss, bottom to top",
+            &PathBuf::from(format!("{dir}fox_schmit_72_bar.toml")),
+            None,
+            3,
+        ),
+        ("tower", &PathBuf::from(format!("{dir}tower.toml")), None, 5),
+    ];
+    let mut medians = Vec::new();
+    for (name, path, goal, n) in cases {
+        let (mut times, mut rss, mut steps, mut holds) = (vec![], vec![], vec![], vec![]);
+        for seed in 1..=n {
+            let s = seed.to_string();
+            let mut extra = vec!["--seed", s.as_str()];
+            extra.extend(goal);
+            let (t, m, st, h) = climb_process(path, &extra);
+            times.push(t);
+            rss.extend(m);
+            steps.push(st as f64);
+            holds.push(h as f64);
+        }
+        let slowest = times.iter().copied().fold(0.0, f64::max);
+        let peak = rss.iter().copied().fold(0.0, f64::max);
+        let m = median(times.clone());
+        medians.push(m);
+        println!(
+            "| {name} | {n} | {n}/{n} | {} | {} | {m:.2} | {slowest:.2} | {peak:.0} |",
+            median(steps),
+            median(holds)
+        );
+    }
+    println!();
+    println!(
+        "Twice as long along the bridge: {:.2}× the time (medians).",
+        medians[0] / medians[1]
+    );
+}
