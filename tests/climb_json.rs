@@ -248,3 +248,28 @@ fn climb_json_of_the_bridge_end_to_end_rechecks() {
     let steps = climb_and_check(&path, &[]);
     assert!(steps >= 12, "{steps} steps along 18 m");
 }
+
+#[test]
+fn climb_json_of_a_tour_rechecks() {
+    // A deck and three posts, visited as a tour: the chain of steps holds
+    // across the legs (each leg starts where the previous ended).
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tour.toml");
+    let mut text = String::from(
+        "name = \"tour\"\n[[beam]]\nname = \"deck\"\ncentre = [150.0, -7.0, 0.0]\nsize = [500.0, 10.0, 10.0]\n",
+    );
+    for (k, (x, z)) in [(-80.0, 30.0), (380.0, -30.0), (150.0, -30.0)]
+        .iter()
+        .enumerate()
+    {
+        text += &format!(
+            "[[beam]]\nname = \"post {k}\"\ncentre = [{x:.1}, 20.0, {z:.1}]\nsize = [10.0, 50.0, 10.0]\n"
+        );
+    }
+    text += "[climb]\nstart.a = { beam = \"deck\", face = \"+y\", at = [0.0, -20.0], yaw_deg = 90.0 }\n";
+    text += "start.b = { beam = \"deck\", face = \"+y\", at = [0.0, 20.0], yaw_deg = 90.0 }\n";
+    text += "goals = [{ beam = \"post 0\" }, { beam = \"post 1\" }, { beam = \"post 2\" }]\n";
+    std::fs::write(&file, text).unwrap();
+    let steps = climb_and_check(&file, &["--spacing", "20", "--yaw-step", "180"]);
+    assert!(steps >= 3, "{steps} steps for three posts");
+}

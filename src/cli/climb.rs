@@ -25,6 +25,7 @@ pub fn run_climb(args: &ClimbArgs) -> Result<()> {
             e => rename_fields(e, &[]),
         };
         s.goal = s.parse_goal(goal, &robot).map_err(renamed)?;
+        s.tour.clear();
     }
     let mut options = ClimbOptions::default();
     options.lattice.spacing = args.spacing;

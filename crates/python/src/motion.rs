@@ -76,6 +76,7 @@ pub(crate) fn climb(
     let mut s = ClimbStructure::from_toml_str(structure, origin, r).map_err(error)?;
     if let Some(goal) = goal {
         s.goal = s.parse_goal(goal, r).map_err(error)?;
+        s.tour.clear();
     }
     let mut options = ClimbOptions::default();
     options.lattice.spacing = spacing;

@@ -44,8 +44,13 @@ pub struct ClimbStructure {
     pub beams: BeamSet,
     /// The start: feet A and B on their footholds.
     pub start: [Foothold; 2],
-    /// The goal.
+    /// The goal (a tour's first goal until [`ClimbStructure::tour`] is
+    /// planned).
     pub goal: Goal,
+    /// A tour (`[climb] goals = [...]`): goals to visit, all of them, in
+    /// the order of fewest steps (docs/climbing.md, "Tours"); empty for a
+    /// climb to [`ClimbStructure::goal`].
+    pub tour: Vec<Goal>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -71,7 +76,8 @@ struct StructureFile {
 #[serde(deny_unknown_fields)]
 struct ClimbFile {
     start: StartFile,
-    goal: GoalFile,
+    goal: Option<GoalFile>,
+    goals: Option<Vec<GoalFile>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -283,7 +289,35 @@ impl ClimbStructure {
             end(&c.start.a, "climb.start.a")?,
             end(&c.start.b, "climb.start.b")?,
         ];
-        let goal = goal_of(robot, &beams, &c.goal, "climb.goal")?;
+        let (goal, tour) = match (&c.goal, &c.goals) {
+            (Some(g), None) => (goal_of(robot, &beams, g, "climb.goal")?, Vec::new()),
+            (None, Some(gs)) if !gs.is_empty() => {
+                let tour = gs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, g)| goal_of(robot, &beams, g, &format!("climb.goals[{k}]")))
+                    .collect::<Result<Vec<Goal>>>()?;
+                (tour[0].clone(), tour)
+            }
+            (None, Some(_)) => {
+                return Err(Error::invalid(
+                    "climb.goals",
+                    "empty: give one goal or more",
+                ));
+            }
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "climb.goals",
+                    "give either `goal` (one climb) or `goals` (a tour), not both",
+                ));
+            }
+            (None, None) => {
+                return Err(Error::invalid(
+                    "climb.goal",
+                    "missing: `goal = { beam = ... }` or a tour `goals = [...]`",
+                ));
+            }
+        };
         let fixed = start[0].pose(robot, &beams);
         super::stance::check_stance(robot, &beams, &fixed, &start[1], "climb.start")?;
         Ok(ClimbStructure {
@@ -292,6 +326,7 @@ impl ClimbStructure {
             beams,
             start,
             goal,
+            tour,
         })
     }
 

@@ -23,11 +23,12 @@ mod store;
 mod swap;
 #[cfg(test)]
 mod tests;
+mod tour;
 
 pub use face::{Face, FaceFrame, Foothold, Lattice};
 pub use file::{ClimbStructure, Foot, Goal};
 pub use members::member_axes;
-pub use plan::climb;
+pub use plan::{climb, climb_from};
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
 pub use search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, candidate_footholds, face_of};
 pub use sections::Section;
@@ -36,3 +37,4 @@ pub use stance::{
 };
 pub use step::{plan_step, plan_step_from, world_pose};
 pub use swap::{relative_pose, swap_roles};
+pub use tour::EXACT_GOALS;

@@ -49,9 +49,25 @@ const STUCK_FAILURES: usize = 3;
 /// Most legs planned again for a posture that led nowhere.
 const MAX_BACKTRACKS: usize = 8;
 
-/// Plans a climb of `s` (see the module docs). `Err` for invalid options;
-/// no climb is [`ClimbOutcome::NoPath`] with the reason.
+/// Plans a climb of `s` (see the module docs), or its tour when it has
+/// one (`tour.rs`). `Err` for invalid options; no climb is
+/// [`ClimbOutcome::NoPath`] with the reason.
 pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Result<Climb> {
+    if s.tour.len() > 1 {
+        return super::tour::plan_tour(robot, s, options);
+    }
+    climb_from(robot, s, options, None)
+}
+
+/// [`climb`] to `s.goal` from the robot's `posture` at the start stance
+/// (with the physical foot that holds in it; `None`: any posture there):
+/// one leg of a tour.
+pub fn climb_from(
+    robot: &Robot,
+    s: &ClimbStructure,
+    options: &ClimbOptions,
+    posture: Option<(Foot, Posture)>,
+) -> Result<Climb> {
     options.lattice.validate()?;
     options.motion.validate()?;
     if options.samples == 0 {
@@ -97,6 +113,7 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         motions_planned: 0,
         motions_failed: 0,
         legs: 1,
+        goals_order: Vec::new(),
         time_s: 0.0,
     };
     let start: Stance = [0, 1];
@@ -106,7 +123,7 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         return Ok(out);
     }
     graph.pair_budget = (options.exact_pairs > 0).then_some(options.exact_pairs);
-    let whole = leg(&mut graph, &mut out, start, None);
+    let whole = leg(&mut graph, &mut out, start, posture);
     graph.pair_budget = None;
     out.outcome = match whole {
         Leg::Found(_, steps) => {
@@ -114,7 +131,7 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
             ClimbOutcome::Found
         }
         Leg::NoPath(reason) | Leg::Stuck(reason) => ClimbOutcome::NoPath { reason },
-        Leg::OverBudget => in_legs(&mut graph, &mut out, start),
+        Leg::OverBudget => in_legs(&mut graph, &mut out, start, posture),
     };
     tally(&graph, &mut out);
     out.time_s = clock.elapsed().as_secs_f64();
@@ -125,10 +142,14 @@ pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
 /// of its budget): each leg to a stance whose nearer foot is one reach
 /// nearer the goal, or to the goal when it is within a step's reach; a leg
 /// that finds no such stance is searched to the goal itself.
-fn in_legs(graph: &mut Graph, out: &mut Climb, start: Stance) -> ClimbOutcome {
+fn in_legs(
+    graph: &mut Graph,
+    out: &mut Climb,
+    start: Stance,
+    mut posture: Option<(Foot, Posture)>,
+) -> ClimbOutcome {
     out.legs = 0;
     let mut current = start;
-    let mut posture: Option<(Foot, Posture)> = None;
     // The legs kept: where each began, in which posture, after how many
     // steps, and the edge it ended with.
     let mut kept: Vec<(Stance, Option<(Foot, Posture)>, usize, (Stance, Stance))> = Vec::new();
@@ -376,6 +397,7 @@ fn execute(
             to: target,
             motion,
             candidates: Vec::new(),
+            leg: 0,
         });
     }
     Ok(steps)

@@ -82,6 +82,8 @@ pub struct StepRecord {
     pub to: FootholdRecord,
     /// Every motion sample, in order.
     pub motion: Vec<SampleRecord>,
+    /// The tour's leg (an index into `goals_order`; 0 for a climb).
+    pub leg: usize,
 }
 
 /// A file the climb used: its name, path and the FNV-1a hash of its bytes.
@@ -124,6 +126,10 @@ pub struct ClimbReport {
     /// Legs the climb was planned in (1: the fewest steps over the whole
     /// climb; more: one per half step's reach of progress, docs/climbing.md).
     pub legs: usize,
+    /// A tour's goals in the order visited (indices into `[climb] goals`);
+    /// absent for a climb.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goals_order: Option<Vec<usize>>,
     /// Foothold pairs tested.
     pub footholds_tried: usize,
     /// Of these, the pairs the certified method proved unreachable.
@@ -173,6 +179,7 @@ impl ClimbReport {
                     from: FootholdRecord::new(robot, s, &st.from),
                     to: FootholdRecord::new(robot, s, &st.to),
                     motion,
+                    leg: st.leg,
                 }
             })
             .collect();
@@ -190,6 +197,7 @@ impl ClimbReport {
             footholds: climb.footholds,
             footholds_generated: climb.footholds,
             legs: climb.legs,
+            goals_order: (!s.tour.is_empty()).then(|| climb.goals_order.clone()),
             footholds_tried: climb.footholds_tried,
             footholds_proved: climb.footholds_proved,
             motions_planned: climb.motions_planned,

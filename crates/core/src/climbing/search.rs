@@ -131,6 +131,9 @@ pub struct ClimbStep {
     /// The footholds the search tested for the moving foot while the fixed
     /// foot holds on [`ClimbStep::fixed`], and what each test found.
     pub candidates: Vec<(Foothold, Reach)>,
+    /// The leg of a tour the step belongs to (an index into
+    /// [`Climb::goals_order`]; 0 for a climb).
+    pub leg: usize,
 }
 
 /// How a climb ended.
@@ -167,6 +170,9 @@ pub struct Climb {
     /// steps over the whole climb ended within
     /// [`ClimbOptions::exact_pairs`], else one per reach of progress.
     pub legs: usize,
+    /// A tour's goals in the order visited (indices into
+    /// [`ClimbStructure::tour`]); empty for a climb.
+    pub goals_order: Vec<usize>,
     /// Wall time (s).
     pub time_s: f64,
 }
