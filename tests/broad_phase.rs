@@ -134,3 +134,35 @@ fn among_hundreds_of_beams_the_posture_test_is_the_reference_test() {
         "{feasible} feasible, {hit} in a beam"
     );
 }
+
+#[test]
+fn a_workspace_among_hundreds_of_beams_has_only_valid_witnesses_clear_of_them() {
+    // Example 2's slice (41×26) with 200 more beams scattered over the
+    // reach: the engine (no cap on beams any more) keeps only witnesses
+    // clear of every beam, checked by the reference test beam by beam.
+    let robot = Robot::default();
+    let mut scene = Scene::example(2).unwrap();
+    scene.slice.grid.axes[0].n = 41;
+    scene.slice.grid.axes[1].n = 26;
+    let foot_a = Obb::foot(&robot, &Vector3::zeros(), &Matrix3::identity());
+    let mut rng = SmallRng::seed_from_u64(11);
+    for mut b in random_beams(&mut rng, 200, 160.0) {
+        b.size /= 3.0;
+        b.name = format!("extra {}", b.name);
+        if !foot_a.penetrates(&b.obb(), PENETRATION_DEPTH) {
+            scene.slice.beams.push(b);
+        }
+    }
+    let ws = hyrecro::compute(&robot, &scene.slice, &scene.options()).unwrap();
+    assert!(ws.structure.len() > 150, "{} beams", ws.structure.len());
+    let mut reachable = 0;
+    for (b, bw) in ws.branches.iter().enumerate() {
+        for i in bw.reachable.iter() {
+            let q = ws.witness_posture(&robot, b, i).expect("witness solves");
+            let a = assess_in(&robot, &q, &ws.structure);
+            assert!(a.is_feasible(), "node {i}: {:?}", a.structure);
+            reachable += 1;
+        }
+    }
+    assert!(reachable > 0, "some node stays reachable");
+}
