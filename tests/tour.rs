@@ -70,7 +70,7 @@ fn brute_force(
     for &g in &left {
         let mut key = prefix.clone();
         key.push(g);
-        let leg = memo
+        let leg = *memo
             .entry(key.clone())
             .or_insert_with(|| {
                 let leg_s = ClimbStructure {
@@ -93,8 +93,7 @@ fn brute_force(
                     }
                     (c.steps.len(), (holds, posture))
                 })
-            })
-            .clone();
+            });
         let Some((steps, next)) = leg else { continue };
         let rest: Vec<usize> = left.iter().copied().filter(|&k| k != g).collect();
         if let Some(more) = brute_force(robot, s, o, next, rest, memo, key) {

@@ -29,6 +29,10 @@ use crate::robot::Robot;
 /// that a leg is one step or two and its search stays short.
 const LEG_PROGRESS: f64 = 0.5;
 
+/// A leg kept by [`in_legs`]: the stance it began at, the posture it began
+/// in, the steps before it, and the edge it ended with.
+type KeptLeg = (Stance, Option<(Foot, Posture)>, usize, (Stance, Stance));
+
 /// How one leg of a climb ended.
 enum Leg {
     /// Its route (stances) and steps.
@@ -152,12 +156,12 @@ fn in_legs(
     let mut current = start;
     // The legs kept: where each began, in which posture, after how many
     // steps, and the edge it ended with.
-    let mut kept: Vec<(Stance, Option<(Foot, Posture)>, usize, (Stance, Stance))> = Vec::new();
+    let mut kept: Vec<KeptLeg> = Vec::new();
     let mut backtracks = 0;
     loop {
         let near = graph.nearer_distance(current);
         let progress = LEG_PROGRESS * graph.reach;
-        graph.subgoal = (near > progress).then(|| near - progress);
+        graph.subgoal = (near > progress).then_some(near - progress);
         out.legs += 1;
         let mut found = leg(graph, out, current, posture);
         if let (Leg::NoPath(_), Some(_)) = (&found, graph.subgoal) {

@@ -49,7 +49,7 @@ pub struct ClimbOptions {
     pub proof_boxes: usize,
     /// Most memory (MiB) the footholds may take: a lattice whose footholds
     /// on the whole structure could exceed it is refused before any is
-    /// made ([`Lattice::count_bound`] × [`BYTES_PER_FOOTHOLD`]).
+    /// made ([`Lattice::count_bound`] × 160 bytes a foothold).
     pub max_memory_mib: u64,
     /// Pairs the search for the fewest steps over the whole climb may test
     /// before the climb is planned in legs (each leg the fewest steps to

@@ -14,7 +14,7 @@ use crate::structure::Structure;
 /// True when posture `q` of `robot` is feasible among `structure`'s beams:
 /// both legs within their passive-joint and actuator limits (the exact
 /// Minkowski rule), the robot's own pairs apart (touching counts), and no
-/// box penetrating a beam by more than τ ([`PENETRATION_DEPTH`], 1e-6 cm:
+/// box penetrating a beam by more than τ ([`PENETRATION_DEPTH`](crate::structure::PENETRATION_DEPTH), 1e-6 cm:
 /// a foot flush on a face stands on it). Equal to
 /// `assess_in(robot, q, structure).is_feasible()`, faster.
 pub fn posture_is_feasible(robot: &Robot, structure: &Structure, q: &Posture) -> bool {
