@@ -70,30 +70,28 @@ fn brute_force(
     for &g in &left {
         let mut key = prefix.clone();
         key.push(g);
-        let leg = *memo
-            .entry(key.clone())
-            .or_insert_with(|| {
-                let leg_s = ClimbStructure {
-                    start: stand.0,
-                    goal: s.tour[g].clone(),
-                    tour: Vec::new(),
-                    ..s.clone()
-                };
-                let c = climb_from(robot, &leg_s, o, stand.1).unwrap();
-                (c.outcome == ClimbOutcome::Found).then(|| {
-                    let mut holds = stand.0;
-                    let mut posture = stand.1;
-                    for st in &c.steps {
-                        let (i, holder) = match st.moving {
-                            Foot::A => (0, Foot::B),
-                            Foot::B => (1, Foot::A),
-                        };
-                        holds[i] = st.to;
-                        posture = Some((holder, st.motion.steps.last().unwrap().posture));
-                    }
-                    (c.steps.len(), (holds, posture))
-                })
-            });
+        let leg = *memo.entry(key.clone()).or_insert_with(|| {
+            let leg_s = ClimbStructure {
+                start: stand.0,
+                goal: s.tour[g].clone(),
+                tour: Vec::new(),
+                ..s.clone()
+            };
+            let c = climb_from(robot, &leg_s, o, stand.1).unwrap();
+            (c.outcome == ClimbOutcome::Found).then(|| {
+                let mut holds = stand.0;
+                let mut posture = stand.1;
+                for st in &c.steps {
+                    let (i, holder) = match st.moving {
+                        Foot::A => (0, Foot::B),
+                        Foot::B => (1, Foot::A),
+                    };
+                    holds[i] = st.to;
+                    posture = Some((holder, st.motion.steps.last().unwrap().posture));
+                }
+                (c.steps.len(), (holds, posture))
+            })
+        });
         let Some((steps, next)) = leg else { continue };
         let rest: Vec<usize> = left.iter().copied().filter(|&k| k != g).collect();
         if let Some(more) = brute_force(robot, s, o, next, rest, memo, key) {
