@@ -71,6 +71,9 @@ pub(crate) struct View {
     pub eye: Option<Eye>,
     /// The visible rectangle [x_min, x_max, y_min, y_max] (2D views only).
     pub bounds: Option<[f64; 4]>,
+    /// An entity the 3D camera tracks (a camera entity: its pose is the
+    /// view's eye).
+    pub tracking: Option<String>,
 }
 
 impl View {
@@ -83,6 +86,15 @@ impl View {
             contents: contents.to_vec(),
             eye: None,
             bounds: None,
+            tracking: None,
+        }
+    }
+
+    /// The same view with its camera tracking `entity`.
+    pub fn tracking(self, entity: &str) -> Self {
+        View {
+            tracking: Some(entity.to_string()),
+            ..self
         }
     }
 
@@ -208,14 +220,18 @@ fn log_view(bp: &RecordingStream, view: &View, ids: &mut Ids) -> Result<(String,
             .with_display_name(view.name.clone())
             .with_space_origin(view.origin.clone()),
     )?;
-    if let Some(eye) = view.eye {
-        bp.log(
-            format!("{path}/EyeControls3D"),
-            &EyeControls3D::new()
+    if view.eye.is_some() || view.tracking.is_some() {
+        let mut controls = EyeControls3D::new();
+        if let Some(eye) = view.eye {
+            controls = controls
                 .with_position(eye.position)
                 .with_look_target(eye.target)
-                .with_eye_up(eye.up),
-        )?;
+                .with_eye_up(eye.up);
+        }
+        if let Some(entity) = &view.tracking {
+            controls = controls.with_tracking_entity(entity.as_str());
+        }
+        bp.log(format!("{path}/EyeControls3D"), &controls)?;
     }
     if let Some([x0, x1, y0, y1]) = view.bounds {
         bp.log(

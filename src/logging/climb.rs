@@ -8,6 +8,9 @@ use rerun::{Color, LineStrips3D, Points3D, RecordingStream, TextLog, TextLogLeve
 
 use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
 use super::error::Result;
+use super::follow::{
+    FOLLOW_CAMERA, hip_in_world, log_camera_pose, log_follow_camera, step_cameras,
+};
 use super::plan::log_posture_plots;
 use super::pose_plan::around;
 use super::workspace::log_scene;
@@ -42,9 +45,51 @@ fn eye(s: &ClimbStructure) -> Eye {
 }
 
 fn layout(s: &ClimbStructure) -> Node {
-    let all = vec!["+ $origin/**".to_string()];
-    let world = View::new(ViewKind::Spatial3D, "Climb", "/world", &all).with_eye(eye(s));
-    around(world)
+    // The overview: the whole structure, the robot marked, no labels (they
+    // would pile up at this scale).
+    let far = vec!["+ $origin/**".to_string(), format!("- /{LABELS}")];
+    let overview = View::new(ViewKind::Spatial3D, "Overview", "/world", &far).with_eye(eye(s));
+    // The tracked camera must be among the view's entities.
+    let near = vec!["+ $origin/**".to_string(), format!("- /{MARKER}")];
+    let follow = View::new(ViewKind::Spatial3D, "Following the robot", "/world", &near)
+        .tracking(&format!("/{FOLLOW_CAMERA}"));
+    around(Node::Row(
+        vec![Node::View(follow), Node::View(overview)],
+        vec![1.6, 1.0],
+    ))
+}
+
+/// Where the overview marks the robot (a large dot at the hip).
+const MARKER: &str = "world/climb/marker";
+
+/// The names of the beams the climb stands on (the follow view only).
+const LABELS: &str = "world/climb/labels";
+
+/// The names of the beams the climb stands on, at the footholds it uses
+/// (static): labels only where they help, not on every beam.
+fn log_labels(
+    rec: &RecordingStream,
+    robot: &Robot,
+    s: &ClimbStructure,
+    climb: &Climb,
+) -> Result<()> {
+    let mut points: Vec<[f32; 3]> = Vec::new();
+    let mut labels: Vec<String> = Vec::new();
+    for h in s.start.iter().chain(climb.steps.iter().map(|st| &st.to)) {
+        let name = &s.beams[h.beam].name;
+        if !labels.contains(name) {
+            labels.push(name.clone());
+            points.push(vec3(&h.pose(robot, &s.beams).translation.vector));
+        }
+    }
+    rec.log_static(
+        LABELS,
+        &Points3D::new(points)
+            .with_labels(labels)
+            .with_radii([0.5])
+            .with_colors([Color::from_rgb(230, 230, 230)]),
+    )?;
+    Ok(())
 }
 
 /// The recording's summary document.
@@ -112,7 +157,9 @@ pub fn log_climb(
         follow: false,
     };
     blueprint::send(rec, &layout(s), &time)?;
-    log_scene(rec, &s.beams, &summary(s, climb))?;
+    log_scene(rec, &s.beams, &summary(s, climb), false)?;
+    log_follow_camera(rec)?;
+    log_labels(rec, robot, s, climb)?;
     // The stances: both feet's footholds after every step.
     let mut stance_points = vec![vec3(&s.start[0].pose(robot, &s.beams).translation.vector)];
     stance_points.push(vec3(&s.start[1].pose(robot, &s.beams).translation.vector));
@@ -151,6 +198,7 @@ pub fn log_climb(
     let mut t = 0i64;
     for (k, st) in climb.steps.iter().enumerate() {
         rec.set_time_sequence("climb", t);
+        rec.set_time_sequence("step", k as i64);
         rec.log(
             "events",
             &TextLog::new(format!(
@@ -165,8 +213,17 @@ pub fn log_climb(
         log_candidates(rec, robot, s, st)?;
         let q = nalgebra::UnitQuaternion::from_rotation_matrix(&st.fixed_pose.rotation);
         let p = st.fixed_pose.translation.vector;
-        for m in &st.motion.steps {
+        let cameras = step_cameras(robot, s, st);
+        for (m, (eye, look)) in st.motion.steps.iter().zip(&cameras) {
             rec.set_time_sequence("climb", t);
+            rec.set_time_sequence("step", k as i64);
+            log_camera_pose(rec, eye, look)?;
+            rec.log(
+                MARKER,
+                &Points3D::new([vec3(&hip_in_world(robot, st, &m.posture))])
+                    .with_colors([Color::from_rgb(255, 60, 200)])
+                    .with_radii([6.0]),
+            )?;
             rec.log(
                 "world/climb/robot",
                 &Transform3D::from_translation_rotation(vec3(&p), quat(&q)),
@@ -183,6 +240,7 @@ pub fn log_climb(
         }
     }
     rec.set_time_sequence("climb", (t - 1).max(0));
+    rec.set_time_sequence("step", climb.steps.len().saturating_sub(1) as i64);
     let level = match climb.outcome {
         ClimbOutcome::Found => TextLogLevel::INFO,
         _ => TextLogLevel::WARN,

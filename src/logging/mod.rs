@@ -27,6 +27,7 @@ mod blueprint;
 mod climb;
 mod decision;
 mod error;
+mod follow;
 mod layout;
 mod plan;
 mod pose_plan;
@@ -44,6 +45,7 @@ use rerun::{Color, Quaternion, RecordingStream};
 
 pub use self::climb::log_climb;
 pub use self::error::{Error, Result};
+pub use self::follow::{FOLLOW_CAMERA, FOLLOW_FOV_DEG};
 pub use self::plan::{log_plan, log_plan_in};
 pub use self::pose_plan::log_pose_plan;
 pub use self::robot::{log_robot, log_robot_as};
@@ -299,7 +301,7 @@ impl<'a> Run<'a> {
 pub fn log_run(rec: &RecordingStream, run: &Run) -> Result<()> {
     let (root, time) = layout::layout(run);
     blueprint::send(rec, &root, &time)?;
-    log_scene(rec, &run.scene.slice.beams, &summary_markdown(run))?;
+    log_scene(rec, &run.scene.slice.beams, &summary_markdown(run), true)?;
     log_workspace(rec, run.workspace, run.interior_points)?;
     slice2d::log_slices(rec, run.robot, run.workspace, &layout::timelines(run))?;
     // A plan that moves owns timeline `step`; the trajectory is then its

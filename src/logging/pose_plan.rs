@@ -18,13 +18,15 @@ use crate::structure::Beam;
 /// over the actuator lengths and the separation.
 fn layout(plan: &Plan) -> Node {
     let all = vec!["+ $origin/**".to_string()];
-    around(View::new(ViewKind::Spatial3D, "Plan", "/world", &all).with_eye(route_eye(plan)))
+    around(Node::View(
+        View::new(ViewKind::Spatial3D, "Plan", "/world", &all).with_eye(route_eye(plan)),
+    ))
 }
 
 /// `world` (a 3D view) beside the summary and the events, over the
 /// actuator lengths and the separation: the layout of a motion without a
 /// workspace (a plan between poses, a climb).
-pub(crate) fn around(world: View) -> Node {
+pub(crate) fn around(world: Node) -> Node {
     let all = |o: &str| vec![format!("+ {o}/**")];
     let one = |o: &str| vec![format!("+ {o}")];
     let view = |kind, name: &str, origin: &str, contents: Vec<String>| {
@@ -60,10 +62,7 @@ pub(crate) fn around(world: View) -> Node {
         vec![1.0, 1.0],
     );
     Node::Column(
-        vec![
-            Node::Row(vec![Node::View(world), side], vec![3.0, 2.0]),
-            plots,
-        ],
+        vec![Node::Row(vec![world, side], vec![3.0, 2.0]), plots],
         vec![2.5, 1.0],
     )
 }
@@ -82,6 +81,6 @@ pub fn log_pose_plan(
         follow: false,
     };
     blueprint::send(rec, &layout(plan), &time)?;
-    log_scene(rec, beams, summary)?;
+    log_scene(rec, beams, summary, true)?;
     log_plan_in(rec, robot, None, plan)
 }

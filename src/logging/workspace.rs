@@ -15,8 +15,9 @@ use crate::workspace::NodeSet;
 use crate::workspace::Workspace;
 use crate::workspace::{Axis, Grid};
 
-/// Logs the static parts: view coordinates, the beams and the summary text.
-pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result<()> {
+/// Logs the static parts: view coordinates, the beams (with their names as
+/// labels when `labels`) and the summary text.
+pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str, labels: bool) -> Result<()> {
     rec.log_static("world", &ViewCoordinates::RIGHT_HAND_Y_UP())?;
     if !beams.is_empty() {
         let boxes = Boxes3D::from_centers_and_half_sizes(
@@ -35,16 +36,20 @@ pub fn log_scene(rec: &RecordingStream, beams: &[Beam], summary: &str) -> Result
             };
             Color::from_unmultiplied_rgba(r, g, b, a)
         }))
-        .with_fill_mode(FillMode::Solid)
-        .with_labels(beams.iter().map(|b| {
-            let role = match (b.support, b.collide) {
-                (true, true) => " (foot A stands on it)",
-                (true, false) => " (foot A stands on it; not an obstacle)",
-                (false, false) => " (not an obstacle)",
-                (false, true) => "",
-            };
-            format!("{}{role}", b.name)
-        }));
+        .with_fill_mode(FillMode::Solid);
+        let boxes = if !labels {
+            boxes
+        } else {
+            boxes.with_labels(beams.iter().map(|b| {
+                let role = match (b.support, b.collide) {
+                    (true, true) => " (foot A stands on it)",
+                    (true, false) => " (foot A stands on it; not an obstacle)",
+                    (false, false) => " (not an obstacle)",
+                    (false, true) => "",
+                };
+                format!("{}{role}", b.name)
+            }))
+        };
         rec.log_static("world/scene/beams", &boxes)?;
     }
     rec.log_static(

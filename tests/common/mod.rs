@@ -174,3 +174,58 @@ pub fn asset_scene(file: &str, nodes: &[usize]) -> hyrecro::Scene {
     }
     scene
 }
+
+/// The rows of `component` (a fixed-size list of f32, e.g.
+/// `Transform3D:translation`) logged to `entity` on `timeline`, as (time,
+/// values) in file order.
+pub fn f32_rows(
+    path: &Path,
+    entity: &str,
+    component: &str,
+    timeline: &str,
+) -> Vec<(i64, Vec<f32>)> {
+    use rerun::external::arrow::array::{FixedSizeListArray, Float32Array};
+    let file = std::fs::File::open(path).expect("the recording opens");
+    let mut out = Vec::new();
+    for msg in re_log_encoding::DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
+        let LogMsg::ArrowMsg(store, arrow) = msg.expect("the recording decodes") else {
+            continue;
+        };
+        let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
+        if store.is_blueprint() || chunk.entity_path().to_string().trim_start_matches('/') != entity
+        {
+            continue;
+        }
+        let Some(times) = chunk
+            .timelines()
+            .iter()
+            .find(|(n, _)| n.as_str() == timeline)
+            .map(|(_, c)| c.times_raw().to_vec())
+        else {
+            continue;
+        };
+        for column in chunk.components().values() {
+            if column.descriptor.component.as_str() != component {
+                continue;
+            }
+            let list = &column.list_array;
+            for (row, &t) in times.iter().enumerate() {
+                if list.is_null(row) {
+                    continue;
+                }
+                let cell = list.value(row);
+                let fixed = cell
+                    .as_any()
+                    .downcast_ref::<FixedSizeListArray>()
+                    .expect("fixed-size lists");
+                let values = fixed
+                    .values()
+                    .as_any()
+                    .downcast_ref::<Float32Array>()
+                    .expect("f32 values");
+                out.push((t, values.values().to_vec()));
+            }
+        }
+    }
+    out
+}
