@@ -20,12 +20,18 @@ cargo build --release --quiet
 "$bin" plan --scene assets/scenes/example1_sweep_z.toml --quiet --out "$tmp/stack.json" --save "$tmp/stack.rrd"
 "$bin" plan --example 2 --from 40,0,0@rz=0 --to 65,40,0@rz=90 --quiet --out "$tmp/beams.json" --save "$tmp/beam_to_beam.rrd"
 "$bin" climb --structure assets/structures/warren_truss.toml --quiet --out "$tmp/climb.json" --save "$tmp/climb.rrd"
+"$bin" climb --structure assets/structures/tower.toml --quiet --out "$tmp/tower.json" --save "$tmp/climb_tower.rrd"
+"$bin" climb --structure assets/structures/pratt_bridge.toml --quiet --out "$tmp/bridge.json" --save "$tmp/climb_bridge.rrd"
 "$bin" run --example 3 --method certified --quiet --save "$tmp/certified.rrd"
 "$bin" sweep --example 1 --example 2 --vary geometry.t=12:20:9 --vary limits.phi_max_deg=60:90:7 --grid 41x26 --quiet --out "$tmp/sweep"
 cp "$tmp/sweep/sweep.rrd" "$tmp/sweep.rrd"
-for name in example1 fig7 volume node blocked_node forward plan stack beam_to_beam climb certified sweep; do
+for name in example1 fig7 volume node blocked_node forward plan stack beam_to_beam climb climb_tower climb_bridge certified sweep; do
   "$shot" "$tmp/$name.rrd" "$out/$name.png"
   # At most 1600×1000, as committed.
   python3 -c "import sys; from PIL import Image; im = Image.open(sys.argv[1]); im.thumbnail((1600, 1000)); im.save(sys.argv[1])" "$out/$name.png"
 done
+# The same climb in a browser: `hyrecro serve` and headless chromium.
+python3 tests/browser/serve_check.py "$bin" "$tmp/climb_tower.rrd" "$tmp/browser"
+cp "$tmp/browser/serve.png" "$out/climb_browser.png"
+python3 -c "import sys; from PIL import Image; im = Image.open(sys.argv[1]); im.thumbnail((1600, 1000)); im.save(sys.argv[1])" "$out/climb_browser.png"
 ls -la "$tmp"

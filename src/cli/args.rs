@@ -184,9 +184,16 @@ pub struct SinkArgs {
     /// and stream to it. The viewer accepts further streams on --bind only.
     #[arg(long, conflicts_with = "connect")]
     pub spawn: bool,
-    /// With --spawn: the address the viewer listens on for streams (the
-    /// default keeps it to this machine; 0.0.0.0 opens it to the network).
-    #[arg(long, value_name = "ADDR", default_value = DEFAULT_SPAWN_BIND, requires = "spawn")]
+    /// When done, serve the recording in a browser as `hyrecro serve` does
+    /// (the web viewer on --bind:9090, the recording's gRPC on --bind:9876;
+    /// prints the URL; Ctrl-C stops).
+    #[cfg(feature = "serve")]
+    #[arg(long, conflicts_with_all = ["spawn", "connect", "save"])]
+    pub serve: bool,
+    /// With --spawn or --serve: the address the viewer or the servers listen
+    /// on (the default keeps them to this machine; 0.0.0.0 opens them to the
+    /// network).
+    #[arg(long, value_name = "ADDR", default_value = DEFAULT_SPAWN_BIND)]
     pub bind: String,
     /// Stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy;
     /// fails after 10 s if no viewer takes the recording.
@@ -202,6 +209,11 @@ impl SinkArgs {
     /// The library's sink: `--spawn`, `--connect`, else `--save` (default
     /// `default_save`).
     pub fn sink(&self, default_save: &str) -> Sink {
+        #[cfg(feature = "serve")]
+        if self.serve {
+            let name = format!("hyrecro-serve-{}-{default_save}", std::process::id());
+            return Sink::Save(std::env::temp_dir().join(name));
+        }
         if self.spawn {
             Sink::Spawn {
                 bind: self.bind.clone(),
@@ -211,6 +223,19 @@ impl SinkArgs {
         } else {
             Sink::Save(self.save.clone().unwrap_or_else(|| default_save.into()))
         }
+    }
+}
+
+impl SinkArgs {
+    /// With --serve, serves the recording written to `saved` until the
+    /// process is stopped; otherwise nothing.
+    pub fn serve_if_asked(&self, saved: Option<&std::path::Path>) -> anyhow::Result<()> {
+        #[cfg(feature = "serve")]
+        if let (true, Some(path)) = (self.serve, saved) {
+            return super::serve::serve_file(path, &self.bind, 9090, 9876);
+        }
+        let _ = saved;
+        Ok(())
     }
 }
 

@@ -65,9 +65,10 @@ pub fn run_climb(args: &ClimbArgs) -> Result<()> {
     if !args.quiet {
         println!("{}", climb.describe(&s));
         println!("wrote {}", args.out.display());
-        if let Some(path) = saved {
+        if let Some(path) = &saved {
             println!("wrote {}", path.display());
         }
     }
+    args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
 }

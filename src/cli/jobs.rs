@@ -205,7 +205,7 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
                 closed.len()
             );
         }
-        match saved {
+        match &saved {
             Some(path) => {
                 println!("wrote {}", path.display());
                 println!(
@@ -216,6 +216,7 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
             None => println!("streamed to the viewer"),
         }
     }
+    args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
 }
 
@@ -314,10 +315,11 @@ pub fn run_node(args: &NodeArgs) -> Result<()> {
                 space.points.len()
             );
         }
-        if let Some(path) = saved {
+        if let Some(path) = &saved {
             println!("wrote {}", path.display());
         }
     }
+    args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
 }
 
@@ -343,10 +345,11 @@ pub fn run_trajectory(args: &TrajectoryArgs) -> Result<()> {
     let saved = recorder.finish()?;
     if !args.slice.scene.quiet {
         println!("{}", traj.describe(&ws));
-        if let Some(path) = saved {
+        if let Some(path) = &saved {
             println!("wrote {}", path.display());
         }
     }
+    args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
 }
 
@@ -379,10 +382,11 @@ pub fn run_forward(args: &ForwardArgs) -> Result<()> {
             cloud.interfering,
             cloud.in_structure
         );
-        if let Some(path) = saved {
+        if let Some(path) = &saved {
             println!("wrote {}", path.display());
         }
     }
+    args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
 }
 

@@ -10,6 +10,8 @@ mod parse;
 mod plan;
 mod pose_plan;
 mod progress;
+#[cfg(feature = "serve")]
+mod serve;
 mod sweep;
 
 pub use args::{EngineArgs, RobotArgs, ScriptArgs, SliceArgs};
@@ -94,6 +96,12 @@ pub enum Command {
     /// the faces' normals. Writes climb.json and a recording with the
     /// robot climbing on timeline `climb`.
     Climb(commands::ClimbArgs),
+    /// Serve a recording in a browser: Rerun's web viewer (embedded in this
+    /// binary, nothing downloaded) over HTTP and the recording over Rerun's
+    /// gRPC server, both on --bind (127.0.0.1 by default). Prints the one
+    /// URL that opens it; Ctrl-C stops.
+    #[cfg(feature = "serve")]
+    Serve(commands::ServeArgs),
 }
 
 /// Runs the parsed command line.
@@ -110,6 +118,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Sweep(args)) => sweep::run_sweep(&args),
         Some(Command::Merge(args)) => sweep::run_merge(&args),
         Some(Command::Climb(args)) => climb::run_climb(&args),
+        #[cfg(feature = "serve")]
+        Some(Command::Serve(args)) => serve::run_serve(&args),
         None => jobs::run_main(&cli.main),
     }
 }

@@ -91,10 +91,11 @@ pub fn run_plan(args: &PlanArgs) -> Result<()> {
         println!("straight line: {said}");
         println!("{}", plan.describe());
         println!("wrote {}", args.out.display());
-        if let Some(path) = saved {
+        if let Some(path) = &saved {
             println!("wrote {}", path.display());
         }
     }
+    args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
 }
 

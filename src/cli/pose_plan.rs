@@ -49,10 +49,11 @@ pub(super) fn run_pose_plan(
     if !args.slice.scene.quiet {
         println!("{}", summary_line(&planned));
         println!("wrote {}", args.out.display());
-        if let Some(path) = saved {
+        if let Some(path) = &saved {
             println!("wrote {}", path.display());
         }
     }
+    args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
 }
 
