@@ -223,7 +223,13 @@ fn apply(files: &mut Vec<(String, Value)>, m: &Mutation) {
                         list.remove(r);
                     }
                     Mutation::DuplicateRow(..) => list.insert(r, list[r].clone()),
-                    Mutation::RowField(_, _, k, v) => list[r][*k] = v.clone(),
+                    Mutation::RowField(_, _, k, v) => {
+                        // A row that is no object any more (an earlier
+                        // mutation) has no field to set.
+                        if let Some(o) = list[r].as_object_mut() {
+                            o.insert(k.to_string(), v.clone());
+                        }
+                    }
                     _ => unreachable!(),
                 }
             }
@@ -246,7 +252,9 @@ fn apply(files: &mut Vec<(String, Value)>, m: &Mutation) {
         Mutation::DesignValues(f, k, values) => {
             if let Some(list) = files[f % n].1.get_mut("rows").and_then(Value::as_array_mut) {
                 for row in list.iter_mut().filter(|r| r["design"]["index"] == json!(k)) {
-                    row["design"]["values"] = json!(values);
+                    if let Some(d) = row.get_mut("design").and_then(Value::as_object_mut) {
+                        d.insert("values".into(), json!(values));
+                    }
                 }
             }
         }
