@@ -62,16 +62,29 @@ fn check_follow(file: &str) {
     let climb: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let steps = climb["steps"].as_array().unwrap();
     let robot = Robot::default();
-    // The hip and the next foothold at every sample, in recording order.
+    // The hip, the next foothold and the robot's box corners at every
+    // sample, in recording order.
     let mut expected: Vec<(Vector3<f64>, Vector3<f64>)> = Vec::new();
+    let mut corners: Vec<Vec<Vector3<f64>>> = Vec::new();
     for step in steps {
         let fixed = pose_of(&step["fixed_pose"]);
         let next = pose_of(&step["to"]["pose"]).translation.vector;
         for m in step["motion"].as_array().unwrap() {
-            let hip = RobotBoxes::new(&robot, &posture_of(&m["posture"]))
-                .part(Part::Hip)
-                .centre;
+            let boxes = RobotBoxes::new(&robot, &posture_of(&m["posture"]));
+            let hip = boxes.part(Part::Hip).centre;
             expected.push((fixed.transform_point(&hip.into()).coords, next));
+            let mut all = Vec::new();
+            for part in Part::ALL {
+                let b = boxes.part(part);
+                for corner in 0..8 {
+                    let sign = |bit: usize| if corner & bit == 0 { -1.0 } else { 1.0 };
+                    let local =
+                        Vector3::new(sign(1), sign(2), sign(4)).component_mul(&b.half_extents);
+                    let p = b.centre + b.axes * local;
+                    all.push(fixed.transform_point(&p.into()).coords);
+                }
+            }
+            corners.push(all);
         }
     }
     let eyes = common::f32_rows(
@@ -89,6 +102,7 @@ fn check_follow(file: &str) {
     assert_eq!(eyes.len(), expected.len(), "a camera pose per sample");
     assert_eq!(turns.len(), expected.len());
     let fov = (hyrecro::logging::FOLLOW_FOV_DEG.to_radians() * 0.5).tan();
+    let mut smallest = f64::INFINITY;
     for k in (0..expected.len()).step_by(7) {
         let (hip, next) = expected[k];
         assert_eq!(eyes[k].0, k as i64, "sample {k} on timeline climb");
@@ -120,7 +134,27 @@ fn check_follow(file: &str) {
             c.x / c.z,
             c.y / c.z
         );
+        // The robot fills a clear part of the view: its boxes span at
+        // least a tenth of the image's height or width (the camera backs
+        // off to frame a far next foothold as well; the smallest share is
+        // printed).
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &corners[k] {
+            let c = r.inverse() * (p - eye);
+            let image = [c.x / c.z / (1.6 * fov), c.y / c.z / fov];
+            for i in 0..2 {
+                lo[i] = lo[i].min(image[i]);
+                hi[i] = hi[i].max(image[i]);
+            }
+        }
+        let span = (0.5 * (hi[0] - lo[0])).max(0.5 * (hi[1] - lo[1]));
+        assert!(
+            span >= 0.1,
+            "sample {k}: the robot spans {span:.2} of the view"
+        );
+        smallest = smallest.min(span);
     }
+    eprintln!("{file}: the robot spans at least {smallest:.2} of the follow view");
     let summary = common::read_recording(&rrd);
     assert_eq!(
         summary.store.timelines["step"].len(),

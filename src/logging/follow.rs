@@ -43,7 +43,9 @@ pub fn hip_in_world(robot: &Robot, step: &ClimbStep, q: &Posture) -> Vector3<f64
 /// distance, so that the robot (its radius around the hip) and the step's
 /// next foothold fit in the field of view at every sample, with a margin.
 /// Among a few directions off the fixed foot's face (to either side of the
-/// step, from behind it) the one needing the shortest distance.
+/// step, from behind it) the one needing the shortest distance: from
+/// behind, a far foothold lies ahead along the line of sight and the
+/// camera can stay close.
 fn step_view(robot: &Robot, s: &ClimbStructure, step: &ClimbStep) -> (Vector3<f64>, f64) {
     let normal: Vector3<f64> = step.fixed_pose.rotation.matrix().column(1).into();
     let to = step.to.pose(robot, &s.beams).translation.vector;
@@ -56,7 +58,9 @@ fn step_view(robot: &Robot, s: &ClimbStructure, step: &ClimbStep) -> (Vector3<f6
         side = normal.cross(&fallback);
     }
     let side = side.normalize();
-    let back = -normal.cross(&side);
+    // In the face's plane, opposite the step: from behind the robot the
+    // next foothold lies ahead along the line of sight.
+    let back = normal.cross(&side);
     let hips: Vec<Vector3<f64>> = step
         .motion
         .steps
@@ -85,6 +89,7 @@ fn step_view(robot: &Robot, s: &ClimbStructure, step: &ClimbStep) -> (Vector3<f6
         (0.6, 0.5, 0.6),
         (0.6, -0.5, 0.6),
         (0.7, 0.0, 0.7),
+        (0.5, 0.0, 0.85),
         (1.0, 0.0, 0.0),
     ] {
         let dir: Vector3<f64> = (normal * a + side * b + back * c).normalize();
