@@ -157,6 +157,7 @@ fn bad_files() -> Vec<(String, &'static str)> {
             "beam[1].name",
         ),
         (f.replace("chord/top flange\", face", "chord/flange\", face"), "climb.start.a.beam"),
+        (f.replace("chord/top flange\", face", "chord\", face"), "climb.start.a.beam"),
     ]
 }
 
@@ -166,6 +167,13 @@ fn every_bad_structure_names_its_key() {
         let e = parse(&text).expect_err(key).to_string();
         assert!(e.contains(&format!("`{key}`")), "{key}: {e}");
     }
+    // A member named where a part is meant: its parts are listed.
+    let member = FRAME.replace("chord/top flange\", face", "chord\", face");
+    let e = parse(&member).unwrap_err().to_string();
+    assert!(
+        e.contains("chord/top flange, chord/bottom flange, chord/web"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -169,10 +169,24 @@ pub fn run(seeds: u64) {
         "| climb | seeds | found | steps (median) | footholds generated (median) | median s | slowest s | peak RSS, largest (MiB) |"
     );
     println!("|---|---|---|---|---|---|---|---|");
+    // The start's nearer foot is at x = 205 cm; top chord k begins at
+    // x = 150·k: chord 6 is 695 cm away, chord 11 1445 cm (2.08 times).
     let half = "--goal=south top chord 6/top flange";
-    let cases: [(&str, &PathBuf, Option<&str>, u64); 4] = [
+    let twice = "--goal=south top chord 11/top flange";
+    let cases: [(&str, &PathBuf, Option<&str>, u64); 5] = [
         ("bridge, end to end (18 m)", &bridge, None, seeds),
-        ("bridge, half way (9 m)", &bridge, Some(half), seeds.min(5)),
+        (
+            "bridge, to top chord 6 (6.95 m)",
+            &bridge,
+            Some(half),
+            seeds.min(5),
+        ),
+        (
+            "bridge, to top chord 11 (14.45 m)",
+            &bridge,
+            Some(twice),
+            seeds.min(5),
+        ),
         (
             "72-bar truss, bottom to top",
             &PathBuf::from(format!("{dir}fox_schmit_72_bar.toml")),
@@ -206,7 +220,7 @@ pub fn run(seeds: u64) {
     }
     println!();
     println!(
-        "Twice as long along the bridge: {:.2}× the time (medians).",
-        medians[0] / medians[1]
+        "Twice as long along the bridge (14.45 m against 6.95 m, 2.08×): {:.2}× the time (medians).",
+        medians[2] / medians[1]
     );
 }

@@ -110,10 +110,35 @@ struct GoalFile {
 /// The index of the beam named `name`; the error names `field`.
 fn beam_index(beams: &[Beam], name: &str, field: &str) -> Result<usize> {
     beams.iter().position(|b| b.name == name).ok_or_else(|| {
+        // A member of I-section is three parts: name them.
+        let prefix = format!("{name}/");
+        let parts: Vec<&str> = beams
+            .iter()
+            .map(|b| b.name.as_str())
+            .filter(|n| n.starts_with(&prefix))
+            .collect();
+        if !parts.is_empty() {
+            return Error::invalid(
+                field,
+                format!(
+                    "`{name}` is a member of parts: name one of {}",
+                    parts.join(", ")
+                ),
+            );
+        }
         let names: Vec<&str> = beams.iter().map(|b| b.name.as_str()).collect();
+        let shown = names.len().min(40);
+        let more = if names.len() > shown {
+            format!(", … ({} in all)", names.len())
+        } else {
+            String::new()
+        };
         Error::invalid(
             field,
-            format!("no beam named `{name}` (the beams: {})", names.join(", ")),
+            format!(
+                "no beam named `{name}` (the beams: {}{more})",
+                names[..shown].join(", ")
+            ),
         )
     })
 }
