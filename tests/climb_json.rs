@@ -9,39 +9,19 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+
+use common::{pose_of, posture_of};
+
 use hyrecro::Robot;
 use hyrecro::climbing::ClimbStructure;
 use hyrecro::collision::{Obb, Part, RobotBoxes};
 use hyrecro::kinematics::{Pose, Posture, forward};
-use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde_json::Value;
 
 fn manifest(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-fn pose_of(v: &Value) -> Pose {
-    let p: Vec<f64> = serde_json::from_value(v["position"].clone()).unwrap();
-    let rows: Vec<Vec<f64>> = serde_json::from_value(v["rotation"].clone()).unwrap();
-    let m = Matrix3::from_fn(|i, j| rows[i][j]);
-    Pose::from_parts(
-        Translation3::new(p[0], p[1], p[2]),
-        Rotation3::from_matrix_unchecked(m),
-    )
-}
-
-fn posture_of(v: &Value) -> Posture {
-    let f = |k: &str| v[k].as_f64().unwrap();
-    Posture {
-        phi1_a: f("phi1_a").to_radians(),
-        phi2_a: f("phi2_a").to_radians(),
-        psi_a: f("psi_a"),
-        theta_a: f("theta_a").to_radians(),
-        phi1_b: f("phi1_b").to_radians(),
-        phi2_b: f("phi2_b").to_radians(),
-        psi_b: f("psi_b"),
-        theta_b: f("theta_b").to_radians(),
-    }
 }
 
 fn assert_same(a: &Pose, b: &Pose, what: &str) {

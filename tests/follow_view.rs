@@ -5,36 +5,14 @@
 
 mod common;
 
+use common::{pose_of, posture_of};
+
 use std::process::Command;
 
 use hyrecro::Robot;
 use hyrecro::collision::{Part, RobotBoxes};
-use hyrecro::kinematics::{Pose, Posture};
-use nalgebra::{Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde_json::Value;
-
-fn pose_of(v: &Value) -> Pose {
-    let p: Vec<f64> = serde_json::from_value(v["position"].clone()).unwrap();
-    let rows: Vec<Vec<f64>> = serde_json::from_value(v["rotation"].clone()).unwrap();
-    Pose::from_parts(
-        Translation3::new(p[0], p[1], p[2]),
-        Rotation3::from_matrix_unchecked(Matrix3::from_fn(|i, j| rows[i][j])),
-    )
-}
-
-fn posture_of(v: &Value) -> Posture {
-    let f = |k: &str| v[k].as_f64().unwrap();
-    Posture {
-        phi1_a: f("phi1_a").to_radians(),
-        phi2_a: f("phi2_a").to_radians(),
-        psi_a: f("psi_a"),
-        theta_a: f("theta_a").to_radians(),
-        phi1_b: f("phi1_b").to_radians(),
-        phi2_b: f("phi2_b").to_radians(),
-        psi_b: f("psi_b"),
-        theta_b: f("theta_b").to_radians(),
-    }
-}
 
 #[test]
 fn the_follow_camera_frames_the_hip_and_the_next_foothold_on_the_tower() {

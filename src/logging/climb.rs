@@ -8,9 +8,7 @@ use rerun::{Color, LineStrips3D, Points3D, RecordingStream, TextLog, TextLogLeve
 
 use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
 use super::error::Result;
-use super::follow::{
-    FOLLOW_CAMERA, hip_in_world, log_camera_pose, log_follow_camera, step_cameras,
-};
+use super::follow::{FOLLOW_CAMERA, log_camera_pose, log_follow_camera, step_cameras};
 use super::plan::log_posture_plots;
 use super::pose_plan::around;
 use super::workspace::log_scene;
@@ -214,13 +212,13 @@ pub fn log_climb(
         let q = nalgebra::UnitQuaternion::from_rotation_matrix(&st.fixed_pose.rotation);
         let p = st.fixed_pose.translation.vector;
         let cameras = step_cameras(robot, s, st);
-        for (m, (eye, look)) in st.motion.steps.iter().zip(&cameras) {
+        for (m, (eye, look, hip)) in st.motion.steps.iter().zip(&cameras) {
             rec.set_time_sequence("climb", t);
             rec.set_time_sequence("step", k as i64);
             log_camera_pose(rec, eye, look)?;
             rec.log(
                 MARKER,
-                &Points3D::new([vec3(&hip_in_world(robot, st, &m.posture))])
+                &Points3D::new([vec3(hip)])
                     .with_colors([Color::from_rgb(255, 60, 200)])
                     .with_radii([6.0]),
             )?;

@@ -34,7 +34,7 @@ fn robot_radius(robot: &Robot) -> f64 {
 }
 
 /// The hip's centre in the world at posture `q` of `step`.
-pub fn hip_in_world(robot: &Robot, step: &ClimbStep, q: &Posture) -> Vector3<f64> {
+fn hip_in_world(robot: &Robot, step: &ClimbStep, q: &Posture) -> Vector3<f64> {
     let hip = RobotBoxes::new(robot, q).part(Part::Hip).centre;
     step.fixed_pose.transform_point(&hip.into()).coords
 }
@@ -46,7 +46,12 @@ pub fn hip_in_world(robot: &Robot, step: &ClimbStep, q: &Posture) -> Vector3<f64
 /// step, from behind it) the one needing the shortest distance: from
 /// behind, a far foothold lies ahead along the line of sight and the
 /// camera can stay close.
-fn step_view(robot: &Robot, s: &ClimbStructure, step: &ClimbStep) -> (Vector3<f64>, f64) {
+fn step_view(
+    robot: &Robot,
+    s: &ClimbStructure,
+    step: &ClimbStep,
+    hips: &[Vector3<f64>],
+) -> (Vector3<f64>, f64) {
     let normal: Vector3<f64> = step.fixed_pose.rotation.matrix().column(1).into();
     let to = step.to.pose(robot, &s.beams).translation.vector;
     let along = to - step.fixed_pose.translation.vector;
@@ -61,12 +66,6 @@ fn step_view(robot: &Robot, s: &ClimbStructure, step: &ClimbStep) -> (Vector3<f6
     // In the face's plane, opposite the step: from behind the robot the
     // next foothold lies ahead along the line of sight.
     let back = normal.cross(&side);
-    let hips: Vec<Vector3<f64>> = step
-        .motion
-        .steps
-        .iter()
-        .map(|m| hip_in_world(robot, step, &m.posture))
-        .collect();
     let tan_v = 0.9 * (0.5 * FOLLOW_FOV_DEG).to_radians().tan();
     let tan_h = tan_v * f64::from(RESOLUTION[0] / RESOLUTION[1]);
     let radius = robot_radius(robot);
@@ -74,7 +73,7 @@ fn step_view(robot: &Robot, s: &ClimbStructure, step: &ClimbStep) -> (Vector3<f6
         let r = look(&(-dir));
         let (right, down) = (r.column(0), r.column(1));
         let mut d_min = radius / tan_v;
-        for hip in &hips {
+        for hip in hips {
             let d = to - hip;
             let toward = d.dot(dir);
             let need = toward + (d.dot(&down).abs() / tan_v).max(d.dot(&right).abs() / tan_h);
@@ -132,21 +131,23 @@ pub fn log_follow_camera(rec: &RecordingStream) -> Result<()> {
     Ok(())
 }
 
-/// The follow camera's pose at every sample of `step`: (eye, rotation).
+/// The follow camera at every sample of `step`: (eye, rotation, the hip it
+/// looks at), world frame.
 pub fn step_cameras(
     robot: &Robot,
     s: &ClimbStructure,
     step: &ClimbStep,
-) -> Vec<(Vector3<f64>, Matrix3<f64>)> {
-    let (direction, distance) = step_view(robot, s, step);
-    step.motion
+) -> Vec<(Vector3<f64>, Matrix3<f64>, Vector3<f64>)> {
+    let hips: Vec<Vector3<f64>> = step
+        .motion
         .steps
         .iter()
-        .map(|m| {
-            let hip = hip_in_world(robot, step, &m.posture);
-            let eye = hip + direction * distance;
-            (eye, look(&(-direction)))
-        })
+        .map(|m| hip_in_world(robot, step, &m.posture))
+        .collect();
+    let (direction, distance) = step_view(robot, s, step, &hips);
+    let look = look(&(-direction));
+    hips.into_iter()
+        .map(|hip| (hip + direction * distance, look, hip))
         .collect()
 }
 

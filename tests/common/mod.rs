@@ -229,3 +229,29 @@ pub fn f32_rows(
     }
     out
 }
+
+/// climb.json's and plan.json's pose record (`position` cm, `rotation` rows).
+pub fn pose_of(v: &serde_json::Value) -> hyrecro::kinematics::Pose {
+    let p: Vec<f64> = serde_json::from_value(v["position"].clone()).unwrap();
+    let rows: Vec<Vec<f64>> = serde_json::from_value(v["rotation"].clone()).unwrap();
+    let m = nalgebra::Matrix3::from_fn(|i, j| rows[i][j]);
+    hyrecro::kinematics::Pose::from_parts(
+        nalgebra::Translation3::new(p[0], p[1], p[2]),
+        nalgebra::Rotation3::from_matrix_unchecked(m),
+    )
+}
+
+/// climb.json's posture record (degrees, cm) as a posture.
+pub fn posture_of(v: &serde_json::Value) -> hyrecro::kinematics::Posture {
+    let f = |k: &str| v[k].as_f64().unwrap();
+    hyrecro::kinematics::Posture {
+        phi1_a: f("phi1_a").to_radians(),
+        phi2_a: f("phi2_a").to_radians(),
+        psi_a: f("psi_a"),
+        theta_a: f("theta_a").to_radians(),
+        phi1_b: f("phi1_b").to_radians(),
+        phi2_b: f("phi2_b").to_radians(),
+        psi_b: f("psi_b"),
+        theta_b: f("theta_b").to_radians(),
+    }
+}

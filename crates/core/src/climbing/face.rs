@@ -248,9 +248,14 @@ impl Lattice {
         Ok(())
     }
 
+    /// n: the values k·spacing within [−half, half] are those of |k| ≤ n.
+    fn reach(&self, half: f64) -> i64 {
+        (half / self.spacing + 1e-9).floor() as i64
+    }
+
     /// The values k·spacing within [−half, half].
     fn points(&self, half: f64) -> Vec<f64> {
-        let n = (half / self.spacing + 1e-9).floor() as i64;
+        let n = self.reach(half);
         (-n..=n).map(|k| k as f64 * self.spacing).collect()
     }
 
@@ -300,7 +305,7 @@ impl Lattice {
     /// (points × yaws on every face, before the sole test), counted
     /// without making them: what a climb may have to hold.
     pub fn count_bound(&self, beams: &[Beam]) -> f64 {
-        let along = |half: f64| 2.0 * (half / self.spacing + 1e-9).floor() + 1.0;
+        let along = |half: f64| 2.0 * self.reach(half) as f64 + 1.0;
         let per_beam = |b: &Beam| -> f64 {
             Face::ALL
                 .iter()

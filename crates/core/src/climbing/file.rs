@@ -24,6 +24,16 @@ pub enum Foot {
     B,
 }
 
+impl Foot {
+    /// The other foot.
+    pub fn other(self) -> Foot {
+        match self {
+            Foot::A => Foot::B,
+            Foot::B => Foot::A,
+        }
+    }
+}
+
 /// Where the climb should end.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Goal {

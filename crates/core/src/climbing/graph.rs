@@ -12,6 +12,7 @@ use super::stance::{Reach, certify_reach, foothold_reach};
 use super::store::Holds;
 use crate::kinematics::Pose;
 use crate::robot::Robot;
+use crate::structure::BeamSet;
 
 /// A stance: the footholds (indices) of the physical feet A and B.
 pub(super) type Stance = [usize; 2];
@@ -77,12 +78,12 @@ impl Graph<'_> {
     /// seeded by the pair.
     fn test(&self, key: (usize, usize)) -> Reach {
         let list = &self.holds.list;
-        let (i, j) = if list[key.0].order_key() <= list[key.1].order_key() {
+        let (fixed, _, seed) = self.options.pair_test(list[key.0], list[key.1]);
+        let (i, j) = if fixed == list[key.0] {
             key
         } else {
             (key.1, key.0)
         };
-        let (_, _, seed) = self.options.pair_test(list[i], list[j]);
         let (a, b) = (&self.holds.poses[i], &self.holds.poses[j]);
         foothold_reach(self.robot, &self.s.beams, a, b, self.options.samples, seed)
     }
@@ -364,12 +365,12 @@ pub(super) fn out_of_reach(graph: &Graph) -> Option<String> {
         if i == goal {
             return None;
         }
-        let obb = beams[i].obb();
+        let obb = *beams.obb(i);
         let mut around = obb;
         around.half_extents.add_scalar_mut(gap);
         for j in beams.touching(&around) {
             let j = j as usize;
-            if !seen[j] && beams[j].collide && obb.distance(&beams[j].obb()) <= gap {
+            if !seen[j] && beams[j].collide && obb.distance(beams.obb(j)) <= gap {
                 seen[j] = true;
                 queue.push_back(j);
             }
@@ -385,11 +386,11 @@ pub(super) fn out_of_reach(graph: &Graph) -> Option<String> {
 
 /// The distance (cm, ≥ 0) from a foot pivot at `p` to the goal, less the
 /// pivot's height over a face (a foot on the goal is at 0).
-pub(super) fn goal_distance(robot: &Robot, s: &ClimbStructure, p: &Pose) -> f64 {
+pub(super) fn goal_distance(robot: &Robot, beams: &BeamSet, goal: &Goal, p: &Pose) -> f64 {
     let x = p.translation.vector;
-    let d = match &s.goal {
-        Goal::Beam(b) => s.beams[*b].obb().distance_to_point(&x),
-        Goal::Foothold(_, h) => (h.pose(robot, &s.beams).translation.vector - x).norm(),
+    let d = match goal {
+        Goal::Beam(b) => beams.obb(*b).distance_to_point(&x),
+        Goal::Foothold(_, h) => (h.pose(robot, beams).translation.vector - x).norm(),
     };
     (d - robot.collision.foot_height - 1e-6).max(0.0)
 }

@@ -168,7 +168,7 @@ fn up_of(up: Option<[f64; 3]>) -> Result<Vector3<f64>> {
 
 /// The member frame's axes (columns x, y, z) for a member along the unit
 /// vector `x`, rolled by `roll` (rad) about it.
-pub fn member_axes(x: &Vector3<f64>, up: &Vector3<f64>, roll: f64) -> Matrix3<f64> {
+fn member_axes(x: &Vector3<f64>, up: &Vector3<f64>, roll: f64) -> Matrix3<f64> {
     let across = |d: Vector3<f64>| d - x * x.dot(&d);
     let mut y = across(*up);
     for fallback in [Vector3::x(), Vector3::y()] {

@@ -27,7 +27,6 @@ mod tour;
 
 pub use face::{Face, FaceFrame, Foothold, Lattice};
 pub use file::{ClimbStructure, Foot, Goal};
-pub use members::member_axes;
 pub use plan::{climb, climb_from};
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
 pub use search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, candidate_footholds, face_of};

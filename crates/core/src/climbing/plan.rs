@@ -82,20 +82,21 @@ pub fn climb_from(
     }
     check_memory(&options.lattice, &s.beams, options.max_memory_mib)?;
     let clock = Instant::now();
-    let reach = 2.0 * leg_length_range(robot).hi + robot.geometry.t;
+    let psi_max = leg_length_range(robot).hi;
+    let reach = 2.0 * psi_max + robot.geometry.t;
     let mut fixed = s.start.to_vec();
     if let Goal::Foothold(_, h) = &s.goal {
         fixed.push(*h);
     }
     let holds = Holds::new(robot, &s.beams, options.lattice, &fixed, 0.5 * reach, |p| {
-        goal_distance(robot, s, p)
+        goal_distance(robot, &s.beams, &s.goal, p)
     });
     let mut graph = Graph {
         robot,
         s,
         holds,
         reach,
-        psi_max: leg_length_range(robot).hi,
+        psi_max,
         options,
         tested: HashMap::new(),
         failed: HashSet::new(),
@@ -175,18 +176,7 @@ fn in_legs(
                     return ClimbOutcome::Found;
                 };
                 kept.push((current, posture, out.steps.len(), (*a, *b)));
-                let q = last
-                    .motion
-                    .steps
-                    .last()
-                    .expect("a found plan has steps")
-                    .posture;
-                let holds = if last.moving == Foot::A {
-                    Foot::B
-                } else {
-                    Foot::A
-                };
-                posture = Some((holds, q));
+                posture = Some(last.end_posture());
                 current = *b;
                 out.steps.extend(steps);
                 if last_leg || graph.is_goal_of_climb(current) {
@@ -367,7 +357,7 @@ fn execute(
             Foot::A => (0, 1),
             Foot::B => (1, 0),
         };
-        let fixed_foot = if moving == Foot::A { Foot::B } else { Foot::A };
+        let fixed_foot = moving.other();
         let start = match posture {
             Some((held, q)) if held == fixed_foot => Start::Postures(vec![q]),
             Some((_, q)) => Start::Postures(vec![swap_roles(&q)]),
@@ -391,9 +381,7 @@ fn execute(
                 return Err(((st, to), e.to_string()));
             }
         };
-        let last = motion.steps.last().expect("a found plan has steps").posture;
-        posture = Some((fixed_foot, last));
-        steps.push(ClimbStep {
+        let step = ClimbStep {
             moving,
             fixed,
             fixed_pose: graph.holds.poses[st[f]],
@@ -402,7 +390,9 @@ fn execute(
             motion,
             candidates: Vec::new(),
             leg: 0,
-        });
+        };
+        posture = Some(step.end_posture());
+        steps.push(step);
     }
     Ok(steps)
 }

@@ -18,7 +18,7 @@ use super::stance::Reach;
 use super::store::{BYTES_PER_FOOTHOLD, Holds};
 use crate::certify::CertifyOptions;
 use crate::error::{Error, Result};
-use crate::kinematics::Pose;
+use crate::kinematics::{Pose, Posture};
 use crate::planning::{Plan, PosePlanOptions};
 use crate::robot::Robot;
 
@@ -134,6 +134,20 @@ pub struct ClimbStep {
     /// The leg of a tour the step belongs to (an index into
     /// [`Climb::goals_order`]; 0 for a climb).
     pub leg: usize,
+}
+
+impl ClimbStep {
+    /// The robot's posture at the step's end (in this step's labels, leg A
+    /// the fixed foot), with the physical foot that holds in it.
+    pub fn end_posture(&self) -> (Foot, Posture) {
+        let q = self
+            .motion
+            .steps
+            .last()
+            .expect("a found plan has steps")
+            .posture;
+        (self.moving.other(), q)
+    }
 }
 
 /// How a climb ended.

@@ -59,12 +59,8 @@ impl Search<'_> {
     /// A lower bound on the steps from `stand` to goal `g`: 0 on it, else
     /// the nearer foot's distance over a step's reach (at least 1).
     fn bound(&self, stand: &Stand, g: usize) -> usize {
-        let s = ClimbStructure {
-            goal: self.s.tour[g].clone(),
-            tour: Vec::new(),
-            ..self.s.clone()
-        };
-        let on = |h: &Foothold| match &s.goal {
+        let (robot, beams, goal) = (self.robot, &self.s.beams, &self.s.tour[g]);
+        let on = |h: &Foothold| match goal {
             Goal::Beam(b) => h.beam == *b,
             Goal::Foothold(_, f) => f == h,
         };
@@ -74,7 +70,7 @@ impl Search<'_> {
         let d = stand
             .holds
             .iter()
-            .map(|h| goal_distance(self.robot, &s, &h.pose(self.robot, &s.beams)))
+            .map(|h| goal_distance(robot, beams, goal, &h.pose(robot, beams)))
             .fold(f64::INFINITY, f64::min);
         ((d / self.reach).ceil() as usize).max(1)
     }
@@ -169,18 +165,8 @@ fn end_of(stand: &Stand, c: &Climb) -> Stand {
     let mut holds = stand.holds;
     let mut posture = stand.posture;
     for st in &c.steps {
-        let (i, holder) = match st.moving {
-            Foot::A => (0, Foot::B),
-            Foot::B => (1, Foot::A),
-        };
-        holds[i] = st.to;
-        let q = st
-            .motion
-            .steps
-            .last()
-            .expect("a found plan has steps")
-            .posture;
-        posture = Some((holder, q));
+        holds[usize::from(st.moving == Foot::B)] = st.to;
+        posture = Some(st.end_posture());
     }
     Stand { holds, posture }
 }

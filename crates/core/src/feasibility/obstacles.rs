@@ -69,6 +69,7 @@ impl<'a> SlicePieces<'a> {
     /// than `psi_max` (cm) nor shorter than `psi_min`.
     pub(crate) fn new(robot: &Robot, structure: &'a Structure, psi_min: f64, psi_max: f64) -> Self {
         let (body_reach, hip_reach, hip_span) = reaches(robot, psi_max);
+        let foot_reach = foot_reach(robot);
         let origin = Vector3::zeros();
         SlicePieces {
             structure,
@@ -76,8 +77,8 @@ impl<'a> SlicePieces<'a> {
             hip_a: structure.near(&origin, hip_reach),
             body_reach,
             hip_reach,
-            foot_reach: foot_reach(robot),
-            hip_meets_feet: psi_min - hip_span <= foot_reach(robot),
+            foot_reach,
+            hip_meets_feet: psi_min - hip_span <= foot_reach,
         }
     }
 
@@ -88,19 +89,29 @@ impl<'a> SlicePieces<'a> {
         if s.is_empty() {
             return NodePieces::default();
         }
-        let mut body_b = BeamList::new();
-        s.near_into(position, self.body_reach, &mut body_b);
-        let mut hip = BeamList::new();
-        if !self.hip_a.is_empty() {
-            let mut near = BeamList::new();
-            s.near_into(position, self.hip_reach, &mut near);
-            hip.extend(
-                near.into_iter()
-                    .filter(|k| self.hip_a.binary_search(k).is_ok()),
-            );
+        // One query of the tree at the largest radius; each list is the
+        // beams within its own radius (foot B's box lies within
+        // `foot_reach` of its pivot, so the beams it can penetrate too).
+        let radius = self.hip_reach.max(self.body_reach).max(self.foot_reach);
+        let mut near = BeamList::new();
+        s.near_into(position, radius, &mut near);
+        let beams = s.beams();
+        let (mut body_b, mut hip) = (BeamList::new(), BeamList::new());
+        let mut foot_b_blocked = false;
+        for &k in &near {
+            let beam = &beams[k as usize].1;
+            let d = beam.distance_to_point(position);
+            if d <= self.body_reach {
+                body_b.push(k);
+            }
+            if d <= self.hip_reach && self.hip_a.binary_search(&k).is_ok() {
+                hip.push(k);
+            }
+            foot_b_blocked = foot_b_blocked
+                || (d <= self.foot_reach && foot_b.penetrates(beam, PENETRATION_DEPTH));
         }
         NodePieces {
-            foot_b_blocked: s.penetrated_by(foot_b).is_some(),
+            foot_b_blocked,
             body_b,
             hip,
         }

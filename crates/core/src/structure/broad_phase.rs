@@ -13,7 +13,7 @@ use crate::collision::Obb;
 
 /// A BVH over a list of boxes (beams), indexed as the list.
 #[derive(Clone, Default)]
-pub struct BeamTree {
+pub(crate) struct BeamTree {
     bvh: Bvh,
     len: usize,
 }
@@ -25,7 +25,7 @@ impl std::fmt::Debug for BeamTree {
 }
 
 /// The axis-aligned bounding box of `b` (cm, in `b`'s frame).
-pub fn aabb_of(b: &Obb) -> Aabb {
+fn aabb_of(b: &Obb) -> Aabb {
     let half = b.axes.abs() * b.half_extents;
     Aabb::new(Point3::from(b.centre - half), Point3::from(b.centre + half))
 }
@@ -39,7 +39,7 @@ fn aabb_distance(a: &Aabb, p: &Vector3<f64>) -> f64 {
 
 impl BeamTree {
     /// The tree of `boxes` (leaf k is `boxes[k]`).
-    pub fn new<'a>(boxes: impl IntoIterator<Item = &'a Obb>) -> Self {
+    pub(crate) fn new<'a>(boxes: impl IntoIterator<Item = &'a Obb>) -> Self {
         let leaves: Vec<Aabb> = boxes.into_iter().map(aabb_of).collect();
         BeamTree {
             bvh: Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves),
@@ -47,21 +47,11 @@ impl BeamTree {
         }
     }
 
-    /// Number of boxes.
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// True when the tree holds no box.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
     /// Pushes onto `out`, in ascending order, the indices k of the boxes
     /// with `keep(k)` among those whose bounding box lies within `radius`
     /// (cm) of `point`: a superset of the boxes within `radius` of it,
     /// confirmed by `keep`.
-    pub fn near_into(
+    pub(crate) fn near_into(
         &self,
         point: &Vector3<f64>,
         radius: f64,
@@ -82,7 +72,7 @@ impl BeamTree {
 
     /// The indices, ascending, of the boxes whose bounding box meets that
     /// of `b`: a superset of the boxes `b` meets.
-    pub fn touching(&self, b: &Obb) -> smallvec::SmallVec<[u32; 16]> {
+    pub(crate) fn touching(&self, b: &Obb) -> smallvec::SmallVec<[u32; 16]> {
         if self.len == 0 {
             return smallvec::SmallVec::new();
         }

@@ -11,7 +11,7 @@ mod broad_phase;
 
 use nalgebra::{Rotation3, Vector3};
 
-pub use broad_phase::{BeamTree, aabb_of};
+use broad_phase::BeamTree;
 
 use crate::collision::{Obb, Part, RobotBoxes};
 use crate::error::{Error, Result};
@@ -85,6 +85,8 @@ impl Beam {
 #[derive(Debug, Clone, Default)]
 pub struct BeamSet {
     beams: Vec<Beam>,
+    /// Each beam as a box (`Beam::obb`), made once.
+    boxes: Vec<Obb>,
     tree: BeamTree,
 }
 
@@ -110,12 +112,6 @@ impl<'a> IntoIterator for &'a BeamSet {
     }
 }
 
-impl From<Vec<Beam>> for BeamSet {
-    fn from(beams: Vec<Beam>) -> Self {
-        BeamSet::new(beams)
-    }
-}
-
 impl BeamSet {
     /// The set of `beams` (indices as in the list).
     pub fn new(beams: Vec<Beam>) -> Self {
@@ -123,12 +119,13 @@ impl BeamSet {
         BeamSet {
             tree: BeamTree::new(&boxes),
             beams,
+            boxes,
         }
     }
 
-    /// The beams, in order.
-    pub fn as_slice(&self) -> &[Beam] {
-        &self.beams
+    /// Beam `k` as a box (world frame).
+    pub fn obb(&self, k: usize) -> &Obb {
+        &self.boxes[k]
     }
 
     /// The indices, ascending, of the beams (colliding or not) within
@@ -136,7 +133,7 @@ impl BeamSet {
     /// at most `radius` from it.
     pub fn near(&self, point: &Vector3<f64>, radius: f64) -> Vec<u32> {
         let mut out = Vec::new();
-        let keep = |k: usize| self.beams[k].obb().distance_to_point(point) <= radius;
+        let keep = |k: usize| self.boxes[k].distance_to_point(point) <= radius;
         self.tree.near_into(point, radius, keep, &mut out);
         out
     }
@@ -155,8 +152,8 @@ impl BeamSet {
             .touching(b)
             .into_iter()
             .filter(|&k| {
-                let beam = &self.beams[k as usize];
-                beam.collide && b.penetrates(&beam.obb(), PENETRATION_DEPTH)
+                let k = k as usize;
+                self.beams[k].collide && b.penetrates(&self.boxes[k], PENETRATION_DEPTH)
             })
             .collect()
     }
