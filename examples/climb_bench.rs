@@ -101,7 +101,10 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|");
     for name in ["example2", "warren_truss", "tower"] {
         let path = format!("assets/structures/{name}.toml");
-        let s = ClimbStructure::from_file(path.as_ref(), &robot).expect("structure");
+        let mut s = ClimbStructure::from_file(path.as_ref(), &robot).expect("structure");
+        // The geometry alone: the shipped robot holds none of these under
+        // the files' gravity (docs/benchmarks.md, "Climbs under gravity").
+        s.beams = s.beams.with_gravity(None);
         let mut first = None;
         let (mut found, mut times) = (0, Vec::new());
         let (mut base_found, mut base_times) = (0, Vec::new());

@@ -243,20 +243,28 @@ fn climb_and_check(structure: &Path, extra: &[&str]) -> usize {
 
 #[test]
 fn climb_json_of_the_perpendicular_beams_rechecks() {
-    assert!(climb_and_check(&manifest("assets/structures/example2.toml"), &[]) >= 1);
+    assert!(
+        climb_and_check(
+            &manifest("assets/structures/example2.toml"),
+            &["--no-gravity"]
+        ) >= 1
+    );
 }
 
 #[test]
 fn climb_json_of_a_long_beam_with_role_swaps_rechecks() {
     let path = manifest("assets/structures/long_beam.toml");
-    let steps = climb_and_check(&path, &["--spacing", "30", "--yaw-step", "180"]);
+    let steps = climb_and_check(
+        &path,
+        &["--spacing", "30", "--yaw-step", "180", "--no-gravity"],
+    );
     assert!(steps >= 3, "{steps} steps");
 }
 
 #[test]
 fn climb_json_of_the_72_bar_truss_bottom_to_top_rechecks() {
     let path = manifest("assets/structures/fox_schmit_72_bar.toml");
-    let steps = climb_and_check(&path, &[]);
+    let steps = climb_and_check(&path, &["--no-gravity"]);
     assert!(steps >= 4, "{steps} steps up 6 m");
 }
 
@@ -264,7 +272,7 @@ fn climb_json_of_the_72_bar_truss_bottom_to_top_rechecks() {
 fn climb_json_of_the_bridge_end_to_end_rechecks() {
     // The shipped Pratt span, along its top chord (18 m): planned in legs.
     let path = manifest("assets/structures/pratt_bridge.toml");
-    let steps = climb_and_check(&path, &[]);
+    let steps = climb_and_check(&path, &["--no-gravity"]);
     assert!(steps >= 12, "{steps} steps along 18 m");
 }
 

@@ -10,6 +10,14 @@ use hyrecro::structure::Structure;
 use hyrecro::{forward, kinematics::Pose};
 use nalgebra::{Matrix3, Vector3};
 
+/// A shipped structure's file read for its geometry alone: its gravity
+/// dropped (the shipped robot holds none of them under the Earth's gravity:
+/// docs/benchmarks.md, "Climbs under gravity").
+fn geometric(mut s: ClimbStructure) -> ClimbStructure {
+    s.beams = s.beams.with_gravity(None);
+    s
+}
+
 fn manifest(path: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
@@ -24,7 +32,7 @@ fn the_shipped_structures_start_flush_with_a_valid_posture() {
     let robot = Robot::default();
     for name in ["example2", "warren_truss", "tower", "long_beam"] {
         let path = manifest(&format!("assets/structures/{name}.toml"));
-        let s = ClimbStructure::from_file(&path, &robot).unwrap();
+        let s = geometric(ClimbStructure::from_file(&path, &robot).unwrap());
         assert!(matches!(s.goal, Goal::Beam(_)), "{name}");
         let [a, b] = s.start;
         let (pa, pb) = (a.pose(&robot, &s.beams), b.pose(&robot, &s.beams));
@@ -125,8 +133,9 @@ fn a_step_from_beam_1_onto_beam_2_is_valid_in_the_world() {
     use hyrecro::climbing::{Face, Foothold, plan_step, world_pose};
     use hyrecro::planning::{PosePlanOptions, StepKind};
     let robot = Robot::default();
-    let s =
-        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap();
+    let s = geometric(
+        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap(),
+    );
     let [a, b] = s.start;
     let onto = Foothold {
         beam: 1,
@@ -244,8 +253,9 @@ fn check_climb(robot: &Robot, s: &ClimbStructure, c: &hyrecro::climbing::Climb) 
 fn the_climb_onto_beam_2_is_valid_step_by_step() {
     use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
     let robot = Robot::default();
-    let s =
-        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap();
+    let s = geometric(
+        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap(),
+    );
     let c = climb(&robot, &s, &ClimbOptions::default()).unwrap();
     assert_eq!(c.outcome, ClimbOutcome::Found);
     check_climb(&robot, &s, &c);
@@ -263,7 +273,7 @@ fn a_goal_beyond_every_chain_of_footholds_is_proven_out_of_reach() {
         r#"goal = { beam = "beam 2" }"#,
         r#"goal = { beam = "far" }"#,
     );
-    let s = ClimbStructure::from_toml_str(&text, "test", &robot).unwrap();
+    let s = geometric(ClimbStructure::from_toml_str(&text, "test", &robot).unwrap());
     let c = climb(&robot, &s, &ClimbOptions::default()).unwrap();
     let ClimbOutcome::NoPath { reason } = &c.outcome else {
         panic!("{:?}", c.outcome)
@@ -276,8 +286,9 @@ fn a_goal_beyond_every_chain_of_footholds_is_proven_out_of_reach() {
 fn a_goal_from_the_command_line_is_checked_like_the_files() {
     use hyrecro::climbing::{Face, Foot};
     let robot = Robot::default();
-    let s =
-        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap();
+    let s = geometric(
+        ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap(),
+    );
     assert_eq!(s.parse_goal("beam 2", &robot).unwrap(), Goal::Beam(1));
     match s.parse_goal("B:beam 2:-x:-5,0:0", &robot).unwrap() {
         Goal::Foothold(Foot::B, h) => {
@@ -301,7 +312,9 @@ fn a_goal_from_the_command_line_is_checked_like_the_files() {
 /// other (assets/structures/long_beam.toml): several steps on a coarse
 /// lattice.
 fn long_beam(robot: &Robot) -> ClimbStructure {
-    ClimbStructure::from_file(&manifest("assets/structures/long_beam.toml"), robot).unwrap()
+    geometric(
+        ClimbStructure::from_file(&manifest("assets/structures/long_beam.toml"), robot).unwrap(),
+    )
 }
 
 /// The fewest steps by a plain breadth-first search over every stance of
@@ -436,7 +449,7 @@ fn certified_witnesses_reopen_steps_the_sampled_test_missed() {
         "centre = [72.0, 45.0, 0.0]\nsize = [10.0, 100.0, 10.0]",
         "centre = [240.0, -7.0, 0.0]\nsize = [20.0, 10.0, 10.0]",
     );
-    let s = ClimbStructure::from_toml_str(&text, "test", &robot).unwrap();
+    let s = geometric(ClimbStructure::from_toml_str(&text, "test", &robot).unwrap());
     let mut o = ClimbOptions::default();
     o.lattice.spacing = 20.0;
     o.lattice.yaw_step_deg = 180.0;

@@ -30,7 +30,14 @@ fn check_follow(file: &str) {
     let structure = format!("{}/assets/structures/{file}", env!("CARGO_MANIFEST_DIR"));
     let structure = structure.as_str();
     let out = Command::new(env!("CARGO_BIN_EXE_hyrecro"))
-        .args(["climb", "--quiet", "--structure", structure, "--out"])
+        .args([
+            "climb",
+            "--quiet",
+            "--no-gravity",
+            "--structure",
+            structure,
+            "--out",
+        ])
         .arg(&json)
         .arg("--save")
         .arg(&rrd)

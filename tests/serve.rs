@@ -25,7 +25,14 @@ fn serve_prints_a_loopback_url_and_serves_the_viewer_and_refuses_a_bad_file() {
         "/assets/structures/example2.toml"
     );
     let status = Command::new(env!("CARGO_BIN_EXE_hyrecro"))
-        .args(["climb", "--quiet", "--structure", structure, "--out"])
+        .args([
+            "climb",
+            "--quiet",
+            "--no-gravity",
+            "--structure",
+            structure,
+            "--out",
+        ])
         .arg(dir.path().join("climb.json"))
         .arg("--save")
         .arg(&rrd)

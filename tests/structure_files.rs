@@ -13,6 +13,14 @@ use hyrecro::climbing::{ClimbStructure, Face, FaceFrame};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
+/// A shipped structure's file read for its geometry alone: its gravity
+/// dropped (the shipped robot holds none of them under the Earth's gravity:
+/// docs/benchmarks.md, "Climbs under gravity").
+fn geometric(mut s: ClimbStructure) -> ClimbStructure {
+    s.beams = s.beams.with_gravity(None);
+    s
+}
+
 fn manifest(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
@@ -220,9 +228,10 @@ fn the_command_refuses_bad_structures_and_lattices_with_exit_1() {
 #[test]
 fn the_shipped_trusses_are_what_their_files_say() {
     let robot = Robot::default();
-    let bridge =
+    let bridge = geometric(
         ClimbStructure::from_file(&manifest("assets/structures/pratt_bridge.toml"), &robot)
-            .unwrap();
+            .unwrap(),
+    );
     let text = std::fs::read_to_string(manifest("assets/structures/pratt_bridge.toml")).unwrap();
     let members = text.matches("[[member]]").count();
     assert!(members >= 150, "{members} members");
@@ -236,11 +245,13 @@ fn the_shipped_trusses_are_what_their_files_say() {
         bridge.beams.iter().any(|b| b.name.ends_with("/web")),
         "I-sections"
     );
-    let truss = ClimbStructure::from_file(
-        &manifest("assets/structures/fox_schmit_72_bar.toml"),
-        &robot,
-    )
-    .unwrap();
+    let truss = geometric(
+        ClimbStructure::from_file(
+            &manifest("assets/structures/fox_schmit_72_bar.toml"),
+            &robot,
+        )
+        .unwrap(),
+    );
     assert_eq!(truss.beams.len(), 72);
     let top = truss
         .beams

@@ -142,7 +142,9 @@ fn climb_process(structure: &Path, extra: &[&str]) -> (f64, Option<f64>, u64, u6
     } else {
         Command::new(binary())
     };
-    cmd.args(["climb", "--quiet", "--structure"])
+    // The geometry alone: the shipped robot holds no climb under the
+    // files' gravity (docs/benchmarks.md, "Climbs under gravity").
+    cmd.args(["climb", "--quiet", "--no-gravity", "--structure"])
         .arg(structure)
         .arg("--out")
         .arg(&out)

@@ -89,6 +89,10 @@ def pratt_bridge():
 name = "Pratt truss footbridge"
 description = "A {span / 100:g} m Pratt through-truss span of {len(members)} members: end to end along the south top chord."
 up = [0.0, 1.0, 0.0]
+# Gravity (m/s², world frame, y up): every posture of the climb must hold
+# statically (docs/model.md, "Statics under gravity"); `--no-gravity` plans
+# the geometry alone.
+gravity = [0.0, -9.81, 0.0]
 
 [sections]
 chord = {{ shape = "I", depth = 19.0, width = 20.0, flange = 1.0, web = 0.65 }}
@@ -145,6 +149,10 @@ def fox_schmit():
 name = "72-bar space truss"
 description = "Fox & Schmit's 72-bar truss, 6.1 m high: from a bottom column to the top level."
 up = [0.0, 1.0, 0.0]
+# Gravity (m/s², world frame, y up): every posture of the climb must hold
+# statically (docs/model.md, "Statics under gravity"); `--no-gravity` plans
+# the geometry alone.
+gravity = [0.0, -9.81, 0.0]
 
 [sections]
 bar = {{ shape = "box", width = 10.0, depth = 10.0 }}

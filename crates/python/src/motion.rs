@@ -59,9 +59,11 @@ pub(crate) fn plan(
 
 /// Plans a climb of the structure (TOML text; `origin` names it in
 /// errors and climb.json) as `hyrecro climb` does; the climb.json text.
-/// `goal` as `--goal` (a beam's name or `FOOT:BEAM:FACE:U,V[:YAW]`).
+/// `goal` as `--goal` (a beam's name or `FOOT:BEAM:FACE:U,V[:YAW]`);
+/// `gravity` (m/s², world frame) as `--gravity`: it replaces the file's,
+/// `[0, 0, 0]` for none.
 #[pyfunction]
-#[pyo3(signature = (robot, structure, origin, goal=None, spacing=5.0, yaw_step=90.0, samples=500, max_steps=16, seed=1, proof_boxes=300))]
+#[pyo3(signature = (robot, structure, origin, goal=None, spacing=5.0, yaw_step=90.0, samples=500, max_steps=16, seed=1, proof_boxes=300, gravity=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn climb(
     py: Python<'_>,
@@ -75,9 +77,14 @@ pub(crate) fn climb(
     max_steps: usize,
     seed: u64,
     proof_boxes: usize,
+    gravity: Option<[f64; 3]>,
 ) -> PyResult<String> {
     let r = &robot.robot;
     let mut s = ClimbStructure::from_toml_str(structure, origin, r).map_err(error)?;
+    if let Some(g) = gravity {
+        let g = hyrecro_core::statics::gravity("gravity", g).map_err(error)?;
+        s.beams = s.beams.with_gravity(g);
+    }
     if let Some(goal) = goal {
         s.goal = s.parse_goal(goal, r).map_err(error)?;
         s.tour.clear();

@@ -209,15 +209,26 @@ def test_a_plan_between_two_poses_is_the_clis(tmp_path, robot):
 
 def test_a_climb_is_the_clis(tmp_path, robot):
     structure = ROOT / "assets" / "structures" / "example2.toml"
-    climb = hyrecro.climb(robot, structure)
+    climb = hyrecro.climb(robot, structure, gravity=(0, 0, 0))
     out = tmp_path / "climb.json"
-    cli("climb", "--structure", str(structure), "--quiet", "--out", str(out),
-        "--save", str(tmp_path / "climb.rrd"))
+    cli("climb", "--no-gravity", "--structure", str(structure), "--quiet",
+        "--out", str(out), "--save", str(tmp_path / "climb.rrd"))
     from_cli = json.loads(out.read_text())
     assert climb["status"] == from_cli["status"] == "found"
     for key in ("footholds", "footholds_tried", "motions_planned", "structure"):
         assert climb[key] == from_cli[key], key
     assert climb["steps"] == from_cli["steps"]
+
+
+def test_a_climb_takes_the_files_gravity_unless_told(robot):
+    structure = ROOT / "assets" / "structures" / "example2.toml"
+    # The file states the Earth's gravity: the shipped robot cannot hold
+    # its start stance, and the error says that gravity is the reason.
+    with pytest.raises(hyrecro.HyrecroError, match="climb.start.*gravity"):
+        hyrecro.climb(robot, structure)
+    with pytest.raises(hyrecro.HyrecroError, match="gravity"):
+        hyrecro.climb(robot, structure, gravity=(0, float("nan"), 0))
+    assert hyrecro.climb(robot, structure, gravity=(0, 0, 0))["gravity"] is None
 
 
 def test_a_workspace_is_logged_to_rerun(tmp_path, robot):

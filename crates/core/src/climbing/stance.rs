@@ -176,13 +176,23 @@ pub fn check_stance(
         both_feet: true,
         ..PoseSetOptions::default()
     };
-    match pose_set(robot, beams, fixed, target, &sets, 1, "start")? {
-        Ok(_) => Ok(()),
-        Err(why) => Err(crate::error::Error::invalid(
-            field,
-            format!("the start stance has no valid posture: {why}"),
-        )),
-    }
+    let Err(why) = pose_set(robot, beams, fixed, target, &sets, 1, "start")? else {
+        return Ok(());
+    };
+    // Under gravity: say whether the geometry alone would stand there.
+    let geometric = beams.clone().with_gravity(None);
+    let reason = match beams.gravity() {
+        Some(g) if pose_set(robot, &geometric, fixed, target, &sets, 1, "start")?.is_ok() => {
+            format!(
+                "the start stance holds under no posture with gravity ({}, {}, {}) m/s² (the \
+                 geometry alone has postures; a stronger magnet or actuators, or no gravity): \
+                 {why}",
+                g.x, g.y, g.z
+            )
+        }
+        _ => format!("the start stance has no valid posture: {why}"),
+    };
+    Err(crate::error::Error::invalid(field, reason))
 }
 
 /// The feasible postures that put the moving foot on `target` while the

@@ -345,9 +345,12 @@ def climb(
     max_steps: int = 16,
     seed: int = 1,
     proof_boxes: int = 300,
+    gravity: Optional[Sequence[float]] = None,
 ) -> Dict[str, Any]:
     """A climb of a structure file (a path, or TOML text), as ``hyrecro
-    climb`` plans it: the dict of climb.json. ``goal`` as ``--goal``."""
+    climb`` plans it: the dict of climb.json. ``goal`` as ``--goal``;
+    ``gravity`` (m/s², world frame) as ``--gravity``: ``None`` keeps the
+    file's, ``(0, 0, 0)`` plans the geometry alone (``--no-gravity``)."""
     text, origin = _read(structure)
     return json.loads(
         _hyrecro.climb(
@@ -361,5 +364,6 @@ def climb(
             max_steps=max_steps,
             seed=seed,
             proof_boxes=proof_boxes,
+            gravity=None if gravity is None else [float(x) for x in gravity],
         )
     )
