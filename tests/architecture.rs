@@ -1,9 +1,12 @@
-//! The layers of `docs/architecture.md`, checked on the sources: no module
-//! of the core crate refers to a module above it (`crate::<module>` in code,
-//! doc comments aside), the core crate names neither Rerun nor clap, and no
-//! source file is over 500 lines.
+//! The layers of `docs/architecture.md`, checked on the sources (their
+//! `use` trees and paths, parsed: grouped imports, `super::`, re-exports;
+//! comments and strings aside): no module of the core crate refers to a
+//! module above it, no files inside a module refer to each other in a
+//! circle, docs/architecture.md's import table is the code's, the core
+//! crate names neither Rerun nor clap, and no source file is over 500
+//! lines.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// The core crate's top-level modules, bottom layer first: a module may use
@@ -39,6 +42,13 @@ const LAYERS: [&str; 28] = [
     "sweep",
 ];
 
+#[path = "architecture/graph.rs"]
+mod graph;
+#[path = "architecture/imports.rs"]
+mod imports;
+
+use graph::{Sources, cycles};
+
 fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
@@ -54,71 +64,50 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The top-level module a core source file belongs to.
-fn module_of(core_src: &Path, file: &Path) -> String {
-    let rel = file.strip_prefix(core_src).unwrap();
-    let first = rel
-        .components()
-        .next()
-        .unwrap()
-        .as_os_str()
-        .to_string_lossy();
-    first.trim_end_matches(".rs").to_string()
-}
-
-/// The code of a file without its comments (line comments and doc
-/// comments; the sources have no block comments).
+/// The code of a file without its comments.
 fn code(text: &str) -> String {
-    text.lines()
-        .map(|l| match l.find("//") {
-            Some(k) => &l[..k],
-            None => l,
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
+    imports::code_only(text)
 }
 
-/// Whether a file holds only tests (`tests.rs`, `*_tests.rs`, or under a
-/// `tests/` directory of the sources): test code may use the whole crate.
-fn is_test_file(file: &Path) -> bool {
-    let name = file.file_stem().unwrap().to_string_lossy();
-    name == "tests"
-        || name.ends_with("_tests")
-        || file.components().any(|c| c.as_os_str() == "tests")
-}
-
-/// The code of a file before its in-file test module (`#[cfg(test)] mod
-/// tests`, at the end of a file).
-fn without_tests(code: &str) -> &str {
-    match code.find("#[cfg(test)]\nmod tests") {
-        Some(k) => &code[..k],
-        None => code,
+/// What each top-level module of the core uses (other top-level modules,
+/// by `use` trees and paths in code, resolved through re-exports), in
+/// layer order.
+fn core_imports() -> BTreeMap<String, Vec<String>> {
+    let core = Sources::read(&root().join("crates/core/src"));
+    let rank: BTreeMap<&str, usize> = LAYERS.iter().enumerate().map(|(k, m)| (*m, k)).collect();
+    let mut out: BTreeMap<String, BTreeSet<usize>> = BTreeMap::new();
+    for file in &core.files {
+        let Some(own) = file.module.first() else {
+            continue; // lib.rs
+        };
+        assert!(
+            rank.contains_key(own.as_str()),
+            "{}: module `{own}` is not in LAYERS",
+            file.path.display()
+        );
+        let used = out.entry(own.clone()).or_default();
+        for u in &file.uses {
+            if let Some(&r) = u.first().and_then(|m| rank.get(m.as_str()))
+                && u[0] != *own
+            {
+                used.insert(r);
+            }
+        }
     }
+    assert!(core.files.len() > 50, "only {} sources", core.files.len());
+    out.into_iter()
+        .map(|(m, used)| (m, used.into_iter().map(|r| LAYERS[r].to_string()).collect()))
+        .collect()
 }
 
 #[test]
 fn no_module_of_the_core_uses_one_above_it() {
-    let core_src = root().join("crates/core/src");
-    let mut files = Vec::new();
-    sources(&core_src, &mut files);
     let rank: BTreeMap<&str, usize> = LAYERS.iter().enumerate().map(|(k, m)| (*m, k)).collect();
     let mut violations = Vec::new();
-    for file in &files {
-        let module = module_of(&core_src, file);
-        if module == "lib" || is_test_file(file.strip_prefix(&core_src).unwrap()) {
-            continue;
-        }
-        let Some(&own) = rank.get(module.as_str()) else {
-            panic!("{}: module `{module}` is not in LAYERS", file.display());
-        };
-        let text = code(&std::fs::read_to_string(file).unwrap());
-        let text = without_tests(&text);
-        for (used, &r) in &rank {
-            let uses = text.contains(&format!("crate::{used}::"))
-                || text.contains(&format!("crate::{used};"))
-                || text.contains(&format!("crate::{used} "));
-            if r > own && uses {
-                violations.push(format!("{} ({module}) uses {used}", file.display()));
+    for (module, used) in core_imports() {
+        for u in used {
+            if rank[u.as_str()] > rank[module.as_str()] {
+                violations.push(format!("{module} uses {u}"));
             }
         }
     }
@@ -127,7 +116,131 @@ fn no_module_of_the_core_uses_one_above_it() {
         "upward imports:\n{}",
         violations.join("\n")
     );
-    assert!(files.len() > 50, "only {} sources found", files.len());
+}
+
+#[test]
+fn the_parser_reads_grouped_relative_and_re_exported_paths() {
+    // A deliberate upward import in each form is seen.
+    let own = vec!["robot".to_string()];
+    for text in [
+        "use crate::{error::Error, workspace::{self, Slice}};",
+        "use super::workspace::compute;",
+        "fn f() { crate::workspace::compute(); }",
+        "pub(crate) use crate::workspace::{Options as O};",
+    ] {
+        let (uses, _) = imports::references(&imports::code_only(text), &own);
+        assert!(
+            uses.iter()
+                .any(|u| u.first().is_some_and(|m| m == "workspace")),
+            "{text}: {uses:?}"
+        );
+    }
+    // Strings and comments are not code.
+    let text = "// use crate::workspace::x;\nlet s = \"crate::workspace::y\";";
+    assert!(
+        imports::references(&imports::code_only(text), &own)
+            .0
+            .is_empty()
+    );
+    // A cycle of three and a pair.
+    let edges: BTreeMap<String, BTreeSet<String>> =
+        [("a", "b"), ("b", "c"), ("c", "a"), ("d", "a")]
+            .iter()
+            .fold(BTreeMap::new(), |mut m, (x, y)| {
+                m.entry(x.to_string()).or_default().insert(y.to_string());
+                m
+            });
+    assert_eq!(
+        cycles(&edges),
+        vec![vec!["a".to_string(), "b".into(), "c".into()]]
+    );
+}
+
+/// The files (or directories) directly inside each module that refer to
+/// each other in a circle, in the sources under `src`.
+fn file_circles(src: &str) -> Vec<String> {
+    let sources = Sources::read(&root().join(src));
+    let mut out = Vec::new();
+    for module in &sources.modules {
+        let units = sources.children(module);
+        if units.len() < 2 {
+            continue;
+        }
+        let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+        for file in &sources.files {
+            if file.module.len() <= module.len() || !file.module.starts_with(module) {
+                continue;
+            }
+            let from = &file.module[module.len()];
+            for u in &file.uses {
+                if u.len() > module.len() && u.starts_with(module) {
+                    let to = &u[module.len()];
+                    if to != from && units.contains(to) {
+                        edges.entry(from.clone()).or_default().insert(to.clone());
+                    }
+                }
+            }
+        }
+        for c in cycles(&edges) {
+            out.push(format!("{src}/{}: {}", module.join("/"), c.join(" ↔ ")));
+        }
+    }
+    out
+}
+
+#[test]
+fn no_circle_of_files_inside_a_module() {
+    let circles: Vec<String> = ["crates/core/src", "src", "crates/python/src"]
+        .iter()
+        .flat_map(|src| file_circles(src))
+        .collect();
+    assert!(
+        circles.is_empty(),
+        "files that use each other in a circle:\n{}",
+        circles.join("\n")
+    );
+}
+
+/// docs/architecture.md's table "What each module imports", as the code
+/// gives it.
+fn import_table() -> String {
+    let imports = core_imports();
+    let mut table = String::from("| module | uses |\n|---|---|\n");
+    for module in LAYERS {
+        let used = imports.get(module).cloned().unwrap_or_default();
+        let used = if used.is_empty() {
+            "—".to_string()
+        } else {
+            used.iter()
+                .map(|u| format!("`{u}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        table += &format!("| `{module}` | {used} |\n");
+    }
+    table
+}
+
+#[test]
+fn docs_architecture_gives_the_imports_of_the_code() {
+    let path = root().join("docs/architecture.md");
+    let doc = std::fs::read_to_string(&path).unwrap();
+    let start = doc.find("| module | uses |").expect("the import table");
+    let end = doc[start..]
+        .find("\n\n")
+        .map_or(doc.len(), |k| start + k + 1);
+    let table = import_table();
+    if std::env::var_os("HYRECRO_WRITE_DOCS").is_some() {
+        let text = format!("{}{table}{}", &doc[..start], &doc[end..]);
+        std::fs::write(&path, text).unwrap();
+        return;
+    }
+    assert_eq!(
+        &doc[start..end],
+        table,
+        "docs/architecture.md's import table differs from the code; \
+         `HYRECRO_WRITE_DOCS=1 cargo test --release --test architecture` writes it"
+    );
 }
 
 #[test]

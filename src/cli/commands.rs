@@ -282,24 +282,3 @@ pub struct ClimbArgs {
     #[arg(short, long)]
     pub quiet: bool,
 }
-
-/// Options of `serve`.
-#[derive(Debug, Clone, Args)]
-pub struct ServeArgs {
-    /// The recording (.rrd) to serve.
-    #[arg(value_name = "FILE.rrd")]
-    pub file: PathBuf,
-    /// The address both servers listen on (the default keeps them to this
-    /// machine; 0.0.0.0 opens them to the network).
-    #[arg(long, value_name = "ADDR", default_value = "127.0.0.1")]
-    pub bind: String,
-    /// The web viewer's HTTP port.
-    #[arg(long, value_name = "PORT", default_value_t = 9090)]
-    pub port: u16,
-    /// The port of Rerun's gRPC server, which streams the recording to the page.
-    #[arg(long, value_name = "PORT", default_value_t = 9876)]
-    pub grpc_port: u16,
-    /// Print only the URL.
-    #[arg(short, long)]
-    pub quiet: bool,
-}

@@ -135,7 +135,7 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
     };
     let traj = request.as_ref().map(|r| attempt(&robot, &ws, r));
     // The scene's [plan]: its route, or why there is none.
-    let plan = match super::plan::plan_request(&scene, &ws, None)? {
+    let plan = match super::plan_args::plan_request(&scene, &ws, None)? {
         Some(r) if !args.no_plan => {
             let mut options = PlanOptions::default();
             options.follower.seed = ws.seed;

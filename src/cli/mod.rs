@@ -9,6 +9,7 @@ mod compare;
 mod jobs;
 mod parse;
 mod plan;
+mod plan_args;
 mod pose_plan;
 mod progress;
 #[cfg(feature = "serve")]
@@ -109,7 +110,7 @@ pub enum Command {
     /// gRPC server, both on --bind (127.0.0.1 by default). Prints the one
     /// URL that opens it; Ctrl-C stops.
     #[cfg(feature = "serve")]
-    Serve(commands::ServeArgs),
+    Serve(serve::ServeArgs),
 }
 
 /// Runs the parsed command line.

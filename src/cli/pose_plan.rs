@@ -12,7 +12,7 @@ use hyrecro::{Pose, Robot, Scene};
 use nalgebra::{Matrix3, Vector3};
 
 use super::jobs::default_rrd;
-use super::plan::checked_iterations;
+use super::plan_args::checked_iterations;
 use super::{PlanArgs, rename_fields};
 
 /// Plans from `from` to `to`, writes plan.json and the recording.
@@ -42,7 +42,7 @@ pub(super) fn run_pose_plan(
     let plan = &planned.plan;
     let recorder = Recorder::new(&args.sink.sink(&format!("plan-{}", default_rrd(scene))))?;
     let report = PlanReport::new(plan, None).with_robot(robot, plan, &structure);
-    super::plan::write_plan_actuators(args, robot, plan)?;
+    super::plan_args::write_plan_actuators(args, robot, plan)?;
     let text = report.to_json_text();
     write_atomically(&args.out, |out| writeln!(out, "{text}"))?;
     let summary = summary(scene, from, to, &planned);

@@ -4,12 +4,32 @@
 //! HTTP, and the recording over Rerun's gRPC proxy, both on `--bind`
 //! (loopback by default); one URL opens the recording. Ctrl-C stops both.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use clap::Args;
 use rerun::sink::LogSink;
 
-use super::commands::ServeArgs;
+/// Options of `serve`.
+#[derive(Debug, Clone, Args)]
+pub struct ServeArgs {
+    /// The recording (.rrd) to serve.
+    #[arg(value_name = "FILE.rrd")]
+    pub file: PathBuf,
+    /// The address both servers listen on (the default keeps them to this
+    /// machine; 0.0.0.0 opens them to the network).
+    #[arg(long, value_name = "ADDR", default_value = "127.0.0.1")]
+    pub bind: String,
+    /// The web viewer's HTTP port.
+    #[arg(long, value_name = "PORT", default_value_t = 9090)]
+    pub port: u16,
+    /// The port of Rerun's gRPC server, which streams the recording to the page.
+    #[arg(long, value_name = "PORT", default_value_t = 9876)]
+    pub grpc_port: u16,
+    /// Print only the URL.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
 
 /// The URL that opens the recording served at `grpc` in the viewer at
 /// `web` (both `host:port`).

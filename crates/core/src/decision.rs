@@ -263,7 +263,7 @@ mod tests {
 
     use super::*;
     use crate::Scene;
-    use crate::feasibility::kernel::BranchSetup;
+    use crate::feasibility::BranchSetup;
 
     /// The decision space's feasible points are exactly those the kernel
     /// accepts, and R_σ is empty where no branch reaches.

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use rand::Rng;
 
 use crate::collision::{InterferenceReport, Part, RobotBoxes};
-use crate::feasibility::kernel::BranchSetup;
+use crate::feasibility::BranchSetup;
 use crate::kinematics::{Decision, InverseKinematics, Posture};
 use crate::random::{Stream, rng};
 use crate::robot::Robot;

@@ -10,7 +10,8 @@ use nalgebra::{Rotation3, Vector3};
 use rand::rngs::SmallRng;
 
 use crate::error::{Error, Result};
-use crate::feasibility::kernel::{BranchSetup, NodeProblem};
+use crate::feasibility::BranchSetup;
+use crate::feasibility::kernel::NodeProblem;
 use crate::feasibility::{Assessment, assess_in};
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
 use crate::motion::{

@@ -251,7 +251,7 @@ pub fn certify_pose(
 ) -> (Verdict, Certificate) {
     let rotation = pose.rotation.matrix();
     let position = pose.translation.vector;
-    let setup = crate::feasibility::kernel::BranchSetup::new(robot, rotation, branch, structure);
+    let setup = crate::feasibility::BranchSetup::new(robot, rotation, branch, structure);
     let point = setup.node(&position);
     let node = IntervalNode::new(robot, structure, rotation, &position, branch)
         .among(setup.beams_near_block([&position, &position]));

@@ -6,16 +6,13 @@
 use std::collections::{HashMap, HashSet};
 
 use super::file::{ClimbStructure, Foot, Goal};
-use super::open::{Key, Open, Popped};
+use super::open::{Key, Open, Popped, Stance};
 use super::search::ClimbOptions;
 use super::stance::{Reach, certify_reach, foothold_reach};
 use super::store::Holds;
 use crate::kinematics::Pose;
 use crate::robot::Robot;
 use crate::structure::BeamSet;
-
-/// A stance: the footholds (indices) of the physical feet A and B.
-pub(super) type Stance = [usize; 2];
 
 /// What a change of plane between the feet weighs among goal stances, in
 /// the travel's µm: 1 m.

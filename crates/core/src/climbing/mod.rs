@@ -28,7 +28,7 @@ mod tour;
 
 pub use face::{Face, FaceFrame, Foothold, Lattice};
 pub use file::{ClimbStructure, Foot, Goal};
-pub use plan::{climb, climb_from};
+pub use plan::climb_from;
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
 pub use search::{
     Climb, ClimbOptions, ClimbOutcome, ClimbStep, STEP_ITERATIONS, candidate_footholds, face_of,
@@ -40,4 +40,4 @@ pub use stance::{
 pub use step::{plan_step, plan_step_from, world_pose};
 pub use swap::{relative_pose, swap_roles};
 pub use timed::ClimbTimeline;
-pub use tour::EXACT_GOALS;
+pub use tour::{EXACT_GOALS, climb};

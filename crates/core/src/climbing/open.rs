@@ -8,7 +8,8 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::graph::Stance;
+/// A stance: the footholds (indices) of the physical feet A and B.
+pub(super) type Stance = [usize; 2];
 
 /// An entry's order: f = g + h, then h (deeper first among equals), then
 /// for a goal stance (h = 0) the moving feet's travel so far (µm: the

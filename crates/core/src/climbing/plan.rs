@@ -11,7 +11,8 @@ use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
 use super::file::{ClimbStructure, Foot, Goal};
-use super::graph::{Graph, Stance, goal_distance, out_of_reach};
+use super::graph::{Graph, goal_distance, out_of_reach};
+use super::open::Stance;
 use super::search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, check_memory};
 use super::stance::Reach;
 use super::step::plan_step_from;
@@ -53,24 +54,7 @@ const STUCK_FAILURES: usize = 3;
 /// Most legs planned again for a posture that led nowhere.
 const MAX_BACKTRACKS: usize = 8;
 
-/// Plans a climb of `s` (see the module docs), or its tour when it has
-/// one (`tour.rs`). `Err` for invalid options; no climb is
-/// [`ClimbOutcome::NoPath`] with the reason.
-pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Result<Climb> {
-    if s.beams.gravity().is_some() {
-        // Every statics key, before any work (the error names the first
-        // missing), and a start stance that holds under gravity.
-        crate::statics::StaticsParams::of(robot)?;
-        let fixed = s.start[0].pose(robot, &s.beams);
-        super::stance::check_stance(robot, &s.beams, &fixed, &s.start[1], "climb.start")?;
-    }
-    if s.tour.len() > 1 {
-        return super::tour::plan_tour(robot, s, options);
-    }
-    climb_from(robot, s, options, None)
-}
-
-/// [`climb`] to `s.goal` from the robot's `posture` at the start stance
+/// [`super::climb`] to `s.goal` from the robot's `posture` at the start stance
 /// (with the physical foot that holds in it; `None`: any posture there):
 /// one leg of a tour.
 pub fn climb_from(

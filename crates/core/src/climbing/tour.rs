@@ -22,6 +22,23 @@ use crate::robot::Robot;
 /// Most goals whose order is searched exactly.
 pub const EXACT_GOALS: usize = 8;
 
+/// Plans a climb of `s` (`plan.rs`), or its tour when it has one (this
+/// module's docs). `Err` for invalid options; no climb is
+/// [`ClimbOutcome::NoPath`] with the reason.
+pub fn climb(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Result<Climb> {
+    if s.beams.gravity().is_some() {
+        // Every statics key, before any work (the error names the first
+        // missing), and a start stance that holds under gravity.
+        crate::statics::StaticsParams::of(robot)?;
+        let fixed = s.start[0].pose(robot, &s.beams);
+        super::stance::check_stance(robot, &s.beams, &fixed, &s.start[1], "climb.start")?;
+    }
+    if s.tour.len() > 1 {
+        return plan_tour(robot, s, options);
+    }
+    climb_from(robot, s, options, None)
+}
+
 /// Where a tour stands between legs: the physical feet's footholds and the
 /// robot's posture (with the foot that holds in it).
 #[derive(Clone)]
@@ -172,11 +189,7 @@ fn end_of(stand: &Stand, c: &Climb) -> Stand {
 }
 
 /// Plans the tour of `s` (`s.tour`, two goals or more).
-pub(super) fn plan_tour(
-    robot: &Robot,
-    s: &ClimbStructure,
-    options: &ClimbOptions,
-) -> Result<Climb> {
+fn plan_tour(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Result<Climb> {
     let clock = Instant::now();
     let mut search = Search {
         robot,

@@ -15,18 +15,13 @@ use std::f64::consts::{PI, TAU};
 use nalgebra::{Rotation3, Vector3};
 
 use super::obstacles::{NodePieces, hip_axes};
-pub(crate) use super::setup::BranchSetup;
+use super::setup::BranchSetup;
 use crate::collision::{Obb, z_rotation_sc};
 use crate::interval::Interval;
 use crate::kinematics::{Decision, InverseKinematics, Pose, Posture, hip_direction};
 use crate::leg::{length_interval, length_lower_sc, length_upper_sc};
 use crate::mechanism::psi_interval_sc;
 use crate::statics::{Chain, Mechanisms};
-
-/// Slack (cm) by which the necessary conditions of the narrowed ψB range
-/// and of leg A's length range are loosened, so rounding never removes a
-/// feasible ψ.
-pub(crate) const NARROWING_SLACK: f64 = 1e-6;
 
 /// How far inside φ_max the searches sample a joint at its limit (rad).
 const FACE_INSET: f64 = 1e-6;
@@ -114,6 +109,24 @@ pub(crate) struct NodeProblem<'a> {
     pub(super) sin_ta: f64,
     /// Case 2: t cos θA (cm), constant along ψB (the hip height is p_z).
     pub(crate) hip_offset: f64,
+}
+
+impl<'a> BranchSetup<'a> {
+    /// The problem of the node where foot B's pivot is at `position` (cm, {A}).
+    pub fn node(&'a self, position: &Vector3<f64>) -> NodeProblem<'a> {
+        let foot_b = Obb::foot(self.robot, position, &self.rotation);
+        let sin_ta = -position.z / self.t;
+        let pieces = self.pieces.node(position, &foot_b);
+        NodeProblem {
+            setup: self,
+            position: *position,
+            blocked: self.foot_a.intersects(&foot_b) || pieces.foot_b_blocked,
+            foot_b,
+            pieces,
+            sin_ta,
+            hip_offset: self.t * self.sigma2 * (1.0 - sin_ta * sin_ta).max(0.0).sqrt(),
+        }
+    }
 }
 
 impl<'a> NodeProblem<'a> {

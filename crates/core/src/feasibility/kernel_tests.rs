@@ -11,7 +11,8 @@ use rand::{Rng, SeedableRng};
 
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use super::kernel::{BranchSetup, wrap};
+use super::kernel::wrap;
+use super::setup::BranchSetup;
 use crate::collision::{Obb, RobotBoxes};
 use crate::kinematics::wrap_angle;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, chain, planes_parallel};

@@ -8,7 +8,8 @@ use std::f64::consts::FRAC_PI_2;
 use rand::Rng;
 use rand::rngs::SmallRng;
 
-use super::kernel::{AngleFrame, NARROWING_SLACK, NodeProblem, Phi1, Phi2, wrap};
+use super::kernel::{AngleFrame, NodeProblem, Phi1, Phi2, wrap};
+use super::setup::NARROWING_SLACK;
 use crate::interval::{Interval, Line, Pieces, half_line};
 use crate::kinematics::Decision;
 

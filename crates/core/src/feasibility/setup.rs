@@ -1,10 +1,10 @@
 //! The kernel's per-slice part: everything of the IK at one orientation and
 //! branch that does not depend on foot B's position ([`BranchSetup`]), from
-//! which each node's problem ([`NodeProblem`]) is made.
+//! which each node's problem (`kernel::NodeProblem`, by `BranchSetup::node`)
+//! is made.
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::kernel::{NARROWING_SLACK, NodeProblem};
 use super::obstacles::SlicePieces;
 use crate::collision::Obb;
 use crate::interval::Interval;
@@ -13,6 +13,11 @@ use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
 use crate::statics::Support;
 use crate::structure::Structure;
+
+/// Slack (cm) by which the necessary conditions of the narrowed ψB range
+/// and of leg A's length range are loosened, so rounding never removes a
+/// feasible ψ.
+pub(crate) const NARROWING_SLACK: f64 = 1e-6;
 
 /// Everything of the IK that depends on the orientation and the branch but
 /// not on foot B's position: shared by every node of a slice.
@@ -126,21 +131,5 @@ impl<'a> BranchSetup<'a> {
     /// `corners` (cm, {A}): the certified method's beams for a block.
     pub fn beams_near_block(&self, corners: [&Vector3<f64>; 2]) -> Vec<u32> {
         self.pieces.near_block(corners)
-    }
-
-    /// The problem of the node where foot B's pivot is at `position` (cm, {A}).
-    pub fn node(&'a self, position: &Vector3<f64>) -> NodeProblem<'a> {
-        let foot_b = Obb::foot(self.robot, position, &self.rotation);
-        let sin_ta = -position.z / self.t;
-        let pieces = self.pieces.node(position, &foot_b);
-        NodeProblem {
-            setup: self,
-            position: *position,
-            blocked: self.foot_a.intersects(&foot_b) || pieces.foot_b_blocked,
-            foot_b,
-            pieces,
-            sin_ta,
-            hip_offset: self.t * self.sigma2 * (1.0 - sin_ta * sin_ta).max(0.0).sqrt(),
-        }
     }
 }

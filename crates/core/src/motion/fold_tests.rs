@@ -4,7 +4,8 @@ use nalgebra::{Rotation3, Vector3};
 
 use super::ContinuityBound;
 use super::plane::{PlanePoint, PlaneSpace};
-use super::rrt::{Budget, RrtOptions, Space, rrt_connect};
+use super::rrt::{Budget, RrtOptions, rrt_connect};
+use super::space::Space;
 use crate::kinematics::{Branch, Case, Decision, d};
 use crate::robot::Robot;
 use crate::structure::Structure;

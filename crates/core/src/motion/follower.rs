@@ -10,7 +10,7 @@ use nalgebra::{Rotation3, Vector3};
 use rand::rngs::SmallRng;
 
 use super::{ContinuityBound, nearest_feasible};
-use crate::feasibility::kernel::BranchSetup;
+use crate::feasibility::BranchSetup;
 use crate::interval::Interval;
 use crate::kinematics::{Branch, Decision, Posture, wrap_angle};
 use crate::mechanism::leg_length_range;

@@ -8,10 +8,10 @@ use std::f64::consts::PI;
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
-use super::rrt::Space;
+use super::space::Space;
 use super::stance::StanceSpace;
 use crate::error::Error;
-use crate::feasibility::kernel::BranchSetup;
+use crate::feasibility::BranchSetup;
 use crate::feasibility::{Constraint, first_failure_of, posture_is_feasible, statics_on_foot_b};
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
 use crate::mechanism::leg_length_range;

@@ -9,7 +9,8 @@ use std::time::{Duration, Instant};
 
 use super::ContinuityBound;
 use super::goal::{NoPosture, PosePosture, PoseSetError, PoseSetOptions, pose_postures};
-use super::rrt::{Budget, RrtOptions, SearchFailure, SearchStats, Space, rrt_connect};
+use super::rrt::{Budget, RrtOptions, SearchFailure, SearchStats, rrt_connect};
+use super::space::Space;
 use super::stance::StanceSpace;
 use crate::error::{Error, Result};
 use crate::feasibility::{assess_in, posture_is_feasible};

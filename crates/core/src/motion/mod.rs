@@ -31,6 +31,7 @@ mod rrt;
 #[cfg(test)]
 mod rrt_tests;
 mod shortcut;
+mod space;
 mod stance;
 #[cfg(test)]
 mod stance_tests;
@@ -47,9 +48,10 @@ pub use joint_plan::{
 pub(crate) use nearest::{nearest_accepted, nearest_feasible};
 pub use plane::{PlanePoint, PlaneSpace, Turn};
 pub use rrt::{
-    Budget, Connection, RrtOptions, Search, SearchFailure, SearchStats, Space, edge_pieces,
-    rrt_connect, straight_motion_is_valid,
+    Budget, Connection, RrtOptions, Search, SearchFailure, SearchStats, rrt_connect,
+    straight_motion_is_valid,
 };
+pub use space::{Space, edge_pieces};
 pub use stance::StanceSpace;
 
 /// The default step s of foot B along a path (cm): `docs/model.md`,

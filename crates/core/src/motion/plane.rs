@@ -23,8 +23,8 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 
 use super::ContinuityBound;
-use super::rrt::{Space, edge_pieces};
-use crate::feasibility::kernel::BranchSetup;
+use super::space::{Space, edge_pieces};
+use crate::feasibility::BranchSetup;
 use crate::feasibility::posture_is_feasible;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose, Posture};
 use crate::robot::Robot;

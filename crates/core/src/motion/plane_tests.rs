@@ -7,7 +7,8 @@ use rand::rngs::SmallRng;
 
 use super::ContinuityBound;
 use super::plane::{PlanePoint, PlaneSpace, Turn};
-use super::rrt::{Budget, RrtOptions, Space, rrt_connect};
+use super::rrt::{Budget, RrtOptions, rrt_connect};
+use super::space::Space;
 use crate::feasibility::assess_in;
 use crate::kinematics::{Branch, Case, forward};
 use crate::robot::Robot;

@@ -6,7 +6,8 @@ use std::time::Duration;
 use rand::Rng;
 use rand::rngs::SmallRng;
 
-use super::rrt::{Budget, RrtOptions, SearchFailure, Space, rrt_connect, straight_motion_is_valid};
+use super::rrt::{Budget, RrtOptions, SearchFailure, rrt_connect, straight_motion_is_valid};
+use super::space::Space;
 
 /// The square [0, 10]² with steps of 0.1 (max-norm), a wall x ∈ [4.85,
 /// 5.15] below y = 8 and, optionally, a closed box around (9, 9).

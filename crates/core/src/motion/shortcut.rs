@@ -21,7 +21,7 @@
 use rand::Rng;
 use rand::rngs::SmallRng;
 
-use super::rrt::Space;
+use super::space::Space;
 
 /// Relative decrease of the cost below which a shortcut is not taken.
 const COST_TOLERANCE: f64 = 1e-9;

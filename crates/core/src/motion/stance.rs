@@ -10,7 +10,7 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 
 use super::ContinuityBound;
-use super::rrt::{Space, edge_pieces};
+use super::space::{Space, edge_pieces};
 use crate::feasibility::kernel::wrap;
 use crate::feasibility::posture_is_feasible;
 use crate::kinematics::{Posture, wrap_angle};

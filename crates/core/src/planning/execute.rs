@@ -13,91 +13,22 @@
 //!   fixed) in the current branch's decision space to the change's decision,
 //!   in steps within the bound.
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Vector3;
 
-use crate::feasibility::{Assessment, assess_in};
+use crate::feasibility::assess_in;
 use crate::kinematics::{Branch, Decision, Posture};
 use crate::motion::{ContinuityBound, Follower, SETTLE_SCALE, StepBlock};
 use crate::random::{Stream, rng, seed_for};
 use crate::robot::Robot;
+use crate::workspace::BranchChange;
 use crate::workspace::Workspace;
-use crate::workspace::branch_change::{self, BranchChange};
+use crate::workspace::branch_change;
 
 use super::joint::{self, Aim, Connect, Connected};
+use super::step::{Blocked, PlanStep, Planner, StepKind};
 
 /// Tolerance on a jump's distance (in bounds) before it counts as a jump.
 const JUMP_TOLERANCE: f64 = 1e-9;
-
-/// What a step of a plan does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-#[non_exhaustive]
-pub enum StepKind {
-    /// The start posture.
-    Start,
-    /// Foot B moves (position and/or orientation).
-    Move,
-    /// Foot B stays; the legs move in the branch's decision space towards a
-    /// branch change.
-    SelfMotion,
-    /// The robot passes to the other branch at the same pose.
-    BranchChange,
-    /// Foot B leaves the beam face it starts on, along the face's normal.
-    Retreat,
-    /// Foot B comes onto the beam face it ends on, along the face's normal.
-    Approach,
-}
-
-/// Which planner made a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-#[non_exhaustive]
-pub enum Planner {
-    /// The follower along the grid's route.
-    Grid,
-    /// RRT-Connect in the joint space: on the slice's IK manifold where
-    /// the follower blocked, or in the stance's posture space between two
-    /// poses no slice holds.
-    Joint,
-}
-
-/// One step of an executed plan.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanStep {
-    /// Position of foot B in {A} (cm).
-    pub position: Vector3<f64>,
-    /// γ of the orientation (degrees; 0 without a stack).
-    pub gamma_deg: f64,
-    /// Orientation ᴬR_B of foot B.
-    pub rotation: Rotation3<f64>,
-    /// The branch of the posture.
-    pub branch: Branch,
-    /// Its decision variables.
-    pub decision: Decision,
-    /// The posture.
-    pub posture: Posture,
-    /// Distance from the previous step's posture as a fraction of the
-    /// continuity bound, over every joint (≤ 1; 0 at the start).
-    pub jump: f64,
-    /// Limits, joints, interference and structure of the posture.
-    pub assessment: Assessment,
-    /// What the step does.
-    pub kind: StepKind,
-    /// Which planner made it.
-    pub planner: Planner,
-}
-
-/// Why an edge could not be executed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Blocked {
-    /// What blocked, for a person.
-    pub reason: String,
-    /// Where foot B was (cm).
-    pub position: Vector3<f64>,
-    /// Steps the plan had executed when it blocked (the step of the
-    /// recording's `step` timeline where the robot was).
-    pub after_steps: usize,
-}
 
 /// The follower ([`Follower`]) over a workspace's poses: foot B's pose of
 /// a stack given by (position, γ).

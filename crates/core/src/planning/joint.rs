@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 
-use super::execute::{PlanStep, Planner, StepKind};
+use super::step::{PlanStep, Planner, StepKind};
 use crate::feasibility::assess_in;
 use crate::kinematics::{Branch, Case, Decision};
 use crate::motion::{Budget, PlanePoint, PlaneSpace, RrtOptions, Space, Turn, rrt_connect};

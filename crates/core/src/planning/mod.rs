@@ -18,6 +18,7 @@ mod poses;
 mod reasons;
 mod report;
 mod route;
+mod step;
 
 use nalgebra::Vector3;
 
@@ -27,10 +28,10 @@ use crate::motion::FollowerOptions;
 use crate::robot::Robot;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::Workspace;
-pub use execute::{Blocked, PlanStep, Planner, StepKind};
 pub use poses::{PosePlan, PosePlanOptions, footing_normal, plan_from, plan_poses};
 pub use report::{PlanReport, Segment, StepRecord, StraightLine, plan_timeline, segments};
 pub use route::plan;
+pub use step::{Blocked, PlanStep, Planner, StepKind};
 
 /// A pose of foot B to plan from or to: a position in {A} (cm) and, in an
 /// orientation stack, γ (degrees).

@@ -9,7 +9,7 @@
 
 use nalgebra::{Rotation3, Vector3};
 
-use super::execute::{PlanStep, Planner, StepKind};
+use super::step::{PlanStep, Planner, StepKind};
 use super::{Plan, PlanOutcome};
 use crate::collision::Obb;
 use crate::error::{Error, Result};

@@ -11,7 +11,15 @@ use crate::trajectory;
 use crate::workspace::{Options, Workspace, compute};
 
 use super::design::{Design, Vary, robot_for};
-use super::run::SweepScene;
+
+/// A scene of a sweep with the engine options it is computed with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepScene {
+    /// The scene (a 2D slice).
+    pub scene: Scene,
+    /// The method and budgets on this scene.
+    pub options: Options,
+}
 
 /// What one (design, scene, branch) gives.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -7,21 +7,10 @@ use crate::cache::Cache;
 use crate::error::{Error, Result};
 use crate::kinematics::Branch;
 use crate::robot::Robot;
-use crate::scene::Scene;
-use crate::workspace::Options;
 
 use super::design::{Design, Vary, factorial, random_designs};
-use super::row::{SweepRow, run_design};
+use super::row::{SweepRow, SweepScene, run_design};
 use super::shard::{Shard, ShardFile, ShardScene};
-
-/// A scene of a sweep with the engine options it is computed with.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SweepScene {
-    /// The scene (a 2D slice).
-    pub scene: Scene,
-    /// The method and budgets on this scene.
-    pub options: Options,
-}
 
 /// Which designs a sweep computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -24,28 +24,15 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 use rayon::prelude::*;
 
-use crate::feasibility::kernel::{BranchSetup, NodeProblem};
+use crate::feasibility::BranchSetup;
+use crate::feasibility::kernel::NodeProblem;
 use crate::kinematics::{Decision, chain, planes_sine};
 use crate::mechanism::leg_length_range;
 use crate::motion::ContinuityBound;
 use crate::random::{Stream, rng};
 use crate::robot::Robot;
 use crate::workspace::Workspace;
-
-/// A node where the robot can change IK branch without a jump.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BranchChange {
-    /// The grid node (its layer included).
-    pub node: usize,
-    /// The two branches, as indices into [`Workspace::branches`] (σ2 = +1
-    /// first).
-    pub branches: [usize; 2],
-    /// Decision variables feasible on both branches at the node's pose.
-    pub decision: Decision,
-    /// [`ContinuityBound::posture_distance`] between the two branches'
-    /// postures at `decision` (≤ 1).
-    pub jump: f64,
-}
+use crate::workspace::result::BranchChange;
 
 /// How branch changes are searched.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -18,7 +18,7 @@ use super::{Options, ProofCounts};
 use crate::certify::node::DecisionBox;
 use crate::certify::node::IntervalNode;
 use crate::certify::search::{CertifyOptions, Verdict, certify_from};
-use crate::feasibility::kernel::BranchSetup;
+use crate::feasibility::BranchSetup;
 use crate::feasibility::{Witness, Witnesses};
 use crate::kinematics::{Branch, Case, Decision};
 use crate::mechanism::leg_length_range;

@@ -10,12 +10,12 @@ use super::bitset::NodeSet;
 use super::grid::Grid;
 use super::{
     BranchWorkspace, Method, Options, Progress, Silent, Slice, Workspace, branch_change, certified,
-    classify, fast, monte_carlo, planes,
+    classify, fast, fast_state, monte_carlo, planes,
 };
 use crate::collision::Obb;
 use crate::error::{Error, Result};
+use crate::feasibility::BranchSetup;
 use crate::feasibility::Witnesses;
-use crate::feasibility::kernel::BranchSetup;
 use crate::kinematics::{Branch, Case, InverseKinematics};
 use crate::mechanism::leg_length_range;
 use crate::robot::Robot;
@@ -300,9 +300,9 @@ fn search(
                 planes::fast_by_plane(&setups, slice, b, options, initial, progress)
             }
             Method::Fast | Method::Certified => {
-                let within = initial.map(|w| fast::Candidates::at(w, 0));
-                let candidates: Vec<fast::Candidates> = within.into_iter().collect();
-                let start = fast::Start {
+                let within = initial.map(|w| fast_state::Candidates::at(w, 0));
+                let candidates: Vec<fast_state::Candidates> = within.into_iter().collect();
+                let start = fast_state::Start {
                     candidates: &candidates,
                     first: 0,
                     within,

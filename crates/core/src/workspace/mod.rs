@@ -10,6 +10,7 @@ mod certified;
 mod classify;
 mod engine;
 mod fast;
+mod fast_state;
 mod grid;
 mod monte_carlo;
 mod output;
@@ -24,7 +25,7 @@ mod stack;
 mod table;
 
 pub use bitset::NodeSet;
-pub use branch_change::{BranchChange, BranchChangeOptions, meeting_pairs};
+pub use branch_change::{BranchChangeOptions, meeting_pairs};
 pub use classify::{barrier, boundary, components, uncertain};
 pub use engine::{
     BRANCHES_AT_ONCE, BYTES_PER_NODE_BRANCH, BYTES_PER_NODE_BRANCH_ALONE, BYTES_PER_NODE_SEARCH,
@@ -41,7 +42,7 @@ pub use parquet::{
     write_nodes_parquet_in_groups,
 };
 pub use pose::reachable_at;
-pub use result::{BranchWorkspace, ProofCounts, Workspace};
+pub use result::{BranchChange, BranchWorkspace, ProofCounts, Workspace};
 pub use slice::Slice;
 pub use stack::{Sweep, common_case};
 pub use table::{COLUMNS, NodeRow, for_each_row, status, write_nodes_csv};

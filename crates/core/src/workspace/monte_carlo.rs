@@ -7,7 +7,8 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 
 use super::{Options, Progress, Slice};
-use crate::feasibility::kernel::{BranchSetup, NodeProblem};
+use crate::feasibility::BranchSetup;
+use crate::feasibility::kernel::NodeProblem;
 use crate::feasibility::sampling::round_decision;
 use crate::feasibility::{Witness, Witnesses};
 use crate::interval::Interval;

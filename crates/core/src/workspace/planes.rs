@@ -8,11 +8,12 @@
 //! plane's witnesses reaches; its seeds are the slice's, and every node it
 //! searches gets the slice's Monte-Carlo-matched budget.
 
-use super::fast::{Candidates, Start, fast_branch};
+use super::fast::fast_branch;
+use super::fast_state::{Candidates, Start};
 use super::grid::{Axis, Grid};
 use super::{Options, Progress, Slice};
+use crate::feasibility::BranchSetup;
 use crate::feasibility::Witnesses;
-use crate::feasibility::kernel::BranchSetup;
 
 /// One plane of a grid, searched as a 2D slice.
 #[derive(Debug, Clone, Copy, PartialEq)]

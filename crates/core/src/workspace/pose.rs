@@ -6,7 +6,7 @@ use rand::SeedableRng;
 use rand::rngs::SmallRng;
 
 use super::search::{Lattice, equivalent_cells, stratified_search};
-use crate::feasibility::kernel::BranchSetup;
+use crate::feasibility::BranchSetup;
 use crate::kinematics::{Branch, Decision, InverseKinematics, Pose};
 use crate::robot::Robot;
 use crate::structure::Structure;

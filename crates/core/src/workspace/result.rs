@@ -5,13 +5,27 @@
 use std::num::NonZeroU32;
 use std::time::Duration;
 
-use super::BranchChange;
 use super::bitset::NodeSet;
 use super::{Method, Slice};
 use crate::feasibility::Witnesses;
 use crate::kinematics::{Branch, Case, Decision, InverseKinematics, Pose, Posture};
 use crate::robot::Robot;
 use crate::structure::Structure;
+
+/// A node where the robot can change IK branch without a jump.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchChange {
+    /// The grid node (its layer included).
+    pub node: usize,
+    /// The two branches, as indices into [`Workspace::branches`] (σ2 = +1
+    /// first).
+    pub branches: [usize; 2],
+    /// Decision variables feasible on both branches at the node's pose.
+    pub decision: Decision,
+    /// [`crate::motion::ContinuityBound::posture_distance`] between the two branches'
+    /// postures at `decision` (≤ 1).
+    pub jump: f64,
+}
 
 /// The workspace of one branch over the grid.
 #[derive(Debug, Clone, PartialEq)]
