@@ -25,3 +25,9 @@ pub use hyrecro_core::*;
 pub mod logging;
 
 pub use logging::{Recorder, Sink};
+
+/// The README's Rust code, compiled and run as a doctest (so it cannot
+/// drift from the API).
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -357,14 +357,40 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     /// Mutated shard sets: merged (every design once) or refused, never a
-    /// panic, nothing outside OUT.
+    /// panic, nothing outside OUT; a set whose rows were only dropped,
+    /// duplicated or moved, whose files were dropped or given twice, or
+    /// whose fields were removed is refused or merges to the sound set's
+    /// rows (in any order within a design).
     #[test]
     fn mutated_shards_merge_or_are_refused(mutations in prop::collection::vec(mutation(), 1..4)) {
         let mut files = sound_shards();
         for m in &mutations {
             apply(&mut files, m);
         }
-        let _ = merge_and_write(&as_bytes(&files));
+        let bytes = as_bytes(&files);
+        let written = merge_and_write(&bytes);
+        prop_assert_eq!(written.is_ok(), sweep::merge(&bytes).is_ok());
+        let rows_kept = mutations.iter().all(|m| {
+            matches!(
+                m,
+                Mutation::Remove(..)
+                    | Mutation::DropRow(..)
+                    | Mutation::DuplicateRow(..)
+                    | Mutation::MoveRow(..)
+                    | Mutation::DropFile(..)
+                    | Mutation::DuplicateFile(..)
+            )
+        });
+        if let (true, Ok(m)) = (rows_kept, sweep::merge(&bytes)) {
+            // The same rows (a row moved within its shard keeps its place
+            // in that shard's order).
+            let sorted = |mut rows: Vec<sweep::SweepRow>| {
+                rows.sort_by_key(|r| format!("{:?}", (r.design.index, &r.scene, r.sigma)));
+                rows
+            };
+            let sound = sweep::merge(&as_bytes(&sound_shards())).unwrap();
+            prop_assert_eq!(sorted(m.rows), sorted(sound.rows), "{:?}", mutations);
+        }
     }
 
     /// Random bytes, and sound files cut short or with a byte changed.
@@ -379,8 +405,14 @@ proptest! {
         let mut files = as_bytes(&sound_shards());
         let text = &mut files[1].1;
         let at = flip.index(text.len());
+        let changed = text[at] != byte;
         text[at] = byte;
-        let _ = merge_and_write(&files);
+        // A changed byte is refused or changes what it says; the same byte
+        // merges as the sound set.
+        let merged = merge_and_write(&files);
+        if !changed {
+            prop_assert!(merged.is_ok());
+        }
         let mut files = as_bytes(&sound_shards());
         let len = files[0].1.len();
         files[0].1.truncate(cut.index(len));
