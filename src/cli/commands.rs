@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use hyrecro::climbing::ClimbOptions;
 
 use super::args::{SceneArgs, SinkArgs, SliceArgs};
 
@@ -235,38 +236,38 @@ pub struct ClimbArgs {
     #[command(flatten)]
     pub gravity: super::args::GravityArgs,
     /// Spacing of the candidate footholds on every face (cm).
-    #[arg(long, value_name = "CM", default_value_t = 5.0)]
+    #[arg(long, value_name = "CM", default_value_t = ClimbOptions::default().lattice.spacing)]
     pub spacing: f64,
     /// Step of the feet's yaws on a face (degrees; magnets allow any yaw,
     /// a larger step restricts them).
-    #[arg(long, value_name = "DEG", default_value_t = 90.0)]
+    #[arg(long, value_name = "DEG", default_value_t = ClimbOptions::default().lattice.yaw_step_deg)]
     pub yaw_step: f64,
     /// Monte Carlo-equivalent draws per branch of the emptiness test of a
     /// foothold pair.
-    #[arg(long, value_name = "N", default_value_t = 500)]
+    #[arg(long, value_name = "N", default_value_t = ClimbOptions::default().samples)]
     pub samples: usize,
     /// Most steps of the climb: this, or three times the fewest steps the
     /// distance to the goal allows, whichever is more.
-    #[arg(long, value_name = "N", default_value_t = 16)]
+    #[arg(long, value_name = "N", default_value_t = ClimbOptions::default().max_steps)]
     pub max_steps: usize,
     /// Most memory the footholds may take (MiB): a lattice (--spacing,
     /// --yaw-step) whose footholds on the whole structure could take more
     /// is refused before any is made.
-    #[arg(long, value_name = "MIB", default_value_t = 4096)]
+    #[arg(long, value_name = "MIB", default_value_t = ClimbOptions::default().max_memory_mib)]
     pub max_memory: u64,
     /// Pairs the search for the fewest steps over the whole climb may test
     /// before the climb is planned in legs (each the fewest steps to half a
     /// step's reach nearer the goal; docs/climbing.md); 0: no limit.
-    #[arg(long, value_name = "N", default_value_t = 4000)]
+    #[arg(long, value_name = "N", default_value_t = ClimbOptions::default().exact_pairs)]
     pub exact_pairs: usize,
     /// Decision boxes per branch the certified method may examine to prove
     /// a foothold the test rejected unreachable (0: no proofs; proved
     /// footholds are drawn red, and a `no_path` is a proof only when every
     /// rejected pair is proved).
-    #[arg(long, value_name = "N", default_value_t = 300)]
+    #[arg(long, value_name = "N", default_value_t = ClimbOptions::default().proof_boxes)]
     pub proof_boxes: usize,
     /// Seed of every random draw.
-    #[arg(long, value_name = "S", default_value_t = 1)]
+    #[arg(long, value_name = "S", default_value_t = ClimbOptions::default().seed)]
     pub seed: u64,
     /// The climb as JSON (written to a temporary file, renamed at the end).
     #[arg(long, value_name = "FILE.json", default_value = "climb.json")]

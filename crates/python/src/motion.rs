@@ -61,9 +61,10 @@ pub(crate) fn plan(
 /// errors and climb.json) as `hyrecro climb` does; the climb.json text.
 /// `goal` as `--goal` (a beam's name or `FOOT:BEAM:FACE:U,V[:YAW]`);
 /// `gravity` (m/s², world frame) as `--gravity`: it replaces the file's,
-/// `[0, 0, 0]` for none.
+/// `[0, 0, 0]` for none. An option not given takes `ClimbOptions`'
+/// default, as the CLI's flags do.
 #[pyfunction]
-#[pyo3(signature = (robot, structure, origin, goal=None, spacing=5.0, yaw_step=90.0, samples=500, max_steps=16, seed=1, proof_boxes=300, gravity=None))]
+#[pyo3(signature = (robot, structure, origin, goal=None, spacing=None, yaw_step=None, samples=None, max_steps=None, seed=None, proof_boxes=None, gravity=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn climb(
     py: Python<'_>,
@@ -71,12 +72,12 @@ pub(crate) fn climb(
     structure: &str,
     origin: &str,
     goal: Option<&str>,
-    spacing: f64,
-    yaw_step: f64,
-    samples: usize,
-    max_steps: usize,
-    seed: u64,
-    proof_boxes: usize,
+    spacing: Option<f64>,
+    yaw_step: Option<f64>,
+    samples: Option<usize>,
+    max_steps: Option<usize>,
+    seed: Option<u64>,
+    proof_boxes: Option<usize>,
     gravity: Option<[f64; 3]>,
 ) -> PyResult<String> {
     let r = &robot.robot;
@@ -90,13 +91,15 @@ pub(crate) fn climb(
         s.tour.clear();
     }
     let mut options = ClimbOptions::default();
-    options.lattice.spacing = spacing;
-    options.lattice.yaw_step_deg = yaw_step;
-    options.samples = samples;
-    options.max_steps = max_steps;
-    options.seed = seed;
-    options.motion.joint.seed = seed;
-    options.proof_boxes = proof_boxes;
+    let o = &mut options;
+    o.lattice.spacing = spacing.unwrap_or(o.lattice.spacing);
+    o.lattice.yaw_step_deg = yaw_step.unwrap_or(o.lattice.yaw_step_deg);
+    o.samples = samples.unwrap_or(o.samples);
+    o.max_steps = max_steps.unwrap_or(o.max_steps);
+    o.seed = seed.unwrap_or(o.seed);
+    o.motion.joint.seed = o.seed;
+    o.proof_boxes = proof_boxes.unwrap_or(o.proof_boxes);
+    options.validate().map_err(error)?;
     let c = py
         .detach(|| climbing::climb(r, &s, &options))
         .map_err(error)?;

@@ -18,7 +18,7 @@ use super::stance::Reach;
 use super::step::plan_step_from;
 use super::store::Holds;
 use super::swap::{relative_pose, swap_roles};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::kinematics::Posture;
 use crate::mechanism::leg_length_range;
 use crate::motion::Start;
@@ -63,14 +63,7 @@ pub fn climb_from(
     options: &ClimbOptions,
     posture: Option<(Foot, Posture)>,
 ) -> Result<Climb> {
-    options.lattice.validate()?;
-    options.motion.validate()?;
-    if options.samples == 0 {
-        return Err(Error::invalid(
-            "samples",
-            "0: the test needs at least one draw",
-        ));
-    }
+    options.validate()?;
     check_memory(&options.lattice, &s.beams, options.max_memory_mib)?;
     let clock = Instant::now();
     let psi_max = leg_length_range(robot).hi;

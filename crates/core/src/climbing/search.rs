@@ -58,6 +58,20 @@ pub struct ClimbOptions {
 }
 
 impl ClimbOptions {
+    /// Checks the options before any work: the lattice, the motions'
+    /// planner and at least one draw per test (the error names the field).
+    pub fn validate(&self) -> Result<()> {
+        self.lattice.validate()?;
+        self.motion.validate()?;
+        if self.samples == 0 {
+            return Err(Error::invalid(
+                "samples",
+                "0: the test needs at least one draw",
+            ));
+        }
+        Ok(())
+    }
+
     /// The emptiness test of the footholds `a` and `b`, whichever order
     /// they come in: the foothold that holds (the first of the two by
     /// [`Foothold::order_key`]), the one that moves, and the test's seed,

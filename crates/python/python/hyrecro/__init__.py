@@ -339,16 +339,17 @@ def climb(
     robot: Robot,
     structure: PathOrText,
     goal: Optional[str] = None,
-    spacing: float = 5.0,
-    yaw_step: float = 90.0,
-    samples: int = 500,
-    max_steps: int = 16,
-    seed: int = 1,
-    proof_boxes: int = 300,
+    spacing: Optional[float] = None,
+    yaw_step: Optional[float] = None,
+    samples: Optional[int] = None,
+    max_steps: Optional[int] = None,
+    seed: Optional[int] = None,
+    proof_boxes: Optional[int] = None,
     gravity: Optional[Sequence[float]] = None,
 ) -> Dict[str, Any]:
     """A climb of a structure file (a path, or TOML text), as ``hyrecro
-    climb`` plans it: the dict of climb.json. ``goal`` as ``--goal``;
+    climb`` plans it: the dict of climb.json. Each option as its flag of
+    ``hyrecro climb``, ``None`` taking the same default. ``goal`` as ``--goal``;
     ``gravity`` (m/s², world frame) as ``--gravity``: ``None`` keeps the
     file's, ``(0, 0, 0)`` plans the geometry alone (``--no-gravity``)."""
     text, origin = _read(structure)
