@@ -60,185 +60,256 @@ struct Spatial {
 /// The 3D views of the run, the first on the timeline opened first.
 fn spatial_views(run: &Run) -> Vec<Spatial> {
     let eye = slice_eye(run);
-    let view = |name: &str, contents: &[&str]| {
-        Node::View(View::new(ViewKind::Spatial3D, name, "/world", &filter(contents)).with_eye(eye))
-    };
-    let plot = |name: &str, paths: &[&str]| {
-        Node::View(View::new(
-            ViewKind::TimeSeries,
-            name,
-            "/plots",
-            &paths.iter().map(|p| format!("+ {p}")).collect::<Vec<_>>(),
-        ))
-    };
-    let mut out = Vec::new();
-    if let Some((space, _)) = super::workspace::stack_space(run.workspace) {
-        let centre = space.axes.map(|a| (0.5 * (a.min + a.max)) as f32);
-        let span = space.axes.iter().map(|a| a.max - a.min).fold(0.0, f64::max) as f32;
-        let eye = Eye {
-            position: [
-                centre[0] + 0.9 * span,
-                centre[1] + 0.7 * span,
-                centre[2] + 1.1 * span,
-            ],
-            target: centre,
-            up: [0.0, 1.0, 0.0],
-        };
-        let axes = Plane::of(&run.workspace.slice.grid);
+    let mut out: Vec<Spatial> = [
+        stack_view(run),
+        run.plan
+            .filter(|p| !p.steps.is_empty())
+            .map(|plan| plan_view(run, plan)),
+        trajectory_view(run, eye),
+        closed_view(run),
+        inspection_view(run, eye),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    out.extend(decision_views(run, eye));
+    if run.forward.is_some() {
         out.push(Spatial {
-            node: Node::View(
-                View::new(
-                    ViewKind::Spatial3D,
-                    format!(
-                        "Stack: {}, {} (cm) and γ along {} ({} cm per degree)",
-                        AXIS_NAMES[axes.u],
-                        AXIS_NAMES[axes.v],
-                        AXIS_NAMES[axes.normal()],
-                        super::workspace::STACK_CM_PER_DEG
-                    ),
-                    "/stack",
-                    &filter(&["+ $origin/**"]),
-                )
-                .with_eye(eye),
+            node: spatial_view(
+                "Forward kinematics (paper Fig. 1a) and the IK workspace",
+                &workspace_and("+ /world/forward/**"),
+                eye,
             ),
             timeline: None,
         });
     }
-    let workspace_and = |extra: &'static str| -> Vec<&'static str> {
-        vec![
-            "+ /world/scene/**",
-            "+ /world/workspace/**",
-            "+ /world",
-            if extra.is_empty() {
-                "+ /world/scene"
-            } else {
-                extra
+    if out.is_empty()
+        || out
+            .iter()
+            .all(|s| s.timeline.is_some() && run.trajectory.is_none() && run.plan.is_none())
+    {
+        out.insert(
+            0,
+            Spatial {
+                node: spatial_view("Workspace", &workspace_and(""), eye),
+                timeline: None,
             },
-        ]
-    };
-    if let Some(plan) = run.plan.filter(|p| !p.steps.is_empty()) {
-        // A volume's surfaces would hide the route: the route, the robot
-        // and the structure, with the 2D views for the workspace.
-        let three_d = run.workspace.slice.grid.axes.iter().all(|a| a.is_free());
-        let mut contents = if three_d {
-            vec!["+ /world", "+ /world/scene/**", "+ /world/plan/**"]
+        );
+    }
+    out
+}
+
+/// A 3D view of `/world` showing `contents`, seen from `eye`.
+fn spatial_view(name: &str, contents: &[&str], eye: Eye) -> Node {
+    Node::View(View::new(ViewKind::Spatial3D, name, "/world", &filter(contents)).with_eye(eye))
+}
+
+/// A time-series view of `paths` under `/plots`.
+fn plot(name: &str, paths: &[&str]) -> Node {
+    Node::View(View::new(
+        ViewKind::TimeSeries,
+        name,
+        "/plots",
+        &paths.iter().map(|p| format!("+ {p}")).collect::<Vec<_>>(),
+    ))
+}
+
+/// The scene and the workspace, and `extra` (or the scene's root).
+fn workspace_and(extra: &'static str) -> Vec<&'static str> {
+    vec![
+        "+ /world/scene/**",
+        "+ /world/workspace/**",
+        "+ /world",
+        if extra.is_empty() {
+            "+ /world/scene"
         } else {
-            workspace_and("+ /world/plan/**")
-        };
-        contents.push("+ /world/trajectory/**");
-        let robot = Node::View(
+            extra
+        },
+    ]
+}
+
+/// The orientation stack in its own space, seen obliquely (a stack only).
+fn stack_view(run: &Run) -> Option<Spatial> {
+    let (space, _) = super::workspace::stack_space(run.workspace)?;
+    let centre = space.axes.map(|a| (0.5 * (a.min + a.max)) as f32);
+    let span = space.axes.iter().map(|a| a.max - a.min).fold(0.0, f64::max) as f32;
+    let eye = Eye {
+        position: [
+            centre[0] + 0.9 * span,
+            centre[1] + 0.7 * span,
+            centre[2] + 1.1 * span,
+        ],
+        target: centre,
+        up: [0.0, 1.0, 0.0],
+    };
+    let axes = Plane::of(&run.workspace.slice.grid);
+    Some(Spatial {
+        node: Node::View(
             View::new(
                 ViewKind::Spatial3D,
-                "The plan, executed (the straight line in red)",
-                "/world",
-                &filter(&contents),
+                format!(
+                    "Stack: {}, {} (cm) and γ along {} ({} cm per degree)",
+                    AXIS_NAMES[axes.u],
+                    AXIS_NAMES[axes.v],
+                    AXIS_NAMES[axes.normal()],
+                    super::workspace::STACK_CM_PER_DEG
+                ),
+                "/stack",
+                &filter(&["+ $origin/**"]),
             )
-            .with_eye(route_eye(plan)),
-        );
-        let mut plots = vec![
+            .with_eye(eye),
+        ),
+        timeline: None,
+    })
+}
+
+/// The plan executed beside its actuator lengths and separations.
+fn plan_view(run: &Run, plan: &crate::planning::Plan) -> Spatial {
+    // A volume's surfaces would hide the route: the route, the robot
+    // and the structure, with the 2D views for the workspace.
+    let three_d = run.workspace.slice.grid.axes.iter().all(|a| a.is_free());
+    let mut contents = if three_d {
+        vec!["+ /world", "+ /world/scene/**", "+ /world/plan/**"]
+    } else {
+        workspace_and("+ /world/plan/**")
+    };
+    contents.push("+ /world/trajectory/**");
+    let robot = Node::View(
+        View::new(
+            ViewKind::Spatial3D,
+            "The plan, executed (the straight line in red)",
+            "/world",
+            &filter(&contents),
+        )
+        .with_eye(route_eye(plan)),
+    );
+    let mut plots = vec![
+        plot("Actuator lengths (cm)", &["/plots/actuators/**"]),
+        plot(
+            "Smallest separation of the robot's boxes (cm)",
+            &["/plots/separation"],
+        ),
+    ];
+    if run.workspace.slice.grid.layers > 1 {
+        plots.push(plot("γ (degrees)", &["/plots/gamma"]));
+    }
+    let n = plots.len();
+    Spatial {
+        node: Node::NamedRow(
+            format!(
+                "Plan: {} steps, {} branch change(s) (timeline: step)",
+                plan.steps.len(),
+                plan.branch_changes()
+            ),
+            vec![robot, Node::Column(plots, vec![1.0; n])],
+            vec![2.2, 1.0],
+        ),
+        timeline: Some("step"),
+    }
+}
+
+/// The robot on the trajectory beside its plots (without a plan).
+fn trajectory_view(run: &Run, eye: Eye) -> Option<Spatial> {
+    if run.trajectory.is_none() || run.plan.is_some_and(|p| !p.steps.is_empty()) {
+        return None;
+    }
+    let robot = spatial_view(
+        "Robot on the trajectory",
+        &workspace_and("+ /world/trajectory/**"),
+        eye,
+    );
+    let plots = Node::Column(
+        vec![
             plot("Actuator lengths (cm)", &["/plots/actuators/**"]),
             plot(
                 "Smallest separation of the robot's boxes (cm)",
                 &["/plots/separation"],
             ),
-        ];
-        if run.workspace.slice.grid.layers > 1 {
-            plots.push(plot("γ (degrees)", &["/plots/gamma"]));
-        }
-        let n = plots.len();
-        out.push(Spatial {
-            node: Node::NamedRow(
-                format!(
-                    "Plan: {} steps, {} branch change(s) (timeline: step)",
-                    plan.steps.len(),
-                    plan.branch_changes()
-                ),
-                vec![robot, Node::Column(plots, vec![1.0; n])],
-                vec![2.2, 1.0],
-            ),
-            timeline: Some("step"),
-        });
+        ],
+        vec![1.0, 1.0],
+    );
+    Some(Spatial {
+        node: Node::NamedRow(
+            "Trajectory (timeline: step)".into(),
+            vec![robot, plots],
+            vec![2.2, 1.0],
+        ),
+        timeline: Some("step"),
+    })
+}
+
+/// What the structure closes, seen close on the postures.
+fn closed_view(run: &Run) -> Option<Spatial> {
+    if run.closed.is_empty() {
+        return None;
     }
-    if run.trajectory.is_some() && run.plan.is_none_or(|p| p.steps.is_empty()) {
-        let robot = view(
-            "Robot on the trajectory",
-            &workspace_and("+ /world/trajectory/**"),
-        );
-        let plots = Node::Column(
+    let mut contents = vec!["+ /world", "+ /world/scene/**", "+ /world/structure/**"];
+    let paths: Vec<String> = run
+        .workspace
+        .branches
+        .iter()
+        .map(|b| format!("+ /world/workspace/{}/closed_by_structure", b.branch.path()))
+        .collect();
+    contents.extend(paths.iter().map(String::as_str));
+    // Close on the postures: between foot A and the first one's foot B.
+    let p = run.closed[0].position;
+    let target = [0.5 * p.x, 0.5 * p.y + 15.0, 0.5 * p.z];
+    let distance = p.norm().max(80.0);
+    let eye = Eye {
+        position: [
+            target[0] + 0.3 * distance,
+            target[1] + 0.35 * distance,
+            target[2] + distance,
+        ]
+        .map(|v| v as f32),
+        target: target.map(|v| v as f32),
+        up: [0.0, 1.0, 0.0],
+    };
+    Some(Spatial {
+        node: Node::View(
+            View::new(
+                ViewKind::Spatial3D,
+                "Closed by the structure (timeline: structure)",
+                "/world",
+                &filter(&contents),
+            )
+            .with_eye(eye),
+        ),
+        timeline: Some("structure"),
+    })
+}
+
+/// The closest-to-collision postures at barrier nodes beside their
+/// separations.
+fn inspection_view(run: &Run, eye: Eye) -> Option<Spatial> {
+    if run.inspections.is_empty() {
+        return None;
+    }
+    let robot = spatial_view(
+        "Closest-to-collision postures at barrier nodes",
+        &workspace_and("+ /world/inspection/**"),
+        eye,
+    );
+    Some(Spatial {
+        node: Node::NamedRow(
+            "Barrier inspection (timeline: barrier)".into(),
             vec![
-                plot("Actuator lengths (cm)", &["/plots/actuators/**"]),
+                robot,
                 plot(
-                    "Smallest separation of the robot's boxes (cm)",
-                    &["/plots/separation"],
+                    "Smallest separation (cm)",
+                    &["/plots/inspection_separation"],
                 ),
             ],
-            vec![1.0, 1.0],
-        );
-        out.push(Spatial {
-            node: Node::NamedRow(
-                "Trajectory (timeline: step)".into(),
-                vec![robot, plots],
-                vec![2.2, 1.0],
-            ),
-            timeline: Some("step"),
-        });
-    }
-    if !run.closed.is_empty() {
-        let mut contents = vec!["+ /world", "+ /world/scene/**", "+ /world/structure/**"];
-        let paths: Vec<String> = run
-            .workspace
-            .branches
-            .iter()
-            .map(|b| format!("+ /world/workspace/{}/closed_by_structure", b.branch.path()))
-            .collect();
-        contents.extend(paths.iter().map(String::as_str));
-        // Close on the postures: between foot A and the first one's foot B.
-        let p = run.closed[0].position;
-        let target = [0.5 * p.x, 0.5 * p.y + 15.0, 0.5 * p.z];
-        let distance = p.norm().max(80.0);
-        let eye = Eye {
-            position: [
-                target[0] + 0.3 * distance,
-                target[1] + 0.35 * distance,
-                target[2] + distance,
-            ]
-            .map(|v| v as f32),
-            target: target.map(|v| v as f32),
-            up: [0.0, 1.0, 0.0],
-        };
-        out.push(Spatial {
-            node: Node::View(
-                View::new(
-                    ViewKind::Spatial3D,
-                    "Closed by the structure (timeline: structure)",
-                    "/world",
-                    &filter(&contents),
-                )
-                .with_eye(eye),
-            ),
-            timeline: Some("structure"),
-        });
-    }
-    if !run.inspections.is_empty() {
-        let robot = view(
-            "Closest-to-collision postures at barrier nodes",
-            &workspace_and("+ /world/inspection/**"),
-        );
-        out.push(Spatial {
-            node: Node::NamedRow(
-                "Barrier inspection (timeline: barrier)".into(),
-                vec![
-                    robot,
-                    plot(
-                        "Smallest separation (cm)",
-                        &["/plots/inspection_separation"],
-                    ),
-                ],
-                vec![2.2, 1.0],
-            ),
-            timeline: Some("barrier"),
-        });
-    }
+            vec![2.2, 1.0],
+        ),
+        timeline: Some("barrier"),
+    })
+}
+
+/// Per pose and branch of the decision spaces: R_σ beside its feasible
+/// postures.
+fn decision_views(run: &Run, eye: Eye) -> Vec<Spatial> {
+    let mut out = Vec::new();
     for (k, pose) in run.decisions.iter().enumerate() {
         for space in &pose.spaces {
             let origin = super::decision::origin(k, space);
@@ -281,28 +352,6 @@ fn spatial_views(run: &Run) -> Vec<Spatial> {
                 timeline: Some("solution"),
             });
         }
-    }
-    if run.forward.is_some() {
-        out.push(Spatial {
-            node: view(
-                "Forward kinematics (paper Fig. 1a) and the IK workspace",
-                &workspace_and("+ /world/forward/**"),
-            ),
-            timeline: None,
-        });
-    }
-    if out.is_empty()
-        || out
-            .iter()
-            .all(|s| s.timeline.is_some() && run.trajectory.is_none() && run.plan.is_none())
-    {
-        out.insert(
-            0,
-            Spatial {
-                node: view("Workspace", &workspace_and("")),
-                timeline: None,
-            },
-        );
     }
     out
 }

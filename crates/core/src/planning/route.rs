@@ -26,7 +26,6 @@ pub fn plan(
     options: &PlanOptions,
 ) -> Result<Plan> {
     options.validate()?;
-    let grid = &ws.slice.grid;
     let mut out = Plan {
         outcome: PlanOutcome::Found,
         steps: Vec::new(),
@@ -42,19 +41,58 @@ pub fn plan(
             format!("{} is not a branch of this slice", b.label()),
         ));
     }
-    let (start_k, start_gamma) = start_layer(ws, request);
+    let graph = StateGraph::new(ws, options);
+    let (starts, goal) = match endpoints(ws, request, &graph) {
+        Ok(ends) => ends,
+        Err(reason) => {
+            out.outcome = PlanOutcome::NoPath { reason };
+            return Ok(out);
+        }
+    };
+    let bound = ContinuityBound::of_step(&options.follower, request.step);
+    let exec = Executor::new(
+        robot,
+        ws,
+        bound,
+        request.step,
+        options.max_turn_deg,
+        options.follower.samples_per_shell,
+        options.follower.seed,
+    )
+    .with_joint(options.joint_iterations);
+    let mut run = RouteRun {
+        ws,
+        request,
+        options,
+        graph,
+        exec,
+        out,
+        starts,
+        goal,
+        at: None,
+    };
+    while run.attempt() == Next::Again {}
+    Ok(run.out)
+}
+
+/// The open start states (on the requested branch, at the start's
+/// nearest node) and the goal (the open states at the goal's nearest node
+/// of its layers); `Err` with the reason when either has none.
+fn endpoints(
+    ws: &Workspace,
+    request: &PlanRequest,
+    graph: &StateGraph,
+) -> std::result::Result<(Vec<State>, Goal), String> {
+    let grid = &ws.slice.grid;
+    let (start_k, _) = start_layer(ws, request);
     let start_node = grid.nearest_in(&request.from.position, start_k);
-    let mut graph = StateGraph::new(ws, options);
-    let mut starts: Vec<State> = (0..ws.branches.len())
+    let starts: Vec<State> = (0..ws.branches.len())
         .filter(|&b| request.branch.is_none_or(|r| ws.branches[b].branch == r))
         .map(|b| graph.state(b, start_node))
         .filter(|&s| graph.is_open(s))
         .collect();
     if starts.is_empty() {
-        out.outcome = PlanOutcome::NoPath {
-            reason: unreachable_reason(ws, "start", start_node, request.branch),
-        };
-        return Ok(out);
+        return Err(unreachable_reason(ws, "start", start_node, request.branch));
     }
     let goal_layers: Vec<usize> = match request.to.gamma_deg {
         Some(g) => vec![layer_of(ws, Some(g))],
@@ -75,154 +113,203 @@ pub fn plan(
     };
     if goal.states.is_empty() {
         let i = grid.nearest_in(&request.to.position, goal_layers[0]);
-        out.outcome = PlanOutcome::NoPath {
-            reason: unreachable_reason(ws, "goal", i, None),
-        };
-        return Ok(out);
+        return Err(unreachable_reason(ws, "goal", i, None));
     }
-    let bound = ContinuityBound::of_step(&options.follower, request.step);
-    let mut exec = Executor::new(
-        robot,
-        ws,
-        bound,
-        request.step,
-        options.max_turn_deg,
-        options.follower.samples_per_shell,
-        options.follower.seed,
-    )
-    .with_joint(options.joint_iterations);
-    // The robot's state: where it is in the graph and its last step.
-    let mut at: Option<(State, PlanStep)> = None;
-    loop {
-        let from: Vec<State> = match &at {
+    Ok((starts, goal))
+}
+
+/// Whether [`plan`] tries again (a new route from where the robot is).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Next {
+    Again,
+    Done,
+}
+
+/// One plan in progress: the graph with the edges closed so far, the
+/// follower, the plan so far and the robot's state (where it is in the
+/// graph and its last step).
+struct RouteRun<'a> {
+    ws: &'a Workspace,
+    request: &'a PlanRequest,
+    options: &'a PlanOptions,
+    graph: StateGraph<'a>,
+    exec: Executor<'a>,
+    out: Plan,
+    starts: Vec<State>,
+    goal: Goal,
+    at: Option<(State, PlanStep)>,
+}
+
+impl RouteRun<'_> {
+    /// A route from the robot's state (or the starts) to the goal,
+    /// followed; its end reached or the block recorded.
+    fn attempt(&mut self) -> Next {
+        let from: Vec<State> = match &self.at {
             Some((s, _)) => vec![*s],
-            None => starts.clone(),
+            None => self.starts.clone(),
         };
-        let Some((route, _)) = graph.shortest(&from, &goal, true) else {
-            if last_connection(&mut exec, at.as_ref(), request, &mut out) {
-                return Ok(out);
-            }
-            out.outcome = PlanOutcome::NoPath {
-                reason: if out.replans == 0 {
-                    no_route_reason(ws, &graph, &starts, &goal)
-                } else {
-                    format!(
-                        "no motion found: the grid has no route left after the follower and the joint-space planner ({} iterations per connection) blocked on {} edges; last block: {}",
-                        options.joint_iterations,
-                        out.replans,
-                        out.blocks.last().map_or("", |b| b.reason.as_str())
-                    )
-                },
-            };
-            return Ok(out);
+        let Some((route, _)) = self.graph.shortest(&from, &self.goal, true) else {
+            return self.no_route();
         };
-        out.route = route.iter().map(|&s| graph.split(s)).collect();
-        // The start posture, on the route's first branch.
-        if at.is_none() {
-            let s0 = route[0];
-            let (b, i) = graph.split(s0);
-            let witness = ws.branches[b]
-                .witness(i)
-                .expect("open states have witnesses");
-            let start = Target {
-                position: request.from.position,
-                gamma_deg: Some(start_gamma),
+        self.out.route = route.iter().map(|&s| self.graph.split(s)).collect();
+        if self.at.is_none() && !self.start_on(route[0]) {
+            return match self.out.outcome {
+                PlanOutcome::Found => Next::Again,
+                _ => Next::Done,
             };
-            match exec.start(start.position, start_gamma, ws.branches[b].branch, &witness) {
-                Ok(step) => {
-                    out.steps.push(step.clone());
-                    at = Some((s0, step));
-                }
-                Err(blocked) => {
-                    starts.retain(|&s| s != s0);
-                    out.blocks.push(Blocked {
-                        after_steps: out.steps.len(),
-                        ..blocked
-                    });
-                    out.replans += 1;
-                    if starts.is_empty() || out.replans > options.max_replans {
-                        out.outcome = PlanOutcome::NoPath {
-                            reason: format!(
-                                "no feasible start posture: {}",
-                                out.blocks.last().map_or("", |b| b.reason.as_str())
-                            ),
-                        };
-                        return Ok(out);
-                    }
-                    continue;
-                }
-            }
         }
-        match follow(&mut exec, &graph, &route, &mut at, &mut out.steps) {
-            Ok(()) => {}
-            Err((u, v, blocked)) => {
-                // The follower's posture cannot enter v from u: close the
-                // edge, and v itself unless it is a goal (the posture
-                // family the robot is on does not continue there; going
-                // round it costs fewer replans than trying its every edge).
-                graph.remove_edge(u, v);
-                if options.close_blocked_nodes && !goal.states.contains(&v) {
-                    graph.close_state(v);
-                }
-                out.blocks.push(Blocked {
-                    after_steps: out.steps.len(),
-                    ..blocked
-                });
-                out.replans += 1;
-                if out.replans > options.max_replans {
-                    if last_connection(&mut exec, at.as_ref(), request, &mut out) {
-                        return Ok(out);
-                    }
-                    out.outcome = PlanOutcome::NoPath {
-                        reason: format!(
-                            "no motion found within the budget: the follower and the joint-space planner ({} iterations per connection) blocked on every route the grid offered ({} replans, the limit); last block: {}",
-                            options.joint_iterations,
-                            options.max_replans,
-                            out.blocks.last().map_or("", |b| b.reason.as_str())
-                        ),
-                    };
-                    return Ok(out);
-                }
-                continue;
-            }
+        let followed = follow(
+            &mut self.exec,
+            &self.graph,
+            &route,
+            &mut self.at,
+            &mut self.out.steps,
+        );
+        match followed {
+            Ok(()) => self.to_goal(&route),
+            Err((u, v, blocked)) => self.blocked_on(u, v, blocked),
         }
-        // At the goal node: the last step to the exact goal pose.
-        let (s, last) = at.clone().expect("the robot has started");
-        let (_, i) = graph.split(s);
-        let goal_gamma = request
-            .to
-            .gamma_deg
-            .unwrap_or_else(|| ws.slice.gamma_deg(grid.layer(i)));
-        let moved = exec
-            .move_to(&last, request.to.position, goal_gamma)
-            .or_else(|why| connect_to_pose(&mut exec, &last, &request.to, 1, why));
-        match moved {
-            Ok(steps) => {
-                out.steps.extend(steps);
-                return Ok(out);
+    }
+
+    /// Records a block and counts a replan; true while replans are left.
+    fn block(&mut self, blocked: Blocked) -> bool {
+        self.out.blocks.push(Blocked {
+            after_steps: self.out.steps.len(),
+            ..blocked
+        });
+        self.out.replans += 1;
+        self.out.replans <= self.options.max_replans
+    }
+
+    /// The last block's reason, for a person.
+    fn last_block(&self) -> &str {
+        self.out.blocks.last().map_or("", |b| b.reason.as_str())
+    }
+
+    /// No route left where the robot is: one last connection in the joint
+    /// space, else why not.
+    fn no_route(&mut self) -> Next {
+        if last_connection(
+            &mut self.exec,
+            self.at.as_ref(),
+            self.request,
+            &mut self.out,
+        ) {
+            return Next::Done;
+        }
+        let reason = if self.out.replans == 0 {
+            no_route_reason(self.ws, &self.graph, &self.starts, &self.goal)
+        } else {
+            format!(
+                "no motion found: the grid has no route left after the follower and the joint-space planner ({} iterations per connection) blocked on {} edges; last block: {}",
+                self.options.joint_iterations,
+                self.out.replans,
+                self.last_block()
+            )
+        };
+        self.out.outcome = PlanOutcome::NoPath { reason };
+        Next::Done
+    }
+
+    /// The start posture on the route's first state `s0` (its branch);
+    /// false when there is none: `s0` is dropped from the starts, and the
+    /// plan fails when no start or replan is left.
+    fn start_on(&mut self, s0: State) -> bool {
+        let (b, i) = self.graph.split(s0);
+        let witness = self.ws.branches[b]
+            .witness(i)
+            .expect("open states have witnesses");
+        let (_, gamma) = start_layer(self.ws, self.request);
+        let branch = self.ws.branches[b].branch;
+        match self
+            .exec
+            .start(self.request.from.position, gamma, branch, &witness)
+        {
+            Ok(step) => {
+                self.out.steps.push(step.clone());
+                self.at = Some((s0, step));
+                true
             }
             Err(blocked) => {
-                // Approach the goal another way: close the last edge in.
-                let prev = route.len().checked_sub(2).map(|k| route[k]);
-                out.blocks.push(Blocked {
-                    after_steps: out.steps.len(),
-                    ..blocked
-                });
-                out.replans += 1;
-                match prev {
-                    Some(p) if out.replans <= options.max_replans => {
-                        graph.remove_edge(p, s);
-                    }
-                    _ => {
-                        out.outcome = PlanOutcome::NoPath {
-                            reason: format!(
-                                "the follower cannot reach the exact goal from its grid node: {}",
-                                out.blocks.last().map_or("", |b| b.reason.as_str())
-                            ),
-                        };
-                        return Ok(out);
-                    }
+                self.starts.retain(|&s| s != s0);
+                if !self.block(blocked) || self.starts.is_empty() {
+                    self.out.outcome = PlanOutcome::NoPath {
+                        reason: format!("no feasible start posture: {}", self.last_block()),
+                    };
                 }
+                false
+            }
+        }
+    }
+
+    /// The follower's posture cannot enter `v` from `u`: close the edge,
+    /// and `v` itself unless it is a goal (the posture family the robot is
+    /// on does not continue there; going round it costs fewer replans than
+    /// trying its every edge).
+    fn blocked_on(&mut self, u: State, v: State, blocked: Blocked) -> Next {
+        self.graph.remove_edge(u, v);
+        if self.options.close_blocked_nodes && !self.goal.states.contains(&v) {
+            self.graph.close_state(v);
+        }
+        if self.block(blocked) {
+            return Next::Again;
+        }
+        if last_connection(
+            &mut self.exec,
+            self.at.as_ref(),
+            self.request,
+            &mut self.out,
+        ) {
+            return Next::Done;
+        }
+        self.out.outcome = PlanOutcome::NoPath {
+            reason: format!(
+                "no motion found within the budget: the follower and the joint-space planner ({} iterations per connection) blocked on every route the grid offered ({} replans, the limit); last block: {}",
+                self.options.joint_iterations,
+                self.options.max_replans,
+                self.last_block()
+            ),
+        };
+        Next::Done
+    }
+
+    /// At the goal node: the last step to the exact goal pose, or the last
+    /// edge into it closed to approach another way.
+    fn to_goal(&mut self, route: &[State]) -> Next {
+        let (s, last) = self.at.clone().expect("the robot has started");
+        let (_, i) = self.graph.split(s);
+        let grid = &self.ws.slice.grid;
+        let goal_gamma = self
+            .request
+            .to
+            .gamma_deg
+            .unwrap_or_else(|| self.ws.slice.gamma_deg(grid.layer(i)));
+        let moved = self
+            .exec
+            .move_to(&last, self.request.to.position, goal_gamma)
+            .or_else(|why| connect_to_pose(&mut self.exec, &last, &self.request.to, 1, why));
+        let blocked = match moved {
+            Ok(steps) => {
+                self.out.steps.extend(steps);
+                return Next::Done;
+            }
+            Err(blocked) => blocked,
+        };
+        let prev = route.len().checked_sub(2).map(|k| route[k]);
+        let replans_left = self.block(blocked);
+        match prev {
+            Some(p) if replans_left => {
+                self.graph.remove_edge(p, s);
+                Next::Again
+            }
+            _ => {
+                self.out.outcome = PlanOutcome::NoPath {
+                    reason: format!(
+                        "the follower cannot reach the exact goal from its grid node: {}",
+                        self.last_block()
+                    ),
+                };
+                Next::Done
             }
         }
     }

@@ -9,8 +9,8 @@ use rayon::prelude::*;
 use super::bitset::NodeSet;
 use super::grid::Grid;
 use super::{
-    BranchWorkspace, Method, Options, Progress, Silent, Slice, Workspace, branch_change, certified,
-    classify, fast, fast_state, monte_carlo, planes,
+    BranchWorkspace, Method, Options, Progress, ProofCounts, Silent, Slice, Workspace,
+    branch_change, certified, classify, fast, fast_state, monte_carlo, planes,
 };
 use crate::collision::Obb;
 use crate::error::{Error, Result};
@@ -76,123 +76,60 @@ pub fn compute_with_progress(
     options: &Options,
     progress: &dyn Progress,
 ) -> Result<Workspace> {
-    options.validate()?;
-    let support = support_of(robot, slice)?;
-    if support.is_some() && options.method == Method::Certified {
-        return Err(Error::invalid(
-            "method",
-            "the certified method cannot prove statics under gravity yet: use `fast` or \
-             `monte-carlo` with gravity, or `--no-gravity` to certify the geometry",
-        ));
-    }
-    let geometric = Structure::new(
-        &slice.beams,
-        &Obb::foot(
-            robot,
-            &nalgebra::Vector3::zeros(),
-            &nalgebra::Matrix3::identity(),
-        ),
-    )?;
-    let structure = geometric.clone().with_support(support);
-    let grid = slice.grid;
-    let case = slice.case()?;
-    let branches = Branch::all(case);
-    let needed = memory_estimate(&grid, branches.len(), !geometric.is_empty())
-        + gravity_memory(&grid, branches.len(), support.is_some());
-    if needed > options.max_memory {
-        return Err(Error::Memory {
-            nodes: grid.len(),
-            branches: branches.len(),
-            needed,
-            limit: options.max_memory,
-        });
-    }
+    let prepared = prepare(robot, slice, options)?;
     let start = Instant::now();
-    let runs = 1 + usize::from(!geometric.is_empty()) + usize::from(support.is_some());
-    progress.start(
-        options.method.name(),
-        (runs * grid.len() * branches.len()) as u64,
-    );
-    let run = |structure: &Structure, initial: Option<&[Witnesses]>| {
-        search(robot, slice, case, options, structure, initial, progress)
-    };
-    let alone = (!geometric.is_empty()).then(|| run(&Structure::none(), None));
-    let without_gravity = support.is_some().then(|| run(&geometric, alone.as_deref()));
-    let witnesses = run(&structure, without_gravity.as_deref().or(alone.as_deref()));
-    progress.finish();
+    let runs = prepared.run_all(robot, slice, options, progress);
+    let structure = prepared.structure;
     let (witnesses, proofs) = if options.method == Method::Certified {
-        certified::certify_all(robot, slice, case, options, &structure, witnesses, progress)
+        certified::certify_all(
+            robot,
+            slice,
+            prepared.case,
+            options,
+            &structure,
+            runs.witnesses,
+            progress,
+        )
     } else {
-        let none = vec![None; witnesses.len()];
-        (witnesses, none)
+        let none = vec![None; runs.witnesses.len()];
+        (runs.witnesses, none)
     };
-    let reachable: Vec<NodeSet> = witnesses
-        .iter()
-        .map(|w| NodeSet::from_fn_par(grid.len(), |i| w.contains(i)))
-        .collect();
+    let reachable: Vec<NodeSet> = witnesses.iter().map(|w| reached(&slice.grid, w)).collect();
     // What the beams close is measured without gravity.
-    let geometric_reachable: Vec<NodeSet> = match &without_gravity {
-        Some(ws) => ws
-            .iter()
-            .map(|w| NodeSet::from_fn_par(grid.len(), |i| w.contains(i)))
-            .collect(),
+    let geometric: Vec<NodeSet> = match &runs.without_gravity {
+        Some(ws) => ws.iter().map(|w| reached(&slice.grid, w)).collect(),
         None => reachable.clone(),
     };
     let union = reachable
         .iter()
-        .fold(NodeSet::new(grid.len()), |acc, r| acc.union(r));
-    let mut alone = alone.map(Vec::into_iter);
-    let branches = branches
+        .fold(NodeSet::new(slice.grid.len()), |acc, r| acc.union(r));
+    let mut alone = runs.alone.map(Vec::into_iter);
+    let per_branch: Vec<BranchRuns> = prepared
+        .branches
         .iter()
         .zip(witnesses)
         .zip(reachable)
         .zip(proofs)
-        .zip(geometric_reachable)
+        .zip(geometric)
         .map(|((((&branch, witnesses), reachable), proof), geometric)| {
             // The robot alone's witnesses where the structure closes the node.
             let closed = alone.as_mut().and_then(Iterator::next).map(|mut w| {
                 w.remove_where(|i| geometric.contains(i));
                 w
             });
-            (branch, witnesses, reachable, closed, proof, geometric)
-        })
-        .collect::<Vec<_>>()
-        .into_par_iter()
-        .map(|(branch, witnesses, reachable, closed, proof, geometric)| {
-            let load_factors = structure
-                .support()
-                .map(|s| load_factors(robot, slice, branch, &witnesses, s));
-            let closed_by_gravity = match support {
-                Some(_) => geometric.difference(&reachable),
-                None => NodeSet::new(grid.len()),
-            };
-            let boundary = classify::boundary(&grid, &reachable);
-            let barrier = classify::barrier(&grid, &boundary, &union);
-            let (undecided, proof) = match proof {
-                Some((set, counts)) => (set, Some(counts)),
-                None => (NodeSet::new(grid.len()), None),
-            };
-            let uncertain_barrier = classify::uncertain(&grid, &barrier, &undecided);
-            let (components, component_sizes) = classify::components(&grid, &reachable);
-            BranchWorkspace {
+            BranchRuns {
                 branch,
                 witnesses,
                 reachable,
-                boundary,
-                barrier,
-                components,
-                component_sizes,
-                closed_by_structure: NodeSet::from_fn_par(grid.len(), |i| {
-                    closed.as_ref().is_some_and(|w| w.contains(i))
-                }),
                 closed,
-                closed_by_gravity,
-                load_factors,
-                undecided,
-                uncertain_barrier,
                 proof,
+                geometric,
             }
         })
+        .collect();
+    let branches = per_branch
+        .into_par_iter()
+        .map(|runs| classify_branch(robot, slice, &structure, &union, runs))
         .collect();
     let mut ws = Workspace {
         slice: slice.clone(),
@@ -201,7 +138,7 @@ pub fn compute_with_progress(
         samples: options.samples,
         seed: options.seed,
         elapsed: start.elapsed(),
-        case,
+        case: prepared.case,
         branches,
         union,
         branch_changes: Vec::new(),
@@ -219,6 +156,176 @@ pub fn compute_with_progress(
     }
     ws.elapsed = start.elapsed();
     Ok(ws)
+}
+
+/// The nodes where `w` has a witness.
+fn reached(grid: &Grid, w: &Witnesses) -> NodeSet {
+    NodeSet::from_fn_par(grid.len(), |i| w.contains(i))
+}
+
+/// What [`compute`] checks and builds before any work.
+struct Prepared {
+    /// The beams without gravity (what the structure closes is measured
+    /// against it).
+    geometric: Structure,
+    /// The beams with the support under gravity, if any.
+    structure: Structure,
+    support: Option<Support>,
+    case: Case,
+    branches: &'static [Branch],
+}
+
+/// The options, gravity and structure checked, the memory estimated
+/// against `options.max_memory` ([`Error::Memory`]), before any work.
+fn prepare(robot: &Robot, slice: &Slice, options: &Options) -> Result<Prepared> {
+    options.validate()?;
+    let support = support_of(robot, slice)?;
+    if support.is_some() && options.method == Method::Certified {
+        return Err(Error::invalid(
+            "method",
+            "the certified method cannot prove statics under gravity yet: use `fast` or \
+             `monte-carlo` with gravity, or `--no-gravity` to certify the geometry",
+        ));
+    }
+    let foot_a = Obb::foot(
+        robot,
+        &nalgebra::Vector3::zeros(),
+        &nalgebra::Matrix3::identity(),
+    );
+    let geometric = Structure::new(&slice.beams, &foot_a)?;
+    let structure = geometric.clone().with_support(support);
+    let grid = slice.grid;
+    let case = slice.case()?;
+    let branches = Branch::all(case);
+    let needed = memory_estimate(&grid, branches.len(), !geometric.is_empty())
+        + gravity_memory(&grid, branches.len(), support.is_some());
+    if needed > options.max_memory {
+        return Err(Error::Memory {
+            nodes: grid.len(),
+            branches: branches.len(),
+            needed,
+            limit: options.max_memory,
+        });
+    }
+    Ok(Prepared {
+        geometric,
+        structure,
+        support,
+        case,
+        branches,
+    })
+}
+
+/// The witnesses of the searches [`compute`] runs, per branch.
+struct Runs {
+    /// The robot alone's (with a structure).
+    alone: Option<Vec<Witnesses>>,
+    /// The beams' without gravity (with gravity).
+    without_gravity: Option<Vec<Witnesses>>,
+    /// The slice's own: beams and gravity.
+    witnesses: Vec<Witnesses>,
+}
+
+impl Prepared {
+    /// The robot alone (with a structure), the beams without gravity (with
+    /// gravity), then the slice itself, each from the previous witnesses.
+    fn run_all(
+        &self,
+        robot: &Robot,
+        slice: &Slice,
+        options: &Options,
+        progress: &dyn Progress,
+    ) -> Runs {
+        let with_beams = !self.geometric.is_empty();
+        let runs = 1 + usize::from(with_beams) + usize::from(self.support.is_some());
+        let pairs = runs * slice.grid.len() * self.branches.len();
+        progress.start(options.method.name(), pairs as u64);
+        let run = |structure: &Structure, initial: Option<&[Witnesses]>| {
+            search(
+                robot, slice, self.case, options, structure, initial, progress,
+            )
+        };
+        let alone = with_beams.then(|| run(&Structure::none(), None));
+        let without_gravity = self
+            .support
+            .is_some()
+            .then(|| run(&self.geometric, alone.as_deref()));
+        let witnesses = run(
+            &self.structure,
+            without_gravity.as_deref().or(alone.as_deref()),
+        );
+        progress.finish();
+        Runs {
+            alone,
+            without_gravity,
+            witnesses,
+        }
+    }
+}
+
+/// One branch's searches and proofs, before classification.
+struct BranchRuns {
+    branch: Branch,
+    witnesses: Witnesses,
+    reachable: NodeSet,
+    /// The robot alone's witnesses where the structure closes the node.
+    closed: Option<Witnesses>,
+    proof: Option<(NodeSet, ProofCounts)>,
+    /// Reachable without gravity.
+    geometric: NodeSet,
+}
+
+/// A branch classified: boundaries, barriers (against the `union` of the
+/// branches), components, what the structure and gravity close, the load
+/// factors and the proofs' undecided nodes.
+fn classify_branch(
+    robot: &Robot,
+    slice: &Slice,
+    structure: &Structure,
+    union: &NodeSet,
+    runs: BranchRuns,
+) -> BranchWorkspace {
+    let grid = slice.grid;
+    let BranchRuns {
+        branch,
+        witnesses,
+        reachable,
+        closed,
+        proof,
+        geometric,
+    } = runs;
+    let support = structure.support();
+    let load_factors = support.map(|s| load_factors(robot, slice, branch, &witnesses, s));
+    let closed_by_gravity = match support {
+        Some(_) => geometric.difference(&reachable),
+        None => NodeSet::new(grid.len()),
+    };
+    let boundary = classify::boundary(&grid, &reachable);
+    let barrier = classify::barrier(&grid, &boundary, union);
+    let (undecided, proof) = match proof {
+        Some((set, counts)) => (set, Some(counts)),
+        None => (NodeSet::new(grid.len()), None),
+    };
+    let uncertain_barrier = classify::uncertain(&grid, &barrier, &undecided);
+    let (components, component_sizes) = classify::components(&grid, &reachable);
+    BranchWorkspace {
+        branch,
+        witnesses,
+        reachable,
+        boundary,
+        barrier,
+        components,
+        component_sizes,
+        closed_by_structure: NodeSet::from_fn_par(grid.len(), |i| {
+            closed.as_ref().is_some_and(|w| w.contains(i))
+        }),
+        closed,
+        closed_by_gravity,
+        load_factors,
+        undecided,
+        uncertain_barrier,
+        proof,
+    }
 }
 
 /// Bytes per (node, branch) kept with gravity: the witnesses without it
