@@ -111,22 +111,16 @@ pub(crate) struct NodeProblem<'a> {
     pub(crate) hip_offset: f64,
 }
 
-impl<'a> BranchSetup<'a> {
-    /// The problem of the node where foot B's pivot is at `position` (cm, {A}).
-    pub fn node(&'a self, position: &Vector3<f64>) -> NodeProblem<'a> {
-        let foot_b = Obb::foot(self.robot, position, &self.rotation);
-        let sin_ta = -position.z / self.t;
-        let pieces = self.pieces.node(position, &foot_b);
-        NodeProblem {
-            setup: self,
-            position: *position,
-            blocked: self.foot_a.intersects(&foot_b) || pieces.foot_b_blocked,
-            foot_b,
-            pieces,
-            sin_ta,
-            hip_offset: self.t * self.sigma2 * (1.0 - sin_ta * sin_ta).max(0.0).sqrt(),
-        }
-    }
+/// Leg A's numbers at a candidate that passed the geometric tests (frame
+/// {A}): sin θA and cos θA, hip pivot A (cm), (sin, cos) of φ1A and φ2A,
+/// ψA (cm).
+#[derive(Debug, Clone, Copy)]
+struct LegA {
+    sin_ta: f64,
+    cos_ta: f64,
+    hip: Vector3<f64>,
+    sc: [[f64; 2]; 2],
+    psi: f64,
 }
 
 impl<'a> NodeProblem<'a> {
@@ -413,13 +407,34 @@ impl<'a> NodeProblem<'a> {
         {
             return false;
         }
+        let leg_a = LegA {
+            sin_ta,
+            cos_ta: hip_offset / self.setup.t,
+            hip: Vector3::new(qx, qy, 0.0),
+            sc: [[s1a, c1a], [s2a, c2a]],
+            psi: psi_a,
+        };
+        self.holds_statically(f, psi_b, &leg_a)
+    }
+
+    /// The fifth constraint, from the kernel's numbers: statics under
+    /// gravity (support on foot A; with both feet on faces, on foot B as
+    /// well). True without gravity.
+    #[inline]
+    fn holds_statically(&self, f: &AngleFrame, psi_b: f64, leg_a: &LegA) -> bool {
         let Some(support) = self.setup.support else {
             return true;
         };
-        // The fifth constraint, from the numbers above: statics under gravity.
-        let cos_ta = hip_offset / self.setup.t;
+        let robot = self.setup.robot;
+        let p = &self.position;
         let (ca, sa) = (f.hip[0], f.hip[1]);
-        let hip_a = Vector3::new(qx, qy, 0.0);
+        let LegA {
+            sin_ta,
+            cos_ta,
+            hip: hip_a,
+            sc: [[s1a, c1a], [s2a, c2a]],
+            psi: psi_a,
+        } = *leg_a;
         let r = &self.setup.rotation;
         let chain = Chain {
             hip_a,

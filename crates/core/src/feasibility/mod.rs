@@ -22,6 +22,7 @@ mod fast;
 pub(crate) mod kernel;
 #[cfg(test)]
 mod kernel_tests;
+mod node;
 mod obstacles;
 pub(crate) mod sampling;
 mod setup;

@@ -280,42 +280,18 @@ pub fn rrt_connect<S: Space>(
     let mut a = Tree::new(starts, |q| checker.space.is_valid(q));
     let mut b = Tree::new(goals, |q| checker.space.is_valid(q));
     checker.checks += (starts.len() + goals.len()) as u64;
-    let mut stats = SearchStats {
-        iterations: 0,
-        start_nodes: a.nodes.len(),
-        goal_nodes: b.nodes.len(),
-        checks: 0,
-        nearest_queries: 0,
-        nearest_scanned: 0,
-        search_time: Duration::ZERO,
-        smoothing_time: Duration::ZERO,
+    let mut stats = SearchStats::at_start(a.nodes.len(), b.nodes.len(), checker.checks);
+    let no_end = match (a.nodes.is_empty(), b.nodes.is_empty()) {
+        (true, _) => Some(SearchFailure::NoValidStart),
+        (false, true) => Some(SearchFailure::NoValidGoal),
+        _ => None,
     };
-    let failure = if a.nodes.is_empty() {
-        Some(SearchFailure::NoValidStart)
-    } else if b.nodes.is_empty() {
-        Some(SearchFailure::NoValidGoal)
-    } else {
-        None
-    };
-    if let Some(f) = failure {
-        stats.checks = checker.checks;
+    if let Some(f) = no_end {
         stats.search_time = clock.elapsed();
-        return Ok(Search {
-            outcome: Err(f),
-            stats,
-        });
+        let outcome = Err(f);
+        return Ok(Search { outcome, stats });
     }
-    // The straight edge from each start to its nearest goal.
-    let mut joined: Option<(usize, usize, bool)> = None;
-    for i in 0..a.nodes.len() {
-        let (j, _) = b.nearest(&mut checker, &a.nodes[i]);
-        if checker.motion_is_valid(&a.nodes[i], &b.nodes[j]) {
-            // The goal joins the start tree too, as a connection does.
-            let k = a.add(b.nodes[j].clone(), i);
-            joined = Some((k, j, false));
-            break;
-        }
-    }
+    let mut joined = straight_join(&mut a, &b, &mut checker);
     // `swapped`: whether `a` is the goal tree.
     let mut swapped = false;
     let mut failure = SearchFailure::Iterations;
@@ -330,19 +306,12 @@ pub fn rrt_connect<S: Space>(
         }
         stats.iterations += 1;
         let target = space.sample(&mut rng);
-        let new = match a.extend(&mut checker, &target, options.extend) {
-            Extend::Trapped => None,
-            Extend::Advanced(k) | Extend::Reached(k) => Some(k),
-        };
-        if let Some(k) = new {
-            let q = a.nodes[k].clone();
-            if let Extend::Reached(m) = b.connect(&mut checker, &q, options.extend) {
-                joined = Some((k, m, swapped));
-                break;
-            }
+        joined = extend_and_connect(&mut a, &mut b, &mut checker, &target, options)
+            .map(|(k, m)| (k, m, swapped));
+        if joined.is_none() {
+            std::mem::swap(&mut a, &mut b);
+            swapped = !swapped;
         }
-        std::mem::swap(&mut a, &mut b);
-        swapped = !swapped;
     }
     let (start_tree, goal_tree) = if swapped { (&b, &a) } else { (&a, &b) };
     stats.start_nodes = start_tree.nodes.len();
@@ -351,18 +320,12 @@ pub fn rrt_connect<S: Space>(
     (stats.nearest_queries, stats.nearest_scanned) = checker.nearest;
     let Some((i, j, was_swapped)) = joined else {
         stats.checks = checker.checks;
-        return Ok(Search {
-            outcome: Err(failure),
-            stats,
-        });
+        let outcome = Err(failure);
+        return Ok(Search { outcome, stats });
     };
     // (i in the tree that was `a`, j in the other) → (start node, goal node).
     let (si, gj) = if was_swapped { (j, i) } else { (i, j) };
-    let mut tree_path = start_tree.to_root(si);
-    tree_path.reverse();
-    let goal_half = goal_tree.to_root(gj);
-    // The joining node is in both trees (equal configurations): keep one.
-    tree_path.extend(goal_half.into_iter().skip(1));
+    let tree_path = joined_path(start_tree, goal_tree, si, gj);
     let (start, goal) = (start_tree.root[si], goal_tree.root[gj]);
     let smoothing = Instant::now();
     let path = smooth(
@@ -382,6 +345,77 @@ pub fn rrt_connect<S: Space>(
         }),
         stats,
     })
+}
+
+impl SearchStats {
+    /// Before the first iteration: the trees' valid roots and the
+    /// validity checks made so far.
+    fn at_start(start_nodes: usize, goal_nodes: usize, checks: u64) -> Self {
+        SearchStats {
+            iterations: 0,
+            start_nodes,
+            goal_nodes,
+            checks,
+            nearest_queries: 0,
+            nearest_scanned: 0,
+            search_time: Duration::ZERO,
+            smoothing_time: Duration::ZERO,
+        }
+    }
+}
+
+/// The path from a start through the start tree's node `si`, joined to
+/// the goal tree's node `gj` (the same configuration: kept once), to a
+/// goal.
+fn joined_path<C: Clone>(
+    start_tree: &Tree<C>,
+    goal_tree: &Tree<C>,
+    si: usize,
+    gj: usize,
+) -> Vec<C> {
+    let mut path = start_tree.to_root(si);
+    path.reverse();
+    path.extend(goal_tree.to_root(gj).into_iter().skip(1));
+    path
+}
+
+/// The straight edge from each start of `a` to its nearest goal of `b`,
+/// the first valid one: (the goal's copy in `a`, the goal in `b`, false),
+/// the goal joining the start tree as a connection does.
+fn straight_join<S: Space>(
+    a: &mut Tree<S::Config>,
+    b: &Tree<S::Config>,
+    checker: &mut Checker<S>,
+) -> Option<(usize, usize, bool)> {
+    for i in 0..a.nodes.len() {
+        let (j, _) = b.nearest(checker, &a.nodes[i]);
+        if checker.motion_is_valid(&a.nodes[i], &b.nodes[j]) {
+            let k = a.add(b.nodes[j].clone(), i);
+            return Some((k, j, false));
+        }
+    }
+    None
+}
+
+/// One iteration: `a` extended towards `target`, then `b` connected
+/// greedily to the new node; the joining nodes (in `a`, in `b`) when it
+/// reaches.
+fn extend_and_connect<S: Space>(
+    a: &mut Tree<S::Config>,
+    b: &mut Tree<S::Config>,
+    checker: &mut Checker<S>,
+    target: &S::Config,
+    options: &RrtOptions,
+) -> Option<(usize, usize)> {
+    let k = match a.extend(checker, target, options.extend) {
+        Extend::Trapped => return None,
+        Extend::Advanced(k) | Extend::Reached(k) => k,
+    };
+    let q = a.nodes[k].clone();
+    match b.connect(checker, &q, options.extend) {
+        Extend::Reached(m) => Some((k, m)),
+        _ => None,
+    }
 }
 
 /// Whether the straight motion from `a` to `b` is valid at `resolution`

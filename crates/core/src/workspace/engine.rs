@@ -103,30 +103,14 @@ pub fn compute_with_progress(
     let union = reachable
         .iter()
         .fold(NodeSet::new(slice.grid.len()), |acc, r| acc.union(r));
-    let mut alone = runs.alone.map(Vec::into_iter);
-    let per_branch: Vec<BranchRuns> = prepared
-        .branches
-        .iter()
-        .zip(witnesses)
-        .zip(reachable)
-        .zip(proofs)
-        .zip(geometric)
-        .map(|((((&branch, witnesses), reachable), proof), geometric)| {
-            // The robot alone's witnesses where the structure closes the node.
-            let closed = alone.as_mut().and_then(Iterator::next).map(|mut w| {
-                w.remove_where(|i| geometric.contains(i));
-                w
-            });
-            BranchRuns {
-                branch,
-                witnesses,
-                reachable,
-                closed,
-                proof,
-                geometric,
-            }
-        })
-        .collect();
+    let per_branch = branch_runs(
+        prepared.branches,
+        witnesses,
+        reachable,
+        proofs,
+        geometric,
+        runs.alone,
+    );
     let branches = per_branch
         .into_par_iter()
         .map(|runs| classify_branch(robot, slice, &structure, &union, runs))
@@ -156,6 +140,40 @@ pub fn compute_with_progress(
     }
     ws.elapsed = start.elapsed();
     Ok(ws)
+}
+
+/// Each branch's searches and proofs together, with the robot alone's
+/// witnesses where the structure closes the node (`alone`, per branch).
+fn branch_runs(
+    branches: &[Branch],
+    witnesses: Vec<Witnesses>,
+    reachable: Vec<NodeSet>,
+    proofs: Vec<Option<(NodeSet, ProofCounts)>>,
+    geometric: Vec<NodeSet>,
+    alone: Option<Vec<Witnesses>>,
+) -> Vec<BranchRuns> {
+    let mut alone = alone.map(Vec::into_iter);
+    branches
+        .iter()
+        .zip(witnesses)
+        .zip(reachable)
+        .zip(proofs)
+        .zip(geometric)
+        .map(|((((&branch, witnesses), reachable), proof), geometric)| {
+            let closed = alone.as_mut().and_then(Iterator::next).map(|mut w| {
+                w.remove_where(|i| geometric.contains(i));
+                w
+            });
+            BranchRuns {
+                branch,
+                witnesses,
+                reachable,
+                closed,
+                proof,
+                geometric,
+            }
+        })
+        .collect()
 }
 
 /// The nodes where `w` has a witness.
