@@ -217,17 +217,7 @@ pub fn plan_from(
     options: &PosePlanOptions,
 ) -> Result<PosePlan> {
     options.validate()?;
-    let from = match start_at {
-        Start::Pose(p) => {
-            check_pose(p, "from")?;
-            *p
-        }
-        Start::Postures(list) => match list.first() {
-            Some(q) => forward(robot, q),
-            None => return Err(Error::invalid("from", "no posture given")),
-        },
-    };
-    let from = &from;
+    let from = &start_pose(robot, start_at)?;
     check_pose(to, "to")?;
     let mut plan = Plan {
         outcome: PlanOutcome::Found,
@@ -247,24 +237,12 @@ pub fn plan_from(
             .map(|n| n * d)
     };
     // The retreat: the start's posture and the line away from the face.
-    let (start, retreat) = match (offset(from), start_at) {
-        (Some(o), Start::Postures(list)) => {
-            match along_line(robot, structure, &list[0], o, options) {
-                Some(line) => (end_of(&line), Some((list[0], line))),
-                None => {
-                    let why = format!(
-                        "foot B cannot move {:.2} cm along the face normal from the given start posture at constant orientation",
-                        o.norm()
-                    );
-                    return no_path(plan, why);
-                }
-            }
-        }
-        (Some(o), _) => match leave(robot, structure, from, o, options, ("start", "from"))? {
+    let (start, retreat) = match offset(from) {
+        Some(o) => match retreat_line(robot, structure, start_at, from, o, options)? {
             Ok((q, line)) => (end_of(&line), Some((q, line))),
             Err(why) => return no_path(plan, why),
         },
-        (None, _) => (start_at.clone(), None),
+        None => (start_at.clone(), None),
     };
     // The approach, found backwards: from the goal away from its face.
     let (goal, approach) = match offset(to) {
@@ -292,44 +270,102 @@ pub fn plan_from(
             });
         }
     };
-    let bound = options.joint.bound;
-    let push = |plan: &mut Plan, q: &Posture, kind: StepKind| {
-        let jump = plan
-            .steps
-            .last()
-            .map_or(0.0, |s: &PlanStep| bound.posture_distance(&s.posture, q));
-        plan.steps.push(step_of(robot, structure, q, jump, kind));
+    let middle: Vec<&Posture> = path.steps.iter().map(|s| &s.posture).collect();
+    let stitched = Stitched {
+        retreat: retreat.as_ref(),
+        middle: &middle,
+        approach: approach.as_ref(),
     };
-    if let Some((q, line)) = &retreat {
-        push(&mut plan, q, StepKind::Start);
-        for p in line {
-            push(&mut plan, p, StepKind::Retreat);
-        }
-    }
-    for (k, s) in path.steps.iter().enumerate() {
-        if k == 0 && retreat.is_some() {
-            continue;
-        }
-        let kind = if k == 0 {
-            StepKind::Start
-        } else {
-            StepKind::Move
-        };
-        push(&mut plan, &s.posture, kind);
-    }
-    if let Some((q, line)) = &approach {
-        let back: Vec<&Posture> = line
-            .iter()
-            .rev()
-            .skip(1)
-            .chain(std::iter::once(q))
-            .collect();
-        for p in back {
-            push(&mut plan, p, StepKind::Approach);
-        }
-    }
+    plan.steps = stitched.steps(robot, structure, options);
     Ok(PosePlan {
         plan,
         search: Some(search),
     })
+}
+
+/// Foot B's pose at the start: the given pose (checked), or the first
+/// given posture's.
+fn start_pose(robot: &Robot, start_at: &Start) -> Result<Pose> {
+    match start_at {
+        Start::Pose(p) => {
+            check_pose(p, "from")?;
+            Ok(*p)
+        }
+        Start::Postures(list) => match list.first() {
+            Some(q) => Ok(forward(robot, q)),
+            None => Err(Error::invalid("from", "no posture given")),
+        },
+    }
+}
+
+/// The retreat from the start's face by `offset` (cm): from the first
+/// given posture along the line, or from the start pose's postures
+/// ([`leave`]); the inner `Err` says why there is none.
+fn retreat_line(
+    robot: &Robot,
+    structure: &Structure,
+    start_at: &Start,
+    from: &Pose,
+    offset: Vector3<f64>,
+    options: &PosePlanOptions,
+) -> Result<std::result::Result<(Posture, Vec<Posture>), String>> {
+    let Start::Postures(list) = start_at else {
+        return leave(robot, structure, from, offset, options, ("start", "from"));
+    };
+    Ok(
+        match along_line(robot, structure, &list[0], offset, options) {
+            Some(line) => Ok((list[0], line)),
+            None => Err(format!(
+                "foot B cannot move {:.2} cm along the face normal from the given start posture at constant orientation",
+                offset.norm()
+            )),
+        },
+    )
+}
+
+/// A pose plan's postures in order: the retreat (its start posture and
+/// line), the joint-space path (its first posture is the retreat's end
+/// when there is one), the approach (its line backwards to the goal's
+/// posture).
+struct Stitched<'a> {
+    retreat: Option<&'a (Posture, Vec<Posture>)>,
+    middle: &'a [&'a Posture],
+    approach: Option<&'a (Posture, Vec<Posture>)>,
+}
+
+impl Stitched<'_> {
+    /// The plan's steps, each with its jump from the one before and its
+    /// kind (start, retreat, move, approach).
+    fn steps(
+        &self,
+        robot: &Robot,
+        structure: &Structure,
+        options: &PosePlanOptions,
+    ) -> Vec<PlanStep> {
+        let mut postures: Vec<(&Posture, StepKind)> = Vec::new();
+        if let Some((q, line)) = self.retreat {
+            postures.push((q, StepKind::Start));
+            postures.extend(line.iter().map(|p| (p, StepKind::Retreat)));
+        }
+        for (k, q) in self.middle.iter().enumerate() {
+            match (k, self.retreat.is_some()) {
+                (0, true) => {}
+                (0, false) => postures.push((q, StepKind::Start)),
+                _ => postures.push((q, StepKind::Move)),
+            }
+        }
+        if let Some((q, line)) = self.approach {
+            let back = line.iter().rev().skip(1).chain(std::iter::once(q));
+            postures.extend(back.map(|p| (p, StepKind::Approach)));
+        }
+        let bound = options.joint.bound;
+        let mut steps: Vec<PlanStep> = Vec::with_capacity(postures.len());
+        for (q, kind) in postures {
+            let jump = steps
+                .last()
+                .map_or(0.0, |s| bound.posture_distance(&s.posture, q));
+            steps.push(step_of(robot, structure, q, jump, kind));
+        }
+        steps
+    }
 }
