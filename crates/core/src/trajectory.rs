@@ -159,25 +159,13 @@ pub fn attempt(
         steps: Vec::with_capacity(points.len()),
         outcome: Outcome::Reached,
     };
-    let Some(b) = ws.branch_index(branch) else {
-        traj.outcome = Outcome::NoStart {
-            reason: format!("{} is not a branch of this slice", branch.label()),
-        };
-        return traj;
-    };
     let layer = request.layer.min(ws.slice.grid.layers - 1);
-    let start_node = ws.slice.grid.nearest_in(&points[0], layer);
-    let Some(witness) = ws.branches[b].witness(start_node) else {
-        traj.outcome = Outcome::NoStart {
-            reason: format!(
-                "the grid node nearest the start ({:.1}, {:.1}, {:.1}) is not reachable on {}",
-                points[0].x,
-                points[0].y,
-                points[0].z,
-                branch.label()
-            ),
-        };
-        return traj;
+    let witness = match start_witness(ws, branch, &points[0], layer) {
+        Ok(w) => w,
+        Err(reason) => {
+            traj.outcome = Outcome::NoStart { reason };
+            return traj;
+        }
     };
     // At the orientation of the request's layer.
     let rotation = ws.slice.layer_rotation(layer);
@@ -201,15 +189,8 @@ pub fn attempt(
     // nearest node, up to half a cell away.
     let Some((start, q)) = follower.settle(&points[0], &rotation, branch, &witness, SETTLE_SCALE)
     else {
-        let block = Block::new(
-            robot,
-            ws,
-            &rotation,
-            branch,
-            points[0],
-            witness,
-            SETTLE_SCALE,
-        );
+        let at = points[0];
+        let block = Block::new(robot, ws, &rotation, branch, at, witness, SETTLE_SCALE);
         let (step, reason) = block.explain(bound, options, follower.rng());
         traj.steps.push(step);
         traj.outcome = Outcome::NoStart { reason };
@@ -237,6 +218,29 @@ pub fn attempt(
         };
     }
     traj
+}
+
+/// The witness of the grid node nearest `start` in `layer` on `branch`,
+/// or why there is none.
+fn start_witness(
+    ws: &Workspace,
+    branch: Branch,
+    start: &Vector3<f64>,
+    layer: usize,
+) -> std::result::Result<Decision, String> {
+    let Some(b) = ws.branch_index(branch) else {
+        return Err(format!("{} is not a branch of this slice", branch.label()));
+    };
+    let start_node = ws.slice.grid.nearest_in(start, layer);
+    ws.branches[b].witness(start_node).ok_or_else(|| {
+        format!(
+            "the grid node nearest the start ({:.1}, {:.1}, {:.1}) is not reachable on {}",
+            start.x,
+            start.y,
+            start.z,
+            branch.label()
+        )
+    })
 }
 
 /// A step where no posture continues the motion, to be explained.
