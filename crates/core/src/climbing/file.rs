@@ -199,6 +199,76 @@ fn foothold(
     Ok(h)
 }
 
+/// The climb's goal and its tour (empty for one goal), from `[climb]`'s
+/// `goal` or `goals` (exactly one of them, `goals` not empty).
+fn goals_of(robot: &Robot, beams: &BeamSet, c: &ClimbFile) -> Result<(Goal, Vec<Goal>)> {
+    match (&c.goal, &c.goals) {
+        (Some(g), None) => Ok((goal_of(robot, beams, g, "climb.goal")?, Vec::new())),
+        (None, Some(gs)) if !gs.is_empty() => {
+            let tour = gs
+                .iter()
+                .enumerate()
+                .map(|(k, g)| goal_of(robot, beams, g, &format!("climb.goals[{k}]")))
+                .collect::<Result<Vec<Goal>>>()?;
+            Ok((tour[0].clone(), tour))
+        }
+        (None, Some(_)) => Err(Error::invalid(
+            "climb.goals",
+            "empty: give one goal or more",
+        )),
+        (Some(_), Some(_)) => Err(Error::invalid(
+            "climb.goals",
+            "give either `goal` (one climb) or `goals` (a tour), not both",
+        )),
+        (None, None) => Err(Error::invalid(
+            "climb.goal",
+            "missing: `goal = { beam = ... }` or a tour `goals = [...]`",
+        )),
+    }
+}
+
+/// Every beam of the file: its `[[beam]]`s (`beam`, taken out of it), then
+/// its members' parts, each
+/// valid and named once (the error names the beam's or member's key).
+fn all_beams(beam: Vec<BeamFile>, file: &StructureFile, robot: &Robot) -> Result<Vec<Beam>> {
+    let mut beams = beam
+        .into_iter()
+        .enumerate()
+        .map(|(i, b)| b.validate(i))
+        .collect::<Result<Vec<Beam>>>()?;
+    let frame = Frame {
+        up: file.up,
+        nodes: &file.node,
+        members: &file.member,
+        sections: &file.sections,
+    };
+    unique_names(file.member.iter().map(|m| m.name.as_str()), |i| {
+        format!("member[{i}].name")
+    })?;
+    let from_members = member_beams(&frame, robot)?;
+    let first_part = beams.len();
+    beams.extend(from_members);
+    if beams.is_empty() {
+        return Err(Error::invalid(
+            "beam",
+            "the structure has no beam and no member",
+        ));
+    }
+    unique_names(beams.iter().map(|b| b.name.as_str()), |i| {
+        if i < first_part {
+            format!("beam[{i}].name")
+        } else {
+            let part = &beams[i].name;
+            let member = part.split('/').next().unwrap_or(part);
+            match file.member.iter().position(|m| m.name == member) {
+                Some(k) => format!("member[{k}].name"),
+                None => "member".to_string(),
+            }
+        }
+    })?;
+    Ok(beams)
+}
+
 /// The goal of `g`; errors name `field` and its keys.
 fn goal_of(robot: &Robot, beams: &BeamSet, g: &GoalFile, field: &str) -> Result<Goal> {
     match (&g.foot, &g.face, g.at) {
@@ -277,46 +347,11 @@ impl ClimbStructure {
     /// Parses and validates a structure file's text for `robot`; `origin`
     /// names the source in errors. Errors name the key.
     pub fn from_toml_str(text: &str, origin: &str, robot: &Robot) -> Result<Self> {
-        let file: StructureFile = toml::from_str(text).map_err(|source| Error::Toml {
+        let mut file: StructureFile = toml::from_str(text).map_err(|source| Error::Toml {
             origin: origin.to_string(),
             source,
         })?;
-        let mut beams = file
-            .beam
-            .into_iter()
-            .enumerate()
-            .map(|(i, b)| b.validate(i))
-            .collect::<Result<Vec<Beam>>>()?;
-        let frame = Frame {
-            up: file.up,
-            nodes: &file.node,
-            members: &file.member,
-            sections: &file.sections,
-        };
-        unique_names(file.member.iter().map(|m| m.name.as_str()), |i| {
-            format!("member[{i}].name")
-        })?;
-        let from_members = member_beams(&frame, robot)?;
-        let first_part = beams.len();
-        beams.extend(from_members);
-        if beams.is_empty() {
-            return Err(Error::invalid(
-                "beam",
-                "the structure has no beam and no member",
-            ));
-        }
-        unique_names(beams.iter().map(|b| b.name.as_str()), |i| {
-            if i < first_part {
-                format!("beam[{i}].name")
-            } else {
-                let part = &beams[i].name;
-                let member = part.split('/').next().unwrap_or(part);
-                match file.member.iter().position(|m| m.name == member) {
-                    Some(k) => format!("member[{k}].name"),
-                    None => "member".to_string(),
-                }
-            }
-        })?;
+        let beams = all_beams(std::mem::take(&mut file.beam), &file, robot)?;
         let gravity = match file.gravity {
             Some(g) => crate::statics::gravity("gravity", g)?,
             None => None,
@@ -331,35 +366,7 @@ impl ClimbStructure {
             end(&c.start.a, "climb.start.a")?,
             end(&c.start.b, "climb.start.b")?,
         ];
-        let (goal, tour) = match (&c.goal, &c.goals) {
-            (Some(g), None) => (goal_of(robot, &beams, g, "climb.goal")?, Vec::new()),
-            (None, Some(gs)) if !gs.is_empty() => {
-                let tour = gs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, g)| goal_of(robot, &beams, g, &format!("climb.goals[{k}]")))
-                    .collect::<Result<Vec<Goal>>>()?;
-                (tour[0].clone(), tour)
-            }
-            (None, Some(_)) => {
-                return Err(Error::invalid(
-                    "climb.goals",
-                    "empty: give one goal or more",
-                ));
-            }
-            (Some(_), Some(_)) => {
-                return Err(Error::invalid(
-                    "climb.goals",
-                    "give either `goal` (one climb) or `goals` (a tour), not both",
-                ));
-            }
-            (None, None) => {
-                return Err(Error::invalid(
-                    "climb.goal",
-                    "missing: `goal = { beam = ... }` or a tour `goals = [...]`",
-                ));
-            }
-        };
+        let (goal, tour) = goals_of(robot, &beams, &c)?;
         let fixed = start[0].pose(robot, &beams);
         // The geometry here; under gravity `climb` checks the stance again
         // (the gravity may be overridden before it).
