@@ -315,23 +315,7 @@ impl Scene {
 
 impl SceneFile {
     fn validate(self) -> Result<Scene> {
-        let rotation = match (self.orientation.matrix, self.orientation.euler_zyx_deg) {
-            (Some(m), None) => {
-                rotation_from_matrix(&Matrix3::from_fn(|i, j| m[i][j]), "orientation.matrix")?
-            }
-            (None, Some(e)) => {
-                for (k, v) in e.iter().enumerate() {
-                    finite(&format!("orientation.euler_zyx_deg[{k}]"), *v)?;
-                }
-                rotation_from_euler_zyx_deg(e)
-            }
-            _ => {
-                return Err(Error::invalid(
-                    "orientation",
-                    "give exactly one of `matrix` (rows) or `euler_zyx_deg` ([z, y, x])",
-                ));
-            }
-        };
+        let rotation = self.orientation.rotation()?;
         let grid = Grid::new([
             self.grid.x.to_axis("x")?,
             self.grid.y.to_axis("y")?,
@@ -362,21 +346,7 @@ impl SceneFile {
         };
         let trajectory = self.trajectory.map(|t| t.validate(case)).transpose()?;
         let plan = self.plan.map(|p| p.validate(case)).transpose()?;
-        let beams = self
-            .beams
-            .into_iter()
-            .enumerate()
-            .map(|(i, b)| b.validate(i))
-            .collect::<Result<Vec<_>>>()?;
-        unique_names(beams.iter().map(|b| b.name.as_str()), |i| {
-            format!("beam[{i}].name")
-        })?;
-        if beams.iter().filter(|b| b.support).count() > 1 {
-            return Err(Error::invalid(
-                "beam",
-                "more than one beam has `support = true`: foot A stands on one",
-            ));
-        }
+        let beams = scene_beams(self.beams)?;
         let gravity = match self.gravity {
             Some(g) => crate::statics::gravity("gravity", g)?,
             None => None,
@@ -403,6 +373,46 @@ impl SceneFile {
             plan,
         })
     }
+}
+
+impl OrientationFile {
+    /// R of the slice from `matrix` or `euler_zyx_deg` (exactly one).
+    fn rotation(&self) -> Result<Rotation3<f64>> {
+        match (self.matrix, self.euler_zyx_deg) {
+            (Some(m), None) => {
+                rotation_from_matrix(&Matrix3::from_fn(|i, j| m[i][j]), "orientation.matrix")
+            }
+            (None, Some(e)) => {
+                for (k, v) in e.iter().enumerate() {
+                    finite(&format!("orientation.euler_zyx_deg[{k}]"), *v)?;
+                }
+                Ok(rotation_from_euler_zyx_deg(e))
+            }
+            _ => Err(Error::invalid(
+                "orientation",
+                "give exactly one of `matrix` (rows) or `euler_zyx_deg` ([z, y, x])",
+            )),
+        }
+    }
+}
+
+/// The scene's beams, each valid and named once, at most one the support.
+fn scene_beams(files: Vec<BeamFile>) -> Result<Vec<Beam>> {
+    let beams = files
+        .into_iter()
+        .enumerate()
+        .map(|(i, b)| b.validate(i))
+        .collect::<Result<Vec<_>>>()?;
+    unique_names(beams.iter().map(|b| b.name.as_str()), |i| {
+        format!("beam[{i}].name")
+    })?;
+    if beams.iter().filter(|b| b.support).count() > 1 {
+        return Err(Error::invalid(
+            "beam",
+            "more than one beam has `support = true`: foot A stands on one",
+        ));
+    }
+    Ok(beams)
 }
 
 impl TrajectoryFile {
