@@ -103,79 +103,11 @@ pub fn write_csv(out: &mut dyn Write, varies: &[Vary], rows: &[SweepRow]) -> std
 /// a row's values do not match the keys.
 #[cfg(feature = "parquet")]
 pub fn record_batch(varies: &[Vary], rows: &[SweepRow]) -> std::io::Result<RecordBatch> {
-    let n = rows.len();
-    let f = || Float64Builder::with_capacity(n);
-    let u = || UInt64Builder::with_capacity(n);
-    let mut design = u();
-    let mut keys: Vec<Float64Builder> = varies.iter().map(|_| f()).collect();
-    let mut scene = StringBuilder::new();
-    let (mut s1, mut s2) = (
-        arrow_array::builder::Int8Builder::new(),
-        arrow_array::builder::Int8Builder::new(),
-    );
-    let mut error = StringBuilder::new();
-    let mut counts: [UInt64Builder; 4] = [u(), u(), u(), u()];
-    let mut measures: [Float64Builder; 5] = [f(), f(), f(), f(), f()];
-    let mut blocked = BooleanBuilder::new();
-    let mut at: [Float64Builder; 3] = [f(), f(), f()];
-    let mut ok = BooleanBuilder::new();
+    let mut builders = Builders::new(rows.len(), varies.len());
     for r in rows {
-        design.append_value(r.design.index as u64);
-        for (b, v) in keys.iter_mut().zip(&r.design.values) {
-            b.append_value(*v);
-        }
-        scene.append_value(&r.scene);
-        s1.append_option(r.sigma.map(|s| s[0]));
-        s2.append_option(r.sigma.map(|s| s[1]));
-        error.append_option(r.error.as_deref());
-        let m = r.metrics.as_ref();
-        let c = m.map(|m| [m.reachable, m.components, m.boundary, m.barrier]);
-        for (k, b) in counts.iter_mut().enumerate() {
-            b.append_option(c.map(|c| c[k] as u64));
-        }
-        let x = m.map(|m| {
-            [
-                m.area_cm2,
-                m.largest_area_cm2,
-                m.boundary_length_cm,
-                m.barrier_length_cm,
-                m.union_area_cm2,
-            ]
-        });
-        for (k, b) in measures.iter_mut().enumerate() {
-            b.append_option(x.map(|x| x[k]));
-        }
-        blocked.append_option(m.and_then(|m| m.blocked));
-        for (k, b) in at.iter_mut().enumerate() {
-            b.append_option(m.and_then(|m| m.blocked_at).map(|p| p[k]));
-        }
-        ok.append_value(r.error.is_none());
+        builders.push(r);
     }
-    let [reachable, components, boundary, barrier] = counts;
-    let [area, largest, boundary_length, barrier_length, union] = measures;
-    let mut arrays: Vec<ArrayRef> = vec![Arc::new(design.finish())];
-    arrays.extend(keys.iter_mut().map(|b| Arc::new(b.finish()) as ArrayRef));
-    let finish_u = |mut b: UInt64Builder| Arc::new(b.finish()) as ArrayRef;
-    let finish_f = |mut b: Float64Builder| Arc::new(b.finish()) as ArrayRef;
-    arrays.push(Arc::new(scene.finish()));
-    arrays.push(Arc::new(s1.finish()));
-    arrays.push(Arc::new(s2.finish()));
-    arrays.push(Arc::new(error.finish()));
-    arrays.push(finish_u(reachable));
-    arrays.push(finish_f(area));
-    arrays.push(finish_u(components));
-    arrays.push(finish_f(largest));
-    arrays.push(finish_u(boundary));
-    arrays.push(finish_f(boundary_length));
-    arrays.push(finish_u(barrier));
-    arrays.push(finish_f(barrier_length));
-    arrays.push(finish_f(union));
-    arrays.push(Arc::new(blocked.finish()));
-    let [ax, ay, az] = at;
-    arrays.push(finish_f(ax));
-    arrays.push(finish_f(ay));
-    arrays.push(finish_f(az));
-    arrays.push(Arc::new(ok.finish()));
+    let arrays = builders.finish();
     let keys: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
     let fields: Vec<Field> = columns(varies)
         .into_iter()
@@ -190,6 +122,108 @@ pub fn record_batch(varies: &[Vary], rows: &[SweepRow]) -> std::io::Result<Recor
         })
         .collect();
     RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays).map_err(std::io::Error::other)
+}
+
+/// The sweep table's column builders, in the order of [`columns`].
+#[cfg(feature = "parquet")]
+struct Builders {
+    design: UInt64Builder,
+    keys: Vec<Float64Builder>,
+    scene: StringBuilder,
+    sigma: [arrow_array::builder::Int8Builder; 2],
+    error: StringBuilder,
+    /// reachable, components, boundary, barrier.
+    counts: [UInt64Builder; 4],
+    /// area, largest area, boundary length, barrier length, union area.
+    measures: [Float64Builder; 5],
+    blocked: BooleanBuilder,
+    at: [Float64Builder; 3],
+    ok: BooleanBuilder,
+}
+
+#[cfg(feature = "parquet")]
+impl Builders {
+    fn new(n: usize, keys: usize) -> Self {
+        let f = || Float64Builder::with_capacity(n);
+        let u = || UInt64Builder::with_capacity(n);
+        let i = arrow_array::builder::Int8Builder::new;
+        Builders {
+            design: u(),
+            keys: (0..keys).map(|_| f()).collect(),
+            scene: StringBuilder::new(),
+            sigma: [i(), i()],
+            error: StringBuilder::new(),
+            counts: [u(), u(), u(), u()],
+            measures: [f(), f(), f(), f(), f()],
+            blocked: BooleanBuilder::new(),
+            at: [f(), f(), f()],
+            ok: BooleanBuilder::new(),
+        }
+    }
+
+    fn push(&mut self, r: &SweepRow) {
+        self.design.append_value(r.design.index as u64);
+        for (b, v) in self.keys.iter_mut().zip(&r.design.values) {
+            b.append_value(*v);
+        }
+        self.scene.append_value(&r.scene);
+        for (k, b) in self.sigma.iter_mut().enumerate() {
+            b.append_option(r.sigma.map(|s| s[k]));
+        }
+        self.error.append_option(r.error.as_deref());
+        let m = r.metrics.as_ref();
+        let c = m.map(|m| [m.reachable, m.components, m.boundary, m.barrier]);
+        for (k, b) in self.counts.iter_mut().enumerate() {
+            b.append_option(c.map(|c| c[k] as u64));
+        }
+        let x = m.map(|m| {
+            [
+                m.area_cm2,
+                m.largest_area_cm2,
+                m.boundary_length_cm,
+                m.barrier_length_cm,
+                m.union_area_cm2,
+            ]
+        });
+        for (k, b) in self.measures.iter_mut().enumerate() {
+            b.append_option(x.map(|x| x[k]));
+        }
+        self.blocked.append_option(m.and_then(|m| m.blocked));
+        for (k, b) in self.at.iter_mut().enumerate() {
+            b.append_option(m.and_then(|m| m.blocked_at).map(|p| p[k]));
+        }
+        self.ok.append_value(r.error.is_none());
+    }
+
+    /// The columns in the order of [`columns`].
+    fn finish(mut self) -> Vec<ArrayRef> {
+        let u = |b: &mut UInt64Builder| Arc::new(b.finish()) as ArrayRef;
+        let f = |b: &mut Float64Builder| Arc::new(b.finish()) as ArrayRef;
+        let [reachable, components, boundary, barrier] = &mut self.counts;
+        let [area, largest, boundary_length, barrier_length, union] = &mut self.measures;
+        let mut arrays: Vec<ArrayRef> = vec![u(&mut self.design)];
+        arrays.extend(self.keys.iter_mut().map(f));
+        arrays.push(Arc::new(self.scene.finish()));
+        for s in &mut self.sigma {
+            arrays.push(Arc::new(s.finish()));
+        }
+        arrays.push(Arc::new(self.error.finish()));
+        arrays.extend([
+            u(reachable),
+            f(area),
+            u(components),
+            f(largest),
+            u(boundary),
+            f(boundary_length),
+            u(barrier),
+            f(barrier_length),
+            f(union),
+        ]);
+        arrays.push(Arc::new(self.blocked.finish()));
+        arrays.extend(self.at.iter_mut().map(f));
+        arrays.push(Arc::new(self.ok.finish()));
+        arrays
+    }
 }
 
 /// Writes the sweep table as Parquet (Snappy).
