@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use super::ContinuityBound;
 use super::goal::{NoPosture, PosePosture, PoseSetError, PoseSetOptions, pose_postures};
-use super::rrt::{Budget, RrtOptions, SearchFailure, SearchStats, rrt_connect};
+use super::rrt::{Budget, RrtOptions, Search, SearchFailure, SearchStats, rrt_connect};
 use super::space::Space;
 use super::stance::StanceSpace;
 use crate::error::{Error, Result};
@@ -388,14 +388,28 @@ pub fn plan_between(
     let start_postures: Vec<Posture> = starts.iter().map(|p| p.posture).collect();
     let search = rrt_connect(&space, &start_postures, &goal_postures, &options.rrt())?;
     plan.stats = search.stats;
+    plan.outcome = outcome_of(robot, &space, search, options);
+    plan.total_time = clock.elapsed();
+    Ok(plan)
+}
+
+/// What a joint-space search found: the path with its steps and
+/// lengths, or why not (the time limit or the iteration budget: every
+/// root was checked feasible before).
+fn outcome_of(
+    robot: &Robot,
+    space: &StanceSpace,
+    search: Search<Posture>,
+    options: &JointPlanOptions,
+) -> JointOutcome {
     let (start_nodes, goal_nodes) = (search.stats.start_nodes, search.stats.goal_nodes);
-    plan.outcome = match search.outcome {
+    match search.outcome {
         Ok(c) => JointOutcome::Found(JointPath {
             steps: c.path.iter().map(|q| step(robot, q)).collect(),
             start: c.start,
             goal: c.goal,
-            length: path_length(&space, &c.path),
-            tree_length: path_length(&space, &c.tree_path),
+            length: path_length(space, &c.path),
+            tree_length: path_length(space, &c.tree_path),
             tree_vertices: c.tree_path.len(),
         }),
         Err(SearchFailure::TimeLimit) => JointOutcome::NotFound(NoJointPath::TimeLimit {
@@ -410,9 +424,7 @@ pub fn plan_between(
             start_nodes,
             goal_nodes,
         }),
-    };
-    plan.total_time = clock.elapsed();
-    Ok(plan)
+    }
 }
 
 /// The start postures (as pose postures, branch of the start's own case)
