@@ -198,28 +198,8 @@ fn row_group(
         })
         .collect();
     let new: [bool; 4] = std::array::from_fn(|k| !encoded.contains(&keys[k].0));
-    let ((coordinates, flags), (witnesses, (component, status))) = rayon::join(
-        || {
-            rayon::join(
-                || {
-                    new.contains(&true)
-                        .then(|| columns::coordinates(ws, rows.clone(), new))
-                },
-                || branch_flags(branch, rows.clone()),
-            )
-        },
-        || {
-            rayon::join(
-                || witness_keys(ws, robot, branch, rows.clone()),
-                || {
-                    rayon::join(
-                        || component_column(branch, rows.clone()),
-                        || status_keys(ws, branch, rows.clone()),
-                    )
-                },
-            )
-        },
-    );
+    let ((coordinates, flags), (witnesses, (component, status))) =
+        parts(ws, robot, branch, rows.clone(), new);
     let mut columns: Vec<Option<Column>> = (0..COLUMNS.len()).map(|_| None).collect();
     let mut put = |column: usize, c: Column| columns[column] = Some(c);
     for (key, chunk) in coordinate_chunks(&keys, coordinates, encoded) {
@@ -260,6 +240,46 @@ fn row_group(
         .into_iter()
         .map(|c| c.expect("every column built"))
         .collect()
+}
+
+/// [`parts`]: ((coordinates, flags), (witnesses, (component, status))).
+type RowGroupParts = (
+    (Option<Coordinates>, [Vec<bool>; 6]),
+    ([Keyed; 3], (arrow_array::ArrayRef, (Vec<&'static str>, Vec<u32>))),
+);
+
+/// The row group's parts, computed in parallel: the coordinates not
+/// encoded yet (`new`), the flags, the witnesses, the component and the
+/// status.
+fn parts(
+    ws: &Workspace,
+    robot: &Robot,
+    branch: &BranchWorkspace,
+    rows: Range<usize>,
+    new: [bool; 4],
+) -> RowGroupParts {
+    rayon::join(
+        || {
+            rayon::join(
+                || {
+                    new.contains(&true)
+                        .then(|| columns::coordinates(ws, rows.clone(), new))
+                },
+                || branch_flags(branch, rows.clone()),
+            )
+        },
+        || {
+            rayon::join(
+                || witness_keys(ws, robot, branch, rows.clone()),
+                || {
+                    rayon::join(
+                        || component_column(branch, rows.clone()),
+                        || status_keys(ws, branch, rows.clone()),
+                    )
+                },
+            )
+        },
+    )
 }
 
 /// The index and position chunks of the four coordinates under their
