@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::face::Foothold;
 use super::file::{ClimbStructure, Foot};
-use super::search::{Climb, ClimbOutcome};
+use super::search::{Climb, ClimbOutcome, ClimbStep};
 use super::timed::ClimbTimeline;
 use crate::formats::{PostureRecord, rotation_rows};
 use crate::kinematics::{Pose, forward};
@@ -164,6 +164,65 @@ pub struct ClimbReport {
     pub duration_s: Option<f64>,
 }
 
+/// Step `k` of a climb as climb.json writes it: its samples' poses in the
+/// world, load factors with support on the step's fixed foot (under
+/// gravity, with the robot's statics `params`) and times (`timed`).
+fn step_record(
+    robot: &Robot,
+    s: &ClimbStructure,
+    st: &ClimbStep,
+    params: Option<StaticsParams>,
+    timed: Option<&ClimbTimeline>,
+    k: usize,
+) -> StepRecord {
+    let first = timed.map(|tl| tl.steps[k].start);
+    // Support on the step's fixed foot: gravity in its frame.
+    let support = s.beams.gravity().zip(params).map(|(g, params)| Support {
+        gravity: st.fixed_pose.rotation.inverse() * g,
+        params,
+    });
+    let motion: Vec<SampleRecord> = st
+        .motion
+        .steps
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let fixed: PoseRecord = (&st.fixed_pose).into();
+            let moving: PoseRecord = (&(st.fixed_pose * forward(robot, &m.posture))).into();
+            let (foot_a, foot_b) = match st.moving {
+                Foot::A => (moving, fixed),
+                Foot::B => (fixed, moving),
+            };
+            SampleRecord {
+                posture: (&m.posture).into(),
+                foot_a,
+                foot_b,
+                load_factor: support.map(|sp| sp.load_factor(robot, &m.posture).value()),
+                t: timed
+                    .as_ref()
+                    .zip(first)
+                    .map(|(tl, first)| tl.timeline.times[first + i]),
+            }
+        })
+        .collect();
+    let min_load_factor = support.map(|_| {
+        motion
+            .iter()
+            .filter_map(|m| m.load_factor)
+            .fold(f64::INFINITY, f64::min)
+    });
+    StepRecord {
+        moving: if st.moving == Foot::A { "A" } else { "B" },
+        fixed_pose: (&st.fixed_pose).into(),
+        from: FootholdRecord::new(robot, s, &st.from),
+        to: FootholdRecord::new(robot, s, &st.to),
+        motion,
+        leg: st.leg,
+        min_load_factor,
+        duration_s: timed.map(|tl| tl.step_duration(k)),
+    }
+}
+
 impl ClimbReport {
     /// The report of `climb` on `s` for `robot`.
     pub fn new(robot: &Robot, s: &ClimbStructure, climb: &Climb, sources: [Source; 2]) -> Self {
@@ -174,56 +233,7 @@ impl ClimbReport {
             .steps
             .iter()
             .enumerate()
-            .map(|(k, st)| {
-                let first = timed.as_ref().map(|tl| tl.steps[k].start);
-                // Support on the step's fixed foot: gravity in its frame.
-                let support = s.beams.gravity().zip(params).map(|(g, params)| Support {
-                    gravity: st.fixed_pose.rotation.inverse() * g,
-                    params,
-                });
-                let motion: Vec<SampleRecord> = st
-                    .motion
-                    .steps
-                    .iter()
-                    .enumerate()
-                    .map(|(i, m)| {
-                        let fixed: PoseRecord = (&st.fixed_pose).into();
-                        let moving: PoseRecord =
-                            (&(st.fixed_pose * forward(robot, &m.posture))).into();
-                        let (foot_a, foot_b) = match st.moving {
-                            Foot::A => (moving, fixed),
-                            Foot::B => (fixed, moving),
-                        };
-                        SampleRecord {
-                            posture: (&m.posture).into(),
-                            foot_a,
-                            foot_b,
-                            load_factor: support
-                                .map(|sp| sp.load_factor(robot, &m.posture).value()),
-                            t: timed
-                                .as_ref()
-                                .zip(first)
-                                .map(|(tl, first)| tl.timeline.times[first + i]),
-                        }
-                    })
-                    .collect();
-                let min_load_factor = support.map(|_| {
-                    motion
-                        .iter()
-                        .filter_map(|m| m.load_factor)
-                        .fold(f64::INFINITY, f64::min)
-                });
-                StepRecord {
-                    moving: if st.moving == Foot::A { "A" } else { "B" },
-                    fixed_pose: (&st.fixed_pose).into(),
-                    from: FootholdRecord::new(robot, s, &st.from),
-                    to: FootholdRecord::new(robot, s, &st.to),
-                    motion,
-                    leg: st.leg,
-                    min_load_factor,
-                    duration_s: timed.as_ref().map(|tl| tl.step_duration(k)),
-                }
-            })
+            .map(|(k, st)| step_record(robot, s, st, params, timed.as_ref(), k))
             .collect();
         ClimbReport {
             status: if climb.outcome == ClimbOutcome::Found {

@@ -245,7 +245,10 @@ fn row_group(
 /// [`parts`]: ((coordinates, flags), (witnesses, (component, status))).
 type RowGroupParts = (
     (Option<Coordinates>, [Vec<bool>; 6]),
-    ([Keyed; 3], (arrow_array::ArrayRef, (Vec<&'static str>, Vec<u32>))),
+    (
+        [Keyed; 3],
+        (arrow_array::ArrayRef, (Vec<&'static str>, Vec<u32>)),
+    ),
 );
 
 /// The row group's parts, computed in parallel: the coordinates not
