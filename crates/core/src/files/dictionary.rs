@@ -98,6 +98,18 @@ impl DoubleColumn {
     }
 }
 
+/// A page's bytes compressed as the column asks (none or Snappy).
+fn compress(compression: Compression, raw: Vec<u8>) -> ParquetResult<Bytes> {
+    match compression {
+        Compression::UNCOMPRESSED => Ok(Bytes::from(raw)),
+        Compression::SNAPPY => snap::raw::Encoder::new()
+            .compress_vec(&raw)
+            .map(Bytes::from)
+            .map_err(|e| ParquetError::External(Box::new(e))),
+        other => Err(ParquetError::NYI(format!("{other} in a dictionary chunk"))),
+    }
+}
+
 /// Encodes `column` as one column chunk of column `descr` (offsets from 0).
 pub(crate) fn encode_keyed(
     descr: &ColumnDescPtr,
@@ -105,16 +117,7 @@ pub(crate) fn encode_keyed(
     column: &Keyed,
 ) -> ParquetResult<(Bytes, ColumnCloseResult)> {
     let compression = props.compression(descr.path());
-    let compress = |raw: Vec<u8>| -> ParquetResult<Bytes> {
-        match compression {
-            Compression::UNCOMPRESSED => Ok(Bytes::from(raw)),
-            Compression::SNAPPY => snap::raw::Encoder::new()
-                .compress_vec(&raw)
-                .map(Bytes::from)
-                .map_err(|e| ParquetError::External(Box::new(e))),
-            other => Err(ParquetError::NYI(format!("{other} in a dictionary chunk"))),
-        }
-    };
+    let compress = |raw: Vec<u8>| compress(compression, raw);
     let nullable = descr.max_def_level() > 0;
     let (dictionary, distinct) = plain(&column.values);
     let bit_width = bits_for(distinct.saturating_sub(1) as u64);

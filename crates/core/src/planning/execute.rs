@@ -252,35 +252,14 @@ impl<'a> Executor<'a> {
             let target = problems[0].normalise(c.decision);
             out = match self.self_motion(from, target) {
                 Ok(steps) => steps,
-                Err(mut b) => {
-                    b.reason += &format!(
-                        " (towards the posture where it meets {})",
-                        to_branch.label()
-                    );
-                    if joint::reaches_branch(self.ws, from.branch, to_branch) {
-                        // The joint space over both sheets, foot B free to
-                        // move on the slice: the hip flips wherever the
-                        // legs allow, and the search ends on the other
-                        // branch at this node.
-                        let aim = Aim {
-                            position: p,
-                            gamma_deg: g,
-                            decisions: vec![problems[1].normalise(c.decision)],
-                            draw: true,
-                            sigma2: Some(to_branch.sigma2()),
-                        };
-                        return self.connect(from, &[aim], 1, b);
+                Err(b) => {
+                    let other = problems[1].normalise(c.decision);
+                    let (steps, changed) =
+                        self.change_by_joint(from, to_branch, target, other, b)?;
+                    if changed {
+                        return Ok(steps);
                     }
-                    // The joint space, foot B free to move on the slice
-                    // and back.
-                    let aim = Aim {
-                        position: p,
-                        gamma_deg: g,
-                        decisions: vec![target],
-                        draw: false,
-                        sigma2: None,
-                    };
-                    self.connect(from, &[aim], 1, b)?
+                    steps
                 }
             };
             target
@@ -310,6 +289,34 @@ impl<'a> Executor<'a> {
         }
         out.push(self.make_step(p, g, to_branch, (target, qb), jump, StepKind::BranchChange));
         Ok(out)
+    }
+
+    /// Where the self-motion to the change's decision `target` blocked
+    /// (`b`): the joint space, foot B free to move on the slice. Over both
+    /// sheets when the planner reaches `to_branch` (the hip flips wherever
+    /// the legs allow, the search ends on it at this node at `other`, the
+    /// change's decision there: true), else to `target` and back (false).
+    fn change_by_joint(
+        &mut self,
+        from: &PlanStep,
+        to_branch: Branch,
+        target: Decision,
+        other: Decision,
+        mut b: Blocked,
+    ) -> Result<(Vec<PlanStep>, bool), Blocked> {
+        b.reason += &format!(
+            " (towards the posture where it meets {})",
+            to_branch.label()
+        );
+        let over_both = joint::reaches_branch(self.ws, from.branch, to_branch);
+        let aim = Aim {
+            position: from.position,
+            gamma_deg: from.gamma_deg,
+            decisions: vec![if over_both { other } else { target }],
+            draw: over_both,
+            sigma2: over_both.then(|| to_branch.sigma2()),
+        };
+        Ok((self.connect(from, &[aim], 1, b)?, over_both))
     }
 
     /// Steps of a self-motion at `from`'s pose (foot B fixed) to `target`:
