@@ -181,54 +181,62 @@ pub fn run_main(args: &MainArgs) -> Result<()> {
     logging::log_run(&recorder.rec, &run)?;
     let saved = recorder.finish()?;
     if !args.slice.scene.quiet {
-        println!("{}", ws.report(&scene.name));
-        if let Some(t) = &traj {
-            println!("{}", t.describe(&ws));
-        }
-        if let Some(p) = &plan {
-            println!("{}", p.describe());
-        }
-        println!(
-            "barrier inspection: {} postures on {} (timeline `barrier`)",
-            inspections.len(),
-            ws.branches[inspect_branch].branch.label()
-        );
-        if !ws.structure.is_empty() {
-            let closed_nodes: usize = ws
-                .branches
-                .iter()
-                .map(|b| b.closed_by_structure.count())
-                .sum();
-            println!(
-                "structure: {} colliding beams close {closed_nodes} (node, branch) pairs the robot alone reaches; {} of their postures on timeline `structure`",
-                ws.structure.len(),
-                closed.len()
-            );
-        }
-        if let Some(g) = ws.slice.gravity {
-            let closed: usize = ws
-                .branches
-                .iter()
-                .map(|b| b.closed_by_gravity.count())
-                .sum();
-            println!(
-                "gravity ({}, {}, {}) m/s²: closes {closed} (node, branch) pairs reachable without it",
-                g.x, g.y, g.z
-            );
-        }
-        match &saved {
-            Some(path) => {
-                println!("wrote {}", path.display());
-                println!(
-                    "open it with: pip install rerun-sdk==0.36.3 && rerun {}",
-                    path.display()
-                );
-            }
-            None => println!("streamed to the viewer"),
-        }
+        print_main(&run, inspect_branch, saved.as_deref());
     }
     args.sink.serve_if_asked(saved.as_deref())?;
     Ok(())
+}
+
+/// The main job's summary on the terminal: the workspace, the trajectory,
+/// the plan, the inspections, what the structure and gravity close, where
+/// the recording went (`saved`: `None` when streamed).
+fn print_main(run: &Run, inspect_branch: usize, saved: Option<&std::path::Path>) {
+    let ws = run.workspace;
+    println!("{}", ws.report(&run.scene.name));
+    if let Some(t) = run.trajectory {
+        println!("{}", t.describe(&ws));
+    }
+    if let Some(p) = run.plan {
+        println!("{}", p.describe());
+    }
+    println!(
+        "barrier inspection: {} postures on {} (timeline `barrier`)",
+        run.inspections.len(),
+        ws.branches[inspect_branch].branch.label()
+    );
+    if !ws.structure.is_empty() {
+        let closed_nodes: usize = ws
+            .branches
+            .iter()
+            .map(|b| b.closed_by_structure.count())
+            .sum();
+        println!(
+            "structure: {} colliding beams close {closed_nodes} (node, branch) pairs the robot alone reaches; {} of their postures on timeline `structure`",
+            ws.structure.len(),
+            run.closed.len()
+        );
+    }
+    if let Some(g) = ws.slice.gravity {
+        let closed: usize = ws
+            .branches
+            .iter()
+            .map(|b| b.closed_by_gravity.count())
+            .sum();
+        println!(
+            "gravity ({}, {}, {}) m/s²: closes {closed} (node, branch) pairs reachable without it",
+            g.x, g.y, g.z
+        );
+    }
+    match saved {
+        Some(path) => {
+            println!("wrote {}", path.display());
+            println!(
+                "open it with: pip install rerun-sdk==0.36.3 && rerun {}",
+                path.display()
+            );
+        }
+        None => println!("streamed to the viewer"),
+    }
 }
 
 /// Feasible postures shown per decision space.
