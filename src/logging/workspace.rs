@@ -79,34 +79,11 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
     let stack = grid.layers > 1;
     let three_d = grid.axes.iter().all(|a| a.is_free());
     let plane = Plane::of(grid);
-    // A stack shows its first layer in the world (one orientation), and
-    // its (p_x, p_y, γ) space as surfaces under `stack/`.
-    let first_layer = |i: &usize| !stack || grid.layer(*i) == 0;
+    // A stack shows its first layer in the world (one orientation, in
+    // `log_clouds`), and its (p_x, p_y, γ) space as surfaces under `stack/`.
     for (b, bw) in ws.branches.iter().enumerate() {
         let base = format!("world/workspace/{}", bw.branch.path());
-        let color = branch_color(bw.branch);
-        let classes: Vec<(u16, String, rerun::Rgba32)> = bw
-            .component_sizes
-            .iter()
-            .enumerate()
-            .take(u16::MAX as usize - 1)
-            .map(|(k, size)| {
-                let c = shade(color, 1.0 - 0.08 * (k.min(5) as f32));
-                (
-                    k as u16 + 1,
-                    format!("{} component {} ({} nodes)", bw.branch.label(), k + 1, size),
-                    c.0,
-                )
-            })
-            .collect();
-        rec.log_static(
-            base.as_str(),
-            &AnnotationContext::new(
-                classes
-                    .iter()
-                    .map(|(id, label, c)| (*id, label.as_str(), *c)),
-            ),
-        )?;
+        log_components(rec, &base, bw)?;
         if stack {
             log_stack_surfaces(rec, ws, b)?;
         }
@@ -123,92 +100,161 @@ pub fn log_workspace(rec: &RecordingStream, ws: &Workspace, interior_points: boo
         if !three_d {
             lift[plane.normal()] = -(SHEET_BEHIND + f64::from(BRANCH_LIFT * spacing) * b as f64);
         }
-        let at = |i: usize| vec3(&(grid.position(i) + lift));
-        let reachable: Vec<usize> = bw.reachable.iter().filter(first_layer).collect();
-        let points = Points3D::new(reachable.iter().map(|&i| at(i)))
-            .with_class_ids(
-                reachable
-                    .iter()
-                    .map(|&i| bw.component(i).unwrap_or(0).min(u32::from(u16::MAX)) as u16),
-            )
-            .with_radii([radius]);
-        // Under gravity the nodes take the colour of their load factor.
-        let points = match load_colours(ws, bw, &reachable) {
-            Some(c) => points.with_colors(c),
-            None => points,
-        };
-        rec.log_static(format!("{base}/reachable"), &points)?;
-        if ws.structure.support().is_some() {
-            let closed: Vec<usize> = bw.closed_by_gravity.iter().filter(first_layer).collect();
-            rec.log_static(
-                format!("{base}/closed_by_gravity"),
-                &Points3D::new(closed.iter().map(|&i| at(i)))
-                    .with_colors([shade(colors::CLOSED_BY_GRAVITY, 1.0)])
-                    .with_radii([radius * 0.8])
-                    .with_labels(["closed by gravity"])
-                    .with_show_labels(false),
-            )?;
-        }
-        let boundary: Vec<usize> = bw
-            .boundary
-            .difference(&bw.barrier)
-            .iter()
-            .filter(first_layer)
-            .collect();
-        rec.log_static(
-            format!("{base}/boundary"),
-            &Points3D::new(boundary.iter().map(|&i| at(i)))
-                .with_colors([shade(color, 0.45)])
-                .with_radii([radius * 1.2]),
-        )?;
-        let barrier: Vec<usize> = bw.barrier.iter().filter(first_layer).collect();
-        rec.log_static(
-            format!("{base}/barrier"),
-            &Points3D::new(barrier.iter().map(|&i| at(i)))
-                .with_colors([shade(colors::BARRIER, 1.0)])
-                .with_radii([radius * 1.6])
-                .with_labels(["internal barrier"])
-                .with_show_labels(false),
-        )?;
-        if !ws.structure.is_empty() {
-            let closed: Vec<usize> = bw.closed_by_structure.iter().filter(first_layer).collect();
-            rec.log_static(
-                format!("{base}/closed_by_structure"),
-                &Points3D::new(closed.iter().map(|&i| at(i)))
-                    .with_colors([shade(colors::CLOSED, 1.0)])
-                    .with_radii([radius * 0.8])
-                    .with_labels(["closed by the structure"])
-                    .with_show_labels(false),
-            )?;
-        }
-        if bw.proof.is_some() {
-            for (path, set, color, label) in [
-                (
-                    "undecided",
-                    &bw.undecided,
-                    colors::UNDECIDED,
-                    "undecided: no proof, no witness",
-                ),
-                (
-                    "uncertain_barrier",
-                    &bw.uncertain_barrier,
-                    colors::UNCERTAIN,
-                    "barrier next to undecided nodes",
-                ),
-            ] {
-                let nodes: Vec<usize> = set.iter().filter(first_layer).collect();
-                rec.log_static(
-                    format!("{base}/{path}"),
-                    &Points3D::new(nodes.iter().map(|&i| at(i)))
-                        .with_colors([shade(color, 1.0)])
-                        .with_radii([radius * 1.4])
-                        .with_labels([label])
-                        .with_show_labels(false),
-                )?;
-            }
-        }
+        log_clouds(rec, ws, b, lift, radius)?;
     }
     log_branch_changes(rec, ws, radius)?;
+    Ok(())
+}
+
+/// The annotation context of a branch's components under `base`: one
+/// class per component, shaded from the branch's colour.
+fn log_components(
+    rec: &RecordingStream,
+    base: &str,
+    bw: &hyrecro_core::BranchWorkspace,
+) -> Result<()> {
+    let color = branch_color(bw.branch);
+    let classes: Vec<(u16, String, rerun::Rgba32)> = bw
+        .component_sizes
+        .iter()
+        .enumerate()
+        .take(u16::MAX as usize - 1)
+        .map(|(k, size)| {
+            let c = shade(color, 1.0 - 0.08 * (k.min(5) as f32));
+            (
+                k as u16 + 1,
+                format!("{} component {} ({} nodes)", bw.branch.label(), k + 1, size),
+                c.0,
+            )
+        })
+        .collect();
+    rec.log_static(
+        base,
+        &AnnotationContext::new(
+            classes
+                .iter()
+                .map(|(id, label, c)| (*id, label.as_str(), *c)),
+        ),
+    )?;
+    Ok(())
+}
+
+/// Branch `b`'s clouds of a 2D slice (or a volume's interior points):
+/// reachable nodes by component (or load factor), what gravity closes,
+/// the boundary, the barriers, what the structure closes, the proofs'
+/// undecided nodes; each node `lift`ed off the slice (cm).
+fn log_clouds(
+    rec: &RecordingStream,
+    ws: &Workspace,
+    b: usize,
+    lift: nalgebra::Vector3<f64>,
+    radius: f32,
+) -> Result<()> {
+    let grid = &ws.slice.grid;
+    let bw = &ws.branches[b];
+    let base = format!("world/workspace/{}", bw.branch.path());
+    let color = branch_color(bw.branch);
+    let stack = grid.layers > 1;
+    let first_layer = |i: &usize| !stack || grid.layer(*i) == 0;
+    let at = |i: usize| vec3(&(grid.position(i) + lift));
+    let reachable: Vec<usize> = bw.reachable.iter().filter(first_layer).collect();
+    let points = Points3D::new(reachable.iter().map(|&i| at(i)))
+        .with_class_ids(
+            reachable
+                .iter()
+                .map(|&i| bw.component(i).unwrap_or(0).min(u32::from(u16::MAX)) as u16),
+        )
+        .with_radii([radius]);
+    // Under gravity the nodes take the colour of their load factor.
+    let points = match load_colours(ws, bw, &reachable) {
+        Some(c) => points.with_colors(c),
+        None => points,
+    };
+    rec.log_static(format!("{base}/reachable"), &points)?;
+    if ws.structure.support().is_some() {
+        let closed: Vec<usize> = bw.closed_by_gravity.iter().filter(first_layer).collect();
+        rec.log_static(
+            format!("{base}/closed_by_gravity"),
+            &Points3D::new(closed.iter().map(|&i| at(i)))
+                .with_colors([shade(colors::CLOSED_BY_GRAVITY, 1.0)])
+                .with_radii([radius * 0.8])
+                .with_labels(["closed by gravity"])
+                .with_show_labels(false),
+        )?;
+    }
+    let boundary: Vec<usize> = bw
+        .boundary
+        .difference(&bw.barrier)
+        .iter()
+        .filter(first_layer)
+        .collect();
+    rec.log_static(
+        format!("{base}/boundary"),
+        &Points3D::new(boundary.iter().map(|&i| at(i)))
+            .with_colors([shade(color, 0.45)])
+            .with_radii([radius * 1.2]),
+    )?;
+    let barrier: Vec<usize> = bw.barrier.iter().filter(first_layer).collect();
+    rec.log_static(
+        format!("{base}/barrier"),
+        &Points3D::new(barrier.iter().map(|&i| at(i)))
+            .with_colors([shade(colors::BARRIER, 1.0)])
+            .with_radii([radius * 1.6])
+            .with_labels(["internal barrier"])
+            .with_show_labels(false),
+    )?;
+    log_closed(rec, ws, bw, &base, &at, radius)
+}
+
+/// Branch `bw`'s nodes the structure closes and, after proofs, the
+/// undecided nodes and the barriers next to them, at `at` (first layer).
+fn log_closed(
+    rec: &RecordingStream,
+    ws: &Workspace,
+    bw: &hyrecro_core::BranchWorkspace,
+    base: &str,
+    at: &dyn Fn(usize) -> [f32; 3],
+    radius: f32,
+) -> Result<()> {
+    let grid = &ws.slice.grid;
+    let first_layer = |i: &usize| grid.layers == 1 || grid.layer(*i) == 0;
+    if !ws.structure.is_empty() {
+        let closed: Vec<usize> = bw.closed_by_structure.iter().filter(first_layer).collect();
+        rec.log_static(
+            format!("{base}/closed_by_structure"),
+            &Points3D::new(closed.iter().map(|&i| at(i)))
+                .with_colors([shade(colors::CLOSED, 1.0)])
+                .with_radii([radius * 0.8])
+                .with_labels(["closed by the structure"])
+                .with_show_labels(false),
+        )?;
+    }
+    if bw.proof.is_some() {
+        for (path, set, color, label) in [
+            (
+                "undecided",
+                &bw.undecided,
+                colors::UNDECIDED,
+                "undecided: no proof, no witness",
+            ),
+            (
+                "uncertain_barrier",
+                &bw.uncertain_barrier,
+                colors::UNCERTAIN,
+                "barrier next to undecided nodes",
+            ),
+        ] {
+            let nodes: Vec<usize> = set.iter().filter(first_layer).collect();
+            rec.log_static(
+                format!("{base}/{path}"),
+                &Points3D::new(nodes.iter().map(|&i| at(i)))
+                    .with_colors([shade(color, 1.0)])
+                    .with_radii([radius * 1.4])
+                    .with_labels([label])
+                    .with_show_labels(false),
+            )?;
+        }
+    }
     Ok(())
 }
 
