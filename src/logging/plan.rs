@@ -112,42 +112,8 @@ pub fn log_plan_in(
 ) -> Result<()> {
     let stack_ws = ws.filter(|w| w.slice.grid.layers > 1);
     let stack = stack_ws.is_some();
-    let runs = runs(&plan.steps);
-    let strips = |map: &dyn Fn(&PlanStep) -> [f32; 3]| {
-        LineStrips3D::new(
-            runs.iter()
-                .map(|(_, r)| r.iter().map(map).collect::<Vec<_>>()),
-        )
-        .with_colors(runs.iter().map(|(b, _)| shade(branch_color(*b), 0.8)))
-        .with_radii([0.35])
-        .with_labels(runs.iter().map(|(b, _)| format!("plan on {}", b.label())))
-    };
     if !plan.steps.is_empty() {
-        rec.log_static("world/plan/route", &strips(&|s| vec3(&s.position)))?;
-        log_joint_segments(rec, plan)?;
-        if let Some(ws) = stack_ws
-            && Plane::of(&ws.slice.grid).middle_of.is_none()
-        {
-            rec.log_static("stack/plan/route", &strips(&|s| in_stack(ws, s)))?;
-        }
-        let changes: Vec<&PlanStep> = plan
-            .steps
-            .iter()
-            .filter(|s| s.kind == StepKind::BranchChange)
-            .collect();
-        if !changes.is_empty() {
-            rec.log_static(
-                "world/plan/branch_changes",
-                &Points3D::new(changes.iter().map(|s| vec3(&s.position)))
-                    .with_colors([Color::from_rgb(255, 255, 255)])
-                    .with_radii([1.2])
-                    .with_labels(
-                        changes
-                            .iter()
-                            .map(|s| format!("branch change to {}", s.branch.label())),
-                    ),
-            )?;
-        }
+        log_route(rec, plan, stack_ws)?;
     }
     for b in &plan.blocks {
         rec.set_time_sequence("step", b.after_steps.saturating_sub(1) as i64);
@@ -178,50 +144,7 @@ pub fn log_plan_in(
                     .with_radii([1.0]),
             )?;
         }
-        let event = match s.kind {
-            StepKind::Start => Some(format!(
-                "plan starts at ({:.1}, {:.1}, {:.1}) cm{} on {}",
-                s.position.x,
-                s.position.y,
-                s.position.z,
-                gamma_words(ws, s),
-                s.branch.label()
-            )),
-            StepKind::BranchChange => Some(format!(
-                "branch change to {} at ({:.1}, {:.1}, {:.1}) cm{}: θA = {:.1}°, joints within {:.0}% of the continuity bound",
-                s.branch.label(),
-                s.position.x,
-                s.position.y,
-                s.position.z,
-                gamma_words(ws, s),
-                s.posture.theta_a.to_degrees(),
-                100.0 * s.jump
-            )),
-            StepKind::Retreat if k > 0 && plan.steps[k - 1].kind != StepKind::Retreat => {
-                Some(format!(
-                    "foot B leaves the beam face along its normal ({:.1}, {:.1}, {:.1})",
-                    s.position.x - plan.steps[k - 1].position.x,
-                    s.position.y - plan.steps[k - 1].position.y,
-                    s.position.z - plan.steps[k - 1].position.z
-                ))
-            }
-            StepKind::Approach if k > 0 && plan.steps[k - 1].kind != StepKind::Approach => {
-                Some("foot B comes onto the beam face along its normal".to_string())
-            }
-            _ if k > 0
-                && s.planner == Planner::Joint
-                && plan.steps[k - 1].planner != Planner::Joint =>
-            {
-                Some(format!(
-                    "joint-space planner from ({:.1}, {:.1}, {:.1}) cm on {}",
-                    s.position.x,
-                    s.position.y,
-                    s.position.z,
-                    s.branch.label()
-                ))
-            }
-            _ => None,
-        };
+        let event = step_event(ws, plan, k);
         if let Some(text) = event {
             rec.log("events", &TextLog::new(text).with_level(TextLogLevel::INFO))?;
         }
@@ -236,6 +159,96 @@ pub fn log_plan_in(
     rec.log("events", &TextLog::new(text).with_level(level))?;
     rec.reset_time();
     Ok(())
+}
+
+/// The route's static lines, coloured by branch, in the world and (a
+/// stack with a plane's γ) in the stack's space, its joint-space segments
+/// and its branch changes.
+fn log_route(rec: &RecordingStream, plan: &Plan, stack_ws: Option<&Workspace>) -> Result<()> {
+    let runs = runs(&plan.steps);
+    let strips = |map: &dyn Fn(&PlanStep) -> [f32; 3]| {
+        LineStrips3D::new(
+            runs.iter()
+                .map(|(_, r)| r.iter().map(map).collect::<Vec<_>>()),
+        )
+        .with_colors(runs.iter().map(|(b, _)| shade(branch_color(*b), 0.8)))
+        .with_radii([0.35])
+        .with_labels(runs.iter().map(|(b, _)| format!("plan on {}", b.label())))
+    };
+    rec.log_static("world/plan/route", &strips(&|s| vec3(&s.position)))?;
+    log_joint_segments(rec, plan)?;
+    if let Some(ws) = stack_ws
+        && Plane::of(&ws.slice.grid).middle_of.is_none()
+    {
+        rec.log_static("stack/plan/route", &strips(&|s| in_stack(ws, s)))?;
+    }
+    let changes: Vec<&PlanStep> = plan
+        .steps
+        .iter()
+        .filter(|s| s.kind == StepKind::BranchChange)
+        .collect();
+    if !changes.is_empty() {
+        rec.log_static(
+            "world/plan/branch_changes",
+            &Points3D::new(changes.iter().map(|s| vec3(&s.position)))
+                .with_colors([Color::from_rgb(255, 255, 255)])
+                .with_radii([1.2])
+                .with_labels(
+                    changes
+                        .iter()
+                        .map(|s| format!("branch change to {}", s.branch.label())),
+                ),
+        )?;
+    }
+    Ok(())
+}
+
+/// The event of step `k` of `plan`, if it starts something: the start, a
+/// branch change, leaving or reaching a face, the joint-space planner.
+fn step_event(ws: Option<&Workspace>, plan: &Plan, k: usize) -> Option<String> {
+    let s = &plan.steps[k];
+    match s.kind {
+        StepKind::Start => Some(format!(
+            "plan starts at ({:.1}, {:.1}, {:.1}) cm{} on {}",
+            s.position.x,
+            s.position.y,
+            s.position.z,
+            gamma_words(ws, s),
+            s.branch.label()
+        )),
+        StepKind::BranchChange => Some(format!(
+            "branch change to {} at ({:.1}, {:.1}, {:.1}) cm{}: θA = {:.1}°, joints within {:.0}% of the continuity bound",
+            s.branch.label(),
+            s.position.x,
+            s.position.y,
+            s.position.z,
+            gamma_words(ws, s),
+            s.posture.theta_a.to_degrees(),
+            100.0 * s.jump
+        )),
+        StepKind::Retreat if k > 0 && plan.steps[k - 1].kind != StepKind::Retreat => Some(format!(
+            "foot B leaves the beam face along its normal ({:.1}, {:.1}, {:.1})",
+            s.position.x - plan.steps[k - 1].position.x,
+            s.position.y - plan.steps[k - 1].position.y,
+            s.position.z - plan.steps[k - 1].position.z
+        )),
+        StepKind::Approach if k > 0 && plan.steps[k - 1].kind != StepKind::Approach => {
+            Some("foot B comes onto the beam face along its normal".to_string())
+        }
+        _ if k > 0
+            && s.planner == Planner::Joint
+            && plan.steps[k - 1].planner != Planner::Joint =>
+        {
+            Some(format!(
+                "joint-space planner from ({:.1}, {:.1}, {:.1}) cm on {}",
+                s.position.x,
+                s.position.y,
+                s.position.z,
+                s.branch.label()
+            ))
+        }
+        _ => None,
+    }
 }
 
 fn gamma_words(ws: Option<&Workspace>, s: &PlanStep) -> String {
