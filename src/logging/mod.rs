@@ -36,6 +36,7 @@ mod robot;
 mod slice2d;
 pub mod surface;
 pub mod sweep;
+mod ticks;
 mod trajectory;
 mod workspace;
 

@@ -13,6 +13,7 @@ use rerun::{
 };
 
 use super::error::Result;
+use super::ticks::axes_lines;
 use super::{branch_color, colors, load_colours, shade};
 use crate::kinematics::Branch;
 use crate::planning::Plan;
@@ -127,24 +128,11 @@ fn plane_path(branch: Branch) -> String {
     format!("{}/plane", origin(branch))
 }
 
-/// A tick spacing (cm) giving about six ticks over `span`: 1, 2 or 5 × 10^k.
-fn tick_step(span: f64) -> f64 {
-    let raw = span / 6.0;
-    let decade = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * decade)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * decade)
-}
-
 /// The static parts of every branch's view: the mirror, the legend of
 /// components, the box with ticks, and foot A.
 fn log_frame(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plane: Plane) -> Result<()> {
     let grid = &ws.slice.grid;
     let (a, b) = (grid.axes[plane.u], grid.axes[plane.v]);
-    let (du, dv) = (tick_step(a.max - a.min), tick_step(b.max - b.min));
-    let label_size = 0.02 * (a.max - a.min).max(b.max - b.min);
     for bw in &ws.branches {
         let base = plane_path(bw.branch);
         rec.log_static(base.as_str(), &Transform3D::from_scale([1.0, -1.0, 1.0]))?;
@@ -167,44 +155,7 @@ fn log_frame(rec: &RecordingStream, robot: &Robot, ws: &Workspace, plane: Plane)
                     .map(|(id, label, c)| (*id, label.as_str(), *c)),
             ),
         )?;
-        let corners = [
-            [a.min, b.min],
-            [a.max, b.min],
-            [a.max, b.max],
-            [a.min, b.max],
-            [a.min, b.min],
-        ]
-        .map(|[u, v]| [u as f32, v as f32]);
-        let mut ticks: Vec<[[f32; 2]; 2]> = Vec::new();
-        let mut labels: Vec<([f32; 2], String)> = Vec::new();
-        let mut u = (a.min / du).ceil() * du;
-        while u <= a.max + 1e-9 {
-            let (x, y) = (u as f32, b.min as f32);
-            ticks.push([[x, y], [x, y - label_size as f32]]);
-            labels.push(([x, y - 2.5 * label_size as f32], format!("{u:.0}")));
-            u += du;
-        }
-        let mut v = (b.min / dv).ceil() * dv;
-        while v <= b.max + 1e-9 {
-            let (x, y) = (a.min as f32, v as f32);
-            ticks.push([[x, y], [x - label_size as f32, y]]);
-            labels.push(([x - 4.0 * label_size as f32, y], format!("{v:.0}")));
-            v += dv;
-        }
-        labels.push((
-            [
-                (a.max + 3.0 * label_size) as f32,
-                (b.min - 2.5 * label_size) as f32,
-            ],
-            format!("{} (cm)", AXIS_NAMES[plane.u]),
-        ));
-        labels.push((
-            [
-                (a.min - 4.0 * label_size) as f32,
-                (b.max + 2.5 * label_size) as f32,
-            ],
-            format!("{} (cm)", AXIS_NAMES[plane.v]),
-        ));
+        let (corners, ticks, labels) = axes_lines(a, b, [AXIS_NAMES[plane.u], AXIS_NAMES[plane.v]]);
         let grey = Color::from_rgb(150, 150, 150);
         rec.log_static(
             format!("{base}/axes"),
@@ -289,87 +240,131 @@ pub(crate) fn log_slices(
             };
             rec.log("events", &rerun::TextLog::new(text))?;
         }
-        let in_layer = |i: usize| plane.shows(grid, i, layer);
         for bw in &ws.branches {
-            let base = plane_path(bw.branch);
-            let color = branch_color(bw.branch);
-            let nodes = |set: &crate::workspace::NodeSet| -> Vec<usize> {
-                set.iter().filter(|&i| in_layer(i)).collect()
-            };
-            let reachable = nodes(&bw.reachable);
-            let points = |ids: &[usize]| {
-                Points2D::new(ids.iter().map(|&i| plane.project(&grid.position(i))))
-            };
-            let log = |path: String, what: &dyn rerun::AsComponents| -> Result<()> {
-                if plane.layer.is_some() {
-                    rec.log(path, what)?;
-                } else {
-                    rec.log_static(path, what)?;
-                }
-                Ok(())
-            };
-            let reachable_points = points(&reachable)
-                .with_class_ids(
-                    reachable
-                        .iter()
-                        .map(|&i| bw.component(i).unwrap_or(0).min(u32::from(u16::MAX)) as u16),
-                )
-                .with_radii([radius]);
-            // Under gravity the nodes take the colour of their load factor.
-            let reachable_points = match load_colours(ws, bw, &reachable) {
-                Some(c) => reachable_points.with_colors(c),
-                None => reachable_points,
-            };
-            log(format!("{base}/reachable"), &reachable_points)?;
-            if ws.structure.support().is_some() {
-                log(
-                    format!("{base}/closed_by_gravity"),
-                    &points(&nodes(&bw.closed_by_gravity))
-                        .with_colors([shade(colors::CLOSED_BY_GRAVITY, 1.0)])
-                        .with_radii([radius * 0.8]),
-                )?;
-            }
-            let boundary = nodes(&bw.boundary.difference(&bw.barrier));
-            log(
-                format!("{base}/boundary"),
-                &points(&boundary)
-                    .with_colors([shade(color, 0.45)])
-                    .with_radii([radius * 1.1]),
-            )?;
-            let barrier = nodes(&bw.barrier);
-            log(
-                format!("{base}/barrier"),
-                &points(&barrier)
-                    .with_colors([shade(colors::BARRIER, 1.0)])
-                    .with_radii([radius * 1.4]),
-            )?;
-            if !ws.structure.is_empty() {
-                let closed = nodes(&bw.closed_by_structure);
-                log(
-                    format!("{base}/closed_by_structure"),
-                    &points(&closed)
-                        .with_colors([shade(colors::CLOSED, 1.0)])
-                        .with_radii([radius * 0.8]),
-                )?;
-            }
-            if bw.proof.is_some() {
-                log(
-                    format!("{base}/undecided"),
-                    &points(&nodes(&bw.undecided))
-                        .with_colors([shade(colors::UNDECIDED, 1.0)])
-                        .with_radii([radius * 1.2]),
-                )?;
-                log(
-                    format!("{base}/uncertain_barrier"),
-                    &points(&nodes(&bw.uncertain_barrier))
-                        .with_colors([shade(colors::UNCERTAIN, 1.0)])
-                        .with_radii([radius * 1.5]),
-                )?;
-            }
+            log_branch_layer(rec, ws, plane, bw, layer, radius)?;
         }
     }
     if plane.layer.is_some() {
         rec.reset_time();
+    }
+    Ok(())
+}
+
+/// Branch `bw`'s nodes in `layer` of the 2D views (static without
+/// layers): reachable by component (or load factor), what gravity closes,
+/// the boundary and the barriers, then [`log_layer_closed`].
+fn log_branch_layer(
+    rec: &RecordingStream,
+    ws: &Workspace,
+    plane: Plane,
+    bw: &crate::BranchWorkspace,
+    layer: usize,
+    radius: f32,
+) -> Result<()> {
+    let grid = &ws.slice.grid;
+    let in_layer = |i: usize| plane.shows(grid, i, layer);
+    let base = plane_path(bw.branch);
+    let color = branch_color(bw.branch);
+    let nodes = |set: &crate::workspace::NodeSet| -> Vec<usize> {
+        set.iter().filter(|&i| in_layer(i)).collect()
+    };
+    let reachable = nodes(&bw.reachable);
+    let points =
+        |ids: &[usize]| Points2D::new(ids.iter().map(|&i| plane.project(&grid.position(i))));
+    let log = |path: String, what: &dyn rerun::AsComponents| -> Result<()> {
+        if plane.layer.is_some() {
+            rec.log(path, what)?;
+        } else {
+            rec.log_static(path, what)?;
+        }
+        Ok(())
+    };
+    let reachable_points = points(&reachable)
+        .with_class_ids(
+            reachable
+                .iter()
+                .map(|&i| bw.component(i).unwrap_or(0).min(u32::from(u16::MAX)) as u16),
+        )
+        .with_radii([radius]);
+    // Under gravity the nodes take the colour of their load factor.
+    let reachable_points = match load_colours(ws, bw, &reachable) {
+        Some(c) => reachable_points.with_colors(c),
+        None => reachable_points,
+    };
+    log(format!("{base}/reachable"), &reachable_points)?;
+    if ws.structure.support().is_some() {
+        log(
+            format!("{base}/closed_by_gravity"),
+            &points(&nodes(&bw.closed_by_gravity))
+                .with_colors([shade(colors::CLOSED_BY_GRAVITY, 1.0)])
+                .with_radii([radius * 0.8]),
+        )?;
+    }
+    let boundary = nodes(&bw.boundary.difference(&bw.barrier));
+    log(
+        format!("{base}/boundary"),
+        &points(&boundary)
+            .with_colors([shade(color, 0.45)])
+            .with_radii([radius * 1.1]),
+    )?;
+    let barrier = nodes(&bw.barrier);
+    log(
+        format!("{base}/barrier"),
+        &points(&barrier)
+            .with_colors([shade(colors::BARRIER, 1.0)])
+            .with_radii([radius * 1.4]),
+    )?;
+    log_layer_closed(rec, ws, plane, bw, layer, radius)
+}
+
+/// Branch `bw`'s nodes in `layer` that the structure closes and, after
+/// proofs, the undecided nodes and the barriers next to them.
+fn log_layer_closed(
+    rec: &RecordingStream,
+    ws: &Workspace,
+    plane: Plane,
+    bw: &crate::BranchWorkspace,
+    layer: usize,
+    radius: f32,
+) -> Result<()> {
+    let grid = &ws.slice.grid;
+    let in_layer = |i: usize| plane.shows(grid, i, layer);
+    let base = plane_path(bw.branch);
+    let nodes = |set: &crate::workspace::NodeSet| -> Vec<usize> {
+        set.iter().filter(|&i| in_layer(i)).collect()
+    };
+    let points =
+        |ids: &[usize]| Points2D::new(ids.iter().map(|&i| plane.project(&grid.position(i))));
+    let log = |path: String, what: &dyn rerun::AsComponents| -> Result<()> {
+        if plane.layer.is_some() {
+            rec.log(path, what)?;
+        } else {
+            rec.log_static(path, what)?;
+        }
+        Ok(())
+    };
+    if !ws.structure.is_empty() {
+        let closed = nodes(&bw.closed_by_structure);
+        log(
+            format!("{base}/closed_by_structure"),
+            &points(&closed)
+                .with_colors([shade(colors::CLOSED, 1.0)])
+                .with_radii([radius * 0.8]),
+        )?;
+    }
+    if bw.proof.is_some() {
+        log(
+            format!("{base}/undecided"),
+            &points(&nodes(&bw.undecided))
+                .with_colors([shade(colors::UNDECIDED, 1.0)])
+                .with_radii([radius * 1.2]),
+        )?;
+        log(
+            format!("{base}/uncertain_barrier"),
+            &points(&nodes(&bw.uncertain_barrier))
+                .with_colors([shade(colors::UNCERTAIN, 1.0)])
+                .with_radii([radius * 1.5]),
+        )?;
     }
     Ok(())
 }
