@@ -158,6 +158,44 @@ pub fn log_climb(
     log_scene(rec, &s.beams, &summary(s, climb), false)?;
     log_follow_camera(rec)?;
     log_labels(rec, robot, s, climb)?;
+    log_stances_and_traces(rec, robot, s, climb)?;
+    let mut t = 0i64;
+    for (k, st) in climb.steps.iter().enumerate() {
+        rec.set_time_sequence("climb", t);
+        rec.set_time_sequence("step", k as i64);
+        rec.log(
+            "events",
+            &TextLog::new(format!(
+                "step {}: foot {:?} from {} to {}",
+                k + 1,
+                st.moving,
+                st.from.label(&s.beams),
+                st.to.label(&s.beams)
+            ))
+            .with_level(TextLogLevel::INFO),
+        )?;
+        log_candidates(rec, robot, s, st)?;
+        t = log_step_motion(rec, robot, s, st, k, t)?;
+    }
+    rec.set_time_sequence("climb", (t - 1).max(0));
+    rec.set_time_sequence("step", climb.steps.len().saturating_sub(1) as i64);
+    let level = match climb.outcome {
+        ClimbOutcome::Found => TextLogLevel::INFO,
+        _ => TextLogLevel::WARN,
+    };
+    rec.log("events", &TextLog::new(climb.describe(s)).with_level(level))?;
+    rec.reset_time();
+    Ok(())
+}
+
+/// The stances (both feet's footholds after every step) and the moving
+/// foot's traces, static.
+fn log_stances_and_traces(
+    rec: &RecordingStream,
+    robot: &Robot,
+    s: &ClimbStructure,
+    climb: &Climb,
+) -> Result<()> {
     // The stances: both feet's footholds after every step.
     let mut stance_points = vec![vec3(&s.start[0].pose(robot, &s.beams).translation.vector)];
     stance_points.push(vec3(&s.start[1].pose(robot, &s.beams).translation.vector));
@@ -193,57 +231,45 @@ pub fn log_climb(
             .with_colors([Color::from_rgb(255, 80, 220)])
             .with_radii([0.4]),
     )?;
-    let mut t = 0i64;
-    for (k, st) in climb.steps.iter().enumerate() {
+    Ok(())
+}
+
+/// Step `k`'s samples from `climb` time `t` on: the follow camera, the
+/// hip marker, the robot on its fixed foot, the plots; the time after.
+fn log_step_motion(
+    rec: &RecordingStream,
+    robot: &Robot,
+    s: &ClimbStructure,
+    st: &ClimbStep,
+    k: usize,
+    mut t: i64,
+) -> Result<i64> {
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&st.fixed_pose.rotation);
+    let p = st.fixed_pose.translation.vector;
+    let cameras = step_cameras(robot, s, st);
+    for (m, (eye, look, hip)) in st.motion.steps.iter().zip(&cameras) {
         rec.set_time_sequence("climb", t);
         rec.set_time_sequence("step", k as i64);
+        log_camera_pose(rec, eye, look)?;
         rec.log(
-            "events",
-            &TextLog::new(format!(
-                "step {}: foot {:?} from {} to {}",
-                k + 1,
-                st.moving,
-                st.from.label(&s.beams),
-                st.to.label(&s.beams)
-            ))
-            .with_level(TextLogLevel::INFO),
+            MARKER,
+            &Points3D::new([vec3(hip)])
+                .with_colors([Color::from_rgb(255, 60, 200)])
+                .with_radii([6.0]),
         )?;
-        log_candidates(rec, robot, s, st)?;
-        let q = nalgebra::UnitQuaternion::from_rotation_matrix(&st.fixed_pose.rotation);
-        let p = st.fixed_pose.translation.vector;
-        let cameras = step_cameras(robot, s, st);
-        for (m, (eye, look, hip)) in st.motion.steps.iter().zip(&cameras) {
-            rec.set_time_sequence("climb", t);
-            rec.set_time_sequence("step", k as i64);
-            log_camera_pose(rec, eye, look)?;
-            rec.log(
-                MARKER,
-                &Points3D::new([vec3(hip)])
-                    .with_colors([Color::from_rgb(255, 60, 200)])
-                    .with_radii([6.0]),
-            )?;
-            rec.log(
-                "world/climb/robot",
-                &Transform3D::from_translation_rotation(vec3(&p), quat(&q)),
-            )?;
-            log_robot(rec, "world/climb/robot", robot, &m.posture, &[])?;
-            rec.log(
-                "world/climb/fixed_foot",
-                &Points3D::new([vec3(&p)])
-                    .with_colors([Color::from_rgb(255, 255, 255)])
-                    .with_radii([1.2]),
-            )?;
-            log_posture_plots(rec, robot, m)?;
-            t += 1;
-        }
+        rec.log(
+            "world/climb/robot",
+            &Transform3D::from_translation_rotation(vec3(&p), quat(&q)),
+        )?;
+        log_robot(rec, "world/climb/robot", robot, &m.posture, &[])?;
+        rec.log(
+            "world/climb/fixed_foot",
+            &Points3D::new([vec3(&p)])
+                .with_colors([Color::from_rgb(255, 255, 255)])
+                .with_radii([1.2]),
+        )?;
+        log_posture_plots(rec, robot, m)?;
+        t += 1;
     }
-    rec.set_time_sequence("climb", (t - 1).max(0));
-    rec.set_time_sequence("step", climb.steps.len().saturating_sub(1) as i64);
-    let level = match climb.outcome {
-        ClimbOutcome::Found => TextLogLevel::INFO,
-        _ => TextLogLevel::WARN,
-    };
-    rec.log("events", &TextLog::new(climb.describe(s)).with_level(level))?;
-    rec.reset_time();
-    Ok(())
+    Ok(t)
 }
