@@ -31,21 +31,7 @@ pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -
                 .map(|a| a.colliding_parts())
                 .unwrap_or_default()
         };
-        if let Some(q) = &step.posture {
-            log_robot(rec, "world/trajectory/robot", robot, q, &highlight)?;
-            for (name, seg) in ACTUATOR_NAMES.iter().zip(q.actuator_segments(robot)) {
-                rec.log(
-                    format!("plots/actuators/{name}"),
-                    &Scalars::single((seg[1] - seg[0]).norm()),
-                )?;
-            }
-        }
-        if let Some(a) = &step.assessment {
-            rec.log(
-                "plots/separation",
-                &Scalars::single(a.interference.min_separation),
-            )?;
-        }
+        log_step_posture(rec, robot, step, &highlight)?;
         if step.feasible {
             trace.push(vec3(&step.position));
         }
@@ -77,22 +63,7 @@ pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -
             rec.log("events", &TextLog::new(text).with_level(TextLogLevel::INFO))?;
         }
     }
-    let (level, text) = match &traj.outcome {
-        Outcome::Reached => (TextLogLevel::INFO, "goal reached".to_string()),
-        Outcome::Blocked {
-            step,
-            reason,
-            last_feasible,
-        } => (
-            TextLogLevel::WARN,
-            format!(
-                "step {step}: {reason}; last feasible position ({:.2}, {:.2}, {:.2}) cm",
-                last_feasible.x, last_feasible.y, last_feasible.z
-            ),
-        ),
-        Outcome::NoStart { reason } => (TextLogLevel::ERROR, format!("no start: {reason}")),
-        other => (TextLogLevel::WARN, format!("{other:?}")),
-    };
+    let (level, text) = outcome_text(&traj.outcome);
     if let Some(last) = traj.steps.len().checked_sub(1) {
         rec.set_time_sequence("step", last as i64);
         let step = &traj.steps[last];
@@ -110,6 +81,53 @@ pub fn log_trajectory(rec: &RecordingStream, robot: &Robot, traj: &Trajectory) -
     }
     rec.log("events", &TextLog::new(text).with_level(level))?;
     rec.reset_time();
+    Ok(())
+}
+
+/// The event that ends a trajectory: reached, blocked (where, why, the
+/// last feasible position) or no start.
+fn outcome_text(outcome: &Outcome) -> (&'static str, String) {
+    match outcome {
+        Outcome::Reached => (TextLogLevel::INFO, "goal reached".to_string()),
+        Outcome::Blocked {
+            step,
+            reason,
+            last_feasible,
+        } => (
+            TextLogLevel::WARN,
+            format!(
+                "step {step}: {reason}; last feasible position ({:.2}, {:.2}, {:.2}) cm",
+                last_feasible.x, last_feasible.y, last_feasible.z
+            ),
+        ),
+        Outcome::NoStart { reason } => (TextLogLevel::ERROR, format!("no start: {reason}")),
+        other => (TextLogLevel::WARN, format!("{other:?}")),
+    }
+}
+
+/// A trajectory step's robot (its colliding boxes `highlight`ed), its
+/// actuator lengths and its smallest separation.
+fn log_step_posture(
+    rec: &RecordingStream,
+    robot: &Robot,
+    step: &crate::trajectory::Step,
+    highlight: &[Part],
+) -> Result<()> {
+    if let Some(q) = &step.posture {
+        log_robot(rec, "world/trajectory/robot", robot, q, highlight)?;
+        for (name, seg) in ACTUATOR_NAMES.iter().zip(q.actuator_segments(robot)) {
+            rec.log(
+                format!("plots/actuators/{name}"),
+                &Scalars::single((seg[1] - seg[0]).norm()),
+            )?;
+        }
+    }
+    if let Some(a) = &step.assessment {
+        rec.log(
+            "plots/separation",
+            &Scalars::single(a.interference.min_separation),
+        )?;
+    }
     Ok(())
 }
 
