@@ -124,6 +124,62 @@ fn log_axes(rec: &RecordingStream, base: &str, space: &DecisionSpace) -> Result<
     Ok(())
 }
 
+/// One decision space of pose `k` (static): its points by the first
+/// constraint they fail (one class each, feasible ones larger) and its axes.
+fn log_space(
+    rec: &RecordingStream,
+    pose: &PoseSolutions,
+    k: usize,
+    space: &crate::decision::DecisionSpace,
+) -> Result<()> {
+    let base = origin(k, space);
+    let color = branch_color(space.branch);
+    let mut classes: Vec<Constraint> = space.points.iter().map(|p| p.1).collect();
+    classes.sort_unstable();
+    classes.dedup();
+    rec.log_static(
+        base.as_str(),
+        &AnnotationContext::new(
+            classes
+                .iter()
+                .enumerate()
+                .map(|(id, c)| {
+                    let [r, g, b] = constraint_color(c, color);
+                    (
+                        id as u16,
+                        c.label(&pose.structure),
+                        Color::from_rgb(r, g, b).0,
+                    )
+                })
+                .collect::<Vec<_>>()
+                .iter()
+                .map(|(id, label, c)| (*id, label.as_str(), *c)),
+        ),
+    )?;
+    let spacing = 360.0 / ((space.points.len() as f64).cbrt().max(2.0)) as f32;
+    for (id, c) in classes.iter().enumerate() {
+        let pts: Vec<[f32; 3]> = space
+            .points
+            .iter()
+            .filter(|p| p.1 == *c)
+            .map(|p| point(&p.0, space))
+            .collect();
+        let radius = if *c == Constraint::Feasible {
+            0.45
+        } else {
+            0.18
+        } * spacing;
+        rec.log_static(
+            format!("{base}/{}", c.path()),
+            &Points3D::new(pts)
+                .with_class_ids([id as u16])
+                .with_radii([radius]),
+        )?;
+    }
+    log_axes(rec, &base, space)?;
+    Ok(())
+}
+
 /// Logs the decision spaces and solutions of the poses `poses`.
 pub(crate) fn log_decisions(
     rec: &RecordingStream,
@@ -133,51 +189,7 @@ pub(crate) fn log_decisions(
     let mut step = 0i64;
     for (k, pose) in poses.iter().enumerate() {
         for space in &pose.spaces {
-            let base = origin(k, space);
-            let color = branch_color(space.branch);
-            let mut classes: Vec<Constraint> = space.points.iter().map(|p| p.1).collect();
-            classes.sort_unstable();
-            classes.dedup();
-            rec.log_static(
-                base.as_str(),
-                &AnnotationContext::new(
-                    classes
-                        .iter()
-                        .enumerate()
-                        .map(|(id, c)| {
-                            let [r, g, b] = constraint_color(c, color);
-                            (
-                                id as u16,
-                                c.label(&pose.structure),
-                                Color::from_rgb(r, g, b).0,
-                            )
-                        })
-                        .collect::<Vec<_>>()
-                        .iter()
-                        .map(|(id, label, c)| (*id, label.as_str(), *c)),
-                ),
-            )?;
-            let spacing = 360.0 / ((space.points.len() as f64).cbrt().max(2.0)) as f32;
-            for (id, c) in classes.iter().enumerate() {
-                let pts: Vec<[f32; 3]> = space
-                    .points
-                    .iter()
-                    .filter(|p| p.1 == *c)
-                    .map(|p| point(&p.0, space))
-                    .collect();
-                let radius = if *c == Constraint::Feasible {
-                    0.45
-                } else {
-                    0.18
-                } * spacing;
-                rec.log_static(
-                    format!("{base}/{}", c.path()),
-                    &Points3D::new(pts)
-                        .with_class_ids([id as u16])
-                        .with_radii([radius]),
-                )?;
-            }
-            log_axes(rec, &base, space)?;
+            log_space(rec, pose, k, space)?;
         }
         for s in &pose.solutions {
             rec.set_time_sequence("solution", step);
