@@ -28,6 +28,41 @@ pub fn log_robot(
     log_robot_as(rec, base, robot, q, highlight, false)
 }
 
+/// Each box of the robot at posture `q` as drawn: its leg's colour (red
+/// when `highlight`ed), bodies and hip more translucent than the feet.
+fn part_boxes(robot: &Robot, q: &Posture, highlight: &[Part]) -> Vec<(Part, Boxes3D)> {
+    let boxes = RobotBoxes::new(robot, q);
+    Part::ALL
+        .into_iter()
+        .map(|part| {
+            let b = boxes.part(part);
+            let leg_color = match part {
+                Part::FootA | Part::BodyA => colors::LEG_A,
+                Part::FootB | Part::BodyB => colors::LEG_B,
+                Part::Hip => colors::HIP_BOX,
+            };
+            let c = if highlight.contains(&part) {
+                colors::COLLISION
+            } else {
+                leg_color
+            };
+            let alpha = if matches!(part, Part::BodyA | Part::BodyB | Part::Hip) {
+                BODY_ALPHA
+            } else {
+                FOOT_ALPHA
+            };
+            let drawn =
+                Boxes3D::from_centers_and_half_sizes([vec3(&b.centre)], [vec3(&b.half_extents)])
+                    .with_quaternions([quat(&b.quaternion())])
+                    .with_colors([Color::from_unmultiplied_rgba(c[0], c[1], c[2], alpha)])
+                    .with_fill_mode(FillMode::Solid)
+                    .with_labels([part.name()])
+                    .with_show_labels(false);
+            (part, drawn)
+        })
+        .collect()
+}
+
 /// [`log_robot`], as static data when `as_static` (visible on every timeline step).
 pub fn log_robot_as(
     rec: &RecordingStream,
@@ -45,33 +80,8 @@ pub fn log_robot_as(
         }
         Ok(())
     };
-    let boxes = RobotBoxes::new(robot, q);
-    for part in Part::ALL {
-        let b = boxes.part(part);
-        let leg_color = match part {
-            Part::FootA | Part::BodyA => colors::LEG_A,
-            Part::FootB | Part::BodyB => colors::LEG_B,
-            Part::Hip => colors::HIP_BOX,
-        };
-        let c = if highlight.contains(&part) {
-            colors::COLLISION
-        } else {
-            leg_color
-        };
-        let alpha = if matches!(part, Part::BodyA | Part::BodyB | Part::Hip) {
-            BODY_ALPHA
-        } else {
-            FOOT_ALPHA
-        };
-        log(
-            format!("{base}/{}", part.name()),
-            &Boxes3D::from_centers_and_half_sizes([vec3(&b.centre)], [vec3(&b.half_extents)])
-                .with_quaternions([quat(&b.quaternion())])
-                .with_colors([Color::from_unmultiplied_rgba(c[0], c[1], c[2], alpha)])
-                .with_fill_mode(FillMode::Solid)
-                .with_labels([part.name()])
-                .with_show_labels(false),
-        )?;
+    for (part, boxes) in part_boxes(robot, q, highlight) {
+        log(format!("{base}/{}", part.name()), &boxes)?;
     }
     let segments = q.actuator_segments(robot);
     let (lo, hi) = (robot.l_min() - LIMIT_SLACK, robot.l_max() + LIMIT_SLACK);
