@@ -152,6 +152,30 @@ fn send_layout(rec: &RecordingStream, varies: &[Vary], scenes: &[String]) -> Res
     )
 }
 
+/// The mean union area (cm²) per (first key, second key) cell of `scene`
+/// over the other keys, row-major in the second key; `None` for a cell
+/// with no valid design.
+fn mean_union_areas(rows: &[SweepRow], scene: &str, xs: &[f64], ys: &[f64]) -> Vec<Option<f64>> {
+    let mut sum = vec![0.0; xs.len() * ys.len()];
+    let mut count = vec![0usize; xs.len() * ys.len()];
+    for r in rows.iter().filter(|r| r.scene == *scene) {
+        let (Some(i), Some(j)) = (
+            xs.iter().position(|x| *x == r.design.values[0]),
+            ys.iter().position(|y| *y == r.design.values[1]),
+        ) else {
+            continue;
+        };
+        if let Some(m) = &r.metrics {
+            sum[j * xs.len() + i] += m.union_area_cm2;
+            count[j * xs.len() + i] += 1;
+        }
+    }
+    sum.iter()
+        .zip(&count)
+        .map(|(s, &c)| (c > 0).then(|| s / c as f64))
+        .collect()
+}
+
 /// One heat map per scene over the first two keys (mean over the others).
 fn log_heatmaps(
     rec: &RecordingStream,
@@ -168,25 +192,7 @@ fn log_heatmaps(
     };
     let (xs, ys) = (axis(0), axis(1));
     for scene in scenes {
-        let mut sum = vec![0.0; xs.len() * ys.len()];
-        let mut count = vec![0usize; xs.len() * ys.len()];
-        for r in rows.iter().filter(|r| r.scene == *scene) {
-            let (Some(i), Some(j)) = (
-                xs.iter().position(|x| *x == r.design.values[0]),
-                ys.iter().position(|y| *y == r.design.values[1]),
-            ) else {
-                continue;
-            };
-            if let Some(m) = &r.metrics {
-                sum[j * xs.len() + i] += m.union_area_cm2;
-                count[j * xs.len() + i] += 1;
-            }
-        }
-        let means: Vec<Option<f64>> = sum
-            .iter()
-            .zip(&count)
-            .map(|(s, &c)| (c > 0).then(|| s / c as f64))
-            .collect();
+        let means = mean_union_areas(rows, scene, &xs, &ys);
         let hi = means
             .iter()
             .flatten()
