@@ -283,3 +283,83 @@ fn no_source_file_is_over_500_lines() {
         long.join("\n")
     );
 }
+
+/// The functions of `text` longer than `limit` lines (from `fn` to its
+/// closing brace at the same indentation), before any in-file test
+/// module, as (first line, name, lines).
+fn long_functions(text: &str, limit: usize) -> Vec<(usize, String, usize)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let end = (0..lines.len())
+        .find(|&k| {
+            lines[k].starts_with("#[cfg(test)]")
+                && lines.get(k + 1).is_some_and(|l| l.starts_with("mod tests"))
+        })
+        .unwrap_or(lines.len());
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < end {
+        let line = lines[i];
+        let trimmed = line.trim_start();
+        let indent = line.len() - trimmed.len();
+        let rest = ["pub(crate) ", "pub(super) ", "pub ", "const ", "unsafe "]
+            .iter()
+            .fold(trimmed, |t, p| t.strip_prefix(p).unwrap_or(t));
+        let Some(name) = rest.strip_prefix("fn ") else {
+            i += 1;
+            continue;
+        };
+        let name: String = name
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        // Its body: the first line with `{`, unless a `;` ends a signature first.
+        let mut j = i;
+        while j < end && !lines[j].contains('{') && !lines[j].trim_end().ends_with(';') {
+            j += 1;
+        }
+        if j >= end || !lines[j].contains('{') {
+            i = j + 1;
+            continue;
+        }
+        let close = format!("{}}}", " ".repeat(indent));
+        let mut k = j + 1;
+        while k < end
+            && !(lines[k].starts_with(&close)
+                && lines[k].len() - lines[k].trim_start().len() == indent)
+        {
+            k += 1;
+        }
+        if k - i + 1 > limit {
+            out.push((i + 1, name, k - i + 1));
+        }
+        i = k + 1;
+    }
+    out
+}
+
+#[test]
+fn no_production_function_is_over_80_lines() {
+    // A deliberate long function is found.
+    let long = format!("fn f() {{\n{}}}\n", "    let x = 1;\n".repeat(80));
+    assert_eq!(long_functions(&long, 80).len(), 1);
+    assert!(long_functions("fn f() {\n    g();\n}\n", 80).is_empty());
+    let mut found = Vec::new();
+    for dir in ["src", "crates/core/src", "crates/python/src"] {
+        let mut files = Vec::new();
+        sources(&root().join(dir), &mut files);
+        for file in files {
+            if graph::is_test_file(file.strip_prefix(root().join(dir)).unwrap()) {
+                continue;
+            }
+            let text = std::fs::read_to_string(&file).unwrap();
+            for (line, name, n) in long_functions(&text, 80) {
+                found.push(format!("{}:{line} {name} ({n} lines)", file.display()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "functions over 80 lines:\n{}",
+        found.join("\n")
+    );
+}
