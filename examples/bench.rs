@@ -47,6 +47,9 @@ struct Args {
     /// resolution, fast method, robot alone and with the beam.
     #[arg(long, value_name = "LAYERS")]
     stack: Option<usize>,
+    /// Only the gravity tables (statics' cost, the tower under gravity).
+    #[arg(long)]
+    gravity_only: bool,
 }
 
 /// The orientation stack: Example 1 swept about z over [−180°, 180°) in
@@ -247,6 +250,11 @@ fn main() {
             .unwrap_or_else(|| "unknown CPU".into()),
         rayon::current_num_threads()
     );
+    if args.gravity_only {
+        gravity::gravity_cost(&robot, n, seed);
+        gravity::climb_cost();
+        return;
+    }
     if let Some(layers) = args.stack {
         stack_cost(&robot, &args, layers);
         println!();

@@ -39,9 +39,9 @@ pub fn gravity_cost(robot: &Robot, n: usize, seed: u64) {
         "\n## Gravity: Example 1 with its beam, fast, {n}×{n} (target ≤ 1.3× where statics closes ≥ 5 %)\n"
     );
     println!(
-        "| foot A on | g (m/s², {{A}}) | closed by gravity | share | without (s) | with (s) | ratio |"
+        "| foot A on | g (m/s², {{A}}) | closed by gravity | share | without (s) | with (s) | ratio | binding at closed nodes (median k*) |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     let mut scene = Scene::example(1).expect("embedded scene");
     scene.slice.grid.axes[0].n = n;
     scene.slice.grid.axes[1].n = n;
@@ -52,9 +52,11 @@ pub fn gravity_cost(robot: &Robot, n: usize, seed: u64) {
         let mut with = scene.clone();
         with.slice.gravity = Some(Vector3::from(g));
         let (mut t0, mut t1) = (Vec::new(), Vec::new());
-        let mut last = None;
+        let (mut last, mut plain) = (None, None);
         for _ in 0..ROUNDS {
-            t0.push(timed(robot, &scene, &options).1);
+            let (ws0, t) = timed(robot, &scene, &options);
+            t0.push(t);
+            plain = Some(ws0);
             let (ws, t) = timed(robot, &with, &options);
             t1.push(t);
             last = Some(ws);
@@ -68,14 +70,54 @@ pub fn gravity_cost(robot: &Robot, n: usize, seed: u64) {
         let left: usize = ws.branches.iter().map(|b| b.reachable.count()).sum();
         let share = 100.0 * closed as f64 / (closed + left).max(1) as f64;
         let (t0, t1) = (median(t0), median(t1));
+        let binding = binding_at_closed(robot, &scene, &plain.expect("a run"), &ws);
         println!(
-            "| {name} | ({}, {}, {}) | {closed} | {share:.1} % | {t0:.4} | {t1:.4} | {:.2}× |",
+            "| {name} | ({}, {}, {}) | {closed} | {share:.1} % | {t0:.4} | {t1:.4} | {:.2}× | {binding} |",
             g[0],
             g[1],
             g[2],
             t1 / t0
         );
     }
+}
+
+/// At the nodes gravity closes (`with`), the binding terms of the
+/// no-gravity witnesses (`without`) under that gravity, most frequent
+/// first, and their median k*: what closes them.
+fn binding_at_closed(
+    robot: &Robot,
+    scene: &Scene,
+    without: &Workspace,
+    with: &Workspace,
+) -> String {
+    let Ok(Some(support)) = hyrecro::workspace::support_of(robot, &with.slice) else {
+        return "—".into();
+    };
+    let mut terms: std::collections::BTreeMap<&str, usize> = Default::default();
+    let mut k = Vec::new();
+    for (b0, b1) in without.branches.iter().zip(&with.branches) {
+        for i in b1.closed_by_gravity.iter() {
+            let Some(d) = b0.witness(i) else { continue };
+            let ik =
+                hyrecro::InverseKinematics::new(robot, &scene.slice.node_pose(i)).branch(b0.branch);
+            if let Ok(q) = ik.solve(&d) {
+                let lf = support.load_factor(robot, &q);
+                *terms.entry(lf.binding_name()).or_default() += 1;
+                k.push(lf.value());
+            }
+        }
+    }
+    if k.is_empty() {
+        return "—".into();
+    }
+    let mut terms: Vec<(&str, usize)> = terms.into_iter().collect();
+    terms.sort_by(|a, b| b.1.cmp(&a.1));
+    let list: Vec<String> = terms
+        .iter()
+        .take(3)
+        .map(|(t, n)| format!("{t} {n}"))
+        .collect();
+    format!("{} ({:.2})", list.join(", "), median(k))
 }
 
 /// The shipped robot with its magnet's pull, its actuators' force and its

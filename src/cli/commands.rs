@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hyrecro::climbing::ClimbOptions;
+use hyrecro::planning::PosePlanOptions;
 
 use super::args::{SceneArgs, SinkArgs, SliceArgs};
 
@@ -82,7 +83,7 @@ pub struct PlanArgs {
     pub table: ActuatorArgs,
     /// Between poses: how far foot B leaves and approaches a beam face
     /// along its normal (cm; 0: no approach and retreat).
-    #[arg(long, value_name = "CM", default_value_t = 1.0)]
+    #[arg(long, value_name = "CM", default_value_t = PosePlanOptions::default().approach_cm)]
     pub approach: f64,
 }
 

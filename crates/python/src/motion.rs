@@ -17,7 +17,7 @@ use super::{Robot, Scene, error};
 /// 1), `iterations` the search's budget, `approach` the retreat/approach
 /// along a face normal (cm). The GIL is released while it runs.
 #[pyfunction]
-#[pyo3(signature = (robot, scene, start, goal, seed=None, iterations=None, approach=1.0))]
+#[pyo3(signature = (robot, scene, start, goal, seed=None, iterations=None, approach=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plan(
     py: Python<'_>,
@@ -27,7 +27,7 @@ pub(crate) fn plan(
     goal: &str,
     seed: Option<u64>,
     iterations: Option<usize>,
-    approach: f64,
+    approach: Option<f64>,
 ) -> PyResult<String> {
     let (from, to) = (
         pose_from_json(start, "start")?,
@@ -48,7 +48,8 @@ pub(crate) fn plan(
         }
         options.joint.budget.max_iterations = n;
     }
-    options.approach_cm = approach;
+    options.approach_cm = approach.unwrap_or(options.approach_cm);
+    options.validate().map_err(error)?;
     let planned = py
         .detach(|| planning::plan_poses(r, &structure, &from, &to, &options))
         .map_err(error)?;

@@ -318,7 +318,7 @@ def plan(
     goal: Pose,
     seed: Optional[int] = None,
     iterations: Optional[int] = None,
-    approach: float = 1.0,
+    approach: Optional[float] = None,
 ) -> Dict[str, Any]:
     """A motion of foot B from pose ``start`` to pose ``goal`` (in {A},
     foot A fixed) among the scene's beams, by the joint-space planner of
