@@ -111,7 +111,7 @@ fn binding_at_closed(
         return "—".into();
     }
     let mut terms: Vec<(&str, usize)> = terms.into_iter().collect();
-    terms.sort_by(|a, b| b.1.cmp(&a.1));
+    terms.sort_by_key(|t| std::cmp::Reverse(t.1));
     let list: Vec<String> = terms
         .iter()
         .take(3)

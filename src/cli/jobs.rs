@@ -194,7 +194,7 @@ fn print_main(run: &Run, inspect_branch: usize, saved: Option<&std::path::Path>)
     let ws = run.workspace;
     println!("{}", ws.report(&run.scene.name));
     if let Some(t) = run.trajectory {
-        println!("{}", t.describe(&ws));
+        println!("{}", t.describe(ws));
     }
     if let Some(p) = run.plan {
         println!("{}", p.describe());

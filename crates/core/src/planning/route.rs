@@ -166,7 +166,7 @@ impl RouteRun<'_> {
             &mut self.out.steps,
         );
         match followed {
-            Ok(()) => self.to_goal(&route),
+            Ok(()) => self.reach_goal(&route),
             Err((u, v, blocked)) => self.blocked_on(u, v, blocked),
         }
     }
@@ -275,7 +275,7 @@ impl RouteRun<'_> {
 
     /// At the goal node: the last step to the exact goal pose, or the last
     /// edge into it closed to approach another way.
-    fn to_goal(&mut self, route: &[State]) -> Next {
+    fn reach_goal(&mut self, route: &[State]) -> Next {
         let (s, last) = self.at.clone().expect("the robot has started");
         let (_, i) = self.graph.split(s);
         let grid = &self.ws.slice.grid;
