@@ -309,3 +309,26 @@ fn climb_json_under_gravity_holds_at_every_sample() {
     let extra = ["--robot", robot.to_str().unwrap(), "--gravity", "0,-9.81,0"];
     assert!(climb_and_check(&path, &extra) >= 3);
 }
+
+#[test]
+fn a_bad_goal_flag_is_named_as_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    for (goal, key) in [
+        ("B:beam 2:-x:-5", "`--goal.at`"),
+        ("beam 9", "`--goal.beam`"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_hyrecro"))
+            .args(["climb", "--quiet", "--no-gravity", "--structure"])
+            .arg(manifest("assets/structures/example2.toml"))
+            .args(["--goal", goal, "--out"])
+            .arg(dir.path().join("climb.json"))
+            .arg("--save")
+            .arg(dir.path().join("climb.rrd"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{goal}: {stderr}");
+        assert!(stderr.contains(key), "{goal}: {stderr}");
+        assert!(!dir.path().join("climb.json").exists(), "nothing written");
+    }
+}

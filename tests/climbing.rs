@@ -289,8 +289,11 @@ fn a_goal_from_the_command_line_is_checked_like_the_files() {
     let s = geometric(
         ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap(),
     );
-    assert_eq!(s.parse_goal("beam 2", &robot).unwrap(), Goal::Beam(1));
-    match s.parse_goal("B:beam 2:-x:-5,0:0", &robot).unwrap() {
+    assert_eq!(
+        s.parse_goal("beam 2", &robot, "goal").unwrap(),
+        Goal::Beam(1)
+    );
+    match s.parse_goal("B:beam 2:-x:-5,0:0", &robot, "goal").unwrap() {
         Goal::Foothold(Foot::B, h) => {
             assert_eq!((h.beam, h.face, h.at), (1, Face::NegX, [-5.0, 0.0]))
         }
@@ -303,7 +306,7 @@ fn a_goal_from_the_command_line_is_checked_like_the_files() {
         ("B:beam 2:-x:0,60", "goal.at"),
         ("B:beam 2", "goal"),
     ] {
-        let e = s.parse_goal(text, &robot).unwrap_err().to_string();
+        let e = s.parse_goal(text, &robot, "goal").unwrap_err().to_string();
         assert!(e.contains(&format!("`{key}`")), "{text}: {e}");
     }
 }

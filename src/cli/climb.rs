@@ -20,14 +20,7 @@ pub fn run_climb(args: &ClimbArgs) -> Result<()> {
     let gravity = args.gravity.apply(s.beams.gravity())?;
     s.beams = s.beams.with_gravity(gravity);
     if let Some(goal) = &args.goal {
-        let renamed = |e| match e {
-            // `goal`, `goal.beam`, … are all the flag's.
-            hyrecro::Error::Invalid { field, reason } if field.starts_with("goal") => {
-                hyrecro::Error::invalid(format!("--goal{}", &field[4..]), reason)
-            }
-            e => rename_fields(e, &[]),
-        };
-        s.goal = s.parse_goal(goal, &robot).map_err(renamed)?;
+        s.goal = s.parse_goal(goal, &robot, "--goal")?;
         s.tour.clear();
     }
     let mut options = ClimbOptions::default();

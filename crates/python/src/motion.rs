@@ -88,7 +88,7 @@ pub(crate) fn climb(
         s.beams = s.beams.with_gravity(g);
     }
     if let Some(goal) = goal {
-        s.goal = s.parse_goal(goal, r).map_err(error)?;
+        s.goal = s.parse_goal(goal, r, "goal").map_err(error)?;
         s.tour.clear();
     }
     let mut options = ClimbOptions::default();

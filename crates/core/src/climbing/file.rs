@@ -302,12 +302,13 @@ fn goal_of(robot: &Robot, beams: &BeamSet, g: &GoalFile, field: &str) -> Result<
 impl ClimbStructure {
     /// The goal written `BEAM` (any foothold on that beam, either foot) or
     /// `FOOT:BEAM:FACE:U,V[:YAW]` (foot A or B on that foothold; cm,
-    /// degrees), checked as the file's `[climb] goal`; errors name `goal`.
-    pub fn parse_goal(&self, text: &str, robot: &Robot) -> Result<Goal> {
+    /// degrees), checked as the file's `[climb] goal`; errors name `field`
+    /// (e.g. `goal`, or the flag `--goal`) and its parts (`field.at`, …).
+    pub fn parse_goal(&self, text: &str, robot: &Robot, field: &str) -> Result<Goal> {
         let parts: Vec<&str> = text.split(':').collect();
         let number = |v: &str, key: &str| {
             v.trim().parse::<f64>().map_err(|_| {
-                Error::invalid(format!("goal.{key}"), format!("`{v}` is not a number"))
+                Error::invalid(format!("{field}.{key}"), format!("`{v}` is not a number"))
             })
         };
         let g = match parts.as_slice() {
@@ -322,7 +323,7 @@ impl ClimbStructure {
                 let uv: Vec<&str> = at.split(',').collect();
                 let [u, v] = uv.as_slice() else {
                     return Err(Error::invalid(
-                        "goal.at",
+                        format!("{field}.at"),
                         format!("`{at}`: expected U,V in cm"),
                     ));
                 };
@@ -336,12 +337,12 @@ impl ClimbStructure {
             }
             _ => {
                 return Err(Error::invalid(
-                    "goal",
+                    field,
                     format!("`{text}`: expected BEAM or FOOT:BEAM:FACE:U,V[:YAW]"),
                 ));
             }
         };
-        goal_of(robot, &self.beams, &g, "goal")
+        goal_of(robot, &self.beams, &g, field)
     }
 
     /// Parses and validates a structure file's text for `robot`; `origin`
