@@ -20,6 +20,8 @@
 //! # Ok::<(), hyrecro::logging::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub use hyrecro_core::*;
 
 pub mod logging;

@@ -84,6 +84,8 @@
 //! - [`script`]: the model as JSON lines (`hyrecro fk`, `hyrecro ik`);
 //! - [`sweep`]: design sweeps, shards and their merge.
 
+#![warn(missing_docs)]
+
 pub mod cache;
 pub mod certify;
 pub mod climbing;
