@@ -213,7 +213,7 @@ fn pose_set(n: usize, seed: u64) -> Vec<Row> {
                         joint_segments: joint_segments(p),
                         grid_no_motion: false,
                         reason: match &p.outcome {
-                            hyrecro::planning::PlanOutcome::NoPath { reason } => reason.clone(),
+                            hyrecro::planning::PlanOutcome::NoPath { reason } => reason.to_string(),
                             _ => String::new(),
                         },
                     }

@@ -183,6 +183,12 @@ fn goals_on_the_other_branch_of_example_1_have_no_path_and_say_why() {
         let PlanOutcome::NoPath { reason } = &plan.outcome else {
             panic!("found a plan across the branches of a plane");
         };
+        // The grid has no route (the typed reason), in words.
+        assert!(
+            matches!(reason, hyrecro::planning::NoPlan::NoRoute(_)),
+            "{reason:?}"
+        );
+        let reason = reason.to_string();
         assert!(reason.contains("only on other branches"), "{reason}");
         assert!(reason.contains("no branch change"), "{reason}");
         assert!(

@@ -29,6 +29,7 @@ use crate::robot::Robot;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::Workspace;
 pub use poses::{PosePlan, PosePlanOptions, footing_normal, plan_from, plan_poses};
+pub use reasons::NoPlan;
 pub use report::{PlanReport, Segment, StepRecord, StraightLine, plan_timeline, segments};
 pub use route::plan;
 pub use step::{Blocked, PlanStep, Planner, StepKind};
@@ -154,10 +155,10 @@ impl Default for PlanOptions {
 pub enum PlanOutcome {
     /// Foot B reached the goal; every step is valid and continuous.
     Found,
-    /// No plan: why, in words a user can act on.
+    /// No plan: why, in words a user can act on (`to_string()`).
     NoPath {
         /// The reason.
-        reason: String,
+        reason: NoPlan,
     },
 }
 

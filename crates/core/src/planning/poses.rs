@@ -227,7 +227,9 @@ pub fn plan_from(
         blocks: Vec::new(),
     };
     let no_path = |mut plan: Plan, reason: String| {
-        plan.outcome = PlanOutcome::NoPath { reason };
+        plan.outcome = PlanOutcome::NoPath {
+            reason: super::NoPlan::Poses(reason),
+        };
         Ok(PosePlan { plan, search: None })
     };
     let d = options.approach_cm;
@@ -262,7 +264,7 @@ pub fn plan_from(
             return Err(Error::invalid("to", e.to_string()));
         }
         JointOutcome::NotFound(why) => {
-            let reason = why.to_string();
+            let reason = super::NoPlan::Poses(why.to_string());
             plan.outcome = PlanOutcome::NoPath { reason };
             return Ok(PosePlan {
                 plan,

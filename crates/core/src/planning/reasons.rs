@@ -133,3 +133,80 @@ pub(super) fn no_route_reason(
     };
     format!("{head}, {tail}")
 }
+
+/// Why a plan has no path: which stage stopped it, with what it found.
+/// Its `Display` is the sentence plan.json's `reason` gives.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum NoPlan {
+    /// The start or the goal node is open on no branch asked for: which
+    /// node and what closes it.
+    Unreachable(String),
+    /// The grid has no route from the start to the goal: the components
+    /// and the missing branch changes.
+    NoRoute(String),
+    /// The follower and the joint-space planner blocked on every edge the
+    /// grid still offered.
+    Blocked {
+        /// The joint-space planner's iterations per connection.
+        iterations: usize,
+        /// Edges closed after blocks.
+        replans: usize,
+        /// The last block's reason.
+        last: String,
+    },
+    /// The replans ran out before a route got through.
+    Budget {
+        /// The joint-space planner's iterations per connection.
+        iterations: usize,
+        /// The limit of replans.
+        max_replans: usize,
+        /// The last block's reason.
+        last: String,
+    },
+    /// No feasible start posture on any start state.
+    NoStartPosture {
+        /// The last block's reason.
+        last: String,
+    },
+    /// The follower and the joint-space planner reach the goal's node but
+    /// not the exact goal pose.
+    ExactGoal {
+        /// The last block's reason.
+        last: String,
+    },
+    /// Between two poses: no retreat or approach along a face's normal,
+    /// or no joint-space path (why).
+    Poses(String),
+}
+
+impl std::fmt::Display for NoPlan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoPlan::Unreachable(why) | NoPlan::NoRoute(why) | NoPlan::Poses(why) => {
+                f.write_str(why)
+            }
+            NoPlan::Blocked {
+                iterations,
+                replans,
+                last,
+            } => write!(
+                f,
+                "no motion found: the grid has no route left after the follower and the joint-space planner ({iterations} iterations per connection) blocked on {replans} edges; last block: {last}"
+            ),
+            NoPlan::Budget {
+                iterations,
+                max_replans,
+                last,
+            } => write!(
+                f,
+                "no motion found within the budget: the follower and the joint-space planner ({iterations} iterations per connection) blocked on every route the grid offered ({max_replans} replans, the limit); last block: {last}"
+            ),
+            NoPlan::NoStartPosture { last } => write!(f, "no feasible start posture: {last}"),
+            NoPlan::ExactGoal { last } => write!(
+                f,
+                "the follower cannot reach the exact goal from its grid node: {last}"
+            ),
+        }
+    }
+}

@@ -161,7 +161,7 @@ impl PlanReport {
         PlanReport {
             status: if found { "found" } else { "no_path" },
             reason: match &plan.outcome {
-                PlanOutcome::NoPath { reason } => Some(reason.clone()),
+                PlanOutcome::NoPath { reason } => Some(reason.to_string()),
                 PlanOutcome::Found => None,
             },
             length_cm: found.then(|| plan.length_cm()),

@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use super::execute::Executor;
 use super::graph::{Goal, State, StateGraph};
 use super::joint::{self, Aim};
-use super::reasons::{no_route_reason, unreachable_reason};
+use super::reasons::{NoPlan, no_route_reason, unreachable_reason};
 use super::{
     Blocked, Plan, PlanOptions, PlanOutcome, PlanRequest, PlanStep, Target, layer_of, start_layer,
 };
@@ -45,7 +45,9 @@ pub fn plan(
     let (starts, goal) = match endpoints(ws, request, &graph) {
         Ok(ends) => ends,
         Err(reason) => {
-            out.outcome = PlanOutcome::NoPath { reason };
+            out.outcome = PlanOutcome::NoPath {
+                reason: NoPlan::Unreachable(reason),
+            };
             return Ok(out);
         }
     };
@@ -198,14 +200,18 @@ impl RouteRun<'_> {
             return Next::Done;
         }
         let reason = if self.out.replans == 0 {
-            no_route_reason(self.ws, &self.graph, &self.starts, &self.goal)
+            NoPlan::NoRoute(no_route_reason(
+                self.ws,
+                &self.graph,
+                &self.starts,
+                &self.goal,
+            ))
         } else {
-            format!(
-                "no motion found: the grid has no route left after the follower and the joint-space planner ({} iterations per connection) blocked on {} edges; last block: {}",
-                self.options.joint_iterations,
-                self.out.replans,
-                self.last_block()
-            )
+            NoPlan::Blocked {
+                iterations: self.options.joint_iterations,
+                replans: self.out.replans,
+                last: self.last_block().to_string(),
+            }
         };
         self.out.outcome = PlanOutcome::NoPath { reason };
         Next::Done
@@ -234,7 +240,9 @@ impl RouteRun<'_> {
                 self.starts.retain(|&s| s != s0);
                 if !self.block(blocked) || self.starts.is_empty() {
                     self.out.outcome = PlanOutcome::NoPath {
-                        reason: format!("no feasible start posture: {}", self.last_block()),
+                        reason: NoPlan::NoStartPosture {
+                            last: self.last_block().to_string(),
+                        },
                     };
                 }
                 false
@@ -263,12 +271,11 @@ impl RouteRun<'_> {
             return Next::Done;
         }
         self.out.outcome = PlanOutcome::NoPath {
-            reason: format!(
-                "no motion found within the budget: the follower and the joint-space planner ({} iterations per connection) blocked on every route the grid offered ({} replans, the limit); last block: {}",
-                self.options.joint_iterations,
-                self.options.max_replans,
-                self.last_block()
-            ),
+            reason: NoPlan::Budget {
+                iterations: self.options.joint_iterations,
+                max_replans: self.options.max_replans,
+                last: self.last_block().to_string(),
+            },
         };
         Next::Done
     }
@@ -304,10 +311,9 @@ impl RouteRun<'_> {
             }
             _ => {
                 self.out.outcome = PlanOutcome::NoPath {
-                    reason: format!(
-                        "the follower cannot reach the exact goal from its grid node: {}",
-                        self.last_block()
-                    ),
+                    reason: NoPlan::ExactGoal {
+                        last: self.last_block().to_string(),
+                    },
                 };
                 Next::Done
             }
