@@ -3,7 +3,7 @@
 //! is an error naming the key.
 
 use hyrecro::Robot;
-use hyrecro::climbing::{ClimbStructure, Goal, postures_at, relative_pose};
+use hyrecro::climbing::{ClimbStructure, Goal, NoClimb, postures_at, relative_pose};
 use hyrecro::collision::Obb;
 use hyrecro::motion::PoseSetOptions;
 use hyrecro::structure::Structure;
@@ -278,7 +278,11 @@ fn a_goal_beyond_every_chain_of_footholds_is_proven_out_of_reach() {
     let ClimbOutcome::NoPath { reason } = &c.outcome else {
         panic!("{:?}", c.outcome)
     };
-    assert!(reason.starts_with("proven out of reach"), "{reason}");
+    assert!(matches!(reason, NoClimb::OutOfReach(_)), "{reason:?}");
+    assert!(
+        reason.to_string().starts_with("proven out of reach"),
+        "{reason}"
+    );
     assert_eq!(c.footholds_tried, 0, "decided before any emptiness test");
 }
 
@@ -468,7 +472,8 @@ fn certified_witnesses_reopen_steps_the_sampled_test_missed() {
             without.outcome
         )
     };
-    assert!(reason.contains("not proven"), "{reason}");
+    assert!(matches!(reason, NoClimb::NoRoute(_)), "{reason:?}");
+    assert!(reason.to_string().contains("not proven"), "{reason}");
     assert_eq!(with.outcome, ClimbOutcome::Found, "{}", with.describe(&s));
     check_climb(&robot, &s, &with);
 }

@@ -31,7 +31,8 @@ pub use file::{ClimbStructure, Foot, Goal};
 pub use plan::climb_from;
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
 pub use search::{
-    Climb, ClimbOptions, ClimbOutcome, ClimbStep, STEP_ITERATIONS, candidate_footholds, face_of,
+    Climb, ClimbOptions, ClimbOutcome, ClimbStep, NoClimb, STEP_ITERATIONS, candidate_footholds,
+    face_of,
 };
 pub use sections::Section;
 pub use stance::{

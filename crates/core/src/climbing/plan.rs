@@ -13,7 +13,7 @@ use std::time::Instant;
 use super::file::{ClimbStructure, Foot, Goal};
 use super::graph::{Graph, goal_distance, out_of_reach};
 use super::open::Stance;
-use super::search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, check_memory};
+use super::search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, NoClimb, check_memory};
 use super::stance::Reach;
 use super::step::plan_step_from;
 use super::store::Holds;
@@ -39,12 +39,12 @@ enum Leg {
     /// Its route (stances) and steps.
     Found(Vec<Stance>, Vec<ClimbStep>),
     /// No route: why.
-    NoPath(String),
+    NoPath(NoClimb),
     /// The pair tests' budget ran out first.
     OverBudget,
     /// [`STUCK_FAILURES`] first steps failed from the posture the leg
     /// started in: that posture, not the edges, is the trouble (why).
-    Stuck(String),
+    Stuck(NoClimb),
 }
 
 /// First steps of a leg whose motions may fail from the posture the leg
@@ -107,7 +107,9 @@ pub fn climb_from(
     };
     let start: Stance = [0, 1];
     if let Some(why) = out_of_reach(&graph) {
-        out.outcome = ClimbOutcome::NoPath { reason: why };
+        out.outcome = ClimbOutcome::NoPath {
+            reason: NoClimb::OutOfReach(why),
+        };
         out.time_s = clock.elapsed().as_secs_f64();
         return Ok(out);
     }
@@ -178,11 +180,11 @@ fn in_legs(
             }
             Leg::NoPath(reason) | Leg::Stuck(reason) => {
                 return ClimbOutcome::NoPath {
-                    reason: format!(
-                        "leg {} (after {} steps): {reason}",
-                        out.legs,
-                        out.steps.len()
-                    ),
+                    reason: NoClimb::InLeg {
+                        leg: out.legs,
+                        after_steps: out.steps.len(),
+                        why: Box::new(reason),
+                    },
                 };
             }
             Leg::OverBudget => unreachable!("legs have no pair budget"),
@@ -213,7 +215,7 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
             if complete && graph.prove(None) > 0 {
                 continue;
             }
-            return Leg::NoPath(no_route(graph, out, &last_failure));
+            return Leg::NoPath(NoClimb::NoRoute(no_route(graph, out, &last_failure)));
         };
         match execute(graph, &route, out, posture) {
             Ok(mut steps) => {
@@ -232,17 +234,18 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
                     }
                     if edge.0 == start {
                         if posture.is_some() {
-                            return Leg::Stuck(last_failure);
+                            return Leg::Stuck(NoClimb::Stuck(last_failure));
                         }
                     } else if let Some(w) = route.windows(2).find(|w| w[1] == edge.0) {
                         graph.failed.insert((w[0], w[1]));
                     }
                 }
                 if out.motions_planned >= graph.options.max_motions {
-                    return Leg::NoPath(format!(
-                        "the motions' budget is used up ({} planned, {} failed); the last failure: {last_failure}",
-                        out.motions_planned, out.motions_failed
-                    ));
+                    return Leg::NoPath(NoClimb::MotionBudget {
+                        planned: out.motions_planned,
+                        failed: out.motions_failed,
+                        last: last_failure,
+                    });
                 }
             }
         }

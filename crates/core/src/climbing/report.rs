@@ -242,7 +242,7 @@ impl ClimbReport {
                 "no_path"
             },
             reason: match &climb.outcome {
-                ClimbOutcome::NoPath { reason } => Some(reason.clone()),
+                ClimbOutcome::NoPath { reason } => Some(reason.to_string()),
                 ClimbOutcome::Found => None,
             },
             time_s: climb.time_s,

@@ -180,9 +180,77 @@ pub enum ClimbOutcome {
     Found,
     /// No climb: why.
     NoPath {
-        /// The reason, with the numbers.
-        reason: String,
+        /// The reason, with the numbers (`to_string()`: climb.json's).
+        reason: NoClimb,
     },
+}
+
+/// Why a climb has no path: which stage stopped it, with what it found.
+/// Its `Display` is the sentence climb.json's `reason` gives.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum NoClimb {
+    /// No chain of footholds within a step's reach gets to the goal.
+    OutOfReach(String),
+    /// The stance graph has no route (what was tested and proved).
+    NoRoute(String),
+    /// The motions' budget is used up.
+    MotionBudget {
+        /// Motions planned.
+        planned: usize,
+        /// Of them, failed.
+        failed: usize,
+        /// The last failure.
+        last: String,
+    },
+    /// The first steps failed from the posture the leg started in.
+    Stuck(String),
+    /// A leg of a climb in legs found none.
+    InLeg {
+        /// The leg (from 1).
+        leg: usize,
+        /// Steps found before it.
+        after_steps: usize,
+        /// Why that leg found none.
+        why: Box<NoClimb>,
+    },
+    /// No order of a tour's goals visits them all.
+    Tour {
+        /// The tour's goals.
+        goals: usize,
+        /// Legs planned.
+        legs: usize,
+        /// The last leg's failure (`None`: none failed).
+        last: Option<String>,
+    },
+}
+
+impl std::fmt::Display for NoClimb {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoClimb::OutOfReach(why) | NoClimb::NoRoute(why) | NoClimb::Stuck(why) => {
+                f.write_str(why)
+            }
+            NoClimb::MotionBudget {
+                planned,
+                failed,
+                last,
+            } => write!(
+                f,
+                "the motions' budget is used up ({planned} planned, {failed} failed); the last failure: {last}"
+            ),
+            NoClimb::InLeg {
+                leg,
+                after_steps,
+                why,
+            } => write!(f, "leg {leg} (after {after_steps} steps): {why}"),
+            NoClimb::Tour { goals, legs, last } => write!(
+                f,
+                "no order of the {goals} goals visits them all ({legs} legs planned); the last failure: {}",
+                last.as_deref().unwrap_or("none")
+            ),
+        }
+    }
 }
 
 /// A planned climb and the work it took.

@@ -13,7 +13,7 @@ use super::face::Foothold;
 use super::file::{ClimbStructure, Foot, Goal};
 use super::graph::goal_distance;
 use super::plan::climb_from;
-use super::search::{Climb, ClimbOptions, ClimbOutcome};
+use super::search::{Climb, ClimbOptions, ClimbOutcome, NoClimb};
 use crate::error::Result;
 use crate::kinematics::Posture;
 use crate::mechanism::leg_length_range;
@@ -240,12 +240,11 @@ fn plan_tour(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         }
         None => {
             out.outcome = ClimbOutcome::NoPath {
-                reason: format!(
-                    "no order of the {} goals visits them all ({} legs planned); the last failure: {}",
-                    s.tour.len(),
-                    search.planned,
-                    search.last_failure.unwrap_or_else(|| "none".into())
-                ),
+                reason: NoClimb::Tour {
+                    goals: s.tour.len(),
+                    legs: search.planned,
+                    last: search.last_failure,
+                },
             };
         }
     }
