@@ -25,6 +25,7 @@
 
 mod blueprint;
 mod climb;
+mod clouds;
 mod compare;
 mod decision;
 mod error;

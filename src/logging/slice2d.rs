@@ -12,6 +12,7 @@ use rerun::{
     AnnotationContext, Boxes2D, Color, LineStrips2D, Points2D, RecordingStream, Transform3D,
 };
 
+use super::clouds::clouds;
 use super::error::Result;
 use super::ticks::axes_lines;
 use super::{branch_color, colors, load_colours, shade};
@@ -251,8 +252,8 @@ pub(crate) fn log_slices(
 }
 
 /// Branch `bw`'s nodes in `layer` of the 2D views (static without
-/// layers): reachable by component (or load factor), what gravity closes,
-/// the boundary and the barriers, then [`log_layer_closed`].
+/// layers): reachable by component (or load factor), then its
+/// [`clouds`].
 fn log_branch_layer(
     rec: &RecordingStream,
     ws: &Workspace,
@@ -264,7 +265,6 @@ fn log_branch_layer(
     let grid = &ws.slice.grid;
     let in_layer = |i: usize| plane.shows(grid, i, layer);
     let base = plane_path(bw.branch);
-    let color = branch_color(bw.branch);
     let nodes = |set: &crate::workspace::NodeSet| -> Vec<usize> {
         set.iter().filter(|&i| in_layer(i)).collect()
     };
@@ -292,78 +292,12 @@ fn log_branch_layer(
         None => reachable_points,
     };
     log(format!("{base}/reachable"), &reachable_points)?;
-    if ws.structure.support().is_some() {
+    for c in clouds(ws, bw) {
         log(
-            format!("{base}/closed_by_gravity"),
-            &points(&nodes(&bw.closed_by_gravity))
-                .with_colors([shade(colors::CLOSED_BY_GRAVITY, 1.0)])
-                .with_radii([radius * 0.8]),
-        )?;
-    }
-    let boundary = nodes(&bw.boundary.difference(&bw.barrier));
-    log(
-        format!("{base}/boundary"),
-        &points(&boundary)
-            .with_colors([shade(color, 0.45)])
-            .with_radii([radius * 1.1]),
-    )?;
-    let barrier = nodes(&bw.barrier);
-    log(
-        format!("{base}/barrier"),
-        &points(&barrier)
-            .with_colors([shade(colors::BARRIER, 1.0)])
-            .with_radii([radius * 1.4]),
-    )?;
-    log_layer_closed(rec, ws, plane, bw, layer, radius)
-}
-
-/// Branch `bw`'s nodes in `layer` that the structure closes and, after
-/// proofs, the undecided nodes and the barriers next to them.
-fn log_layer_closed(
-    rec: &RecordingStream,
-    ws: &Workspace,
-    plane: Plane,
-    bw: &crate::BranchWorkspace,
-    layer: usize,
-    radius: f32,
-) -> Result<()> {
-    let grid = &ws.slice.grid;
-    let in_layer = |i: usize| plane.shows(grid, i, layer);
-    let base = plane_path(bw.branch);
-    let nodes = |set: &crate::workspace::NodeSet| -> Vec<usize> {
-        set.iter().filter(|&i| in_layer(i)).collect()
-    };
-    let points =
-        |ids: &[usize]| Points2D::new(ids.iter().map(|&i| plane.project(&grid.position(i))));
-    let log = |path: String, what: &dyn rerun::AsComponents| -> Result<()> {
-        if plane.layer.is_some() {
-            rec.log(path, what)?;
-        } else {
-            rec.log_static(path, what)?;
-        }
-        Ok(())
-    };
-    if !ws.structure.is_empty() {
-        let closed = nodes(&bw.closed_by_structure);
-        log(
-            format!("{base}/closed_by_structure"),
-            &points(&closed)
-                .with_colors([shade(colors::CLOSED, 1.0)])
-                .with_radii([radius * 0.8]),
-        )?;
-    }
-    if bw.proof.is_some() {
-        log(
-            format!("{base}/undecided"),
-            &points(&nodes(&bw.undecided))
-                .with_colors([shade(colors::UNDECIDED, 1.0)])
-                .with_radii([radius * 1.2]),
-        )?;
-        log(
-            format!("{base}/uncertain_barrier"),
-            &points(&nodes(&bw.uncertain_barrier))
-                .with_colors([shade(colors::UNCERTAIN, 1.0)])
-                .with_radii([radius * 1.5]),
+            format!("{base}/{}", c.path),
+            &points(&nodes(&c.nodes))
+                .with_colors([c.color])
+                .with_radii([radius * c.scale[0]]),
         )?;
     }
     Ok(())

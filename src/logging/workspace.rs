@@ -5,6 +5,7 @@ use rerun::{
     ViewCoordinates,
 };
 
+use super::clouds::clouds;
 use super::error::Result;
 use super::slice2d::Plane;
 use super::surface::surfaces;
@@ -140,9 +141,8 @@ fn log_components(
 }
 
 /// Branch `b`'s clouds of a 2D slice (or a volume's interior points):
-/// reachable nodes by component (or load factor), what gravity closes,
-/// the boundary, the barriers, what the structure closes, the proofs'
-/// undecided nodes; each node `lift`ed off the slice (cm).
+/// reachable nodes by component (or load factor), then its [`clouds`];
+/// each node `lift`ed off the slice (cm), a stack's first layer only.
 fn log_clouds(
     rec: &RecordingStream,
     ws: &Workspace,
@@ -153,7 +153,6 @@ fn log_clouds(
     let grid = &ws.slice.grid;
     let bw = &ws.branches[b];
     let base = format!("world/workspace/{}", bw.branch.path());
-    let color = branch_color(bw.branch);
     let stack = grid.layers > 1;
     let first_layer = |i: &usize| !stack || grid.layer(*i) == 0;
     let at = |i: usize| vec3(&(grid.position(i) + lift));
@@ -171,89 +170,15 @@ fn log_clouds(
         None => points,
     };
     rec.log_static(format!("{base}/reachable"), &points)?;
-    if ws.structure.support().is_some() {
-        let closed: Vec<usize> = bw.closed_by_gravity.iter().filter(first_layer).collect();
-        rec.log_static(
-            format!("{base}/closed_by_gravity"),
-            &Points3D::new(closed.iter().map(|&i| at(i)))
-                .with_colors([shade(colors::CLOSED_BY_GRAVITY, 1.0)])
-                .with_radii([radius * 0.8])
-                .with_labels(["closed by gravity"])
-                .with_show_labels(false),
-        )?;
-    }
-    let boundary: Vec<usize> = bw
-        .boundary
-        .difference(&bw.barrier)
-        .iter()
-        .filter(first_layer)
-        .collect();
-    rec.log_static(
-        format!("{base}/boundary"),
-        &Points3D::new(boundary.iter().map(|&i| at(i)))
-            .with_colors([shade(color, 0.45)])
-            .with_radii([radius * 1.2]),
-    )?;
-    let barrier: Vec<usize> = bw.barrier.iter().filter(first_layer).collect();
-    rec.log_static(
-        format!("{base}/barrier"),
-        &Points3D::new(barrier.iter().map(|&i| at(i)))
-            .with_colors([shade(colors::BARRIER, 1.0)])
-            .with_radii([radius * 1.6])
-            .with_labels(["internal barrier"])
-            .with_show_labels(false),
-    )?;
-    log_closed(rec, ws, bw, &base, &at, radius)
-}
-
-/// Branch `bw`'s nodes the structure closes and, after proofs, the
-/// undecided nodes and the barriers next to them, at `at` (first layer).
-fn log_closed(
-    rec: &RecordingStream,
-    ws: &Workspace,
-    bw: &hyrecro_core::BranchWorkspace,
-    base: &str,
-    at: &dyn Fn(usize) -> [f32; 3],
-    radius: f32,
-) -> Result<()> {
-    let grid = &ws.slice.grid;
-    let first_layer = |i: &usize| grid.layers == 1 || grid.layer(*i) == 0;
-    if !ws.structure.is_empty() {
-        let closed: Vec<usize> = bw.closed_by_structure.iter().filter(first_layer).collect();
-        rec.log_static(
-            format!("{base}/closed_by_structure"),
-            &Points3D::new(closed.iter().map(|&i| at(i)))
-                .with_colors([shade(colors::CLOSED, 1.0)])
-                .with_radii([radius * 0.8])
-                .with_labels(["closed by the structure"])
-                .with_show_labels(false),
-        )?;
-    }
-    if bw.proof.is_some() {
-        for (path, set, color, label) in [
-            (
-                "undecided",
-                &bw.undecided,
-                colors::UNDECIDED,
-                "undecided: no proof, no witness",
-            ),
-            (
-                "uncertain_barrier",
-                &bw.uncertain_barrier,
-                colors::UNCERTAIN,
-                "barrier next to undecided nodes",
-            ),
-        ] {
-            let nodes: Vec<usize> = set.iter().filter(first_layer).collect();
-            rec.log_static(
-                format!("{base}/{path}"),
-                &Points3D::new(nodes.iter().map(|&i| at(i)))
-                    .with_colors([shade(color, 1.0)])
-                    .with_radii([radius * 1.4])
-                    .with_labels([label])
-                    .with_show_labels(false),
-            )?;
-        }
+    for c in clouds(ws, bw) {
+        let points = Points3D::new(c.nodes.iter().filter(first_layer).map(at))
+            .with_colors([c.color])
+            .with_radii([radius * c.scale[1]]);
+        let points = match c.label {
+            Some(label) => points.with_labels([label]).with_show_labels(false),
+            None => points,
+        };
+        rec.log_static(format!("{base}/{}", c.path), &points)?;
     }
     Ok(())
 }

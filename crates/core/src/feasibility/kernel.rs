@@ -21,7 +21,6 @@ use crate::interval::Interval;
 use crate::kinematics::{Decision, InverseKinematics, Pose, Posture, hip_direction};
 use crate::leg::{length_interval, length_lower_sc, length_upper_sc};
 use crate::mechanism::psi_interval_sc;
-use crate::statics::{Chain, Mechanisms};
 
 /// How far inside φ_max the searches sample a joint at its limit (rad).
 const FACE_INSET: f64 = 1e-6;
@@ -53,11 +52,11 @@ pub(crate) fn wrap(angle: f64) -> f64 {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct AngleFrame {
     /// sin, cos of φ2B.
-    s2: f64,
-    c2: f64,
+    pub(super) s2: f64,
+    pub(super) c2: f64,
     /// sin, cos of φ1B.
-    s1: f64,
-    c1: f64,
+    pub(super) s1: f64,
+    pub(super) c1: f64,
     /// w = R d(φ1B): leg B's body axis in {A}.
     pub(crate) w: Vector3<f64>,
     /// (cos αA, sin αA): leg A's hip axis in {A}.
@@ -115,12 +114,12 @@ pub(crate) struct NodeProblem<'a> {
 /// {A}): sin θA and cos θA, hip pivot A (cm), (sin, cos) of φ1A and φ2A,
 /// ψA (cm).
 #[derive(Debug, Clone, Copy)]
-struct LegA {
-    sin_ta: f64,
-    cos_ta: f64,
-    hip: Vector3<f64>,
-    sc: [[f64; 2]; 2],
-    psi: f64,
+pub(super) struct LegA {
+    pub sin_ta: f64,
+    pub cos_ta: f64,
+    pub hip: Vector3<f64>,
+    pub sc: [[f64; 2]; 2],
+    pub psi: f64,
 }
 
 impl<'a> NodeProblem<'a> {
@@ -407,6 +406,9 @@ impl<'a> NodeProblem<'a> {
         {
             return false;
         }
+        let Some(support) = &self.setup.support else {
+            return true;
+        };
         let leg_a = LegA {
             sin_ta,
             cos_ta: hip_offset / self.setup.t,
@@ -414,61 +416,7 @@ impl<'a> NodeProblem<'a> {
             sc: [[s1a, c1a], [s2a, c2a]],
             psi: psi_a,
         };
-        self.holds_statically(f, psi_b, &leg_a)
-    }
-
-    /// The fifth constraint, from the kernel's numbers: statics under
-    /// gravity (support on foot A; with both feet on faces, on foot B as
-    /// well). True without gravity.
-    #[inline]
-    fn holds_statically(&self, f: &AngleFrame, psi_b: f64, leg_a: &LegA) -> bool {
-        let Some(support) = self.setup.support else {
-            return true;
-        };
-        let robot = self.setup.robot;
-        let p = &self.position;
-        let (ca, sa) = (f.hip[0], f.hip[1]);
-        let LegA {
-            sin_ta,
-            cos_ta,
-            hip: hip_a,
-            sc: [[s1a, c1a], [s2a, c2a]],
-            psi: psi_a,
-        } = *leg_a;
-        let r = &self.setup.rotation;
-        let chain = Chain {
-            hip_a,
-            hip_b: hip_a + self.setup.t * Vector3::new(cos_ta * ca, cos_ta * sa, -sin_ta),
-            pivot_b: *p,
-            axis_a: Vector3::new(-s1a, c1a, 0.0),
-            axis_b: f.w,
-            hip_axis: Vector3::new(-sa, ca, 0.0),
-            z_b: r.column(2).into_owned(),
-            y_b: r.column(1).into_owned(),
-            psi: [psi_a, psi_b],
-        };
-        let sc = [[s1a, c1a], [s2a, c2a], [f.s1, f.c1], [f.s2, f.c2]];
-        let mechanisms = Mechanisms::of_feasible_legs(robot, sc, [psi_a, psi_b]);
-        let s = support.params.safety_factor;
-        if support.load_factor_of(robot, &chain, &mechanisms).value() < s {
-            return false;
-        }
-        let Some((on_b, delta)) = &self.setup.support_b else {
-            return true;
-        };
-        // Both feet on faces: the posture holds with foot B as the support.
-        let theta_a = sin_ta.atan2(cos_ta);
-        let q = Posture {
-            phi1_a: s1a.atan2(c1a),
-            phi2_a: s2a.atan2(c2a),
-            psi_a,
-            theta_a,
-            phi1_b: f.s1.atan2(f.c1),
-            phi2_b: f.s2.atan2(f.c2),
-            psi_b,
-            theta_b: wrap(theta_a - delta),
-        };
-        on_b.holds(robot, &q.swapped())
+        self.holds_statically(support, f, psi_b, &leg_a)
     }
 
     /// The body boxes of legs A and B (frame {A}).

@@ -19,6 +19,7 @@
 mod assessment;
 mod constraint;
 mod fast;
+mod holding;
 pub(crate) mod kernel;
 #[cfg(test)]
 mod kernel_tests;

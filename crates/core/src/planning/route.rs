@@ -188,15 +188,21 @@ impl RouteRun<'_> {
         self.out.blocks.last().map_or("", |b| b.reason.as_str())
     }
 
-    /// No route left where the robot is: one last connection in the joint
-    /// space, else why not.
-    fn no_route(&mut self) -> Next {
-        if last_connection(
+    /// [`last_connection`] from where the robot is: true when it reaches
+    /// the goal.
+    fn last_connection(&mut self) -> bool {
+        last_connection(
             &mut self.exec,
             self.at.as_ref(),
             self.request,
             &mut self.out,
-        ) {
+        )
+    }
+
+    /// No route left where the robot is: one last connection in the joint
+    /// space, else why not.
+    fn no_route(&mut self) -> Next {
+        if self.last_connection() {
             return Next::Done;
         }
         let reason = if self.out.replans == 0 {
@@ -262,12 +268,7 @@ impl RouteRun<'_> {
         if self.block(blocked) {
             return Next::Again;
         }
-        if last_connection(
-            &mut self.exec,
-            self.at.as_ref(),
-            self.request,
-            &mut self.out,
-        ) {
+        if self.last_connection() {
             return Next::Done;
         }
         self.out.outcome = PlanOutcome::NoPath {
