@@ -9,7 +9,7 @@ use hyrecro::workspace::{Axis, Grid};
 use hyrecro::{Branch, Method, Options, Robot, Scene, Workspace, compute as engine};
 
 /// An example at a coarser grid, for the robot alone (the paper's figures
-/// have no obstacles; `tests/structure.rs` adds the beams).
+/// have no obstacles; `crates/core/src/tests/structure.rs` adds the beams).
 fn scene(example: u8, nx: usize, ny: usize) -> Scene {
     let mut s = Scene::example(example).unwrap();
     s.slice = s.slice.without_structure();

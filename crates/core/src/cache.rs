@@ -8,10 +8,10 @@
 //! content. Entries are written to a temporary file and renamed, so a
 //! crashed writer leaves no entry at all.
 //!
-//! Keys ([`key`]) are a digest of the inputs' serde JSON (field names and
+//! Keys (`key`) are a digest of the inputs' serde JSON (field names and
 //! values, floats written exactly) with the kind of result and the crate's
 //! version: stable across runs, machines and builds, unlike `Debug` text.
-//! The digest, [`digest`], is two FNV-1a 64 hashes (plain and salted, 32
+//! The digest, `digest`, is two FNV-1a 64 hashes (plain and salted, 32
 //! hex digits): a guard against mixing results, not a security measure. A
 //! cache directory is shared scratch space: its content is only as
 //! trustworthy as whoever can write it, but nothing read from it decides
@@ -36,7 +36,7 @@ pub(crate) fn fnv64(bytes: &[u8]) -> u64 {
 
 /// A 128-bit digest of `text` as 32 hex digits: FNV-1a 64 of the text and
 /// of the text after a salt (stable across runs and machines).
-pub fn digest(text: &str) -> String {
+pub(crate) fn digest(text: &str) -> String {
     let salted = format!("salt\u{1f}{text}");
     format!(
         "{:016x}{:016x}",
@@ -49,7 +49,7 @@ pub fn digest(text: &str) -> String {
 /// `inputs`: the [`digest`] of the serde JSON of the kind, the crate's
 /// version and the inputs. Errors only if the inputs do not serialise
 /// (they are plain values).
-pub fn key<T: serde::Serialize + ?Sized>(kind: &str, inputs: &T) -> Result<String> {
+pub(crate) fn key<T: serde::Serialize + ?Sized>(kind: &str, inputs: &T) -> Result<String> {
     #[derive(serde::Serialize)]
     struct Keyed<'a, T: ?Sized> {
         kind: &'a str,
@@ -94,12 +94,12 @@ impl Cache {
     }
 
     /// The entry file of `key` (a key of [`key`]: hex digits only).
-    pub fn path(&self, key: &str) -> PathBuf {
+    pub(crate) fn path(&self, key: &str) -> PathBuf {
         self.dir.join(format!("{key}.entry"))
     }
 
     /// The entry of `key`, checked.
-    pub fn get(&self, key: &str) -> Lookup {
+    pub(crate) fn get(&self, key: &str) -> Lookup {
         if !is_file_name(key) {
             return Lookup::Corrupt(format!("`{key}` is not a cache key"));
         }
@@ -136,7 +136,7 @@ impl Cache {
     /// stored. An entry that fails its checks, or whose content `decode`
     /// refuses, is reported to `on_corrupt`, recomputed and overwritten:
     /// never trusted. Returns the result and whether it came from the cache.
-    pub fn get_or_compute<T>(
+    pub(crate) fn get_or_compute<T>(
         &self,
         key: &str,
         decode: impl FnOnce(&[u8]) -> std::result::Result<T, String>,

@@ -5,7 +5,8 @@
 
 use crate::collision::RobotBoxes;
 use crate::error::{Error, Result};
-pub use crate::feasibility::{Constraint, first_failure};
+pub use crate::feasibility::Constraint;
+pub(crate) use crate::feasibility::first_failure;
 use crate::interval::Interval;
 use crate::kinematics::{Branch, Case, Decision, InverseKinematics, Pose, Posture};
 use crate::mechanism::leg_length_range;
@@ -114,7 +115,7 @@ pub fn best_load_factor(
 /// The decision space of `branch` at `pose` on `grid`: φ1B (and αB in case
 /// 2) every `angle_step_deg` over [−180°, 180°), ψB at `psi_levels` levels
 /// over the range of any leg length, each point classified by
-/// [`first_failure`]. Computed in parallel.
+/// `first_failure`. Computed in parallel.
 pub fn decision_space(
     robot: &Robot,
     structure: &Structure,
@@ -165,7 +166,7 @@ pub fn decision_space(
 
 /// Up to `n` feasible points spread evenly through `space`'s feasible set
 /// (grid order), with their postures.
-pub fn spread_solutions(
+pub(crate) fn spread_solutions(
     robot: &Robot,
     pose: &Pose,
     space: &DecisionSpace,
@@ -289,7 +290,7 @@ mod tests {
                 psi_levels: 16,
             };
             let mut feasible_somewhere = false;
-            for &branch in Branch::all(scene.case().unwrap()) {
+            for &branch in Branch::all(scene.slice.case().unwrap()) {
                 let space = decision_space(&robot, &structure, &pose, branch, grid);
                 let setup =
                     BranchSetup::new(&robot, scene.slice.rotation.matrix(), branch, &structure);

@@ -151,7 +151,7 @@ mod columns {
     /// appended to `out`, and dropped (at most two are held at once). The
     /// schema must be flat (one Parquet column per field). The one Parquet
     /// writer of the crate's tables.
-    pub(crate) fn write_parquet(
+    pub fn write_parquet(
         out: &mut (dyn Write + Send),
         schema: arrow_schema::SchemaRef,
         props: WriterProperties,

@@ -55,7 +55,7 @@ enum Fate {
 
 /// Draws `samples` joint coordinates — the eight actuator lengths uniform
 /// in [p0, p0 + Δp], the two hip angles uniform in [−180°, 180°] — solves
-/// each mechanism's direct kinematics ([`assemblies`]; one assembly mode
+/// each mechanism's direct kinematics (`assemblies`; one assembly mode
 /// chosen uniformly when there are several) and keeps the postures whose
 /// boxes interfere neither with each other nor with `structure`. Seeded by
 /// `seed` only.

@@ -27,12 +27,12 @@ impl Interval {
     pub const EVERYTHING: Interval = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
 
     /// The interval [lo, hi] (may be empty).
-    pub const fn new(lo: f64, hi: f64) -> Self {
+    pub(crate) const fn new(lo: f64, hi: f64) -> Self {
         Interval { lo, hi }
     }
 
     /// True when no number lies in the interval.
-    pub fn is_empty(&self) -> bool {
+    pub(crate) fn is_empty(&self) -> bool {
         // NaN ends make the interval empty too.
         self.lo
             .partial_cmp(&self.hi)
@@ -40,27 +40,27 @@ impl Interval {
     }
 
     /// True when `x` lies in the interval (ends included).
-    pub fn contains(&self, x: f64) -> bool {
+    pub(crate) fn contains(&self, x: f64) -> bool {
         self.lo <= x && x <= self.hi
     }
 
     /// Intersection of two intervals.
-    pub fn intersect(&self, other: &Interval) -> Interval {
+    pub(crate) fn intersect(&self, other: &Interval) -> Interval {
         Interval::new(self.lo.max(other.lo), self.hi.min(other.hi))
     }
 
     /// Minkowski sum {a + b : a ∈ self, b ∈ other}.
-    pub fn minkowski_sum(&self, other: &Interval) -> Interval {
+    pub(crate) fn minkowski_sum(&self, other: &Interval) -> Interval {
         Interval::new(self.lo + other.lo, self.hi + other.hi)
     }
 
     /// The interval shifted by `offset`: {x + offset : x ∈ self}.
-    pub fn shifted(&self, offset: f64) -> Interval {
+    pub(crate) fn shifted(&self, offset: f64) -> Interval {
         Interval::new(self.lo + offset, self.hi + offset)
     }
 
     /// Midpoint (lo + hi)/2.
-    pub fn mid(&self) -> f64 {
+    pub(crate) fn mid(&self) -> f64 {
         0.5 * (self.lo + self.hi)
     }
 

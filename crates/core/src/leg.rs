@@ -89,7 +89,7 @@ pub struct LimitViolation {
 
 /// The interval of leg lengths ψj (cm) that the actuator limits allow at
 /// angles (φ1, φ2): h + I(φ1) ⊕ I(φ2). Empty when either angle exceeds φ_max.
-pub fn leg_psi_interval(robot: &Robot, phi1: f64, phi2: f64) -> Interval {
+pub(crate) fn leg_psi_interval(robot: &Robot, phi1: f64, phi2: f64) -> Interval {
     length_interval(
         robot,
         &psi_interval(robot, phi1),
@@ -99,7 +99,7 @@ pub fn leg_psi_interval(robot: &Robot, phi1: f64, phi2: f64) -> Interval {
 
 /// h + I1 ⊕ I2 (cm): the leg lengths that mechanisms with prismatic
 /// intervals `i1` and `i2` allow (the Minkowski rule).
-pub fn length_interval(robot: &Robot, i1: &Interval, i2: &Interval) -> Interval {
+pub(crate) fn length_interval(robot: &Robot, i1: &Interval, i2: &Interval) -> Interval {
     i1.minkowski_sum(i2).shifted(robot.geometry.h)
 }
 
@@ -127,7 +127,7 @@ pub(crate) fn psi1_within(robot: &Robot, i1: &Interval, i2: &Interval, psi: f64)
 impl LegCoords {
     /// Checks the leg against the passive-joint and actuator limits (exact
     /// Minkowski-sum rule); `Err` says which limit fails first.
-    pub fn check_limits(&self, robot: &Robot) -> Result<(), LegLimit> {
+    pub(crate) fn check_limits(&self, robot: &Robot) -> Result<(), LegLimit> {
         let phi_max = robot.phi_max();
         if self.phi1.abs() > phi_max {
             return Err(LegLimit::Phi1);
@@ -148,12 +148,12 @@ impl LegCoords {
     }
 
     /// True when [`LegCoords::check_limits`] passes.
-    pub fn is_feasible(&self, robot: &Robot) -> bool {
+    pub(crate) fn is_feasible(&self, robot: &Robot) -> bool {
         self.check_limits(robot).is_ok()
     }
 
     /// The feasible sliding positions ψ1j (cm): I(φ1) ∩ (ψ − h − I(φ2)).
-    pub fn psi1_interval(&self, robot: &Robot) -> Interval {
+    pub(crate) fn psi1_interval(&self, robot: &Robot) -> Interval {
         let i1 = psi_interval(robot, self.phi1);
         let i2 = psi_interval(robot, self.phi2);
         psi1_within(robot, &i1, &i2, self.psi)
@@ -168,7 +168,7 @@ impl LegCoords {
     }
 
     /// Actuator lengths for a given sliding position ψ1j (cm), feasible or not.
-    pub fn joints_at(&self, robot: &Robot, psi1: f64) -> LegJoints {
+    pub(crate) fn joints_at(&self, robot: &Robot, psi1: f64) -> LegJoints {
         let psi2 = self.psi - robot.geometry.h - psi1;
         let (u1, v1) = actuator_lengths(robot, self.phi1, psi1);
         let (u2, v2) = actuator_lengths(robot, self.phi2, psi2);
@@ -184,7 +184,7 @@ impl LegCoords {
 
     /// A sliding position for drawing: the middle of the feasible interval
     /// when there is one, else the middle of the body's travel (cm).
-    pub fn display_psi1(&self, robot: &Robot) -> f64 {
+    pub(crate) fn display_psi1(&self, robot: &Robot) -> f64 {
         let feasible = self.psi1_interval(robot);
         if !feasible.is_empty() && self.is_feasible(robot) {
             feasible.mid()

@@ -125,3 +125,6 @@ pub use scene::Scene;
 pub use trajectory::{Trajectory, TrajectoryRequest};
 pub use workspace::Slice;
 pub use workspace::{BranchWorkspace, Method, Options, Workspace, compute};
+
+#[cfg(test)]
+mod tests;

@@ -25,7 +25,7 @@ impl Actuator {
     pub const BOTH: [Actuator; 2] = [Actuator::U, Actuator::V];
 
     /// −1 for u, +1 for v: the side of the anchors along x.
-    pub fn side(self) -> f64 {
+    pub(crate) fn side(self) -> f64 {
         match self {
             Actuator::U => -1.0,
             Actuator::V => 1.0,
@@ -35,14 +35,14 @@ impl Actuator {
 
 /// The anchor of `actuator` on a platform (foot or hip-end), in the
 /// platform's frame: (∓p/2, 0, 0) (cm).
-pub fn platform_anchor(robot: &Robot, actuator: Actuator) -> Point3<f64> {
+pub(crate) fn platform_anchor(robot: &Robot, actuator: Actuator) -> Point3<f64> {
     Point3::new(actuator.side() * 0.5 * robot.geometry.p, 0.0, 0.0)
 }
 
 /// The anchor of `actuator` on the central body at height `y` along the
 /// body axis, in the body frame: (∓b/2, y, 0) (cm). The foot-side
 /// mechanism's anchors sit at y = ψ1j, the hip-side one's at ψ1j + h.
-pub fn body_anchor(robot: &Robot, actuator: Actuator, y: f64) -> Point3<f64> {
+pub(crate) fn body_anchor(robot: &Robot, actuator: Actuator, y: f64) -> Point3<f64> {
     Point3::new(actuator.side() * 0.5 * robot.geometry.b, y, 0.0)
 }
 
@@ -51,7 +51,7 @@ pub fn body_anchor(robot: &Robot, actuator: Actuator, y: f64) -> Point3<f64> {
 ///
 /// u² = (ψ − (p/2) sin φ)² + (b/2 − (p/2) cos φ)²,
 /// v² = (ψ + (p/2) sin φ)² + (b/2 − (p/2) cos φ)².
-pub fn actuator_lengths(robot: &Robot, phi: f64, psi: f64) -> (f64, f64) {
+pub(crate) fn actuator_lengths(robot: &Robot, phi: f64, psi: f64) -> (f64, f64) {
     let half_p = 0.5 * robot.geometry.p;
     let (s, c) = phi.sin_cos();
     let lateral = 0.5 * robot.geometry.b - half_p * c;
@@ -78,7 +78,7 @@ const ASSEMBLY_BISECTIONS: usize = 60;
 /// step where P keeps its sign but P′ changes sign is split at the
 /// extremum, so a pair of close roots is not missed — and refined by
 /// bisection. When u = v, φ = 0 (and φ = π if φ_max allows it).
-pub fn assemblies(robot: &Robot, u: f64, v: f64) -> Vec<(f64, f64)> {
+pub(crate) fn assemblies(robot: &Robot, u: f64, v: f64) -> Vec<(f64, f64)> {
     let (a, c0) = (0.5 * robot.geometry.p, 0.5 * robot.geometry.b);
     let k = (v * v - u * u) / (2.0 * robot.geometry.p);
     let m = 0.5 * (u * u + v * v);
@@ -165,7 +165,7 @@ pub fn assemblies(robot: &Robot, u: f64, v: f64) -> Vec<(f64, f64)> {
 ///
 /// Returns an empty interval when the bounds cross or |φ| > φ_max. Exact
 /// because the robot guarantees p0 ≥ (b + p)/2 (so L0² ≥ K + (p/2)² sin² φ).
-pub fn psi_interval(robot: &Robot, phi: f64) -> Interval {
+pub(crate) fn psi_interval(robot: &Robot, phi: f64) -> Interval {
     if phi.abs() > robot.phi_max() {
         return Interval::EMPTY;
     }
@@ -175,7 +175,7 @@ pub fn psi_interval(robot: &Robot, phi: f64) -> Interval {
 
 /// [`psi_interval`] from a precomputed (sin φ, cos φ), without the φ_max test.
 #[inline]
-pub fn psi_interval_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> Interval {
+pub(crate) fn psi_interval_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> Interval {
     Interval::new(
         psi_lower_sc(robot, sin_phi, cos_phi),
         psi_upper_sc(robot, sin_phi, cos_phi),
@@ -184,14 +184,14 @@ pub fn psi_interval_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> Interval {
 
 /// The lower end of [`psi_interval_sc`]: (p/2)|sin φ| + √(L0² − K) (cm).
 #[inline]
-pub fn psi_lower_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> f64 {
+pub(crate) fn psi_lower_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> f64 {
     let l0 = robot.l_min();
     0.5 * robot.geometry.p * sin_phi.abs() + (l0 * l0 - lateral_squared(robot, cos_phi)).sqrt()
 }
 
 /// The upper end of [`psi_interval_sc`]: −(p/2)|sin φ| + √(L1² − K) (cm).
 #[inline]
-pub fn psi_upper_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> f64 {
+pub(crate) fn psi_upper_sc(robot: &Robot, sin_phi: f64, cos_phi: f64) -> f64 {
     let l1 = robot.l_max();
     -(0.5 * robot.geometry.p * sin_phi.abs()) + (l1 * l1 - lateral_squared(robot, cos_phi)).sqrt()
 }
@@ -203,9 +203,10 @@ fn lateral_squared(robot: &Robot, cos_phi: f64) -> f64 {
     lateral * lateral
 }
 
+#[cfg(test)]
 /// Whether both actuators at (φ, ψ) are within [p0, p0 + Δp] and |φ| ≤ φ_max,
 /// by evaluating the actuator lengths directly (the definition I(φ) encodes).
-pub fn within_limits(robot: &Robot, phi: f64, psi: f64) -> bool {
+pub(crate) fn within_limits(robot: &Robot, phi: f64, psi: f64) -> bool {
     if phi.abs() > robot.phi_max() {
         return false;
     }
@@ -220,7 +221,7 @@ pub fn within_limits(robot: &Robot, phi: f64, psi: f64) -> bool {
 /// densely (10 001 samples) and refined by golden-section search around the
 /// best sample. The scan costs some 20 000 sines: the last robot's range
 /// is kept per thread (the searches ask for it at every pose).
-pub fn leg_length_range(robot: &Robot) -> Interval {
+pub(crate) fn leg_length_range(robot: &Robot) -> Interval {
     thread_local! {
         static LAST: std::cell::Cell<Option<([u64; 6], Interval)>> = const { std::cell::Cell::new(None) };
     }

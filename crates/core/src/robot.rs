@@ -146,7 +146,7 @@ impl Robot {
     }
 
     /// Checks the invariants of `docs/model.md`; the error names the first bad field.
-    pub fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         let g = &self.geometry;
         let c = &self.collision;
         let lengths = [
@@ -212,7 +212,7 @@ impl Robot {
 
     /// The statics keys (`docs/model.md`, "Statics under gravity") and
     /// their values where the file gives them, in the file's order.
-    pub fn gravity_keys(&self) -> [(&'static str, Option<f64>); 12] {
+    pub(crate) fn gravity_keys(&self) -> [(&'static str, Option<f64>); 12] {
         gravity_keys::keys(self)
     }
 }

@@ -482,9 +482,4 @@ impl Scene {
             ..defaults
         }
     }
-
-    /// The IK case of the scene's slice (validated when the scene was read).
-    pub fn case(&self) -> Result<Case> {
-        self.slice.case()
-    }
 }

@@ -43,7 +43,7 @@ pub enum ScriptError {
 
 impl ScriptError {
     /// The message of the `{"error": …}` object: the error and its causes.
-    pub fn message(&self) -> String {
+    pub(crate) fn message(&self) -> String {
         let mut text = self.to_string();
         let mut source = std::error::Error::source(self);
         while let Some(s) = source {
@@ -70,7 +70,7 @@ struct IkRequest {
 }
 
 /// The posture as a JSON map in the `fk` input format (degrees, cm).
-pub fn posture_json(q: &Posture) -> Map<String, Value> {
+pub(crate) fn posture_json(q: &Posture) -> Map<String, Value> {
     match serde_json::to_value(PostureRecord::from(q)) {
         Ok(Value::Object(m)) => m,
         _ => unreachable!("a record of plain numbers is a JSON object"),
@@ -80,7 +80,7 @@ pub fn posture_json(q: &Posture) -> Map<String, Value> {
 /// The `fk` output object of a posture: pose, joints, limits, interference
 /// (`pairs`: the robot's own boxes; `beams`: boxes in a beam of
 /// `structure`, as `part/beam`), branch.
-pub fn fk_json(robot: &Robot, structure: &Structure, q: &Posture) -> Map<String, Value> {
+pub(crate) fn fk_json(robot: &Robot, structure: &Structure, q: &Posture) -> Map<String, Value> {
     let pose = forward(robot, q);
     let r = pose.rotation.matrix();
     let branch = Branch::of_posture(q, Case::of_rotation(r));
@@ -127,7 +127,7 @@ pub fn fk_json(robot: &Robot, structure: &Structure, q: &Posture) -> Map<String,
     m
 }
 
-/// Answers one `fk` line: the [`fk_json`] of the posture it gives.
+/// Answers one `fk` line: the `fk_json` of the posture it gives.
 pub fn fk_line(robot: &Robot, structure: &Structure, line: &str) -> Answer {
     let q = serde_json::from_str::<PostureRecord>(line)
         .map_err(|source| ScriptError::Malformed { kind: "fk", source })?;
@@ -146,7 +146,7 @@ fn finite(field: &str, value: f64) -> Result<f64, crate::Error> {
 }
 
 /// Answers one `ik` line: the posture (in the `fk` input format) and its
-/// [`fk_json`], plus `alpha_b` (degrees).
+/// `fk_json`, plus `alpha_b` (degrees).
 pub fn ik_line(robot: &Robot, structure: &Structure, line: &str) -> Answer {
     let req = serde_json::from_str::<IkRequest>(line)
         .map_err(|source| ScriptError::Malformed { kind: "ik", source })?;

@@ -21,7 +21,7 @@ pub type Joints = [f64; 10];
 /// actuator lengths with ψ1j at the middle of its feasible interval (of
 /// the body's travel for a leg outside its limits), the hip angles as
 /// they are.
-pub fn joints_of(robot: &Robot, q: &Posture) -> Joints {
+pub(crate) fn joints_of(robot: &Robot, q: &Posture) -> Joints {
     let leg = |l: &LegCoords| {
         let j = l.joints_at(robot, l.display_psi1(robot));
         [j.u1, j.v1, j.u2, j.v2].map(|x| x * M_PER_CM)
@@ -143,7 +143,7 @@ pub struct Timeline {
 impl Timeline {
     /// Times `points` (hip angles in any turn: each is unwrapped to the
     /// nearest of the previous one) within `limits`.
-    pub fn new(points: &[Joints], limits: &JointLimits) -> Timeline {
+    pub(crate) fn new(points: &[Joints], limits: &JointLimits) -> Timeline {
         let mut unwrapped: Vec<Joints> = Vec::with_capacity(points.len());
         for p in points {
             let mut q = *p;
@@ -174,20 +174,20 @@ impl Timeline {
     }
 
     /// The whole duration (s).
-    pub fn duration(&self) -> f64 {
+    pub(crate) fn duration(&self) -> f64 {
         self.times.last().copied().unwrap_or(0.0)
     }
 
     /// The index of the segment being travelled at time `t` (s): the
     /// segment from sample k to k + 1 holds t ∈ [t_k, t_k+1].
-    pub fn segment_at(&self, t: f64) -> usize {
+    pub(crate) fn segment_at(&self, t: f64) -> usize {
         let k = self.times.partition_point(|&x| x <= t);
         k.saturating_sub(1)
             .min(self.segments.len().saturating_sub(1))
     }
 
     /// The joint coordinates at time `t` (s), clamped to the timeline.
-    pub fn at(&self, t: f64) -> Joints {
+    pub(crate) fn at(&self, t: f64) -> Joints {
         if self.segments.is_empty() {
             return self.points.first().copied().unwrap_or([0.0; 10]);
         }
@@ -199,7 +199,7 @@ impl Timeline {
 
     /// The times of rows at `rate` Hz from 0 to the end, with every
     /// sample's own time among them (s, ascending, no repeats).
-    pub fn row_times(&self, rate: f64) -> Vec<f64> {
+    pub(crate) fn row_times(&self, rate: f64) -> Vec<f64> {
         let n = (self.duration() * rate).floor() as usize;
         let mut times: Vec<f64> = (0..=n).map(|k| k as f64 / rate).collect();
         times.extend(&self.times);

@@ -450,7 +450,7 @@ impl TrajectoryRequest {
     /// The request as plain JSON (waypoints, branch, step, layer): its
     /// identity in cache keys and sweep hashes (every field, by
     /// destructuring).
-    pub fn identity(&self) -> serde_json::Value {
+    pub(crate) fn identity(&self) -> serde_json::Value {
         let TrajectoryRequest {
             waypoints,
             branch,

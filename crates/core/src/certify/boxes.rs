@@ -106,7 +106,7 @@ impl IvBox {
 
     /// A foot's box, as [`Obb::foot`]: from the foot frame's origin, x
     /// within ±p/2, y within [−foot_height, 0], z within ±foot_depth/2.
-    pub fn foot(robot: &Robot, origin: &[Iv; 3], axes: &Matrix3<f64>) -> IvBox {
+    pub(crate) fn foot(robot: &Robot, origin: &[Iv; 3], axes: &Matrix3<f64>) -> IvBox {
         let c = &robot.collision;
         let half = [0.5 * robot.geometry.p, 0.0, 0.5 * c.foot_depth];
         IvBox::fixed(
@@ -120,7 +120,7 @@ impl IvBox {
     /// A body box, as [`Obb::body`]: axes frame·Rz(turn) (its y column the
     /// body axis), from `origin` over the leg length ψ: x within ±w/2, y
     /// within [0, ψ], z within ±d/2.
-    pub fn body(
+    pub(crate) fn body(
         half_xz: [f64; 2],
         origin: &[Iv; 3],
         frame: &Matrix3<f64>,
@@ -145,7 +145,7 @@ impl IvBox {
     /// The hip box, as [`Obb::hip`]: axes Rz(αA)·Y(θA) (x from hip pivot A
     /// towards B, y along hip axis A), from hip pivot A `ha`: x within
     /// [0, t], y within ±h_h/2, z within ±d_h/2 (`half`: t/2, h_h/2, d_h/2).
-    pub fn hip(half: [f64; 3], ha: &[Iv; 3], alpha_a: &Iv, tilt: (Iv, Iv)) -> IvBox {
+    pub(crate) fn hip(half: [f64; 3], ha: &[Iv; 3], alpha_a: &Iv, tilt: (Iv, Iv)) -> IvBox {
         IvBox {
             origin: *ha,
             frame: Matrix3::identity(),
@@ -162,7 +162,7 @@ impl IvBox {
     }
 
     /// A fixed box (a beam).
-    pub fn from_obb(b: &Obb) -> IvBox {
+    pub(crate) fn from_obb(b: &Obb) -> IvBox {
         let h = b.half_extents;
         IvBox::fixed(
             &point3(&b.centre),
@@ -173,7 +173,7 @@ impl IvBox {
     }
 
     /// Enclosure of the local coordinates of `x` over the family.
-    pub fn local(&self, x: &Vector3<f64>) -> [Iv; 3] {
+    pub(crate) fn local(&self, x: &Vector3<f64>) -> [Iv; 3] {
         let d = [0, 1, 2].map(|i| Iv::point(x[i]).sub(&self.origin[i]));
         let u = unturn(&transpose_mul(&self.frame, &d), &self.turn, self.turn_sc);
         match &self.tilt {
@@ -188,7 +188,7 @@ impl IvBox {
 
     /// The float box at the middle of every enclosure (for choosing a
     /// common point): centre, unit axes, half-extents.
-    pub fn middle(&self) -> Option<Obb> {
+    pub(crate) fn middle(&self) -> Option<Obb> {
         let turn = self.turn.mid();
         let mut axes = self.frame * Matrix3::new_rotation(turn);
         if let Some((s, c)) = &self.tilt {
@@ -445,7 +445,7 @@ fn certainly_overlap_on_every_axis(a: &IvBox, b: &IvBox) -> bool {
 /// Whether the boxes intersect for every configuration of the families
 /// (the robot's own pairs: touching counts): a common point, or the
 /// overlap on every separating axis.
-pub fn certainly_intersect(a: &IvBox, b: &IvBox) -> bool {
+pub(crate) fn certainly_intersect(a: &IvBox, b: &IvBox) -> bool {
     middles_meet(a, b, CERTAIN_MARGIN).is_some_and(|(ma, mb)| {
         share_at(a, b, &ma, &mb, CERTAIN_MARGIN) || certainly_overlap_on_every_axis(a, b)
     })
@@ -460,7 +460,7 @@ pub fn certainly_intersect(a: &IvBox, b: &IvBox) -> bool {
 /// [m/length, 1 − m/length]. A ball of radius m about that point then lies
 /// in both boxes, so they overlap by more than τ along every axis. m =
 /// 2·max([`CERTAIN_MARGIN`], τ) also covers the float beam frame.
-pub fn segment_in_beam(beam: &Obb, e0: &[Iv; 3], e1: &[Iv; 3], half: f64, length: f64) -> bool {
+pub(crate) fn segment_in_beam(beam: &Obb, e0: &V3, e1: &V3, half: f64, length: f64) -> bool {
     let m = 2.0 * CERTAIN_MARGIN.max(PENETRATION_DEPTH);
     if half <= m || length <= 2.0 * m {
         return false;
@@ -495,6 +495,6 @@ pub fn segment_in_beam(beam: &Obb, e0: &[Iv; 3], e1: &[Iv; 3], half: f64, length
 
 /// Whether a box penetrates a beam by more than the tolerance τ for every
 /// configuration of the family.
-pub fn certainly_penetrate(a: &IvBox, beam: &IvBox) -> bool {
+pub(crate) fn certainly_penetrate(a: &IvBox, beam: &IvBox) -> bool {
     certainly_share(a, beam, CERTAIN_MARGIN.max(PENETRATION_DEPTH))
 }

@@ -67,7 +67,12 @@ fn cross(u: [&Iv; 2], v: [&Iv; 2]) -> Iv {
 /// must map z_A to ±z_A exactly (third row and column (0, 0, ±1));
 /// `half_width`, `depth`: the body boxes' half-width (x) and full depth
 /// (z), cm.
-pub fn bodies_cross(r: &Matrix3<f64>, legs: &PlanarLegs, half_width: f64, depth: f64) -> bool {
+pub(crate) fn bodies_cross(
+    r: &Matrix3<f64>,
+    legs: &PlanarLegs,
+    half_width: f64,
+    depth: f64,
+) -> bool {
     // The z ranges meet (with a margin): |p_z| < d.
     if legs.p[2].abs().hi >= depth - CERTAIN_MARGIN {
         return false;

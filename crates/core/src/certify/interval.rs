@@ -59,7 +59,7 @@ impl Iv {
 
     /// [lo, hi]; the ends are swapped if needed.
     #[inline]
-    pub fn new(lo: f64, hi: f64) -> Iv {
+    pub(crate) fn new(lo: f64, hi: f64) -> Iv {
         if lo.is_nan() || hi.is_nan() {
             Iv::ENTIRE
         } else if lo <= hi {
@@ -71,45 +71,46 @@ impl Iv {
 
     /// The point interval [x, x] (exact: x is a float).
     #[inline]
-    pub fn point(x: f64) -> Iv {
+    pub(crate) fn point(x: f64) -> Iv {
         Iv::new(x, x)
     }
 
     /// Width hi − lo (rounded up).
     #[inline]
-    pub fn width(&self) -> f64 {
+    pub(crate) fn width(&self) -> f64 {
         up(self.hi - self.lo)
     }
 
     /// Midpoint (a float inside the interval).
     #[inline]
-    pub fn mid(&self) -> f64 {
+    pub(crate) fn mid(&self) -> f64 {
         let m = 0.5 * self.lo + 0.5 * self.hi;
         m.clamp(self.lo, self.hi)
     }
 
+    #[cfg(test)]
     /// Whether x ∈ [lo, hi].
     #[inline]
-    pub fn contains(&self, x: f64) -> bool {
+    pub(crate) fn contains(&self, x: f64) -> bool {
         self.lo <= x && x <= self.hi
     }
 
     /// The two halves at the midpoint.
     #[inline]
-    pub fn bisect(&self) -> (Iv, Iv) {
+    pub(crate) fn bisect(&self) -> (Iv, Iv) {
         let m = self.mid();
         (Iv::new(self.lo, m), Iv::new(m, self.hi))
     }
 
     /// Whether the interval is [0, 0].
     #[inline]
-    pub fn is_zero(&self) -> bool {
+    pub(crate) fn is_zero(&self) -> bool {
         self.lo == 0.0 && self.hi == 0.0
     }
 
     /// Sum.
     #[inline]
-    pub fn add(&self, o: &Iv) -> Iv {
+    pub(crate) fn add(&self, o: &Iv) -> Iv {
         // x + 0 is exact (and widening 0 would breed subnormals, which are
         // slow).
         if o.is_zero() {
@@ -123,7 +124,7 @@ impl Iv {
 
     /// Difference.
     #[inline]
-    pub fn sub(&self, o: &Iv) -> Iv {
+    pub(crate) fn sub(&self, o: &Iv) -> Iv {
         if o.is_zero() {
             return *self;
         }
@@ -132,13 +133,13 @@ impl Iv {
 
     /// Negation (exact).
     #[inline]
-    pub fn neg(&self) -> Iv {
+    pub(crate) fn neg(&self) -> Iv {
         Iv::new(-self.hi, -self.lo)
     }
 
     /// Product.
     #[inline]
-    pub fn mul(&self, o: &Iv) -> Iv {
+    pub(crate) fn mul(&self, o: &Iv) -> Iv {
         // 0 · x = 0 exactly for finite x.
         if (self.is_zero() && o.lo.is_finite() && o.hi.is_finite())
             || (o.is_zero() && self.lo.is_finite() && self.hi.is_finite())
@@ -167,13 +168,13 @@ impl Iv {
 
     /// Product with a float (exact constant).
     #[inline]
-    pub fn scale(&self, k: f64) -> Iv {
+    pub(crate) fn scale(&self, k: f64) -> Iv {
         self.mul(&Iv::point(k))
     }
 
     /// Quotient; the whole line when the divisor contains 0.
     #[inline]
-    pub fn div(&self, o: &Iv) -> Iv {
+    pub(crate) fn div(&self, o: &Iv) -> Iv {
         if o.lo <= 0.0 && o.hi >= 0.0 {
             return Iv::ENTIRE;
         }
@@ -187,7 +188,7 @@ impl Iv {
 
     /// The square {x² : x ∈ self} (tighter than self·self).
     #[inline]
-    pub fn sqr(&self) -> Iv {
+    pub(crate) fn sqr(&self) -> Iv {
         let (a, b) = (self.lo * self.lo, self.hi * self.hi);
         if self.lo <= 0.0 && self.hi >= 0.0 {
             Iv::new(0.0, up(a.max(b)))
@@ -198,7 +199,7 @@ impl Iv {
 
     /// |x| over the interval.
     #[inline]
-    pub fn abs(&self) -> Iv {
+    pub(crate) fn abs(&self) -> Iv {
         if self.lo >= 0.0 {
             *self
         } else if self.hi <= 0.0 {
@@ -211,7 +212,7 @@ impl Iv {
     /// √x over the part of the interval with x ≥ 0; `None` when it is
     /// entirely negative.
     #[inline]
-    pub fn sqrt(&self) -> Option<Iv> {
+    pub(crate) fn sqrt(&self) -> Option<Iv> {
         if self.hi < 0.0 {
             return None;
         }
@@ -223,21 +224,24 @@ impl Iv {
         Some(Iv::new(lo, up(self.hi.sqrt())))
     }
 
+    #[cfg(test)]
     /// The smallest interval containing min(x, y).
+    #[cfg(test)]
     #[inline]
-    pub fn min(&self, o: &Iv) -> Iv {
+    pub(crate) fn min(&self, o: &Iv) -> Iv {
         Iv::new(self.lo.min(o.lo), self.hi.min(o.hi))
     }
 
     /// The smallest interval containing max(x, y).
+    #[cfg(test)]
     #[inline]
-    pub fn max(&self, o: &Iv) -> Iv {
+    pub(crate) fn max(&self, o: &Iv) -> Iv {
         Iv::new(self.lo.max(o.lo), self.hi.max(o.hi))
     }
 
     /// The intersection, `None` when empty.
     #[inline]
-    pub fn intersect(&self, o: &Iv) -> Option<Iv> {
+    pub(crate) fn intersect(&self, o: &Iv) -> Option<Iv> {
         let (lo, hi) = (self.lo.max(o.lo), self.hi.min(o.hi));
         (lo <= hi).then_some(Iv { lo, hi })
     }
@@ -258,7 +262,7 @@ impl Iv {
 
     /// sin over the interval (rad).
     #[inline]
-    pub fn sin(&self) -> Iv {
+    pub(crate) fn sin(&self) -> Iv {
         if !(self.lo.is_finite() && self.hi.is_finite()) {
             return Iv::new(-1.0, 1.0);
         }
@@ -276,7 +280,7 @@ impl Iv {
 
     /// cos over the interval (rad).
     #[inline]
-    pub fn cos(&self) -> Iv {
+    pub(crate) fn cos(&self) -> Iv {
         if !(self.lo.is_finite() && self.hi.is_finite()) {
             return Iv::new(-1.0, 1.0);
         }
@@ -297,7 +301,7 @@ impl Iv {
     /// cut (x < 0, y through 0) gives an interval past π (its angles taken
     /// in (0, 2π)), so that it stays one interval.
     #[inline]
-    pub fn atan2(y: &Iv, x: &Iv) -> Iv {
+    pub(crate) fn atan2(y: &Iv, x: &Iv) -> Iv {
         // The ends as reals: −0 is 0 (libm's atan2(−0, x) is −π for x < 0,
         // the angle of (x, 0) is π; an end −0 would lose the angles near π).
         let unsigned = |i: &Iv| Iv {
@@ -335,13 +339,13 @@ impl Iv {
     }
 
     /// The part within [−1, 1] (a sine or cosine).
-    pub fn clamp_unit(&self) -> Iv {
+    pub(crate) fn clamp_unit(&self) -> Iv {
         Iv::new(self.lo.max(-1.0), self.hi.min(1.0))
     }
 
     /// The interval widened by `slack` on both sides (outward rounded).
     #[inline]
-    pub fn widen(&self, slack: f64) -> Iv {
+    pub(crate) fn widen(&self, slack: f64) -> Iv {
         Iv::new(down(self.lo - slack), up(self.hi + slack))
     }
 
@@ -349,7 +353,7 @@ impl Iv {
     /// the reduction to (−π, π]: the interval meets no [2kπ − limit, 2kπ +
     /// limit].
     #[inline]
-    pub fn wrapped_abs_exceeds(&self, limit: f64) -> bool {
+    pub(crate) fn wrapped_abs_exceeds(&self, limit: f64) -> bool {
         if self.width() >= TAU - 2.0 * limit {
             return false;
         }

@@ -13,7 +13,7 @@
 //! of the robot's boxes (or a box and a beam) meet for every configuration
 //! of a box — a common point, the overlap on every separating axis, an axis
 //! through a beam — and `crossing.rs` that the two bodies cross when the
-//! legs' planes are parallel; [`certify_pose`] (`search.rs`) bisects the
+//! legs' planes are parallel; `certify_pose` (`search.rs`) bisects the
 //! decision domain until every leaf violates a constraint (unreachable), a
 //! midpoint or a lattice point of a leaf at the width limit passes the
 //! point kernel (reachable), or some are left undecided. The workspace
@@ -28,4 +28,5 @@ pub(crate) mod search;
 
 pub use interval::Iv;
 pub use node::{DecisionBox, IntervalNode, IvPosture, PairId, PostureTrig, Violation};
-pub use search::{Certificate, CertifyOptions, Verdict, certify_pose, midpoint};
+pub(crate) use search::certify_pose;
+pub use search::{Certificate, CertifyOptions, Verdict};

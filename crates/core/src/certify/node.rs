@@ -16,7 +16,6 @@ mod interference;
 mod tests;
 
 use super::interval::Iv;
-use crate::collision::Pair;
 use crate::kinematics::chain;
 use crate::kinematics::{Branch, Real, planes_parallel};
 use crate::robot::Robot;
@@ -51,16 +50,11 @@ pub enum Violation {
 /// The index of `body_a/body_b` in [`Pair::ALL`].
 const BODIES: u8 = 3;
 
-/// A pair of [`Pair::ALL`] by index (serialisable).
+/// A pair of `Pair::ALL` by index (serialisable).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 pub struct PairId(pub u8);
 
-impl PairId {
-    /// The pair.
-    pub fn pair(&self) -> Pair {
-        Pair::ALL[self.0 as usize]
-    }
-}
+impl PairId {}
 
 /// A box of decision variables: φ1B (rad), φ2B (rad, case 2 only) and ψB
 /// (cm).
@@ -77,7 +71,7 @@ pub struct DecisionBox {
 impl DecisionBox {
     /// Widths in the bisection's scale: degrees for the angles, cm for ψB
     /// (φ2B's 0 in case 1).
-    pub fn scaled_widths(&self, parallel: bool) -> [f64; 3] {
+    pub(crate) fn scaled_widths(&self, parallel: bool) -> [f64; 3] {
         [
             self.phi1_b.width().to_degrees(),
             if parallel {
@@ -90,7 +84,7 @@ impl DecisionBox {
     }
 
     /// The two halves across dimension `k` (0: φ1B, 1: φ2B, 2: ψB).
-    pub fn bisect(&self, k: usize) -> (DecisionBox, DecisionBox) {
+    pub(crate) fn bisect(&self, k: usize) -> (DecisionBox, DecisionBox) {
         let (mut a, mut b) = (*self, *self);
         match k {
             0 => (a.phi1_b, b.phi1_b) = self.phi1_b.bisect(),
@@ -101,7 +95,7 @@ impl DecisionBox {
     }
 
     /// Volume in (deg, deg, cm) (deg² · cm in case 2, deg · cm in case 1).
-    pub fn volume(&self, parallel: bool) -> f64 {
+    pub(crate) fn volume(&self, parallel: bool) -> f64 {
         let w = self.scaled_widths(parallel);
         if parallel {
             w[0] * w[1] * w[2]
@@ -149,7 +143,7 @@ fn mechanism_constants(robot: &Robot) -> [Iv; 5] {
 /// Enclosure of I(φ) = [(p/2)|sin φ| + √(L0² − K), −(p/2)|sin φ| + √(L1² − K)],
 /// K = (b/2 − (p/2) cos φ)², from enclosures of sin φ and cos φ: the
 /// enclosures of its lower and upper ends (`None`: no ψ at all).
-pub fn mechanism_interval(robot: &Robot, s: &Iv, c: &Iv) -> Option<(Iv, Iv)> {
+pub(crate) fn mechanism_interval(robot: &Robot, s: &Iv, c: &Iv) -> Option<(Iv, Iv)> {
     let [half_b, half_p, _, l0, l1] = mechanism_constants(robot);
     let k = half_b.sub(&half_p.mul(c)).sqr();
     let side = half_p.mul(&s.abs());
@@ -277,7 +271,7 @@ pub struct PostureTrig {
 impl<'a> IntervalNode<'a> {
     /// The problem of the node at `position` (cm, {A}) with orientation
     /// `rotation` on `branch`, against `structure`.
-    pub fn new(
+    pub(crate) fn new(
         robot: &'a Robot,
         structure: &'a Structure,
         rotation: &Matrix3<f64>,
@@ -290,7 +284,7 @@ impl<'a> IntervalNode<'a> {
     /// The problem of every foot-B position in the box `corners` (cm, {A};
     /// lower and upper corner) at once: a proof over it holds at each node
     /// inside.
-    pub fn block(
+    pub(crate) fn block(
         robot: &'a Robot,
         structure: &'a Structure,
         rotation: &Matrix3<f64>,
@@ -329,13 +323,13 @@ impl<'a> IntervalNode<'a> {
     }
 
     /// True in case 2 (three decision variables).
-    pub fn is_parallel(&self) -> bool {
+    pub(crate) fn is_parallel(&self) -> bool {
         self.fixed.is_none()
     }
 
     /// The whole decision domain: |φ1B|, |φ2B| ≤ φ_max, and ψB over an
     /// outer enclosure of h + 2·I(φ) for |φ| ≤ φ_max.
-    pub fn domain(&self) -> DecisionBox {
+    pub(crate) fn domain(&self) -> DecisionBox {
         let angles = Iv::new(-self.phi_max, self.phi_max);
         let (lo, hi) = mechanism_interval(self.robot, &angles.sin(), &angles.cos())
             .expect("the robot's mechanisms assemble");
@@ -351,16 +345,17 @@ impl<'a> IntervalNode<'a> {
         }
     }
 
+    #[cfg(test)]
     /// A constraint that fails everywhere on the box, if one is found
     /// (cheapest first); `None` when none is certain.
-    pub fn violated(&self, b: &DecisionBox) -> Option<Violation> {
+    pub(crate) fn violated(&self, b: &DecisionBox) -> Option<Violation> {
         self.prune(b).err()
     }
 
     /// The box with ψB narrowed to leg B's enclosed length range when no
     /// constraint is certainly violated on it; the violated one otherwise.
     /// What the narrowing removes violates leg B's length ([`Violation::LegB`]).
-    pub fn prune(&self, b: &DecisionBox) -> Result<DecisionBox, Violation> {
+    pub(crate) fn prune(&self, b: &DecisionBox) -> Result<DecisionBox, Violation> {
         let q = self.posture(b)?;
         match self.interference(&q) {
             Some(v) => Err(v),
@@ -428,7 +423,7 @@ impl<'a> IntervalNode<'a> {
 
     /// Leg B's limits, the hip reach, leg A's limits, then the enclosed
     /// posture.
-    pub fn posture(&self, b: &DecisionBox) -> Result<IvPosture, Violation> {
+    pub(crate) fn posture(&self, b: &DecisionBox) -> Result<IvPosture, Violation> {
         let c = self.chain(b)?;
         let (mut phi1_a, mut phi2_a, mut psi_a) = (c.phi1_a, c.phi2_a, c.psi_a);
         // Leg A by the natural forms, then (when they prove nothing) by the

@@ -18,7 +18,7 @@ pub struct CertifyOptions {
     /// undecided.
     pub max_boxes: usize,
     /// Boxes examined at most for a block of nodes at once, before it is
-    /// halved: the largest blocks' budget ([`CertifyOptions::block_budget`]).
+    /// halved: the largest blocks' budget (`CertifyOptions::block_budget`).
     pub block_boxes: usize,
 }
 
@@ -44,14 +44,14 @@ impl CertifyOptions {
     /// as it holds nodes, so a larger block may spend more before it is
     /// halved; a small one gives up sooner, since its halves' proofs cost
     /// little more.
-    pub fn block_budget(&self, nodes: usize) -> usize {
+    pub(crate) fn block_budget(&self, nodes: usize) -> usize {
         let floor = self.block_boxes / 4;
         (BLOCK_BOXES_PER_NODE * nodes).clamp(floor, self.block_boxes)
     }
 
     /// Checks the limits: a positive, finite width and non-zero budgets;
     /// the error names the option.
-    pub fn validate(&self) -> crate::error::Result<()> {
+    pub(crate) fn validate(&self) -> crate::error::Result<()> {
         use crate::error::Error;
         if !(self.min_width.is_finite() && self.min_width > 0.0) {
             return Err(Error::invalid(
@@ -100,7 +100,7 @@ pub type Certificate = Vec<(DecisionBox, Violation)>;
 /// The decision variables at the middle of a box: αB is the one the
 /// orientation fixes in case 1 (`fixed_alpha_b`), φ1B + φ2B at the
 /// middle in case 2.
-pub fn midpoint(b: &DecisionBox, fixed_alpha_b: Option<f64>) -> Decision {
+pub(crate) fn midpoint(b: &DecisionBox, fixed_alpha_b: Option<f64>) -> Decision {
     let phi1_b = b.phi1_b.mid();
     Decision {
         phi1_b,
@@ -241,7 +241,7 @@ fn removed_slabs(b: &DecisionBox, narrowed: &DecisionBox) -> impl Iterator<Item 
 /// Branch and prune at one pose of foot B on one branch, against
 /// `structure`: the proof that R_σ is empty there, or a witness, or
 /// undecided (with the leaves of the proof when `keep`).
-pub fn certify_pose(
+pub(crate) fn certify_pose(
     robot: &crate::robot::Robot,
     structure: &crate::structure::Structure,
     pose: &crate::kinematics::Pose,

@@ -53,7 +53,7 @@ impl Face {
     ];
 
     /// The face's name: `+x` … `-z`.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Face::PosX => "+x",
             Face::NegX => "-x",
@@ -131,13 +131,13 @@ impl FaceFrame {
     }
 
     /// The point at `at` = [u, v] (cm from the centre).
-    pub fn point(&self, at: [f64; 2]) -> Vector3<f64> {
+    pub(crate) fn point(&self, at: [f64; 2]) -> Vector3<f64> {
         self.centre + self.u * at[0] + self.v * at[1]
     }
 
     /// Whether the point `p` of the face's plane lies on the face (within
     /// 1e-6 cm of its edges).
-    pub fn holds(&self, p: &Vector3<f64>) -> bool {
+    pub(crate) fn holds(&self, p: &Vector3<f64>) -> bool {
         let d = p - self.centre;
         d.dot(&self.u).abs() <= self.half[0] + ON_FACE_TOLERANCE
             && d.dot(&self.v).abs() <= self.half[1] + ON_FACE_TOLERANCE
@@ -174,7 +174,7 @@ impl Foothold {
 
     /// Whether the foot's whole sole (p × foot_depth, its four corners)
     /// lies on the face.
-    pub fn sole_on_face(&self, robot: &Robot, beams: &[Beam]) -> bool {
+    pub(crate) fn sole_on_face(&self, robot: &Robot, beams: &[Beam]) -> bool {
         let f = FaceFrame::of(&beams[self.beam], self.face);
         let pose = self.pose(robot, beams);
         let r = pose.rotation.matrix();
@@ -188,7 +188,7 @@ impl Foothold {
 
     /// A total order of footholds (beam, face, then the bits of u, v and
     /// the yaw): which of two footholds holds in their pair's test.
-    pub fn order_key(&self) -> (usize, Face, u64, u64, u64) {
+    pub(crate) fn order_key(&self) -> (usize, Face, u64, u64, u64) {
         let bits = |v: f64| (v + 0.0).to_bits();
         (
             self.beam,
@@ -231,7 +231,7 @@ impl Default for Lattice {
 
 impl Lattice {
     /// Checks the options; the error names the field and the value.
-    pub fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         if !(self.spacing.is_finite() && self.spacing > 0.0) {
             return Err(Error::invalid(
                 "spacing",
@@ -261,7 +261,7 @@ impl Lattice {
 
     /// Every foothold of the lattice on the colliding beams' faces whose
     /// sole lies wholly on its face, beam by beam, face by face.
-    pub fn footholds(&self, robot: &Robot, beams: &[Beam]) -> Vec<Foothold> {
+    pub(crate) fn footholds(&self, robot: &Robot, beams: &[Beam]) -> Vec<Foothold> {
         (0..beams.len())
             .filter(|&b| beams[b].collide)
             .flat_map(|b| self.footholds_on(robot, beams, b))
@@ -270,7 +270,7 @@ impl Lattice {
 
     /// The footholds of [`Lattice::footholds`] on beam `b` alone (none
     /// on a beam that does not collide), face by face.
-    pub fn footholds_on(&self, robot: &Robot, beams: &[Beam], b: usize) -> Vec<Foothold> {
+    pub(crate) fn footholds_on(&self, robot: &Robot, beams: &[Beam], b: usize) -> Vec<Foothold> {
         let mut out = Vec::new();
         if !beams[b].collide {
             return out;
@@ -304,7 +304,7 @@ impl Lattice {
     /// An upper bound on the lattice's footholds on the colliding beams
     /// (points × yaws on every face, before the sole test), counted
     /// without making them: what a climb may have to hold.
-    pub fn count_bound(&self, beams: &[Beam]) -> f64 {
+    pub(crate) fn count_bound(&self, beams: &[Beam]) -> f64 {
         let along = |half: f64| 2.0 * self.reach(half) as f64 + 1.0;
         let per_beam = |b: &Beam| -> f64 {
             Face::ALL

@@ -26,7 +26,7 @@ pub enum Foot {
 
 impl Foot {
     /// The other foot.
-    pub fn other(self) -> Foot {
+    pub(crate) fn other(self) -> Foot {
         match self {
             Foot::A => Foot::B,
             Foot::B => Foot::A,

@@ -32,13 +32,14 @@ pub use plan::climb_from;
 pub use report::{ClimbReport, FootholdRecord, PoseRecord, SampleRecord, Source, StepRecord};
 pub use search::{
     Climb, ClimbOptions, ClimbOutcome, ClimbStep, NoClimb, STEP_ITERATIONS, candidate_footholds,
-    face_of,
 };
 pub use sections::Section;
-pub use stance::{
-    Reach, beams_in, certify_reach, foothold_reach, postures_at, stance_reach, structure_in,
-};
-pub use step::{plan_step, plan_step_from, world_pose};
+pub use stance::{Reach, foothold_reach, structure_in};
+#[cfg(test)]
+pub(crate) use stance::{certify_reach, postures_at};
+#[cfg(test)]
+pub(crate) use step::plan_step;
+pub use step::world_pose;
 pub use swap::{relative_pose, swap_roles};
 pub use timed::ClimbTimeline;
 pub use tour::{EXACT_GOALS, climb};

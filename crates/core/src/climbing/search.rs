@@ -12,7 +12,7 @@
 //! previous one ended with (swapped when the other foot moves); an edge
 //! whose motion fails is removed and the search resumed.
 
-use super::face::{FaceFrame, Foothold, Lattice};
+use super::face::{Foothold, Lattice};
 use super::file::{ClimbStructure, Foot, Goal};
 use super::stance::Reach;
 use super::store::{BYTES_PER_FOOTHOLD, Holds};
@@ -49,7 +49,7 @@ pub struct ClimbOptions {
     pub proof_boxes: usize,
     /// Most memory (MiB) the footholds may take: a lattice whose footholds
     /// on the whole structure could exceed it is refused before any is
-    /// made ([`Lattice::count_bound`] × 160 bytes a foothold).
+    /// made (`Lattice::count_bound` × 160 bytes a foothold).
     pub max_memory_mib: u64,
     /// Pairs the search for the fewest steps over the whole climb may test
     /// before the climb is planned in legs (each leg the fewest steps to
@@ -77,7 +77,7 @@ impl ClimbOptions {
     /// [`Foothold::order_key`]), the one that moves, and the test's seed,
     /// from [`ClimbOptions::seed`] and both footholds (not from the order
     /// in which a search met them).
-    pub fn pair_test(&self, a: Foothold, b: Foothold) -> (Foothold, Foothold, u64) {
+    pub(crate) fn pair_test(&self, a: Foothold, b: Foothold) -> (Foothold, Foothold, u64) {
         let (fixed, moving) = if a.order_key() <= b.order_key() {
             (a, b)
         } else {
@@ -97,7 +97,7 @@ impl ClimbOptions {
 
     /// The certified method's budget of a foothold's proof (`None`: no
     /// proofs): the default widths, [`ClimbOptions::proof_boxes`] boxes.
-    pub fn proof(&self) -> Option<CertifyOptions> {
+    pub(crate) fn proof(&self) -> Option<CertifyOptions> {
         (self.proof_boxes > 0).then(|| CertifyOptions {
             max_boxes: self.proof_boxes,
             ..CertifyOptions::default()
@@ -161,7 +161,7 @@ pub struct ClimbStep {
 impl ClimbStep {
     /// The robot's posture at the step's end (in this step's labels, leg A
     /// the fixed foot), with the physical foot that holds in it.
-    pub fn end_posture(&self) -> (Foot, Posture) {
+    pub(crate) fn end_posture(&self) -> (Foot, Posture) {
         let q = self
             .motion
             .steps
@@ -346,9 +346,4 @@ pub(super) fn check_memory(
         ));
     }
     Ok(())
-}
-
-/// The face frame of a foothold (for drawing).
-pub fn face_of(s: &ClimbStructure, h: &Foothold) -> FaceFrame {
-    FaceFrame::of(&s.beams[h.beam], h.face)
 }

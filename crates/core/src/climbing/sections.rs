@@ -82,7 +82,7 @@ const ROLLED_MM: &[(&str, [f64; 4])] = &[
 impl Section {
     /// The standard rolled section named `name` (`IPE 200`, `HEA 160`,
     /// `HEB 300`; case and spaces ignored), in cm.
-    pub fn rolled(name: &str) -> Option<Section> {
+    pub(crate) fn rolled(name: &str) -> Option<Section> {
         let key = |s: &str| s.to_ascii_uppercase().replace([' ', '-'], "");
         let wanted = key(name);
         ROLLED_MM
@@ -97,13 +97,13 @@ impl Section {
     }
 
     /// The names of the standard rolled sections, in the table's order.
-    pub fn rolled_names() -> impl Iterator<Item = &'static str> {
+    pub(crate) fn rolled_names() -> impl Iterator<Item = &'static str> {
         ROLLED_MM.iter().map(|(n, _)| *n)
     }
 
     /// `Err` naming `key` unless every dimension is finite and > 0 and the
     /// parts fit: 2·t_f < h and t_w < b for an I section.
-    pub fn validate(&self, key: &str) -> Result<()> {
+    pub(crate) fn validate(&self, key: &str) -> Result<()> {
         let dims: &[(&str, f64)] = match self {
             Section::Box { width, depth } => &[("width", *width), ("depth", *depth)],
             Section::I {
@@ -151,7 +151,7 @@ impl Section {
 
     /// The section's boxes in the member's frame: (name suffix, centre y
     /// (cm), size along y, size along z); the suffix is empty for a box.
-    pub fn parts(&self) -> Vec<(&'static str, f64, f64, f64)> {
+    pub(crate) fn parts(&self) -> Vec<(&'static str, f64, f64, f64)> {
         match *self {
             Section::Box { width, depth } => vec![("", 0.0, depth, width)],
             Section::I {
@@ -172,7 +172,7 @@ impl Section {
 
     /// The widest face across the member (cm): the most room a sole has
     /// across it on any face of the section.
-    pub fn widest_face(&self) -> f64 {
+    pub(crate) fn widest_face(&self) -> f64 {
         match *self {
             Section::Box { width, depth } => width.max(depth),
             Section::I {

@@ -70,7 +70,7 @@ pub fn foothold_reach(
 /// [`Reach::Proved`] when R_σ is empty on every branch at the relative
 /// pose, else [`Reach::Unreachable`] (undecided, or a fixed foot inside a
 /// beam: no claim).
-pub fn certify_reach(
+pub(crate) fn certify_reach(
     robot: &Robot,
     beams: &BeamSet,
     fixed: &Pose,
@@ -114,7 +114,7 @@ fn seen_from(
 
 /// The beams in the frame of a foot at world pose `fixed` (the model's
 /// frame {A} when that foot holds).
-pub fn beams_in(fixed: &Pose, beams: &[Beam]) -> Vec<Beam> {
+pub(crate) fn beams_in(fixed: &Pose, beams: &[Beam]) -> Vec<Beam> {
     let inverse = fixed.inverse();
     beams
         .iter()
@@ -127,7 +127,7 @@ pub fn beams_in(fixed: &Pose, beams: &[Beam]) -> Vec<Beam> {
 }
 
 /// The structure as the obstacle of the stance whose fixed foot is at
-/// world pose `fixed`: the beams within [`stance_reach`] of the fixed
+/// world pose `fixed`: the beams within `stance_reach` of the fixed
 /// foot's pivot (found by the broad phase; no box of the robot can meet
 /// the others), in its frame, with the set's gravity seen from that foot
 /// (support on the fixed foot). `Err` when that foot's box is inside a
@@ -155,7 +155,7 @@ pub fn structure_in(robot: &Robot, fixed: &Pose, beams: &BeamSet) -> Result<Stru
 /// A radius (cm) around the fixed foot's pivot that holds every box of the
 /// robot in any posture: [`robot_reach`] for legs no longer than h + 2·L1
 /// (each mechanism's ψ ≤ √(L1² − K) ≤ L1, MODEL.md's I(φ)), plus 1 cm.
-pub fn stance_reach(robot: &Robot) -> f64 {
+pub(crate) fn stance_reach(robot: &Robot) -> f64 {
     let psi_bound = robot.geometry.h + 2.0 * robot.l_max();
     robot_reach(robot, psi_bound) + 1.0
 }
@@ -165,7 +165,7 @@ pub fn stance_reach(robot: &Robot) -> f64 {
 /// constraint the draws reached (as `hyrecro node` names it): a start
 /// stance the robot cannot stand in. Under the set's gravity the posture
 /// must hold with either foot as the support (both are on their faces).
-pub fn check_stance(
+pub(crate) fn check_stance(
     robot: &Robot,
     beams: &BeamSet,
     fixed: &Pose,
@@ -195,12 +195,13 @@ pub fn check_stance(
     Err(crate::error::Error::invalid(field, reason))
 }
 
+#[cfg(test)]
 /// The feasible postures that put the moving foot on `target` while the
 /// fixed foot holds at world pose `fixed` (in the model's labels, leg A
 /// the fixed one): [`pose_postures`] at the relative pose, among the
 /// beams. `Ok(None)` when there is none (the foothold is unreachable from
 /// this stance, within the draws of `sets`).
-pub fn postures_at(
+pub(crate) fn postures_at(
     robot: &Robot,
     beams: &BeamSet,
     fixed: &Pose,

@@ -14,11 +14,12 @@ use crate::planning::{PosePlan, PosePlanOptions, plan_from};
 use crate::robot::Robot;
 use crate::structure::BeamSet;
 
+#[cfg(test)]
 /// Plans the moving foot from `from` to `to` while the other foot holds on
 /// `fixed` (footholds on `beams`, in the world); the steps' postures are
 /// in the model's labels with leg A the fixed foot, their poses in the
 /// fixed foot's frame ([`world_pose`] gives the world's).
-pub fn plan_step(
+pub(crate) fn plan_step(
     robot: &Robot,
     beams: &BeamSet,
     fixed: &Foothold,
@@ -35,7 +36,7 @@ pub fn plan_step(
 /// stance, leg A the fixed foot), or from any posture at a pose of the
 /// moving foot relative to the fixed one. Under gravity the postures at
 /// both ends also hold with the moving foot as the support.
-pub fn plan_step_from(
+pub(crate) fn plan_step_from(
     robot: &Robot,
     beams: &BeamSet,
     fixed: &Foothold,

@@ -52,7 +52,7 @@ impl ClimbTimeline {
     }
 
     /// Step `k`'s duration (s): from its first sample to its last.
-    pub fn step_duration(&self, k: usize) -> f64 {
+    pub(crate) fn step_duration(&self, k: usize) -> f64 {
         let r = &self.steps[k];
         if r.is_empty() {
             return 0.0;
@@ -63,7 +63,7 @@ impl ClimbTimeline {
     /// The feet on the structure at time `t` (s): both before the first
     /// step, after the last and between steps; during a step (strictly
     /// between its first and last samples' times) the fixed foot only.
-    pub fn attached(&self, t: f64) -> &'static str {
+    pub(crate) fn attached(&self, t: f64) -> &'static str {
         let times = &self.timeline.times;
         for (r, moving) in self.steps.iter().zip(&self.moving) {
             if r.is_empty() {
@@ -81,7 +81,7 @@ impl ClimbTimeline {
     }
 
     /// Writes the actuator table ([`write_actuators`]) with the feet
-    /// attached as [`ClimbTimeline::attached`] says.
+    /// attached as `ClimbTimeline::attached` says.
     pub fn write_csv(&self, out: &mut dyn Write, rate: f64) -> std::io::Result<()> {
         write_actuators(out, &self.timeline, rate, &|t| self.attached(t))
     }

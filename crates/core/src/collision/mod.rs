@@ -98,7 +98,7 @@ impl RobotBoxes {
 
     /// Boxes of posture `q` whose foot B pose `foot_b` is already known (the
     /// node pose in the workspace engine).
-    pub fn with_foot_b(robot: &Robot, foot_b: &Pose, q: &Posture) -> Self {
+    pub(crate) fn with_foot_b(robot: &Robot, foot_b: &Pose, q: &Posture) -> Self {
         let origin = Vector3::zeros();
         let b_origin = foot_b.translation.vector;
         let b_axes = foot_b.rotation.matrix();
@@ -131,7 +131,7 @@ impl RobotBoxes {
     }
 
     /// Full report: intersecting pairs, separation of every pair, nearest pair.
-    pub fn report(&self) -> InterferenceReport {
+    pub(crate) fn report(&self) -> InterferenceReport {
         let mut separations = [0.0; Pair::ALL.len()];
         let mut intersecting = Vec::new();
         for (i, pair) in Pair::ALL.iter().enumerate() {

@@ -52,7 +52,7 @@ impl Obb {
     /// half-extents (w_b/2, ψ/2, d_b/2) with w_b, d_b the robot's
     /// `collision.body_width`, `collision.body_depth`.
     #[inline]
-    pub fn body(robot: &Robot, origin: &Vector3<f64>, axes: &Matrix3<f64>, psi: f64) -> Obb {
+    pub(crate) fn body(robot: &Robot, origin: &Vector3<f64>, axes: &Matrix3<f64>, psi: f64) -> Obb {
         let c = &robot.collision;
         Obb::body_with([0.5 * c.body_width, 0.5 * c.body_depth], origin, axes, psi)
     }
@@ -61,7 +61,7 @@ impl Obb {
     /// from HA to HB, y along hip axis A), from hip pivot A at `ha`: centre
     /// ha + (t/2)·x, half-extents (t/2, h_h/2, d_h/2) with h_h, d_h the
     /// robot's `collision.hip_height`, `collision.hip_depth`.
-    pub fn hip(robot: &Robot, ha: &Vector3<f64>, axes: &Matrix3<f64>) -> Obb {
+    pub(crate) fn hip(robot: &Robot, ha: &Vector3<f64>, axes: &Matrix3<f64>) -> Obb {
         let c = &robot.collision;
         let half = 0.5 * robot.geometry.t;
         Obb {
@@ -72,7 +72,7 @@ impl Obb {
     }
 
     /// A box of the structure: centre, full size along its axes, axes (cm).
-    pub fn cuboid(centre: &Vector3<f64>, size: &Vector3<f64>, axes: &Matrix3<f64>) -> Obb {
+    pub(crate) fn cuboid(centre: &Vector3<f64>, size: &Vector3<f64>, axes: &Matrix3<f64>) -> Obb {
         Obb {
             centre: *centre,
             axes: *axes,
@@ -81,12 +81,12 @@ impl Obb {
     }
 
     /// Radius of the sphere about the centre that encloses the box (cm).
-    pub fn bounding_radius(&self) -> f64 {
+    pub(crate) fn bounding_radius(&self) -> f64 {
         self.half_extents.norm()
     }
 
     /// Distance (cm) from a point to the box, 0 inside it.
-    pub fn distance_to_point(&self, point: &Vector3<f64>) -> f64 {
+    pub(crate) fn distance_to_point(&self, point: &Vector3<f64>) -> f64 {
         let local = self.axes.tr_mul(&(point - self.centre));
         let outside = local.abs() - self.half_extents;
         outside.map(|v| v.max(0.0)).norm()
@@ -114,7 +114,7 @@ impl Obb {
     }
 
     /// The box's pose as a parry isometry (centre, orientation).
-    pub fn isometry(&self) -> Isometry3<f64> {
+    pub(crate) fn isometry(&self) -> Isometry3<f64> {
         Isometry3::from_parts(Translation3::from(self.centre), self.quaternion())
     }
 
@@ -125,7 +125,7 @@ impl Obb {
 
     /// Euclidean distance between the boxes (cm), 0 when they intersect
     /// (parry's `distance_cuboid_cuboid`).
-    pub fn distance(&self, other: &Obb) -> f64 {
+    pub(crate) fn distance(&self, other: &Obb) -> f64 {
         let pos12 = self.isometry().inv_mul(&other.isometry());
         distance_cuboid_cuboid(
             &pos12,
@@ -148,7 +148,7 @@ impl Obb {
     /// for them. When the test decides by more than `1e-7` cm either way its
     /// answer is final; the rare pairs within that band of contact are
     /// decided by parry's `intersection_test_cuboid_cuboid`.
-    pub fn intersects(&self, other: &Obb) -> bool {
+    pub(crate) fn intersects(&self, other: &Obb) -> bool {
         let gap = other.centre - self.centre;
         let ha = self.half_extents.add_scalar(TOUCH_TOLERANCE);
         let hb = other.half_extents;
@@ -201,7 +201,7 @@ impl Obb {
     /// both turn about z_A only); negative when some axis separates them
     /// (then it is not their distance). The scan stops early once an axis
     /// overlaps by `stop` or less.
-    pub fn min_overlap(&self, other: &Obb, stop: f64) -> f64 {
+    pub(crate) fn min_overlap(&self, other: &Obb, stop: f64) -> f64 {
         let gap = other.centre - self.centre;
         let reach = self.bounding_radius() + other.bounding_radius();
         let d2 = gap.norm_squared();

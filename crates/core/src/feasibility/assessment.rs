@@ -78,7 +78,7 @@ impl Assessment {
     }
 
     /// Human-readable reason for the limit failure, naming the leg.
-    pub fn limit_reason(&self) -> Option<String> {
+    pub(crate) fn limit_reason(&self) -> Option<String> {
         self.limits.err().map(|v| v.to_string())
     }
 }

@@ -87,7 +87,7 @@ impl Constraint {
 
 /// The first constraint that `dv` fails on `branch` at `pose`, with the
 /// reference path (the closed-form IK, the legs' limits, the boxes).
-pub fn first_failure(
+pub(crate) fn first_failure(
     robot: &Robot,
     structure: &Structure,
     pose: &Pose,
@@ -99,7 +99,7 @@ pub fn first_failure(
 }
 
 /// [`first_failure`] with the branch's IK at `pose` already set up.
-pub fn first_failure_of(
+pub(crate) fn first_failure_of(
     robot: &Robot,
     structure: &Structure,
     pose: &Pose,
@@ -173,7 +173,7 @@ fn boxes_constraint(robot: &Robot, structure: &Structure, pose: &Pose, q: &Postu
 
 /// [`Constraint::StaticsOnFootB`] when posture `q` at `pose` (foot B in
 /// {A}) does not hold with foot B as the support, else feasible.
-pub fn statics_on_foot_b(
+pub(crate) fn statics_on_foot_b(
     robot: &Robot,
     support: &crate::statics::Support,
     pose: &Pose,

@@ -124,36 +124,36 @@ pub(super) struct LegA {
 
 impl<'a> NodeProblem<'a> {
     /// φ_max, the passive-joint limit (rad).
-    pub fn phi_max(&self) -> f64 {
+    pub(crate) fn phi_max(&self) -> f64 {
         self.setup.phi_max
     }
 
     /// Where searches put a joint "at its limit" (rad): 1e-6 rad inside
     /// φ_max, so that the f32 rounding of stored witnesses stays within it.
-    pub fn face(&self) -> f64 {
+    pub(crate) fn face(&self) -> f64 {
         self.setup.phi_max - FACE_INSET
     }
 
     /// αB fixed by the orientation (case 1), `None` in case 2.
-    pub fn fixed_alpha_b(&self) -> Option<f64> {
+    pub(crate) fn fixed_alpha_b(&self) -> Option<f64> {
         self.setup.fixed.map(|f| f.0)
     }
 
     /// w_z, the z component (in {A}) of leg B's body axis w = R·d(φ1B) at
     /// φ1B (rad): how ψB moves hip pivot B out of the plane z_A = p_z.
-    pub fn leg_b_axis_z(&self, phi1_b: f64) -> f64 {
+    pub(crate) fn leg_b_axis_z(&self, phi1_b: f64) -> f64 {
         let r = &self.setup.rotation;
         let (s, c) = phi1_b.sin_cos();
         -s * r[(2, 0)] + c * r[(2, 1)]
     }
 
     /// Whether the feet boxes of this node interfere: then R_σ is empty.
-    pub fn blocked(&self) -> bool {
+    pub(crate) fn blocked(&self) -> bool {
         self.blocked
     }
 
     /// The decision with αB replaced by the fixed value in case 1.
-    pub fn normalise(&self, dv: Decision) -> Decision {
+    pub(crate) fn normalise(&self, dv: Decision) -> Decision {
         Decision {
             alpha_b: self.fixed_alpha_b().unwrap_or(dv.alpha_b),
             ..dv
@@ -163,7 +163,7 @@ impl<'a> NodeProblem<'a> {
     /// The exact interval of ψB (cm) that leg B's limits and the hip reach
     /// (|sin θA| ≤ 1) allow at (φ1B, αB); empty when leg B's angles are out
     /// of limits.
-    pub fn psi_b_interval(&self, phi1_b: f64, alpha_b: f64) -> Interval {
+    pub(crate) fn psi_b_interval(&self, phi1_b: f64, alpha_b: f64) -> Interval {
         match self.angle_frame(phi1_b, alpha_b) {
             Some(f) => self.leg_b_and_hip(&f),
             None => Interval::EMPTY,
@@ -171,13 +171,13 @@ impl<'a> NodeProblem<'a> {
     }
 
     /// Whether `dv` is feasible: both legs within limits, no interference.
-    pub fn feasible(&self, dv: &Decision) -> bool {
+    pub(crate) fn feasible(&self, dv: &Decision) -> bool {
         self.check(dv, true)
     }
 
     /// The posture at `dv` when it is feasible (both legs within limits, no
     /// interference), else `None`.
-    pub fn evaluate(&self, dv: &Decision) -> Option<Posture> {
+    pub(crate) fn evaluate(&self, dv: &Decision) -> Option<Posture> {
         if self.check(dv, true) {
             self.solve(dv)
         } else {
@@ -188,7 +188,7 @@ impl<'a> NodeProblem<'a> {
     /// The posture at `dv` when both legs are within limits, interfering or
     /// not: what a blocked motion would need if the legs could pass through
     /// each other.
-    pub fn evaluate_limits(&self, dv: &Decision) -> Option<Posture> {
+    pub(crate) fn evaluate_limits(&self, dv: &Decision) -> Option<Posture> {
         if self.check(dv, false) {
             self.solve(dv)
         } else {

@@ -30,8 +30,9 @@ mod setup;
 mod witness;
 
 pub use assessment::{Assessment, JointCoordinates, assess, assess_in};
-pub use constraint::{Constraint, first_failure, first_failure_of, statics_on_foot_b};
+pub use constraint::Constraint;
+pub(crate) use constraint::{first_failure, first_failure_of, statics_on_foot_b};
 pub use fast::posture_is_feasible;
-pub use obstacles::robot_reach;
+pub(crate) use obstacles::robot_reach;
 pub(crate) use setup::BranchSetup;
 pub use witness::{Witness, Witnesses};

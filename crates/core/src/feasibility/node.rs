@@ -10,7 +10,7 @@ use crate::collision::Obb;
 
 impl<'a> BranchSetup<'a> {
     /// The problem of the node where foot B's pivot is at `position` (cm, {A}).
-    pub fn node(&'a self, position: &Vector3<f64>) -> NodeProblem<'a> {
+    pub(crate) fn node(&'a self, position: &Vector3<f64>) -> NodeProblem<'a> {
         let foot_b = Obb::foot(self.robot, position, &self.rotation);
         let sin_ta = -position.z / self.t;
         let pieces = self.pieces.node(position, &foot_b);

@@ -49,7 +49,7 @@ fn reaches(robot: &Robot, psi_max: f64) -> (f64, f64, f64) {
 /// A radius (cm) around foot A's pivot that holds every box of the robot,
 /// whatever the posture, for legs never longer than `psi_max`: the beams
 /// farther than this from the fixed foot can never be met.
-pub fn robot_reach(robot: &Robot, psi_max: f64) -> f64 {
+pub(crate) fn robot_reach(robot: &Robot, psi_max: f64) -> f64 {
     let (body_reach, hip_reach, _) = reaches(robot, psi_max);
     let foot = foot_reach(robot);
     // Foot B's pivot is at most ψ_max + t + ψ_max from foot A's; its own

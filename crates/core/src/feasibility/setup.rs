@@ -51,7 +51,7 @@ pub(crate) struct BranchSetup<'a> {
 impl<'a> BranchSetup<'a> {
     /// Prepares orientation `rotation` (foot B in {A}, a rotation matrix) on
     /// `branch`, with the obstacles of `structure`.
-    pub fn new(
+    pub(crate) fn new(
         robot: &'a Robot,
         rotation: &Matrix3<f64>,
         branch: Branch,
@@ -62,7 +62,7 @@ impl<'a> BranchSetup<'a> {
 
     /// [`BranchSetup::new`] with `psi_range` = [`leg_length_range`] of the
     /// robot already computed.
-    pub fn with_psi_range(
+    pub(crate) fn with_psi_range(
         robot: &'a Robot,
         rotation: &Matrix3<f64>,
         branch: Branch,
@@ -111,25 +111,25 @@ impl<'a> BranchSetup<'a> {
     }
 
     /// True in case 2 (parallel planes of motion): αB is a decision variable.
-    pub fn is_parallel(&self) -> bool {
+    pub(crate) fn is_parallel(&self) -> bool {
         self.fixed.is_none()
     }
 
     /// The robot.
-    pub fn robot(&self) -> &'a Robot {
+    pub(crate) fn robot(&self) -> &'a Robot {
         self.robot
     }
 
     /// Range of any leg length ψ over all feasible legs (cm): Monte Carlo's
     /// ψB range.
-    pub fn psi_range(&self) -> Interval {
+    pub(crate) fn psi_range(&self) -> Interval {
         self.psi_range
     }
 
     /// The beams (indices into the structure's, ascending) that any box of
     /// the robot can meet while foot B's pivot lies in the axis-aligned box
     /// `corners` (cm, {A}): the certified method's beams for a block.
-    pub fn beams_near_block(&self, corners: [&Vector3<f64>; 2]) -> Vec<u32> {
+    pub(crate) fn beams_near_block(&self, corners: [&Vector3<f64>; 2]) -> Vec<u32> {
         self.pieces.near_block(corners)
     }
 }

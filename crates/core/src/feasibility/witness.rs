@@ -25,7 +25,7 @@ impl Witness {
     }
 
     /// The decision variables, exactly as stored (φ1B, αB in rad, ψB in cm).
-    pub fn decision(&self) -> Decision {
+    pub(crate) fn decision(&self) -> Decision {
         Decision {
             phi1_b: f64::from(self.phi1_b),
             psi_b: f64::from(self.psi_b),
@@ -46,20 +46,15 @@ const NONE: [f32; 3] = [f32::NAN; 3];
 
 impl Witnesses {
     /// No witness at any of `len` nodes.
-    pub fn new(len: usize) -> Self {
+    pub(crate) fn new(len: usize) -> Self {
         Witnesses {
             values: vec![NONE; len],
         }
     }
 
     /// Number of nodes.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.values.len()
-    }
-
-    /// True when there are no nodes.
-    pub fn is_empty(&self) -> bool {
-        self.values.is_empty()
     }
 
     /// The witness of node `i`, if the node was found reachable.
@@ -75,13 +70,13 @@ impl Witnesses {
 
     /// Whether node `i` has a witness.
     #[inline]
-    pub fn contains(&self, i: usize) -> bool {
+    pub(crate) fn contains(&self, i: usize) -> bool {
         !self.values[i][0].is_nan()
     }
 
     /// Stores the witness of node `i`.
     #[inline]
-    pub fn set(&mut self, i: usize, w: Witness) {
+    pub(crate) fn set(&mut self, i: usize, w: Witness) {
         self.values[i] = [w.phi1_b, w.psi_b, w.alpha_b];
     }
 

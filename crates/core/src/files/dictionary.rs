@@ -58,7 +58,7 @@ pub(crate) struct DoubleColumn {
 
 impl DoubleColumn {
     /// An empty column with room for `rows` rows.
-    pub fn with_capacity(rows: usize) -> Self {
+    pub(crate) fn with_capacity(rows: usize) -> Self {
         DoubleColumn {
             keys: Vec::with_capacity(rows),
             ..DoubleColumn::default()
@@ -68,7 +68,7 @@ impl DoubleColumn {
     /// Appends a row: `value`, or a null (its bits are the key: −0.0 and
     /// 0.0 are two values).
     #[inline]
-    pub fn push(&mut self, value: Option<f64>) {
+    pub(crate) fn push(&mut self, value: Option<f64>) {
         let key = value.map_or(NULL_KEY, |v| self.key(v));
         self.keys.push(key);
     }
@@ -90,7 +90,7 @@ impl DoubleColumn {
     }
 
     /// The rows as a chunk to encode.
-    pub fn finish(self) -> Keyed {
+    pub(crate) fn finish(self) -> Keyed {
         Keyed {
             values: Dictionary::Double(self.values),
             keys: self.keys,

@@ -21,7 +21,7 @@ pub enum Case {
 
 impl Case {
     /// The case of orientation ᴬR_B (`rotation`, a rotation matrix).
-    pub fn of_rotation(rotation: &Matrix3<f64>) -> Case {
+    pub(crate) fn of_rotation(rotation: &Matrix3<f64>) -> Case {
         if planes_parallel(rotation) {
             Case::Two
         } else {
@@ -30,16 +30,11 @@ impl Case {
     }
 
     /// 1 or 2, as files write it.
-    pub fn number(self) -> u8 {
+    pub(crate) fn number(self) -> u8 {
         match self {
             Case::One => 1,
             Case::Two => 2,
         }
-    }
-
-    /// The branches of this case, in the order of `docs/model.md`.
-    pub fn branches(self) -> &'static [Branch] {
-        Branch::all(self)
     }
 }
 
@@ -111,15 +106,6 @@ impl Branch {
         }
     }
 
-    /// The case the branch belongs to.
-    pub fn case(&self) -> Case {
-        if self.sigma1 == 0 {
-            Case::Two
-        } else {
-            Case::One
-        }
-    }
-
     /// σ1 = sign sin(θA − θB) ∈ {−1, 1} in case 1; `None` in case 2.
     pub fn sigma1(&self) -> Option<i8> {
         (self.sigma1 != 0).then_some(self.sigma1)
@@ -138,7 +124,7 @@ impl Branch {
     /// The branch with the same σ1 (and case) and σ2 of the sign of
     /// `sigma2` (+1 for 0): the other sheet of a hip flip, where cos θA
     /// changes sign.
-    pub fn with_sigma2(&self, sigma2: i8) -> Branch {
+    pub(crate) fn with_sigma2(&self, sigma2: i8) -> Branch {
         Branch::raw(self.sigma1, if sigma2 < 0 { -1 } else { 1 })
     }
 

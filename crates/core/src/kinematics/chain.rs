@@ -11,17 +11,17 @@
 //! in cm), the branch (σ1, σ2) and the decision variables (φ1B, ψB, and αB
 //! in case 2), in this order:
 //!
-//! - αB = atan2(−σ1 r32, −σ1 r31) in case 1 ([`case1_alpha_b`]);
+//! - αB = atan2(−σ1 r32, −σ1 r31) in case 1 (`case1_alpha_b`);
 //! - u = R d(αB), hip axis B, and w = R d(φ1B), leg B's body axis
-//!   ([`rotated_d`]);
-//! - αA = atan2(−u_x, u_y), hip axis A's direction ([`hip_angle`];
-//!   [`hip_direction`] for its cosine and sine);
-//! - sin θA = −(p_z + ψB w_z)/t ([`sin_theta_a`]), then
-//!   cos θA = σ2 √(1 − sin² θA) ([`cos_theta_a`]);
+//!   (`rotated_d`);
+//! - αA = atan2(−u_x, u_y), hip axis A's direction (`hip_angle`;
+//!   `hip_direction` for its cosine and sine);
+//! - sin θA = −(p_z + ψB w_z)/t (`sin_theta_a`), then
+//!   cos θA = σ2 √(1 − sin² θA) (`cos_theta_a`);
 //! - Q = (p_x, p_y) + ψB (w_x, w_y) − t cos θA (cos αA, sin αA), hip pivot
-//!   A ([`hip_pivot_a`]);
-//! - ψA = |Q|, φ1A = atan2(−Q_x, Q_y) ([`leg_a_polar`]);
-//! - φ2A = αA − φ1A, φ2B = αB − φ1B ([`second_revolute`]).
+//!   A (`hip_pivot_a`);
+//! - ψA = |Q|, φ1A = atan2(−Q_x, Q_y) (`leg_a_polar`);
+//! - φ2A = αA − φ1A, φ2B = αB − φ1B (`second_revolute`).
 //!
 //! d(φ) = (−sin φ, cos φ, 0) is the body axis of a leg at angle φ in its
 //! foot's frame ([`super::d`]). Angles are in radians and not wrapped here
@@ -42,7 +42,7 @@ use super::Real;
 /// The full product Σ_j r_ij d_j in nalgebra's order, zero term included,
 /// so that a float result is `R * d(φ)` bit for bit.
 #[inline]
-pub fn rotated_d<T: Real>(r: &Matrix3<f64>, sin: &T, cos: &T) -> [T; 3] {
+pub(crate) fn rotated_d<T: Real>(r: &Matrix3<f64>, sin: &T, cos: &T) -> [T; 3] {
     let d = [sin.neg(), *cos, T::cst(0.0)];
     [0, 1, 2].map(|i| {
         d[0].scale(r[(i, 0)])
@@ -55,14 +55,14 @@ pub fn rotated_d<T: Real>(r: &Matrix3<f64>, sin: &T, cos: &T) -> [T; 3] {
 /// frame, fixed by the orientation R in case 1 (planes not parallel,
 /// σ1 = ±1 the sign of sin Δ).
 #[inline]
-pub fn case1_alpha_b<T: Real>(r: &Matrix3<f64>, sigma1: f64) -> T {
+pub(crate) fn case1_alpha_b<T: Real>(r: &Matrix3<f64>, sigma1: f64) -> T {
     T::cst(-sigma1 * r[(2, 1)]).atan2(&T::cst(-sigma1 * r[(2, 0)]))
 }
 
 /// The angle a (rad) of a direction `dir` = k (cos a, sin a), k > 0, of a
 /// plane: atan2(dir_y, dir_x).
 #[inline]
-pub fn angle_of<T: Real>(dir: &[T; 2]) -> T {
+pub(crate) fn angle_of<T: Real>(dir: &[T; 2]) -> T {
     dir[1].atan2(&dir[0])
 }
 
@@ -72,7 +72,7 @@ pub fn angle_of<T: Real>(dir: &[T; 2]) -> T {
 /// of u. The float IK takes αA = [`angle_of`]([`hip_direction`]`(u)`)
 /// instead, the same angle of the normalised u.
 #[inline]
-pub fn hip_angle<T: Real>(u: &[T; 3]) -> T {
+pub(crate) fn hip_angle<T: Real>(u: &[T; 3]) -> T {
     angle_of(&[u[1], u[0].neg()])
 }
 
@@ -80,7 +80,7 @@ pub fn hip_angle<T: Real>(u: &[T; 3]) -> T {
 /// hip axis A's angle αA (see [`hip_angle`]), from u = R d(αB), in the
 /// xy plane of {A}.
 #[inline]
-pub fn hip_direction<T: Real>(u: &[T; 3]) -> [T; 2] {
+pub(crate) fn hip_direction<T: Real>(u: &[T; 3]) -> [T; 2] {
     let norm = u[0]
         .sqr()
         .add(&u[1].sqr())
@@ -95,7 +95,7 @@ pub fn hip_direction<T: Real>(u: &[T; 3]) -> [T; 2] {
 /// (cm) spans from leg A's plane z = 0 (w from [`rotated_d`] at φ1B). There
 /// is no posture when |sin θA| > 1 ([`Real::unit_part`]).
 #[inline]
-pub fn sin_theta_a<T: Real>(p_z: &T, psi_b: &T, w: &[T; 3], t: f64) -> T {
+pub(crate) fn sin_theta_a<T: Real>(p_z: &T, psi_b: &T, w: &[T; 3], t: f64) -> T {
     p_z.add(&psi_b.mul(&w[2])).neg().div(&T::cst(t))
 }
 
@@ -103,14 +103,14 @@ pub fn sin_theta_a<T: Real>(p_z: &T, psi_b: &T, w: &[T; 3], t: f64) -> T {
 /// has sine `sin_ta`, the inverse of [`sin_theta_a`] in ψB (w_z ≠ 0, the
 /// z component of w at φ1B; `p_z` and `t` in cm).
 #[inline]
-pub fn psi_b_for_sin_theta_a(p_z: f64, sin_ta: f64, w_z: f64, t: f64) -> f64 {
+pub(crate) fn psi_b_for_sin_theta_a(p_z: f64, sin_ta: f64, w_z: f64, t: f64) -> f64 {
     -(t * sin_ta + p_z) / w_z
 }
 
 /// cos θA = σ2 √(1 − sin² θA), hip joint A's cosine on branch σ2 = ±1 (the
 /// sign of `sigma2`), from a sine within [−1, 1].
 #[inline]
-pub fn cos_theta_a<T: Real>(sin_ta: &T, sigma2: f64) -> T {
+pub(crate) fn cos_theta_a<T: Real>(sin_ta: &T, sigma2: f64) -> T {
     let abs = T::cst(1.0).sub(&sin_ta.sqr()).sqrt().unwrap_or(T::cst(0.0));
     if sigma2 < 0.0 { abs.neg() } else { abs }
 }
@@ -121,7 +121,7 @@ pub fn cos_theta_a<T: Real>(sin_ta: &T, sigma2: f64) -> T {
 /// (cos θA cos αA, cos θA sin αA, −sin θA). `p` is (p_x, p_y) (cm), `hip`
 /// is (cos αA, sin αA) ([`hip_direction`]), `w` from [`rotated_d`].
 #[inline]
-pub fn hip_pivot_a<T: Real>(
+pub(crate) fn hip_pivot_a<T: Real>(
     p: [&T; 2],
     psi_b: &T,
     w: &[T; 3],
@@ -137,7 +137,7 @@ pub fn hip_pivot_a<T: Real>(
 /// A's length ψA = |Q| (cm) and foot A's revolute φ1A = atan2(−Q_x, Q_y)
 /// (rad), so that Q = ψA d(φ1A).
 #[inline]
-pub fn leg_a_polar<T: Real>(q: &[T; 2]) -> (T, T) {
+pub(crate) fn leg_a_polar<T: Real>(q: &[T; 2]) -> (T, T) {
     (q[0].hypot(&q[1]), angle_of(&[q[1], q[0].neg()]))
 }
 
@@ -145,6 +145,6 @@ pub fn leg_a_polar<T: Real>(q: &[T; 2]) -> (T, T) {
 /// hip axis direction αj and its foot revolute φ1j (both in foot j's
 /// frame). φ2A from αA and φ1A; φ2B from αB and φ1B.
 #[inline]
-pub fn second_revolute<T: Real>(alpha: &T, phi1: &T) -> T {
+pub(crate) fn second_revolute<T: Real>(alpha: &T, phi1: &T) -> T {
     alpha.sub(phi1)
 }

@@ -138,7 +138,7 @@ pub struct ChainPoint {
 
 impl BranchIk {
     /// Δ = θA − θB (rad), fixed by the orientation and the branch.
-    pub fn delta(&self) -> f64 {
+    pub(crate) fn delta(&self) -> f64 {
         self.delta
     }
 
@@ -157,7 +157,7 @@ impl BranchIk {
     /// The chain at decision variables `dv` (αB ignored in case 1): hip axis
     /// A, θA's sine and cosine, hip pivot A, ψA and φ1A.
     #[inline]
-    pub fn chain_point(&self, dv: &Decision) -> Result<ChainPoint, IkFailure> {
+    pub(crate) fn chain_point(&self, dv: &Decision) -> Result<ChainPoint, IkFailure> {
         let (alpha_b, alpha_a, hip_dir) = match self.fixed_alpha_b {
             Some(alpha_b) => (alpha_b, self.alpha_a, self.hip_dir),
             None => {

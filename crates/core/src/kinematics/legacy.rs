@@ -43,7 +43,7 @@ pub struct LegacyIk {
 impl LegacyIk {
     /// The old `InverseKinematics::new(..).branch(..)` of pose (R, p), hip
     /// length `t` (cm), branch (σ1, σ2) (σ1 ignored in case 2).
-    pub fn new(
+    pub(crate) fn new(
         rotation: &Matrix3<f64>,
         position: &Vector3<f64>,
         t: f64,
@@ -79,7 +79,7 @@ impl LegacyIk {
     }
 
     /// αB fixed by the orientation in case 1.
-    pub fn fixed_alpha_b(&self) -> Option<f64> {
+    pub(crate) fn fixed_alpha_b(&self) -> Option<f64> {
         self.fixed_alpha_b
     }
 
@@ -90,7 +90,12 @@ impl LegacyIk {
 
     /// The old `BranchIk::solve` at (φ1B, ψB, αB); `Err(sin θA)` when the
     /// hip cannot reach.
-    pub fn solve(&self, phi1_b: f64, psi_b: f64, dv_alpha_b: f64) -> Result<LegacyPosture, f64> {
+    pub(crate) fn solve(
+        &self,
+        phi1_b: f64,
+        psi_b: f64,
+        dv_alpha_b: f64,
+    ) -> Result<LegacyPosture, f64> {
         let (alpha_b, alpha_a, hip_dir) = match self.fixed_alpha_b {
             Some(alpha_b) => (alpha_b, self.alpha_a, self.hip_dir),
             None => {

@@ -43,14 +43,14 @@ pub const PARALLEL_PLANES_TOL: f64 = 1e-12;
 
 /// S = hypot(r31, r32) = |sin Δ| of an orientation ᴬR_B: 0 when the legs'
 /// planes of motion are parallel.
-pub fn planes_sine(rotation: &Matrix3<f64>) -> f64 {
+pub(crate) fn planes_sine(rotation: &Matrix3<f64>) -> f64 {
     rotation[(2, 0)].hypot(rotation[(2, 1)])
 }
 
 /// Whether the legs' planes of motion are parallel at orientation ᴬR_B
 /// (S ≤ [`PARALLEL_PLANES_TOL`]): the inverse kinematics is then in case 2,
 /// with two branches and αB free.
-pub fn planes_parallel(rotation: &Matrix3<f64>) -> bool {
+pub(crate) fn planes_parallel(rotation: &Matrix3<f64>) -> bool {
     planes_sine(rotation) <= PARALLEL_PLANES_TOL
 }
 
@@ -85,7 +85,7 @@ impl Posture {
     /// exchanged and both hip angles turned by 180°, since
     /// (ᴬT_B)⁻¹ = FK(φ1B, φ2B, ψB, θB + π, φ1A, φ2A, ψA, θA + π)
     /// (`climbing::swap_roles`, docs/climbing.md "The role swap").
-    pub fn swapped(&self) -> Posture {
+    pub(crate) fn swapped(&self) -> Posture {
         use std::f64::consts::PI;
         Posture {
             phi1_a: self.phi1_b,
@@ -127,7 +127,7 @@ impl Posture {
     }
 
     /// The intermediate coordinates of one leg.
-    pub fn leg(&self, leg: Leg) -> LegCoords {
+    pub(crate) fn leg(&self, leg: Leg) -> LegCoords {
         match leg {
             Leg::A => self.leg_a(),
             Leg::B => self.leg_b(),
@@ -147,7 +147,7 @@ impl Posture {
 
     /// The eight actuator segments (anchor to anchor) in {A} (cm), in the
     /// order of [`ACTUATOR_NAMES`], with the body of each leg at
-    /// [`LegCoords::display_psi1`]: what the viewer draws. Within the
+    /// `LegCoords::display_psi1`: what the viewer draws. Within the
     /// limits their lengths are the joint coordinates of [`LegCoords::joints`].
     pub fn actuator_segments(&self, robot: &Robot) -> [[Point3<f64>; 2]; 8] {
         let f = LinkFrames::new(robot, self);
@@ -259,7 +259,7 @@ pub fn rotation_from_matrix(m: &Matrix3<f64>, field: &str) -> Result<Rotation3<f
 }
 
 /// Rotation R = Rz(z)·Ry(y)·Rx(x) from ZYX Euler angles in degrees `[z, y, x]`.
-pub fn rotation_from_euler_zyx_deg(zyx: [f64; 3]) -> Rotation3<f64> {
+pub(crate) fn rotation_from_euler_zyx_deg(zyx: [f64; 3]) -> Rotation3<f64> {
     let [z, y, x] = zyx.map(f64::to_radians);
     // nalgebra applies roll (x), then pitch (y), then yaw (z).
     Rotation3::from_euler_angles(x, y, z)

@@ -102,7 +102,11 @@ impl PlaneSpace<'_> {
     ///
     /// The same fold whichever way the edge is walked (a path walks a goal
     /// tree's edges backwards): found from the end on σ2 = +1.
-    pub fn fold_between(&self, a: &PlanePoint, b: &PlanePoint) -> Option<(PlanePoint, PlanePoint)> {
+    pub(crate) fn fold_between(
+        &self,
+        a: &PlanePoint,
+        b: &PlanePoint,
+    ) -> Option<(PlanePoint, PlanePoint)> {
         self.fold(a, b).map(|([fa, fb], _)| (fa, fb))
     }
 

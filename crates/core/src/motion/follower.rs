@@ -69,7 +69,7 @@ pub struct Follower<'a> {
 impl<'a> Follower<'a> {
     /// A follower of `robot` among `structure`'s beams, keeping `bound`,
     /// drawing `samples_per_shell` candidates per search shell from `rng`.
-    pub fn new(
+    pub(crate) fn new(
         robot: &'a Robot,
         structure: &'a Structure,
         bound: ContinuityBound,
@@ -88,13 +88,8 @@ impl<'a> Follower<'a> {
     }
 
     /// The random stream (what explains a block draws from it next).
-    pub fn rng(&mut self) -> &mut SmallRng {
+    pub(crate) fn rng(&mut self) -> &mut SmallRng {
         &mut self.rng
-    }
-
-    /// The random stream, once the follower is done.
-    pub fn into_rng(self) -> SmallRng {
-        self.rng
     }
 
     /// The kernel's setup of `rotation` on `branch`, among the follower's
@@ -123,7 +118,7 @@ impl<'a> Follower<'a> {
 
     /// The feasible posture nearest `seed` at the pose within `scale` times
     /// the bound (the start of a motion: [`SETTLE_SCALE`]).
-    pub fn settle(
+    pub(crate) fn settle(
         &mut self,
         position: &Vector3<f64>,
         rotation: &Rotation3<f64>,
@@ -140,7 +135,7 @@ impl<'a> Follower<'a> {
     }
 
     /// One step to the pose from the previous decision `prev` on `branch`.
-    pub fn step(
+    pub(crate) fn step(
         &mut self,
         position: &Vector3<f64>,
         rotation: &Rotation3<f64>,
@@ -166,7 +161,7 @@ impl<'a> Follower<'a> {
     /// Follows `poses` (position, orientation) on `branch` from the
     /// decision `from`: every step taken, and where and why it stopped
     /// (the index into `poses`) if it did.
-    pub fn follow(
+    pub(crate) fn follow(
         &mut self,
         branch: Branch,
         from: &Decision,
@@ -188,7 +183,7 @@ impl<'a> Follower<'a> {
     /// along the straight line, the angles the shorter way round, each
     /// posture within half the bound of its aim and within the bound of the
     /// previous one. `None` where no such posture exists.
-    pub fn self_motion(
+    pub(crate) fn self_motion(
         &mut self,
         position: &Vector3<f64>,
         rotation: &Rotation3<f64>,

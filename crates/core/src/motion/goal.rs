@@ -57,7 +57,7 @@ impl Default for PoseSetOptions {
 impl PoseSetOptions {
     /// Checks the options; the error names the field (prefixed by `prefix`,
     /// e.g. `"goal_set."`) and the value.
-    pub fn validate(&self, prefix: &str) -> crate::Result<()> {
+    pub(crate) fn validate(&self, prefix: &str) -> crate::Result<()> {
         if self.size == 0 {
             return Err(Error::invalid(
                 format!("{prefix}size"),

@@ -56,7 +56,7 @@ pub struct JointPlanOptions {
     /// (continuity steps, in (0, 1]).
     pub resolution: f64,
     /// Largest displacement (cm) of any point of the robot between
-    /// consecutive checked postures ([`StanceSpace::sweep_bound`], a bound
+    /// consecutive checked postures (`StanceSpace::sweep_bound`, a bound
     /// over the whole straight motion); `None`: the continuity steps
     /// alone, and a 10° step of φ1A may move foot B by 25 cm.
     pub sweep: Option<f64>,
@@ -102,7 +102,7 @@ impl JointPlanOptions {
 
     /// Checks every option; the error names the field and the value (a
     /// zero budget is an error).
-    pub fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         self.rrt().validate()?;
         let bounds = [
             ("bound.angle", self.bound.angle, "rad", PI),
@@ -231,7 +231,7 @@ pub struct JointPlan {
 }
 
 /// Checks that `pose` is a pose (finite, R a rotation); the error names `field`.
-pub fn check_pose(pose: &Pose, field: &str) -> Result<()> {
+pub(crate) fn check_pose(pose: &Pose, field: &str) -> Result<()> {
     let r = pose.rotation.matrix();
     let finite = pose
         .translation
@@ -286,7 +286,7 @@ fn check_postures(
 /// Plans a motion of the robot standing on foot A (fixed on `structure`)
 /// from `start` to a posture at the `goal` pose of foot B: the goal set of
 /// [`pose_postures`] (and the start pose's, for [`Start::Pose`]) are the
-/// roots of [`rrt_connect`] in the [`StanceSpace`]; the path found is
+/// roots of `rrt_connect` in the [`StanceSpace`]; the path found is
 /// shortcut and densified, each step with its pose by forward kinematics
 /// and its branch. `Err` for invalid options, a goal or start that is not
 /// a pose, or given start postures that are infeasible (the error names
@@ -326,7 +326,7 @@ pub fn plan_postures(
 
 /// [`plan_postures`] to a goal that is a pose or given postures (each
 /// feasible: the goal tree's roots, [`JointPlan::goal_set`] then empty).
-pub fn plan_between(
+pub(crate) fn plan_between(
     robot: &Robot,
     structure: &Structure,
     start: &Start,

@@ -6,7 +6,7 @@
 //! witnesses sit on it (`docs/architecture.md`).
 //!
 //! Planning in the joint space of one stance (foot A fixed): a generic
-//! bidirectional RRT-Connect ([`rrt_connect`] over a [`Space`], with
+//! bidirectional RRT-Connect (`rrt_connect` over a [`Space`], with
 //! shortcutting and densification), the stance's configuration space of
 //! postures ([`StanceSpace`]), the postures of a pose of foot B on every
 //! branch ([`pose_postures`], a goal set) and the planner from a start to
@@ -43,15 +43,16 @@ pub use follower::{FollowedStep, Follower, SETTLE_SCALE, StepBlock};
 pub use goal::{NoPosture, PosePosture, PoseSetError, PoseSetOptions, pose_postures};
 pub use joint_plan::{
     DEFAULT_SWEEP, JointOutcome, JointPath, JointPlan, JointPlanOptions, JointStep, NoJointPath,
-    Start, check_pose, plan_between, plan_postures,
+    Start, plan_postures,
 };
+pub(crate) use joint_plan::{check_pose, plan_between};
 pub(crate) use nearest::{nearest_accepted, nearest_feasible};
 pub use plane::{PlanePoint, PlaneSpace, Turn};
-pub use rrt::{
-    Budget, Connection, RrtOptions, Search, SearchFailure, SearchStats, rrt_connect,
-    straight_motion_is_valid,
-};
-pub use space::{Space, edge_pieces};
+pub(crate) use rrt::rrt_connect;
+#[cfg(test)]
+pub(crate) use rrt::straight_motion_is_valid;
+pub use rrt::{Budget, Connection, RrtOptions, Search, SearchFailure, SearchStats};
+pub use space::Space;
 pub use stance::StanceSpace;
 
 /// The default step s of foot B along a path (cm): `docs/model.md`,
@@ -87,7 +88,7 @@ impl Default for FollowerOptions {
 }
 
 /// The points of a polyline at most `step` apart, ends included.
-pub fn discretise(waypoints: &[Vector3<f64>], step: f64) -> Vec<Vector3<f64>> {
+pub(crate) fn discretise(waypoints: &[Vector3<f64>], step: f64) -> Vec<Vector3<f64>> {
     let mut points = vec![waypoints[0]];
     for pair in waypoints.windows(2) {
         let (a, b) = (pair[0], pair[1]);
@@ -123,13 +124,13 @@ impl ContinuityBound {
 
     /// The bound of the default step ([`DEFAULT_STEP`]) with the default
     /// options.
-    pub fn default_step() -> Self {
+    pub(crate) fn default_step() -> Self {
         Self::of_step(&FollowerOptions::default(), DEFAULT_STEP)
     }
 
     /// The scaled max-norm distance between two decisions over (φ1B, αB,
     /// ψB), the angles wrapped.
-    pub fn decision_distance(&self, a: &Decision, b: &Decision) -> f64 {
+    pub(crate) fn decision_distance(&self, a: &Decision, b: &Decision) -> f64 {
         scaled_distance(a, b, self.angle, self.psi)
     }
 

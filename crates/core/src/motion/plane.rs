@@ -48,7 +48,7 @@ pub struct PlanePoint {
     /// The decision variables (rad, cm; αB the orientation's own in case 1).
     pub decision: Decision,
     /// σ2 of the posture (±1): the space's branch's unless the space spans
-    /// both sheets ([`PlaneSpace::with_both_sheets`]).
+    /// both sheets (`PlaneSpace::with_both_sheets`).
     pub sigma2: i8,
 }
 
@@ -68,7 +68,7 @@ pub struct Turn {
 
 impl Turn {
     /// R(γ) (γ in degrees).
-    pub fn rotation(&self, gamma_deg: f64) -> Rotation3<f64> {
+    pub(crate) fn rotation(&self, gamma_deg: f64) -> Rotation3<f64> {
         Rotation3::from_axis_angle(&self.axis, gamma_deg.to_radians()) * self.base
     }
 
@@ -109,7 +109,7 @@ impl<'a> PlaneSpace<'a> {
     /// The manifold of `rotation` (ᴬR_B) on `branch` over the box `bounds`
     /// (per axis of {A}, [min, max] in cm), among `structure`'s beams; one
     /// continuity step is `step` cm of foot B or `bound` of the decision.
-    pub fn new(
+    pub(crate) fn new(
         robot: &'a Robot,
         structure: &'a Structure,
         rotation: &Rotation3<f64>,
@@ -140,7 +140,7 @@ impl<'a> PlaneSpace<'a> {
     /// orientation given to [`PlaneSpace::new`] is R(`gamma_deg`)): a
     /// configuration's orientation is R(γ), its posture the closed-form IK
     /// there, valid by the posture test of the feasibility layer.
-    pub fn with_turn(mut self, gamma_deg: f64, turn: Turn) -> Self {
+    pub(crate) fn with_turn(mut self, gamma_deg: f64, turn: Turn) -> Self {
         self.gamma_deg = gamma_deg;
         self.turn = Some(turn);
         self
@@ -150,7 +150,7 @@ impl<'a> PlaneSpace<'a> {
     /// the two sheets of one manifold: a configuration's σ2 is its own,
     /// and a straight edge between the sheets passes through the fold
     /// (cos θA = 0, where the two branches' postures coincide).
-    pub fn with_both_sheets(mut self) -> Self {
+    pub(crate) fn with_both_sheets(mut self) -> Self {
         let other = self.branch.with_sigma2(-self.branch.sigma2());
         self.other = Some(BranchSetup::new(
             self.robot,
@@ -162,13 +162,18 @@ impl<'a> PlaneSpace<'a> {
     }
 
     /// The branch of `c`: the space's σ1 and `c`'s σ2.
-    pub fn branch_of(&self, c: &PlanePoint) -> Branch {
+    pub(crate) fn branch_of(&self, c: &PlanePoint) -> Branch {
         self.branch.with_sigma2(c.sigma2)
     }
 
     /// A configuration at `position`, γ and `decision` on the space's own
     /// branch.
-    pub fn point(&self, position: Vector3<f64>, gamma_deg: f64, decision: Decision) -> PlanePoint {
+    pub(crate) fn point(
+        &self,
+        position: Vector3<f64>,
+        gamma_deg: f64,
+        decision: Decision,
+    ) -> PlanePoint {
         PlanePoint {
             position,
             gamma_deg,
@@ -178,7 +183,7 @@ impl<'a> PlaneSpace<'a> {
     }
 
     /// The orientation of `c`.
-    pub fn rotation(&self, c: &PlanePoint) -> Rotation3<f64> {
+    pub(crate) fn rotation(&self, c: &PlanePoint) -> Rotation3<f64> {
         match &self.turn {
             Some(t) => t.rotation(c.gamma_deg),
             None => self.rotation,
@@ -186,7 +191,7 @@ impl<'a> PlaneSpace<'a> {
     }
 
     /// The feasible posture at `c`, if any.
-    pub fn posture(&self, c: &PlanePoint) -> Option<Posture> {
+    pub(crate) fn posture(&self, c: &PlanePoint) -> Option<Posture> {
         let branch = self.branch_of(c);
         // The other sheet is part of the space only when it spans both.
         if branch != self.branch && self.other.is_none() {
@@ -216,7 +221,7 @@ impl<'a> PlaneSpace<'a> {
     /// `d` with αB the orientation's own in case 1 (of the fixed
     /// orientation; with a turn the posture takes R(γ)'s, and the step's
     /// decision is its posture's).
-    pub fn normalise(&self, d: Decision) -> Decision {
+    pub(crate) fn normalise(&self, d: Decision) -> Decision {
         if self.turn.is_some() {
             return d;
         }
@@ -227,12 +232,12 @@ impl<'a> PlaneSpace<'a> {
     }
 
     /// The continuity bound of one step.
-    pub fn bound(&self) -> ContinuityBound {
+    pub(crate) fn bound(&self) -> ContinuityBound {
         self.bound
     }
 
     /// Whether `p` lies in the box (1e-9 cm of slack).
-    pub fn contains(&self, p: &Vector3<f64>) -> bool {
+    pub(crate) fn contains(&self, p: &Vector3<f64>) -> bool {
         (0..3).all(|k| p[k] >= self.bounds[k][0] - 1e-9 && p[k] <= self.bounds[k][1] + 1e-9)
     }
 }

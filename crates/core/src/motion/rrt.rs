@@ -38,7 +38,7 @@ pub struct Budget {
     pub time_limit: Option<Duration>,
 }
 
-/// The options of [`rrt_connect`].
+/// The options of `rrt_connect`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RrtOptions {
     /// Seed of the one random stream (samples, then shortcuts).
@@ -58,7 +58,7 @@ pub struct RrtOptions {
 impl RrtOptions {
     /// Checks every option; the error names the field and the value (a
     /// zero budget is an error).
-    pub fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         if self.budget.max_iterations == 0 {
             return Err(Error::invalid(
                 "max_iterations",
@@ -144,7 +144,7 @@ pub struct Connection<C> {
     pub path: Vec<C>,
 }
 
-/// The result of [`rrt_connect`]: a connection or why none, with the work done.
+/// The result of `rrt_connect`: a connection or why none, with the work done.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Search<C> {
     /// The path, or why none was found.
@@ -267,7 +267,7 @@ impl<C: Clone> Tree<C> {
 /// starts and goals are left out of the trees. Before the first iteration
 /// each start tries the straight edge to its nearest goal. `Err` only for
 /// invalid options ([`RrtOptions::validate`]).
-pub fn rrt_connect<S: Space>(
+pub(crate) fn rrt_connect<S: Space>(
     space: &S,
     starts: &[S::Config],
     goals: &[S::Config],
@@ -418,11 +418,12 @@ fn extend_and_connect<S: Space>(
     }
 }
 
+#[cfg(test)]
 /// Whether the straight motion from `a` to `b` is valid at `resolution`
 /// (continuity steps, in (0, 1]): `b` and every point of the edge's
 /// [`Space::pieces`] valid — the check every edge of [`rrt_connect`]
 /// passes (`a` is taken as valid: test it with [`Space::is_valid`]).
-pub fn straight_motion_is_valid<S: Space>(
+pub(crate) fn straight_motion_is_valid<S: Space>(
     space: &S,
     a: &S::Config,
     b: &S::Config,

@@ -4,7 +4,7 @@
 
 use rand::rngs::SmallRng;
 
-/// A configuration space for [`super::rrt_connect`]: sampling, a metric in
+/// A configuration space for `super::rrt_connect`: sampling, a metric in
 /// continuity steps, straight-line interpolation and the validity of one
 /// configuration (the edge check at the resolution is built on these).
 pub trait Space {
@@ -28,7 +28,7 @@ pub trait Space {
 
     /// Into how many equal pieces (of the interpolation parameter) the
     /// straight edge from `a` to `b` is cut for its check at `resolution`
-    /// (continuity steps): [`edge_pieces`] of the distance unless the space
+    /// (continuity steps): `edge_pieces` of the distance unless the space
     /// asks for more (e.g. a bound on how far the robot's boxes move).
     fn pieces(&self, a: &Self::Config, b: &Self::Config, resolution: f64) -> usize {
         edge_pieces(self.distance(a, b), resolution)
@@ -59,7 +59,7 @@ const SPACING_MARGIN: f64 = 1e-9;
 /// The number of equal pieces that cut an edge of `length` into pieces of
 /// at most `resolution` (same unit): ⌈length / resolution⌉ (with a margin
 /// against rounding), at least 1.
-pub fn edge_pieces(length: f64, resolution: f64) -> usize {
+pub(crate) fn edge_pieces(length: f64, resolution: f64) -> usize {
     let n = (length / (resolution * (1.0 - SPACING_MARGIN))).ceil();
     if n.is_finite() && n >= 1.0 {
         n as usize

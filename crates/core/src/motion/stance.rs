@@ -24,11 +24,11 @@ use crate::structure::Structure;
 /// for every angle within φ_max with the paper's robot).
 const LEG_DRAWS: usize = 16;
 
-/// One stance's configuration space for [`super::rrt_connect`], distances
+/// One stance's configuration space for `super::rrt_connect`, distances
 /// in continuity steps of `bound`.
 ///
 /// - Sampling: each leg's φ1, φ2 uniform in [−φ_max, φ_max], its ψ uniform
-///   in its interval h + I(φ1) ⊕ I(φ2) ([`leg_psi_interval`]); θA, θB
+///   in its interval h + I(φ1) ⊕ I(φ2) (`leg_psi_interval`); θA, θB
 ///   uniform in (−π, π].
 /// - Distance: the scaled max-norm over the eight coordinates — angles
 ///   against `bound.angle`, ψA, ψB against `bound.psi` — with θA, θB
@@ -41,9 +41,9 @@ const LEG_DRAWS: usize = 16;
 ///   scaled differences, so that a shortcut also straightens the joints
 ///   that do not set the max-norm.
 /// - Edge pieces: enough for the resolution in continuity steps and, with
-///   a sweep bound ([`StanceSpace::with_sweep`]), enough that no point of
+///   a sweep bound (`StanceSpace::with_sweep`), enough that no point of
 ///   the robot moves more than the sweep (cm) between consecutive checked
-///   postures ([`StanceSpace::sweep_bound`]).
+///   postures (`StanceSpace::sweep_bound`).
 #[derive(Debug, Clone, Copy)]
 pub struct StanceSpace<'a> {
     robot: &'a Robot,
@@ -92,7 +92,7 @@ impl<'a> StanceSpace<'a> {
     /// robot moves more than `sweep` cm between consecutive checked
     /// postures (by [`StanceSpace::sweep_bound`]); `None`: the continuity
     /// steps alone. A non-positive or non-finite sweep is ignored.
-    pub fn with_sweep(self, sweep: Option<f64>) -> Self {
+    pub(crate) fn with_sweep(self, sweep: Option<f64>) -> Self {
         StanceSpace {
             sweep: sweep.filter(|s| s.is_finite() && *s > 0.0),
             ..self
@@ -106,7 +106,7 @@ impl<'a> StanceSpace<'a> {
     /// leg at the longer of its two lengths) and 1 for ψA, ψB. The edge's
     /// motion of each point is the integral of its speed, at most
     /// Σ |q̇_i|·R_i.
-    pub fn sweep_bound(&self, a: &Posture, b: &Posture) -> f64 {
+    pub(crate) fn sweep_bound(&self, a: &Posture, b: &Posture) -> f64 {
         let d = self.differences(a, b);
         let (ang, psi) = (self.bound.angle, self.bound.psi);
         let psi_a = a.psi_a.max(b.psi_a).abs();
@@ -125,18 +125,13 @@ impl<'a> StanceSpace<'a> {
             + (d[2].abs() + d[6].abs()) * psi
     }
 
-    /// The continuity bound that one step of the distance is.
-    pub fn bound(&self) -> ContinuityBound {
-        self.bound
-    }
-
     /// The robot.
     pub fn robot(&self) -> &'a Robot {
         self.robot
     }
 
     /// The structure.
-    pub fn structure(&self) -> &'a Structure {
+    pub(crate) fn structure(&self) -> &'a Structure {
         self.structure
     }
 

@@ -48,7 +48,7 @@ pub(crate) struct Executor<'a> {
 }
 
 impl<'a> Executor<'a> {
-    pub fn new(
+    pub(crate) fn new(
         robot: &'a Robot,
         ws: &'a Workspace,
         bound: ContinuityBound,
@@ -78,7 +78,7 @@ impl<'a> Executor<'a> {
 
     /// Lets the executor connect on the slice's IK manifold
     /// ([`Executor::connect`]) with `iterations` per connection (0: never).
-    pub fn with_joint(mut self, iterations: usize) -> Self {
+    pub(crate) fn with_joint(mut self, iterations: usize) -> Self {
         self.joint_iterations = iterations;
         self
     }
@@ -88,7 +88,7 @@ impl<'a> Executor<'a> {
     /// orientation, in the joint space (`joint.rs`), with `scale` times the
     /// iterations of one connection; `why` is the block it answers,
     /// returned (with what the search did) when it fails too.
-    pub fn connect(
+    pub(crate) fn connect(
         &mut self,
         from: &PlanStep,
         targets: &[Aim],
@@ -145,7 +145,7 @@ impl<'a> Executor<'a> {
     /// The start posture at (position, γ) on `branch`, near `seed` (a grid
     /// node's witness up to half a cell away: a box of
     /// [`SETTLE_SCALE`] × the bound).
-    pub fn start(
+    pub(crate) fn start(
         &mut self,
         position: Vector3<f64>,
         gamma_deg: f64,
@@ -169,7 +169,7 @@ impl<'a> Executor<'a> {
 
     /// Steps from `from` to (position, γ) on its branch: at most `step` cm
     /// and `max_turn_deg` degrees of γ apart.
-    pub fn move_to(
+    pub(crate) fn move_to(
         &mut self,
         from: &PlanStep,
         position: Vector3<f64>,
@@ -230,7 +230,7 @@ impl<'a> Executor<'a> {
 
     /// Steps from `from` (at the node's pose) through the branch change `c`
     /// to `to_branch`.
-    pub fn change(
+    pub(crate) fn change(
         &mut self,
         from: &PlanStep,
         c: &BranchChange,
@@ -321,7 +321,7 @@ impl<'a> Executor<'a> {
 
     /// Steps of a self-motion at `from`'s pose (foot B fixed) to `target`:
     /// [`Follower::self_motion`].
-    pub fn self_motion(
+    pub(crate) fn self_motion(
         &mut self,
         from: &PlanStep,
         target: Decision,

@@ -72,7 +72,7 @@ pub(crate) struct Goal {
 
 impl<'a> StateGraph<'a> {
     /// The graph of `ws`, with the clearance of every branch.
-    pub fn new(ws: &'a Workspace, options: &PlanOptions) -> Self {
+    pub(crate) fn new(ws: &'a Workspace, options: &PlanOptions) -> Self {
         let n = ws.slice.grid.len();
         let clearance = ws
             .branches
@@ -96,39 +96,39 @@ impl<'a> StateGraph<'a> {
     }
 
     /// Nodes per branch.
-    pub fn nodes(&self) -> usize {
+    pub(crate) fn nodes(&self) -> usize {
         self.ws.slice.grid.len()
     }
 
     /// The state of node `i` on branch `b`.
-    pub fn state(&self, b: usize, i: usize) -> State {
+    pub(crate) fn state(&self, b: usize, i: usize) -> State {
         b * self.nodes() + i
     }
 
     /// (branch, node) of a state.
-    pub fn split(&self, s: State) -> (usize, usize) {
+    pub(crate) fn split(&self, s: State) -> (usize, usize) {
         (s / self.nodes(), s % self.nodes())
     }
 
     /// Whether the state's node is reachable on its branch.
-    pub fn is_open(&self, s: State) -> bool {
+    pub(crate) fn is_open(&self, s: State) -> bool {
         let (b, i) = self.split(s);
         self.ws.branches[b].reachable.contains(i)
     }
 
     /// Closes the edge between `a` and `b` (both directions).
-    pub fn remove_edge(&mut self, a: State, b: State) {
+    pub(crate) fn remove_edge(&mut self, a: State, b: State) {
         self.removed.insert((a, b));
         self.removed.insert((b, a));
     }
 
     /// Closes state `s` to every edge into it.
-    pub fn close_state(&mut self, s: State) {
+    pub(crate) fn close_state(&mut self, s: State) {
         self.closed.insert(s);
     }
 
     /// The branch change behind the edge `a` → `b`, if it is one.
-    pub fn change_between(&self, a: State, b: State) -> Option<usize> {
+    pub(crate) fn change_between(&self, a: State, b: State) -> Option<usize> {
         self.changes
             .get(&a)?
             .iter()
@@ -200,7 +200,7 @@ impl<'a> StateGraph<'a> {
     /// The cheapest path from any of `starts` to a goal state, with its cost:
     /// A* with the heuristic, or Dijkstra without (`astar` false; the
     /// same cost, for checking).
-    pub fn shortest(
+    pub(crate) fn shortest(
         &self,
         starts: &[State],
         goal: &Goal,

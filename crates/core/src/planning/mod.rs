@@ -28,7 +28,8 @@ use crate::motion::FollowerOptions;
 use crate::robot::Robot;
 use crate::trajectory::TrajectoryRequest;
 use crate::workspace::Workspace;
-pub use poses::{PosePlan, PosePlanOptions, footing_normal, plan_from, plan_poses};
+pub(crate) use poses::plan_from;
+pub use poses::{PosePlan, PosePlanOptions, plan_poses};
 pub use reasons::NoPlan;
 pub use report::{PlanReport, Segment, StepRecord, StraightLine, plan_timeline, segments};
 pub use route::plan;
@@ -334,7 +335,7 @@ fn layer_of(ws: &Workspace, gamma_deg: Option<f64>) -> usize {
 }
 
 /// The layer the start is in, and its exact γ.
-pub fn start_layer(ws: &Workspace, request: &PlanRequest) -> (usize, f64) {
+pub(crate) fn start_layer(ws: &Workspace, request: &PlanRequest) -> (usize, f64) {
     let k = layer_of(ws, request.from.gamma_deg);
     (
         k,
@@ -347,7 +348,11 @@ pub fn start_layer(ws: &Workspace, request: &PlanRequest) -> (usize, f64) {
 
 /// The straight-line attempt the plan is compared with: from the start to
 /// the goal at the start's orientation, on `branch`.
-pub fn straight_line(ws: &Workspace, request: &PlanRequest, branch: Branch) -> TrajectoryRequest {
+pub(crate) fn straight_line(
+    ws: &Workspace,
+    request: &PlanRequest,
+    branch: Branch,
+) -> TrajectoryRequest {
     TrajectoryRequest {
         waypoints: vec![request.from.position, request.to.position],
         branch,
@@ -357,7 +362,7 @@ pub fn straight_line(ws: &Workspace, request: &PlanRequest, branch: Branch) -> T
 }
 
 /// Plans `request` ([`plan`]) and attempts the straight line it is compared
-/// with ([`straight_line`]), on the plan's start branch, else the requested
+/// with (`straight_line`), on the plan's start branch, else the requested
 /// one, else the first branch reaching the start's grid node; the follower
 /// of `options` for both.
 pub fn plan_and_straight_line(

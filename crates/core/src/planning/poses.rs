@@ -86,7 +86,11 @@ pub struct PosePlan {
 }
 
 /// The face normal foot B stands flush on at `pose`, if any.
-pub fn footing_normal(robot: &Robot, structure: &Structure, pose: &Pose) -> Option<Vector3<f64>> {
+pub(crate) fn footing_normal(
+    robot: &Robot,
+    structure: &Structure,
+    pose: &Pose,
+) -> Option<Vector3<f64>> {
     let foot = Obb::foot(robot, &pose.translation.vector, pose.rotation.matrix());
     structure.footing(&foot).map(|f| f.normal)
 }
@@ -209,7 +213,7 @@ pub fn plan_poses(
 
 /// [`plan_poses`] from a start pose or from given postures (the first is
 /// the robot's: the one a retreat starts from; each must be feasible).
-pub fn plan_from(
+pub(crate) fn plan_from(
     robot: &Robot,
     structure: &Structure,
     start_at: &Start,

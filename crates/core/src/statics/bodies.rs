@@ -34,7 +34,7 @@ pub(crate) struct Bodies {
 
 /// What statics needs of a posture's chain, in {A} (cm, unit vectors):
 /// the pivots, the joints' axes and the legs' lengths. Made from a
-/// [`Posture`] by its link frames ([`Chain::of_posture`]), or by the
+/// [`Posture`] by its link frames (`Chain::of_posture`), or by the
 /// workspace kernel from the numbers it already has.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Chain {
@@ -60,7 +60,7 @@ pub struct Chain {
 
 impl Chain {
     /// The chain of posture `q` by its link frames.
-    pub fn of_posture(robot: &Robot, q: &Posture) -> Chain {
+    pub(crate) fn of_posture(robot: &Robot, q: &Posture) -> Chain {
         let frames = LinkFrames::new(robot, q);
         let foot_b = frames.foot_b.rotation;
         Chain {
@@ -79,7 +79,12 @@ impl Chain {
 
 impl Bodies {
     /// The bodies of `chain` under gravity `g` (m/s², in {A}).
-    pub fn new(robot: &Robot, params: &StaticsParams, chain: &Chain, g: &Vector3<f64>) -> Bodies {
+    pub(crate) fn new(
+        robot: &Robot,
+        params: &StaticsParams,
+        chain: &Chain,
+        g: &Vector3<f64>,
+    ) -> Bodies {
         let joints = Chain {
             hip_a: chain.hip_a * M_PER_CM,
             hip_b: chain.hip_b * M_PER_CM,
@@ -110,7 +115,7 @@ impl Bodies {
     }
 
     /// The moment about `point` (m) of the weights of `bodies` (N·m).
-    pub fn moment(&self, point: &Vector3<f64>, bodies: &[usize]) -> Vector3<f64> {
+    pub(crate) fn moment(&self, point: &Vector3<f64>, bodies: &[usize]) -> Vector3<f64> {
         bodies
             .iter()
             .map(|&b| (self.centres[b] - point).cross(&self.weights[b]))
@@ -118,7 +123,7 @@ impl Bodies {
     }
 
     /// The total weight of `bodies` (N).
-    pub fn weight(&self, bodies: &[usize]) -> Vector3<f64> {
+    pub(crate) fn weight(&self, bodies: &[usize]) -> Vector3<f64> {
         bodies.iter().map(|&b| self.weights[b]).sum()
     }
 }

@@ -16,9 +16,9 @@ use nalgebra::Vector3;
 
 pub use bodies::Chain;
 pub use params::{M_PER_CM, StaticsParams};
-pub use virtual_work::{
-    GeneralizedForces, Mechanisms, SINGULAR_DET_M, actuator_forces, mechanism_jacobian,
-};
+#[cfg(test)]
+pub(crate) use virtual_work::mechanism_jacobian;
+pub use virtual_work::{GeneralizedForces, Mechanisms, SINGULAR_DET_M, actuator_forces};
 
 use crate::error::{Error, Result};
 use crate::kinematics::Posture;
@@ -92,7 +92,7 @@ impl LoadFactor {
 
     /// The index (into [`TERM_NAMES`]) of the binding term: the first
     /// least one.
-    pub fn binding(&self) -> usize {
+    pub(crate) fn binding(&self) -> usize {
         let k = self.value();
         self.terms.iter().position(|&t| t == k).unwrap_or(0)
     }
@@ -106,7 +106,7 @@ impl LoadFactor {
 /// r: the mean distance of the points of a rectangle of half-sides `a`,
 /// `b` (m) from its centre (m), the lever arm of the sole's friction
 /// against torsion.
-pub fn mean_sole_radius(a: f64, b: f64) -> f64 {
+pub(crate) fn mean_sole_radius(a: f64, b: f64) -> f64 {
     let e = a.hypot(b);
     (e + a * a / (2.0 * b) * ((b + e) / a).ln() + b * b / (2.0 * a) * ((a + e) / b).ln()) / 3.0
 }
@@ -132,7 +132,7 @@ impl Support {
     }
 
     /// The load factor of a posture given by its `chain` and `mechanisms`.
-    pub fn load_factor_of(
+    pub(crate) fn load_factor_of(
         &self,
         robot: &Robot,
         chain: &Chain,
@@ -187,7 +187,7 @@ impl Support {
     /// The same gravity seen from foot B, whose orientation in {A} is
     /// `rotation`: the support when foot B holds (postures then in the
     /// swapped labels, `Posture::swapped`).
-    pub fn on_foot_b(&self, rotation: &nalgebra::Matrix3<f64>) -> Support {
+    pub(crate) fn on_foot_b(&self, rotation: &nalgebra::Matrix3<f64>) -> Support {
         Support {
             gravity: rotation.transpose() * self.gravity,
             ..*self
@@ -195,13 +195,14 @@ impl Support {
     }
 
     /// Whether posture `q` holds with the robot's safety factor: k* ≥ s.
-    pub fn holds(&self, robot: &Robot, q: &Posture) -> bool {
+    pub(crate) fn holds(&self, robot: &Robot, q: &Posture) -> bool {
         self.load_factor(robot, q).value() >= self.params.safety_factor
     }
 
     /// V(q) = −Σ m_b g·c_b (J): the potential the generalized forces
     /// derive from.
-    pub fn potential(&self, robot: &Robot, q: &Posture) -> f64 {
+    #[cfg(test)]
+    pub(crate) fn potential(&self, robot: &Robot, q: &Posture) -> f64 {
         let b = bodies::Bodies::new(
             robot,
             &self.params,

@@ -81,7 +81,7 @@ impl Mechanisms {
     /// The mechanisms of posture `q`'s legs (ψ1j as `LegCoords::display_psi1`
     /// puts it: the middle of the feasible interval, else of the body's
     /// travel).
-    pub fn of_posture(robot: &Robot, q: &Posture) -> Mechanisms {
+    pub(crate) fn of_posture(robot: &Robot, q: &Posture) -> Mechanisms {
         let (a, b) = (q.leg_a(), q.leg_b());
         let (sa, sb) = (slides(robot, &a), slides(robot, &b));
         let sc = |phi: f64| {
@@ -112,11 +112,12 @@ impl Mechanisms {
     }
 }
 
+#[cfg(test)]
 /// J = ∂(u, v)/∂(φ, ψ) of one mechanism at angle `phi` (rad) and prismatic
 /// length `psi` (m), rows u and v, from u² = (ψ − (p/2) sin φ)² + (b/2 −
 /// (p/2) cos φ)² and v² = (ψ + (p/2) sin φ)² + (b/2 − (p/2) cos φ)²
 /// (m/rad, dimensionless).
-pub fn mechanism_jacobian(robot: &Robot, phi: f64, psi: f64) -> [[f64; 2]; 2] {
+pub(crate) fn mechanism_jacobian(robot: &Robot, phi: f64, psi: f64) -> [[f64; 2]; 2] {
     let (s, c) = phi.sin_cos();
     jacobian_sc(robot, s, c, psi)
 }

@@ -3,7 +3,7 @@
 //! around a point or a box of the robot visits the few beams near it, not
 //! every beam of a bridge. Every answer is exact: the tree only proposes
 //! candidates, each confirmed by the same test a linear scan applies
-//! (`tests/broad_phase.rs` compares the two on random structures).
+//! (`crates/core/src/tests/broad_phase.rs` compares the two on random structures).
 
 use nalgebra::{Point3, Vector3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};

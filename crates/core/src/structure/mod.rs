@@ -27,7 +27,7 @@ pub const MAX_COORDINATE_CM: f64 = 1e6;
 
 /// `v` (cm) finite and within ±[`MAX_COORDINATE_CM`]; the error names
 /// `field`.
-pub fn coordinate(field: &str, v: f64) -> Result<f64> {
+pub(crate) fn coordinate(field: &str, v: f64) -> Result<f64> {
     if !v.is_finite() {
         return Err(Error::invalid(field, format!("{v} is not a finite number")));
     }
@@ -41,7 +41,7 @@ pub fn coordinate(field: &str, v: f64) -> Result<f64> {
 }
 
 /// An error naming `key` when two of `names` are equal.
-pub fn unique_names<'a>(
+pub(crate) fn unique_names<'a>(
     names: impl IntoIterator<Item = &'a str>,
     key: impl Fn(usize) -> String,
 ) -> Result<()> {
@@ -139,14 +139,14 @@ impl BeamSet {
     }
 
     /// Beam `k` as a box (world frame).
-    pub fn obb(&self, k: usize) -> &Obb {
+    pub(crate) fn obb(&self, k: usize) -> &Obb {
         &self.boxes[k]
     }
 
     /// The indices, ascending, of the beams (colliding or not) within
     /// `radius` (cm) of the world point `point`: exactly those whose box is
     /// at most `radius` from it.
-    pub fn near(&self, point: &Vector3<f64>, radius: f64) -> Vec<u32> {
+    pub(crate) fn near(&self, point: &Vector3<f64>, radius: f64) -> Vec<u32> {
         let mut out = Vec::new();
         let keep = |k: usize| self.boxes[k].distance_to_point(point) <= radius;
         self.tree.near_into(point, radius, keep, &mut out);
@@ -156,13 +156,13 @@ impl BeamSet {
     /// The indices, ascending, of the beams (colliding or not) whose
     /// bounding box meets that of `b` (world frame): a superset of those
     /// `b` meets.
-    pub fn touching(&self, b: &Obb) -> Vec<u32> {
+    pub(crate) fn touching(&self, b: &Obb) -> Vec<u32> {
         self.tree.touching(b).into_vec()
     }
 
     /// The indices, ascending, of the colliding beams that box `b` (world
     /// frame) penetrates beyond τ ([`PENETRATION_DEPTH`]).
-    pub fn penetrated_by(&self, b: &Obb) -> Vec<u32> {
+    pub(crate) fn penetrated_by(&self, b: &Obb) -> Vec<u32> {
         self.tree
             .touching(b)
             .into_iter()
@@ -179,7 +179,7 @@ impl BeamSet {
 pub struct BeamHit {
     /// The robot's box.
     pub part: Part,
-    /// Index of the beam in [`Structure::beams`].
+    /// Index of the beam in `Structure::beams`.
     pub beam: usize,
     /// The beam's name.
     pub name: String,
@@ -244,14 +244,18 @@ impl Structure {
     }
 
     /// Whether, under gravity, postures must also hold on foot B.
-    pub fn both_feet(&self) -> bool {
+    pub(crate) fn both_feet(&self) -> bool {
         self.both_feet
     }
 
     /// Whether posture `q` of `robot` holds under this structure's gravity
     /// (k* ≥ the safety factor; with [`Structure::both_feet`] on either
     /// foot); always true without gravity.
-    pub fn holds(&self, robot: &crate::robot::Robot, q: &crate::kinematics::Posture) -> bool {
+    pub(crate) fn holds(
+        &self,
+        robot: &crate::robot::Robot,
+        q: &crate::kinematics::Posture,
+    ) -> bool {
         self.support.as_ref().is_none_or(|s| {
             s.holds(robot, q)
                 && (!self.both_feet
@@ -286,7 +290,7 @@ impl Structure {
 
     /// The structure of the named boxes `beams` (all colliding), in their
     /// order.
-    pub fn of_boxes(beams: Vec<(String, Obb)>) -> Self {
+    pub(crate) fn of_boxes(beams: Vec<(String, Obb)>) -> Self {
         let tree = BeamTree::new(beams.iter().map(|(_, b)| b));
         Structure {
             beams,
@@ -299,21 +303,21 @@ impl Structure {
     /// The indices, ascending, of the beams within `radius` (cm) of
     /// `point` (a point of {A}): exactly the beams `b` with
     /// `b.distance_to_point(point) <= radius`.
-    pub fn near(&self, point: &Vector3<f64>, radius: f64) -> Vec<u32> {
+    pub(crate) fn near(&self, point: &Vector3<f64>, radius: f64) -> Vec<u32> {
         let mut out = Vec::new();
         self.near_into(point, radius, &mut out);
         out
     }
 
     /// [`Structure::near`] pushed onto `out`.
-    pub fn near_into(&self, point: &Vector3<f64>, radius: f64, out: &mut impl Extend<u32>) {
+    pub(crate) fn near_into(&self, point: &Vector3<f64>, radius: f64, out: &mut impl Extend<u32>) {
         let keep = |k: usize| self.beams[k].1.distance_to_point(point) <= radius;
         self.tree.near_into(point, radius, keep, out);
     }
 
     /// The first beam (lowest index) that box `b` penetrates beyond τ
     /// ([`PENETRATION_DEPTH`]).
-    pub fn penetrated_by(&self, b: &Obb) -> Option<usize> {
+    pub(crate) fn penetrated_by(&self, b: &Obb) -> Option<usize> {
         self.tree
             .touching(b)
             .into_iter()
@@ -332,14 +336,14 @@ impl Structure {
     }
 
     /// The colliding beams: name and box, in the scene's order.
-    pub fn beams(&self) -> &[(String, Obb)] {
+    pub(crate) fn beams(&self) -> &[(String, Obb)] {
         &self.beams
     }
 
     /// Every (robot box, beam) that penetrates, in the order of
     /// [`Part::ALL`] then beams: the reference test (the workspace kernel
     /// applies the same [`Obb::penetrates`] after bounding-volume rejections).
-    pub fn hits(&self, boxes: &RobotBoxes) -> Vec<BeamHit> {
+    pub(crate) fn hits(&self, boxes: &RobotBoxes) -> Vec<BeamHit> {
         let mut hits = Vec::new();
         for part in Part::ALL {
             let b = boxes.part(part);
@@ -361,7 +365,7 @@ impl Structure {
 /// Where a foot stands flush on a beam: its sole on one of the beam's faces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Footing {
-    /// Index of the beam in [`Structure::beams`].
+    /// Index of the beam in `Structure::beams`.
     pub beam: usize,
     /// The face's outward unit normal in {A}: the foot's y axis, the
     /// direction it leaves the face along.
@@ -377,7 +381,7 @@ impl Structure {
     /// is its −y face) stands flush on: the foot's y axis is the face's
     /// outward normal, the sole lies in the face's plane (within 1e-6 cm)
     /// and the sole's centre on the face. `None` when it stands on none.
-    pub fn footing(&self, foot: &Obb) -> Option<Footing> {
+    pub(crate) fn footing(&self, foot: &Obb) -> Option<Footing> {
         let normal: Vector3<f64> = foot.axes.column(1).into();
         let sole = foot.centre - foot.half_extents.y * normal;
         let mut reach = *foot;
@@ -411,7 +415,7 @@ impl Beam {
     /// The beam as plain JSON (name, centre, size, rotation rows, collide,
     /// support): its identity in cache keys and sweep hashes (every field,
     /// by destructuring).
-    pub fn identity(&self) -> serde_json::Value {
+    pub(crate) fn identity(&self) -> serde_json::Value {
         let Beam {
             name,
             centre,

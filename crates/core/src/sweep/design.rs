@@ -18,7 +18,7 @@ pub struct Vary {
 }
 
 /// Whether `key` has the form `section.field` (both parts non-empty).
-pub fn is_key(key: &str) -> bool {
+pub(crate) fn is_key(key: &str) -> bool {
     key.split('.').count() == 2 && !key.split('.').any(str::is_empty)
 }
 

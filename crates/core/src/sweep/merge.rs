@@ -26,7 +26,7 @@ pub struct Merged {
 /// The shard files named by `paths` as (name, bytes): a file as it is, a
 /// directory as every `shard-K-of-N.json` in it (sorted by N, then K). An
 /// error names a path that cannot be read or a directory without shards.
-pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<(String, Vec<u8>)>> {
+pub(crate) fn read_shards(paths: &[PathBuf]) -> Result<Vec<(String, Vec<u8>)>> {
     let mut files = Vec::new();
     for path in paths {
         if path.is_dir() {
@@ -60,7 +60,7 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<(String, Vec<u8>)>> {
     Ok(files)
 }
 
-/// [`read_shards`] then [`merge`].
+/// `read_shards` then [`merge`].
 pub fn merge_paths(paths: &[PathBuf]) -> Result<Merged> {
     merge(&read_shards(paths)?)
 }

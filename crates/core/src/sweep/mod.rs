@@ -18,10 +18,10 @@ mod shard;
 mod table;
 
 pub use design::{Design, Vary, factorial, random_designs, robot_for};
-pub use merge::{Merged, merge, merge_paths, read_shards};
-pub use row::{Metrics, SceneOutcome, SweepRow, SweepScene, metrics, run_design, scene_outcome};
+pub use merge::{Merged, merge, merge_paths};
+pub use row::{Metrics, SceneOutcome, SweepRow, SweepScene, metrics};
 pub use run::{DesignSet, Observer, SweepRun, SweepSpec, run};
 pub use shard::{Shard, ShardFile, ShardScene};
-pub use table::{FIXED, columns, keys_as_columns, write_csv, write_tables};
 #[cfg(feature = "parquet")]
-pub use table::{record_batch, write_parquet};
+pub use table::write_parquet;
+pub use table::{FIXED, columns, keys_as_columns, write_csv, write_tables};

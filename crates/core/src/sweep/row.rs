@@ -128,7 +128,11 @@ pub fn metrics(robot: &Robot, scene: &Scene, ws: &Workspace) -> Vec<([i8; 2], Me
 pub type SceneOutcome = std::result::Result<Vec<([i8; 2], Metrics)>, String>;
 
 /// The outcome of one design on one scene.
-pub fn scene_outcome(robot: &Robot, scene: &Scene, options: &Options) -> Result<SceneOutcome> {
+pub(crate) fn scene_outcome(
+    robot: &Robot,
+    scene: &Scene,
+    options: &Options,
+) -> Result<SceneOutcome> {
     match compute(robot, &scene.slice, options) {
         Ok(ws) => Ok(Ok(metrics(robot, scene, &ws))),
         Err(e @ (Error::Invalid { .. } | Error::Toml { .. })) => Ok(Err(e.to_string())),
@@ -137,7 +141,7 @@ pub fn scene_outcome(robot: &Robot, scene: &Scene, options: &Options) -> Result<
 }
 
 /// The cache key of one design's robot on one scene with its options.
-pub fn outcome_key(robot: &Robot, scene: &Scene, options: &Options) -> Result<String> {
+pub(crate) fn outcome_key(robot: &Robot, scene: &Scene, options: &Options) -> Result<String> {
     // What decides the outcome: the robot, the scene's slice and
     // trajectory, the options.
     crate::cache::key(
@@ -157,7 +161,7 @@ pub fn outcome_key(robot: &Robot, scene: &Scene, options: &Options) -> Result<St
 /// outcome is read back when a sound entry exists (`on_corrupt` hears of
 /// entries that fail their checks: they are recomputed and rewritten);
 /// returns the rows and the cache hits.
-pub fn run_design(
+pub(crate) fn run_design(
     base: &str,
     varies: &[Vary],
     design: &Design,

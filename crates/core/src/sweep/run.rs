@@ -64,7 +64,7 @@ impl SweepSpec {
     /// slice with valid options, a valid base robot, a valid shard. The
     /// errors name the values at fault (field `scenes`, `scene`, `shard`,
     /// the options' and the robot file's fields).
-    pub fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         if self.scenes.is_empty() {
             return Err(Error::invalid(
                 "scenes",
@@ -92,7 +92,7 @@ impl SweepSpec {
     }
 
     /// The designs, in order (all of them, whatever the shard).
-    pub fn designs(&self) -> Vec<Design> {
+    pub(crate) fn designs(&self) -> Vec<Design> {
         match self.designs {
             DesignSet::Factorial => factorial(&self.varies),
             DesignSet::Random { count, seed } => random_designs(&self.varies, count, seed),
@@ -104,7 +104,7 @@ impl SweepSpec {
     /// version, the base robot file, the keys and their values, every
     /// design, and every scene's name, slice, trajectory and options — but
     /// not the shard or the cache.
-    pub fn definition_hash(&self) -> Result<String> {
+    pub(crate) fn definition_hash(&self) -> Result<String> {
         let designs = self.designs();
         let definition = Definition {
             version: env!("CARGO_PKG_VERSION"),
@@ -130,7 +130,7 @@ impl SweepSpec {
     }
 
     /// The scenes as shard files record them (name and branch count).
-    pub fn shard_scenes(&self) -> Vec<ShardScene> {
+    pub(crate) fn shard_scenes(&self) -> Vec<ShardScene> {
         self.scenes
             .iter()
             .map(|s| ShardScene {
@@ -160,7 +160,7 @@ impl Observer for () {}
 /// What [`run`] gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepRun {
-    /// [`SweepSpec::definition_hash`].
+    /// `SweepSpec::definition_hash`.
     pub definition: String,
     /// Every design of the sweep (also those of other shards).
     pub designs: Vec<Design>,

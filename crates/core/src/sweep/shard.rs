@@ -40,7 +40,7 @@ impl Shard {
     }
 
     /// The shard itself when 0 ≤ index < of, else an error naming it.
-    pub fn check(self) -> Result<Shard> {
+    pub(crate) fn check(self) -> Result<Shard> {
         if self.of == 0 || self.index >= self.of {
             return Err(Error::invalid(
                 "shard",
@@ -61,7 +61,7 @@ impl Shard {
 
     /// How many of `designs` designs (indices 0…designs−1) it holds (none
     /// for an invalid shard).
-    pub fn count(&self, designs: usize) -> usize {
+    pub(crate) fn count(&self, designs: usize) -> usize {
         if self.of == 0 || self.index >= self.of || self.index >= designs {
             0
         } else {
@@ -76,7 +76,7 @@ impl Shard {
 
     /// The shard of a file name `shard-K-of-N.json` (any K, N), if it has
     /// that form.
-    pub fn from_file_name(name: &str) -> Option<Shard> {
+    pub(crate) fn from_file_name(name: &str) -> Option<Shard> {
         let rest = name.strip_prefix("shard-")?.strip_suffix(".json")?;
         let (k, n) = rest.split_once("-of-")?;
         let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
@@ -105,7 +105,7 @@ pub struct ShardScene {
 /// its rows.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShardFile {
-    /// The definition hash of the sweep ([`super::SweepSpec::definition_hash`]).
+    /// The definition hash of the sweep (`super::SweepSpec::definition_hash`).
     pub sweep: String,
     /// Which shard.
     pub shard: Shard,
@@ -128,7 +128,7 @@ pub struct ShardFile {
 impl ShardFile {
     /// Parses and [`check`](Self::check)s a shard file's bytes; the error
     /// says why they are not a sound shard (not naming the file).
-    pub fn from_json(bytes: &[u8]) -> std::result::Result<ShardFile, String> {
+    pub(crate) fn from_json(bytes: &[u8]) -> std::result::Result<ShardFile, String> {
         let file: ShardFile =
             serde_json::from_slice(bytes).map_err(|e| format!("not a shard file: {e}"))?;
         file.check()?;
@@ -140,7 +140,7 @@ impl ShardFile {
     /// designs give — each design of this shard (k < designs, k mod of =
     /// index) once, in order, with a value per key, and per scene, in
     /// order, either one error row or one row per branch.
-    pub fn check(&self) -> std::result::Result<(), String> {
+    pub(crate) fn check(&self) -> std::result::Result<(), String> {
         let Shard { index, of } = self.shard;
         self.shard.check().map_err(|e| e.to_string())?;
         if let Some(k) = self.keys.iter().find(|k| !is_key(k)) {

@@ -102,7 +102,7 @@ pub fn write_csv(out: &mut dyn Write, varies: &[Vary], rows: &[SweepRow]) -> std
 /// The sweep table as one Arrow record batch; an error (not a panic) when
 /// a row's values do not match the keys.
 #[cfg(feature = "parquet")]
-pub fn record_batch(varies: &[Vary], rows: &[SweepRow]) -> std::io::Result<RecordBatch> {
+pub(crate) fn record_batch(varies: &[Vary], rows: &[SweepRow]) -> std::io::Result<RecordBatch> {
     let mut builders = Builders::new(rows.len(), varies.len());
     for r in rows {
         builders.push(r);

@@ -48,7 +48,7 @@ pub struct BranchChangeOptions {
 }
 
 /// The pairs of branches that can meet: same σ1, σ2 = +1 then −1.
-pub fn meeting_pairs(ws: &Workspace) -> Vec<[usize; 2]> {
+pub(crate) fn meeting_pairs(ws: &Workspace) -> Vec<[usize; 2]> {
     let mut out = Vec::new();
     for (a, ba) in ws.branches.iter().enumerate() {
         for (b, bb) in ws.branches.iter().enumerate() {
@@ -64,13 +64,17 @@ pub fn meeting_pairs(ws: &Workspace) -> Vec<[usize; 2]> {
 }
 
 /// |cos θA| that a branch change can have at most (see the module docs).
-pub fn cos_theta_a_max(bound: &ContinuityBound, t: f64) -> f64 {
+pub(crate) fn cos_theta_a_max(bound: &ContinuityBound, t: f64) -> f64 {
     (0.5 * bound.angle).sin().min(bound.psi / (2.0 * t))
 }
 
 /// Every branch change of `ws`: per pair of [`meeting_pairs`] and per node
 /// reachable on both, the first decision found. In grid order, pair by pair.
-pub fn find(robot: &Robot, ws: &Workspace, options: &BranchChangeOptions) -> Vec<BranchChange> {
+pub(crate) fn find(
+    robot: &Robot,
+    ws: &Workspace,
+    options: &BranchChangeOptions,
+) -> Vec<BranchChange> {
     let grid = &ws.slice.grid;
     let psi_range = leg_length_range(robot);
     let t = robot.geometry.t;

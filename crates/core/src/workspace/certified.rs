@@ -76,7 +76,7 @@ impl Tally {
 /// layer go to the threads together (one branch's tiles alone leave a
 /// thread idle behind the slowest), each tile's result independent of
 /// the others.
-pub fn certify_branches(
+pub(crate) fn certify_branches(
     robot: &Robot,
     slice: &Slice,
     structure: &Structure,

@@ -35,7 +35,7 @@ pub fn barrier(grid: &Grid, boundary: &NodeSet, union: &NodeSet) -> NodeSet {
 /// The barrier nodes with a face neighbour in `undecided` (the certified
 /// method's nodes neither proved unreachable nor found reachable): where
 /// the barrier may be a gap in the proof rather than a wall.
-pub fn uncertain(grid: &Grid, barrier: &NodeSet, undecided: &NodeSet) -> NodeSet {
+pub(crate) fn uncertain(grid: &Grid, barrier: &NodeSet, undecided: &NodeSet) -> NodeSet {
     if undecided.count() == 0 {
         return NodeSet::new(grid.len());
     }

@@ -352,7 +352,7 @@ pub const BYTES_PER_NODE_BRANCH_GRAVITY: u64 = 16;
 
 /// The memory [`compute`] needs besides [`memory_estimate`] when the slice
 /// has gravity (bytes).
-pub fn gravity_memory(grid: &Grid, branches: usize, gravity: bool) -> u64 {
+pub(crate) fn gravity_memory(grid: &Grid, branches: usize, gravity: bool) -> u64 {
     if gravity {
         grid.len() as u64 * branches as u64 * BYTES_PER_NODE_BRANCH_GRAVITY
     } else {

@@ -36,7 +36,7 @@ pub(crate) struct Candidates<'a> {
 
 impl<'a> Candidates<'a> {
     /// The witnesses of `witnesses` from node `start` on, as they are.
-    pub fn at(witnesses: &'a Witnesses, start: usize) -> Self {
+    pub(crate) fn at(witnesses: &'a Witnesses, start: usize) -> Self {
         Candidates {
             witnesses,
             start,

@@ -50,7 +50,7 @@ impl Axis {
     }
 
     /// Index of the node nearest to `x` (cm), clamped to the axis.
-    pub fn nearest(&self, x: f64) -> usize {
+    pub(crate) fn nearest(&self, x: f64) -> usize {
         if self.n <= 1 {
             return 0;
         }
@@ -87,14 +87,14 @@ impl Grid {
         self.layer_len() * self.layers
     }
 
-    /// Number of nodes of one layer.
-    pub fn layer_len(&self) -> usize {
-        self.axes.iter().map(|a| a.n).product()
-    }
-
     /// True when the grid has no node (never, for a validated grid).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// Number of nodes of one layer.
+    pub fn layer_len(&self) -> usize {
+        self.axes.iter().map(|a| a.n).product()
     }
 
     /// Node counts per position axis (one layer).
@@ -114,7 +114,7 @@ impl Grid {
     }
 
     /// Linear index of node (ix, iy, iz) of layer `iw`.
-    pub fn index_in(&self, [ix, iy, iz]: [usize; 3], iw: usize) -> usize {
+    pub(crate) fn index_in(&self, [ix, iy, iz]: [usize; 3], iw: usize) -> usize {
         let [nx, ny, nz] = self.dims();
         ix + nx * (iy + ny * (iz + nz * iw))
     }
@@ -193,7 +193,11 @@ impl Grid {
     /// The first `Some` that `f` returns over the neighbours of node `i`
     /// (all of them, in the order of [`Grid::for_each_neighbour`]).
     #[inline]
-    pub fn find_map_neighbour<T>(&self, i: usize, f: impl FnMut(usize) -> Option<T>) -> Option<T> {
+    pub(crate) fn find_map_neighbour<T>(
+        &self,
+        i: usize,
+        f: impl FnMut(usize) -> Option<T>,
+    ) -> Option<T> {
         self.scan_neighbours(i, false, f)
     }
 
@@ -277,7 +281,7 @@ impl Grid {
     /// that is within one step of it along p_y, p_z and the layers (a
     /// wrapping stack's last layer next to its first): the rows that hold
     /// the neighbours (all, as [`Grid::for_each_neighbour`]) of its nodes.
-    pub fn for_each_neighbour_row(&self, row: usize, mut f: impl FnMut(usize)) {
+    pub(crate) fn for_each_neighbour_row(&self, row: usize, mut f: impl FnMut(usize)) {
         let [_, ny, nz] = self.dims();
         let (y, z, w) = (row % ny, (row / ny) % nz, row / (ny * nz));
         let span = |v: usize, n: usize| v.saturating_sub(1)..=(v + 1).min(n - 1);

@@ -25,16 +25,15 @@ mod stack;
 mod table;
 
 pub use bitset::NodeSet;
-pub use branch_change::{BranchChangeOptions, meeting_pairs};
-pub use classify::{barrier, boundary, components, uncertain};
+pub use branch_change::BranchChangeOptions;
+pub use classify::{barrier, boundary, components};
 pub use engine::{
     BRANCHES_AT_ONCE, BYTES_PER_NODE_BRANCH, BYTES_PER_NODE_BRANCH_ALONE, BYTES_PER_NODE_SEARCH,
     compute, compute_with_progress, memory_estimate, support_of,
 };
 pub use grid::{Axis, Grid};
 pub use output::{
-    Tables, Written, file_names, job_key, summary_json, write_all, write_all_cached,
-    write_nodes_bin,
+    Tables, Written, job_key, summary_json, write_all, write_all_cached, write_nodes_bin,
 };
 #[cfg(feature = "parquet")]
 pub use parquet::{
@@ -44,8 +43,9 @@ pub use parquet::{
 pub use pose::reachable_at;
 pub use result::{BranchChange, BranchWorkspace, ProofCounts, Workspace};
 pub use slice::Slice;
-pub use stack::{Sweep, common_case};
-pub use table::{COLUMNS, NodeRow, for_each_row, status, write_nodes_csv};
+pub use stack::Sweep;
+pub(crate) use stack::common_case;
+pub use table::{COLUMNS, NodeRow, status, write_nodes_csv};
 
 use crate::error::{Error, Result};
 pub use crate::progress::{Progress, Silent};
@@ -71,7 +71,7 @@ pub enum Method {
 
 impl Method {
     /// Name as written at the CLI and in outputs.
-    pub fn name(&self) -> &'static str {
+    pub(crate) fn name(&self) -> &'static str {
         match self {
             Method::Fast => "fast",
             Method::MonteCarlo => "monte-carlo",

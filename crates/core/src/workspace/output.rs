@@ -223,7 +223,7 @@ fn write_parquet_table(path: &Path, _: &Workspace, _: &Robot) -> Result<()> {
 }
 
 /// The names of the files [`write_all`] writes for `tables`, in its order.
-pub fn file_names(tables: Tables) -> Vec<&'static str> {
+pub(crate) fn file_names(tables: Tables) -> Vec<&'static str> {
     let mut names = vec!["summary.json"];
     for (on, name) in [
         (tables.parquet, "nodes.parquet"),
@@ -279,7 +279,7 @@ enum Got {
 /// [`job_key`]) its files are written into `dir` as stored; otherwise
 /// `compute` gives the workspace, its files are written and stored. An
 /// entry that fails its checks — including one whose bundle names other
-/// files than [`file_names`], or a name that is not a plain file name
+/// files than `file_names`, or a name that is not a plain file name
 /// ([`crate::cache::unbundle`]) — goes to `on_corrupt` and is recomputed:
 /// nothing read from the cache is written outside `dir`.
 #[allow(clippy::too_many_arguments)]

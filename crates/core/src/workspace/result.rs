@@ -105,7 +105,7 @@ impl BranchWorkspace {
     }
 
     /// The robot alone's witness at a node the structure closes.
-    pub fn closed_witness(&self, i: usize) -> Option<Decision> {
+    pub(crate) fn closed_witness(&self, i: usize) -> Option<Decision> {
         self.closed.as_ref()?.get(i).map(|w| w.decision())
     }
 }
@@ -226,7 +226,7 @@ impl Workspace {
 
     /// One line on the branch changes: how many nodes, or that none exists
     /// (and why, when the hip cannot reach cos θA = 0 anywhere).
-    pub fn branch_change_report(&self) -> String {
+    pub(crate) fn branch_change_report(&self) -> String {
         if self.branches.len() < 2 {
             return String::new();
         }

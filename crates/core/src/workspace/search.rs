@@ -164,7 +164,7 @@ pub(crate) struct Lattice {
 impl Lattice {
     /// A lattice of about `cells` cells (a square one in case 2) matching
     /// Monte Carlo's budget `equivalent_cells`.
-    pub fn new(cells: f64, equivalent_cells: f64, parallel: bool) -> Self {
+    pub(crate) fn new(cells: f64, equivalent_cells: f64, parallel: bool) -> Self {
         let per_axis = if parallel { cells.sqrt() } else { cells };
         Lattice {
             per_axis: (per_axis.ceil() as usize).max(1),

@@ -37,7 +37,7 @@ impl Slice {
     }
 
     /// The pose of foot B at position `p` (cm, in {A}) in layer `k`.
-    pub fn pose_in(&self, p: &Vector3<f64>, k: usize) -> Pose {
+    pub(crate) fn pose_in(&self, p: &Vector3<f64>, k: usize) -> Pose {
         Pose::from_parts((*p).into(), self.layer_rotation(k))
     }
 
@@ -66,7 +66,7 @@ impl Slice {
 
     /// The change of γ (degrees) from `from` to `to`, the shorter way round
     /// a 360° sweep.
-    pub fn gamma_change(&self, from: f64, to: f64) -> f64 {
+    pub(crate) fn gamma_change(&self, from: f64, to: f64) -> f64 {
         self.sweep
             .as_ref()
             .map_or(to - from, |s| s.gamma_change(from, to))
@@ -74,7 +74,7 @@ impl Slice {
 
     /// γ (degrees) brought into [from, from + 360°) on a full-turn sweep;
     /// unchanged otherwise.
-    pub fn normalise_gamma(&self, gamma_deg: f64) -> f64 {
+    pub(crate) fn normalise_gamma(&self, gamma_deg: f64) -> f64 {
         match &self.sweep {
             Some(s) if s.wraps() => s.from_deg + (gamma_deg - s.from_deg).rem_euclid(360.0),
             _ => gamma_deg,
@@ -87,7 +87,7 @@ impl Slice {
     }
 
     /// Every layer's orientation.
-    pub fn rotations(&self) -> Vec<Rotation3<f64>> {
+    pub(crate) fn rotations(&self) -> Vec<Rotation3<f64>> {
         (0..self.grid.layers)
             .map(|k| self.layer_rotation(k))
             .collect()
@@ -106,14 +106,6 @@ impl Slice {
         out.grid.wrap = sweep.is_some_and(|s| s.wraps() && s.n > 1);
         out.sweep = sweep;
         out
-    }
-
-    /// The same slice without gravity (`--no-gravity`).
-    pub fn without_gravity(&self) -> Slice {
-        Slice {
-            gravity: None,
-            ..self.clone()
-        }
     }
 
     /// Whether some beam is an obstacle.
@@ -136,7 +128,7 @@ impl Slice {
     /// The slice as plain JSON (rotation rows, stack, grid, beams), every
     /// field by name: its identity in cache keys and sweep hashes. Written
     /// by destructuring, so a field added to the slice cannot be left out.
-    pub fn identity(&self) -> serde_json::Value {
+    pub(crate) fn identity(&self) -> serde_json::Value {
         let Slice {
             rotation,
             sweep,

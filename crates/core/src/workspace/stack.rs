@@ -77,7 +77,7 @@ impl Sweep {
     }
 
     /// The axis as a user writes it: `x`, `y`, `z`, or its components.
-    pub fn axis_label(&self) -> String {
+    pub(crate) fn axis_label(&self) -> String {
         for (name, v) in [
             ("x", Vector3::x()),
             ("y", Vector3::y()),
@@ -93,7 +93,7 @@ impl Sweep {
 
     /// Whether the sweep covers a full turn: then its n layers are evenly
     /// spaced without the end point, and the last neighbours the first.
-    pub fn wraps(&self) -> bool {
+    pub(crate) fn wraps(&self) -> bool {
         (self.to_deg - self.from_deg - 360.0).abs() <= FULL_TURN_SLACK
     }
 
@@ -109,7 +109,7 @@ impl Sweep {
     }
 
     /// The spacing of the layers (degrees).
-    pub fn step_deg(&self) -> f64 {
+    pub(crate) fn step_deg(&self) -> f64 {
         if self.n <= 1 {
             0.0
         } else {
@@ -131,18 +131,18 @@ impl Sweep {
     }
 
     /// R_k = Rot(axis, γ_k)·R_0.
-    pub fn rotation(&self, base: &Rotation3<f64>, k: usize) -> Rotation3<f64> {
+    pub(crate) fn rotation(&self, base: &Rotation3<f64>, k: usize) -> Rotation3<f64> {
         self.rotation_at(base, self.gamma_deg(k))
     }
 
     /// Rot(axis, γ)·R_0 at any γ (degrees): the orientation between layers.
-    pub fn rotation_at(&self, base: &Rotation3<f64>, gamma_deg: f64) -> Rotation3<f64> {
+    pub(crate) fn rotation_at(&self, base: &Rotation3<f64>, gamma_deg: f64) -> Rotation3<f64> {
         Rotation3::from_axis_angle(&self.axis, gamma_deg.to_radians()) * base
     }
 
     /// The signed change of γ (degrees) from `from` to `to`: the shorter
     /// way round over a full turn.
-    pub fn gamma_change(&self, from: f64, to: f64) -> f64 {
+    pub(crate) fn gamma_change(&self, from: f64, to: f64) -> f64 {
         let d = to - from;
         if self.wraps() {
             (d + 180.0).rem_euclid(360.0) - 180.0
@@ -154,7 +154,7 @@ impl Sweep {
 
 /// Checks that every layer of `rotations` is in the same IK case; returns
 /// it (true: case 2). The error names the layers in the minority case.
-pub fn common_case(rotations: &[Rotation3<f64>], field: &str) -> Result<Case> {
+pub(crate) fn common_case(rotations: &[Rotation3<f64>], field: &str) -> Result<Case> {
     let cases: Vec<bool> = rotations
         .iter()
         .map(|r| planes_parallel(r.matrix()))
@@ -185,7 +185,7 @@ pub fn common_case(rotations: &[Rotation3<f64>], field: &str) -> Result<Case> {
 impl Sweep {
     /// The stack as plain JSON (axis, from, to, n): its identity in cache
     /// keys and sweep hashes (every field, by destructuring).
-    pub fn identity(&self) -> serde_json::Value {
+    pub(crate) fn identity(&self) -> serde_json::Value {
         let Sweep {
             axis,
             from_deg,

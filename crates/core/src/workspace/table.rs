@@ -126,7 +126,7 @@ pub(crate) fn fixed_alpha_b(
 }
 
 /// Calls `f` on every row, branches in order, nodes in grid order.
-pub fn for_each_row<E>(
+pub(crate) fn for_each_row<E>(
     ws: &Workspace,
     robot: &Robot,
     mut f: impl FnMut(&NodeRow) -> Result<(), E>,

@@ -21,7 +21,7 @@ use std::cmp::Ordering;
 
 /// s + e = a + b exactly, s = fl(a + b) (Knuth's TwoSum; no overflow).
 #[inline]
-pub fn two_sum(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
@@ -37,7 +37,7 @@ fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
 /// p + e = a·b exactly, p = fl(a·b) (by a fused multiply-add; exact when
 /// a·b neither overflows nor comes within 2⁻⁹⁶⁹ of underflow).
 #[inline]
-pub fn two_prod(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn two_prod(a: f64, b: f64) -> (f64, f64) {
     let p = a * b;
     (p, a.mul_add(b, -p))
 }
@@ -46,7 +46,7 @@ pub fn two_prod(a: f64, b: f64) -> (f64, f64) {
 /// partial sums do not overflow): the sign of the top component of their
 /// sum as a nonoverlapping expansion (Shewchuk's Grow-Expansion with zero
 /// elimination).
-pub fn sum_sign(terms: &[f64]) -> Ordering {
+pub(crate) fn sum_sign(terms: &[f64]) -> Ordering {
     assert!(terms.len() <= 32, "at most 32 terms");
     // Nonoverlapping components, increasing in magnitude, none zero.
     let mut e = [0.0; 32];
@@ -83,7 +83,7 @@ pub fn sum_sign(terms: &[f64]) -> Ordering {
 }
 
 /// The binary exponent of a nonzero finite float: |x| ∈ [2^e, 2^(e+1)).
-pub fn ilogb(x: f64) -> i32 {
+pub(crate) fn ilogb(x: f64) -> i32 {
     let bits = x.abs().to_bits();
     let e = (bits >> 52) as i32;
     if e == 0 {
@@ -96,7 +96,7 @@ pub fn ilogb(x: f64) -> i32 {
 
 /// x·2^k, exact as long as the result is neither subnormal (when scaling
 /// down) nor infinite (checked).
-pub fn ldexp(x: f64, k: i32) -> f64 {
+pub(crate) fn ldexp(x: f64, k: i32) -> f64 {
     let pow2 = |j: i32| f64::from_bits(((j + 1023) as u64) << 52);
     let (mut y, mut j) = (x, k);
     while j > 1000 {
@@ -121,7 +121,7 @@ fn signum(v: f64) -> Ordering {
 /// decided by exponents when |b| and |x·y| are far apart, otherwise by
 /// [`two_prod`] and [`sum_sign`] after scaling x and b by one power of two
 /// that brings |x·y| into [2⁻⁹⁰⁰, 2⁹⁰²).
-pub fn sign_prod_minus(x: f64, y: f64, b: f64) -> Ordering {
+pub(crate) fn sign_prod_minus(x: f64, y: f64, b: f64) -> Ordering {
     assert!(x.is_finite() && y.is_finite() && b.is_finite());
     if x == 0.0 || y == 0.0 {
         return signum(-b);
@@ -191,24 +191,24 @@ impl Dd {
     };
 
     /// The double-double of the pair (hi, lo), normalised.
-    pub fn new(hi: f64, lo: f64) -> Dd {
+    pub(crate) fn new(hi: f64, lo: f64) -> Dd {
         let (hi, lo) = two_sum(hi, lo);
         Dd { hi, lo }
     }
 
     /// The exact product of two floats.
-    pub fn prod(a: f64, b: f64) -> Dd {
+    pub(crate) fn prod(a: f64, b: f64) -> Dd {
         let (hi, lo) = two_prod(a, b);
         Dd { hi, lo }
     }
 
     /// The exact sign of (hi + lo) − b.
-    pub fn cmp_f64(&self, b: f64) -> Ordering {
+    pub(crate) fn cmp_f64(&self, b: f64) -> Ordering {
         sum_sign(&[self.hi, self.lo, -b])
     }
 
     /// −self (exact).
-    pub fn neg(self) -> Dd {
+    pub(crate) fn neg(self) -> Dd {
         Dd {
             hi: -self.hi,
             lo: -self.lo,
@@ -216,12 +216,12 @@ impl Dd {
     }
 
     /// |self| (exact).
-    pub fn abs(self) -> Dd {
+    pub(crate) fn abs(self) -> Dd {
         if self.hi < 0.0 { self.neg() } else { self }
     }
 
     /// Sum (AccurateDWPlusDW: relative error ≤ 3u², u = 2⁻⁵³).
-    pub fn add(self, o: Dd) -> Dd {
+    pub(crate) fn add(self, o: Dd) -> Dd {
         let (sh, sl) = two_sum(self.hi, o.hi);
         let (th, tl) = two_sum(self.lo, o.lo);
         let (vh, vl) = fast_two_sum(sh, sl + th);
@@ -230,12 +230,12 @@ impl Dd {
     }
 
     /// Difference.
-    pub fn sub(self, o: Dd) -> Dd {
+    pub(crate) fn sub(self, o: Dd) -> Dd {
         self.add(o.neg())
     }
 
     /// Product (DWTimesDW3: relative error ≤ 4u²).
-    pub fn mul(self, o: Dd) -> Dd {
+    pub(crate) fn mul(self, o: Dd) -> Dd {
         let (ch, cl1) = two_prod(self.hi, o.hi);
         let tl0 = self.lo * o.lo;
         let tl1 = self.hi.mul_add(o.lo, tl0);
@@ -245,14 +245,14 @@ impl Dd {
     }
 
     /// Product with a float (DWTimesFP3: relative error ≤ 2u²).
-    pub fn mul_f64(self, b: f64) -> Dd {
+    pub(crate) fn mul_f64(self, b: f64) -> Dd {
         let (ch, cl1) = two_prod(self.hi, b);
         let (hi, lo) = fast_two_sum(ch, self.lo.mul_add(b, cl1));
         Dd { hi, lo }
     }
 
     /// Quotient by a float (DWDivFP3: relative error ≤ 3u²).
-    pub fn div_f64(self, b: f64) -> Dd {
+    pub(crate) fn div_f64(self, b: f64) -> Dd {
         let th = self.hi / b;
         let (ph, pl) = two_prod(th, b);
         let d = ((self.hi - ph) - pl) + self.lo;
@@ -261,7 +261,7 @@ impl Dd {
     }
 
     /// Quotient: three quotient digits of a long division.
-    pub fn div(self, o: Dd) -> Dd {
+    pub(crate) fn div(self, o: Dd) -> Dd {
         let q1 = self.hi / o.hi;
         let r = self.sub(o.mul_f64(q1));
         let q2 = r.hi / o.hi;
@@ -272,7 +272,7 @@ impl Dd {
     }
 
     /// √self (self ≥ 0): libm's root and two Newton steps.
-    pub fn sqrt(self) -> Dd {
+    pub(crate) fn sqrt(self) -> Dd {
         assert!(self.hi >= 0.0, "√ of a negative");
         if self.hi == 0.0 {
             return Dd::from(0.0);
@@ -285,7 +285,7 @@ impl Dd {
     }
 
     /// m·π/2 for an integer float m (|m| < 2⁵³).
-    pub fn half_pis(m: f64) -> Dd {
+    pub(crate) fn half_pis(m: f64) -> Dd {
         Dd::from(0.0).minus_half_pis(-m)
     }
 
@@ -298,7 +298,7 @@ impl Dd {
 
     /// (sin self, cos self), |self| < 2⁴⁵: reduction by π/2 to
     /// |r| ≤ π/4, then Taylor series (relative error ≈ 1e-30).
-    pub fn sin_cos(self) -> (Dd, Dd) {
+    pub(crate) fn sin_cos(self) -> (Dd, Dd) {
         assert!(self.hi.abs() < 2f64.powi(45), "argument too large");
         let m = (self.hi / HALF_PI[0]).round();
         let r = self.minus_half_pis(m);
@@ -324,19 +324,19 @@ impl Dd {
     }
 
     /// sin self.
-    pub fn sin(self) -> Dd {
+    pub(crate) fn sin(self) -> Dd {
         self.sin_cos().0
     }
 
     /// cos self.
-    pub fn cos(self) -> Dd {
+    pub(crate) fn cos(self) -> Dd {
         self.sin_cos().1
     }
 
     /// The angle of (x, y) ≠ (0, 0) in [−π, π] (±π on the cut, to within
     /// the error): libm's atan2 and two Newton steps on
     /// f(z) = x·sin z − y·cos z, whose derivative is x·cos z + y·sin z.
-    pub fn atan2(y: Dd, x: Dd) -> Dd {
+    pub(crate) fn atan2(y: Dd, x: Dd) -> Dd {
         assert!(x.hi != 0.0 || y.hi != 0.0, "atan2 at the origin");
         let mut z = Dd::from(y.hi.atan2(x.hi));
         for _ in 0..2 {
@@ -355,7 +355,7 @@ impl Dd {
 
     /// x reduced to [−π, π] (about): x − 2kπ, k the nearest integer to
     /// x/2π (|x| < 2⁴⁵).
-    pub fn wrap(x: f64) -> Dd {
+    pub(crate) fn wrap(x: f64) -> Dd {
         assert!(x.abs() < 2f64.powi(45), "argument too large");
         let k = (x / std::f64::consts::TAU).round();
         Dd::from(x).minus_half_pis(4.0 * k)

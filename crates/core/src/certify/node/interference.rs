@@ -15,7 +15,7 @@ use crate::collision::Pair;
 
 impl IntervalNode<'_> {
     /// The robot's boxes over the enclosed posture.
-    pub fn boxes(&self, q: &IvPosture) -> [IvBox; 5] {
+    pub(crate) fn boxes(&self, q: &IvPosture) -> [IvBox; 5] {
         let robot = self.robot;
         let c = &robot.collision;
         let g = &robot.geometry;
@@ -39,7 +39,7 @@ impl IntervalNode<'_> {
     /// The same problem with only the beams `near` (indices into the
     /// structure's, e.g. `BranchSetup::beams_near_block`) tested: every
     /// beam a box of the robot can meet must be among them.
-    pub fn among(mut self, near: Vec<u32>) -> Self {
+    pub(crate) fn among(mut self, near: Vec<u32>) -> Self {
         self.near = near;
         self
     }
@@ -54,7 +54,7 @@ impl IntervalNode<'_> {
 
     /// A violation of the whole node (block), whatever the decision
     /// variables: the feet boxes intersect, or foot B is in a beam.
-    pub fn node_violation(&self) -> Option<Violation> {
+    pub(crate) fn node_violation(&self) -> Option<Violation> {
         let foot_a = IvBox::foot(self.robot, &[Iv::point(0.0); 3], &Matrix3::identity());
         let foot_b = IvBox::foot(self.robot, &self.position, &self.rotation);
         if certainly_intersect(&foot_a, &foot_b) {

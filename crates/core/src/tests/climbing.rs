@@ -2,12 +2,12 @@
 //! stances stand flush on their faces with a valid posture, and bad input
 //! is an error naming the key.
 
-use hyrecro::Robot;
-use hyrecro::climbing::{ClimbStructure, Goal, NoClimb, postures_at, relative_pose};
-use hyrecro::collision::Obb;
-use hyrecro::motion::PoseSetOptions;
-use hyrecro::structure::Structure;
-use hyrecro::{forward, kinematics::Pose};
+use crate::Robot;
+use crate::climbing::{ClimbStructure, Goal, NoClimb, postures_at, relative_pose};
+use crate::collision::Obb;
+use crate::motion::PoseSetOptions;
+use crate::structure::Structure;
+use crate::{forward, kinematics::Pose};
 use nalgebra::{Matrix3, Vector3};
 
 /// A shipped structure's file read for its geometry alone: its gravity
@@ -19,7 +19,7 @@ fn geometric(mut s: ClimbStructure) -> ClimbStructure {
 }
 
 fn manifest(path: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+    super::repo_root().join(path)
 }
 
 fn same_pose(a: &Pose, b: &Pose) -> bool {
@@ -130,8 +130,8 @@ fn bad_structure_files_name_the_key() {
 
 #[test]
 fn a_step_from_beam_1_onto_beam_2_is_valid_in_the_world() {
-    use hyrecro::climbing::{Face, Foothold, plan_step, world_pose};
-    use hyrecro::planning::{PosePlanOptions, StepKind};
+    use crate::climbing::{Face, Foothold, plan_step, world_pose};
+    use crate::planning::{PosePlanOptions, StepKind};
     let robot = Robot::default();
     let s = geometric(
         ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap(),
@@ -159,7 +159,7 @@ fn a_step_from_beam_1_onto_beam_2_is_valid_in_the_world() {
     assert!(same_pose(&first, &from) && same_pose(&last, &to));
     for (k, st) in plan.steps.iter().enumerate() {
         // The boxes in the world, from the posture alone.
-        let boxes = hyrecro::collision::RobotBoxes::new(&robot, &st.posture);
+        let boxes = crate::collision::RobotBoxes::new(&robot, &st.posture);
         assert!(!boxes.interferes(), "step {k}");
         assert!(st.posture.check_limits(&robot).is_ok(), "step {k}");
         let w = world_pose(&robot, &fixed, &st.posture);
@@ -179,12 +179,12 @@ fn a_step_from_beam_1_onto_beam_2_is_valid_in_the_world() {
 /// docs/climbing.md): footholds at both ends of every step, limits, no
 /// interference, no box in a beam, every joint within the bound between
 /// samples, each step starting with the posture the previous ended with.
-fn check_climb(robot: &Robot, s: &ClimbStructure, c: &hyrecro::climbing::Climb) {
-    use hyrecro::climbing::{Foot, swap_roles};
-    use hyrecro::motion::ContinuityBound;
+fn check_climb(robot: &Robot, s: &ClimbStructure, c: &crate::climbing::Climb) {
+    use crate::climbing::{Foot, swap_roles};
+    use crate::motion::ContinuityBound;
     assert!(!c.steps.is_empty());
     let bound = ContinuityBound::default_step();
-    let mut prev: Option<(Foot, hyrecro::Posture)> = None;
+    let mut prev: Option<(Foot, crate::Posture)> = None;
     for (k, step) in c.steps.iter().enumerate() {
         let fixed = step.fixed.pose(robot, &s.beams);
         assert!(
@@ -198,7 +198,7 @@ fn check_climb(robot: &Robot, s: &ClimbStructure, c: &hyrecro::climbing::Climb) 
         .unwrap();
         let samples = &step.motion.steps;
         let (first, last) = (&samples[0].posture, &samples[samples.len() - 1].posture);
-        let at = |q: &hyrecro::Posture| fixed * forward(robot, q);
+        let at = |q: &crate::Posture| fixed * forward(robot, q);
         assert!(
             same_pose(&at(first), &step.from.pose(robot, &s.beams)),
             "step {k} starts on its foothold"
@@ -213,11 +213,11 @@ fn check_climb(robot: &Robot, s: &ClimbStructure, c: &hyrecro::climbing::Climb) 
         }
         for q in samples.iter().map(|x| &x.posture) {
             assert!(q.check_limits(robot).is_ok());
-            let boxes = hyrecro::collision::RobotBoxes::new(robot, q);
+            let boxes = crate::collision::RobotBoxes::new(robot, q);
             assert!(!boxes.interferes());
             // The robot's boxes in the world, none inside a beam (the feet
             // flush on faces stand on them).
-            for part in hyrecro::collision::Part::ALL {
+            for part in crate::collision::Part::ALL {
                 let b = boxes.part(part);
                 let moved = Obb {
                     centre: fixed.transform_point(&b.centre.into()).coords,
@@ -251,7 +251,7 @@ fn check_climb(robot: &Robot, s: &ClimbStructure, c: &hyrecro::climbing::Climb) 
 
 #[test]
 fn the_climb_onto_beam_2_is_valid_step_by_step() {
-    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    use crate::climbing::{ClimbOptions, ClimbOutcome, climb};
     let robot = Robot::default();
     let s = geometric(
         ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap(),
@@ -265,7 +265,7 @@ fn the_climb_onto_beam_2_is_valid_step_by_step() {
 
 #[test]
 fn a_goal_beyond_every_chain_of_footholds_is_proven_out_of_reach() {
-    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    use crate::climbing::{ClimbOptions, ClimbOutcome, climb};
     let robot = Robot::default();
     let text = std::fs::read_to_string(manifest("assets/structures/example2.toml")).unwrap();
     let far = "[[beam]]\nname = \"far\"\ncentre = [400.0, -7.0, 0.0]\nsize = [20.0, 10.0, 10.0]\n\n[climb]";
@@ -288,7 +288,7 @@ fn a_goal_beyond_every_chain_of_footholds_is_proven_out_of_reach() {
 
 #[test]
 fn a_goal_from_the_command_line_is_checked_like_the_files() {
-    use hyrecro::climbing::{Face, Foot};
+    use crate::climbing::{Face, Foot};
     let robot = Robot::default();
     let s = geometric(
         ClimbStructure::from_file(&manifest("assets/structures/example2.toml"), &robot).unwrap(),
@@ -331,14 +331,14 @@ fn long_beam(robot: &Robot) -> ClimbStructure {
 fn bfs_steps(
     robot: &Robot,
     s: &ClimbStructure,
-    o: &hyrecro::climbing::ClimbOptions,
+    o: &crate::climbing::ClimbOptions,
 ) -> Option<usize> {
-    use hyrecro::climbing::{Reach, candidate_footholds, foothold_reach};
+    use crate::climbing::{Reach, candidate_footholds, foothold_reach};
     use rayon::prelude::*;
     use std::collections::{HashMap, HashSet};
     let holds = candidate_footholds(robot, s, &o.lattice);
     let poses: Vec<Pose> = holds.iter().map(|h| h.pose(robot, &s.beams)).collect();
-    let reach = 2.0 * hyrecro::mechanism::leg_length_range(robot).hi + robot.geometry.t;
+    let reach = 2.0 * crate::mechanism::leg_length_range(robot).hi + robot.geometry.t;
     let goal = |st: &[usize; 2]| st.iter().any(|&i| s.beams[holds[i].beam].name == "beam 2");
     let near = |i: usize, j: usize| {
         (poses[i].translation.vector - poses[j].translation.vector).norm() <= reach
@@ -389,7 +389,7 @@ fn bfs_steps(
 
 #[test]
 fn the_climb_takes_the_fewest_steps_a_breadth_first_search_finds() {
-    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    use crate::climbing::{ClimbOptions, ClimbOutcome, climb};
     let robot = Robot::default();
     let s = long_beam(&robot);
     let mut o = ClimbOptions::default();
@@ -406,14 +406,16 @@ fn the_climb_takes_the_fewest_steps_a_breadth_first_search_finds() {
 
 #[test]
 fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
-    use hyrecro::certify::CertifyOptions;
-    use hyrecro::climbing::{Lattice, Reach, candidate_footholds, certify_reach, foothold_reach};
-    use hyrecro::workspace::reachable_at;
+    use crate::certify::CertifyOptions;
+    use crate::climbing::{Lattice, Reach, candidate_footholds, certify_reach, foothold_reach};
+    use crate::workspace::reachable_at;
     let robot = Robot::default();
     let s = long_beam(&robot);
-    let mut lattice = Lattice::default();
-    lattice.spacing = 30.0;
-    lattice.yaw_step_deg = 180.0;
+    let lattice = Lattice {
+        spacing: 30.0,
+        yaw_step_deg: 180.0,
+        ..Lattice::default()
+    };
     let holds = candidate_footholds(&robot, &s, &lattice);
     let poses: Vec<Pose> = holds.iter().map(|h| h.pose(&robot, &s.beams)).collect();
     let options = CertifyOptions::default();
@@ -432,7 +434,7 @@ fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
         }
         if certified == Reach::Proved {
             proved += 1;
-            let structure = hyrecro::climbing::structure_in(&robot, fixed, &s.beams).unwrap();
+            let structure = crate::climbing::structure_in(&robot, fixed, &s.beams).unwrap();
             let rel = relative_pose(fixed, target);
             assert!(
                 reachable_at(&robot, &structure, &rel, 20_000, 7).is_none(),
@@ -448,7 +450,7 @@ fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
 
 #[test]
 fn certified_witnesses_reopen_steps_the_sampled_test_missed() {
-    use hyrecro::climbing::{ClimbOptions, ClimbOutcome, climb};
+    use crate::climbing::{ClimbOptions, ClimbOutcome, climb};
     let robot = Robot::default();
     // A short beam 140 cm beyond beam 1's end: near the limit of a step.
     let text = std::fs::read_to_string(manifest("assets/structures/example2.toml")).unwrap();

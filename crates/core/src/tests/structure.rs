@@ -1,11 +1,9 @@
 //! The climbed structure as an obstacle and the hip as a body (paper Fig. 7).
 
-mod common;
-
-use hyrecro::collision::{Obb, Part, RobotBoxes};
-use hyrecro::structure::{PENETRATION_DEPTH, Structure};
-use hyrecro::workspace::NodeSet;
-use hyrecro::{Robot, Scene, Workspace, compute};
+use crate::collision::{Obb, Part, RobotBoxes};
+use crate::structure::{PENETRATION_DEPTH, Structure};
+use crate::workspace::NodeSet;
+use crate::{Robot, Scene, Workspace, compute};
 use nalgebra::{Matrix3, Vector3};
 
 /// Independent penetration depth of two boxes: the smallest overlap of
@@ -149,7 +147,7 @@ fn closed_nodes_are_the_difference_of_the_runs_with_and_without_the_structure() 
 #[test]
 fn among_the_beams_the_robot_reaches_only_nodes_it_reaches_alone() {
     let robot = Robot::default();
-    let volume = common::asset_scene("example1_volume.toml", &[41, 26, 9]);
+    let volume = super::asset_scene("example1_volume.toml", &[41, 26, 9]);
     for scene in [Scene::example(2).unwrap(), volume] {
         assert!(!scene.slice.beams.is_empty(), "{}", scene.name);
         let with = compute(&robot, &scene.slice, &scene.options()).unwrap();
@@ -196,7 +194,7 @@ fn example1s_beam_closes_the_nodes_with_foot_b_inside_it_and_none_with_a_clear_p
         // alone's witness there has a box in it (the independent test).
         for i in w.closed_by_structure.iter() {
             let dv = w.closed_witness(i).unwrap();
-            let q = hyrecro::InverseKinematics::new(&robot, &with.pose(i))
+            let q = crate::InverseKinematics::new(&robot, &with.pose(i))
                 .branch(w.branch)
                 .solve(&dv)
                 .unwrap();
@@ -238,7 +236,7 @@ fn figure7_the_small_component_near_beam_2_shrinks_because_the_hip_hits_it() {
         .filter(|&i| corner(i))
         .any(|i| {
             let dv = bw.closed_witness(i).unwrap();
-            let q = hyrecro::InverseKinematics::new(&robot, &with.pose(i))
+            let q = crate::InverseKinematics::new(&robot, &with.pose(i))
                 .branch(bw.branch)
                 .solve(&dv)
                 .unwrap();

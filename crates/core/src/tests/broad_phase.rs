@@ -3,11 +3,11 @@
 //! points, every query returns exactly the beams the scan finds, in the same
 //! order; and the posture test among many beams equals the reference test.
 
-use hyrecro::collision::Obb;
-use hyrecro::feasibility::{assess_in, posture_is_feasible};
-use hyrecro::kinematics::Posture;
-use hyrecro::structure::{Beam, BeamSet, PENETRATION_DEPTH, Structure};
-use hyrecro::{Robot, Scene};
+use crate::collision::Obb;
+use crate::feasibility::{assess_in, posture_is_feasible};
+use crate::kinematics::Posture;
+use crate::structure::{Beam, BeamSet, PENETRATION_DEPTH, Structure};
+use crate::{Robot, Scene};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
@@ -153,7 +153,7 @@ fn a_workspace_among_hundreds_of_beams_has_only_valid_witnesses_clear_of_them() 
             scene.slice.beams.push(b);
         }
     }
-    let ws = hyrecro::compute(&robot, &scene.slice, &scene.options()).unwrap();
+    let ws = crate::compute(&robot, &scene.slice, &scene.options()).unwrap();
     assert!(ws.structure.len() > 150, "{} beams", ws.structure.len());
     let mut reachable = 0;
     for (b, bw) in ws.branches.iter().enumerate() {

@@ -2,12 +2,12 @@
 
 use std::f64::consts::PI;
 
-use hyrecro::Robot;
-use hyrecro::kinematics::{
+use crate::Robot;
+use crate::kinematics::{
     Branch, Case, Decision, InverseKinematics, LinkFrames, Pose, Posture, forward, wrap_angle,
 };
-use hyrecro::leg::LegCoords;
-use hyrecro::mechanism::{leg_length_range, psi_interval, within_limits};
+use crate::leg::LegCoords;
+use crate::mechanism::{leg_length_range, psi_interval, within_limits};
 use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
 
@@ -143,7 +143,7 @@ proptest! {
             Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(v), angle)
         };
         // sin θA = −(p_z + ψB w_z)/t with w = R d(φ1B).
-        let w_z = (rotation * hyrecro::kinematics::d(phi1_b)).z;
+        let w_z = (rotation * crate::kinematics::d(phi1_b)).z;
         let p_z = -robot.geometry.t * sin_ta - psi_b * w_z;
         let pose = Pose::from_parts(Vector3::new(p.0, p.1, p_z).into(), rotation);
         let ik = InverseKinematics::new(&robot, &pose);
@@ -203,7 +203,7 @@ proptest! {
     ) {
         let robot = Robot::default();
         let leg = |phi1: f64, phi2: f64, frac: f64| {
-            let range = hyrecro::leg::leg_psi_interval(&robot, phi1, phi2);
+            let range = crate::leg::leg_psi_interval(&robot, phi1, phi2);
             (phi1, phi2, range.lo + frac * range.width())
         };
         let (phi1_a, phi2_a, psi_a) = leg(angles.0, angles.1, fracs.0);
@@ -215,7 +215,7 @@ proptest! {
         let want = [a.u1, a.v1, a.u2, a.v2, b.u1, b.v1, b.u2, b.v2];
         for (k, s) in q.actuator_segments(&robot).iter().enumerate() {
             let len = (s[1] - s[0]).norm();
-            prop_assert!((len - want[k]).abs() < 1e-9, "{}: {} vs {}", hyrecro::kinematics::ACTUATOR_NAMES[k], len, want[k]);
+            prop_assert!((len - want[k]).abs() < 1e-9, "{}: {} vs {}", crate::kinematics::ACTUATOR_NAMES[k], len, want[k]);
         }
     }
 
@@ -319,14 +319,14 @@ proptest! {
         let range = psi_interval(&robot, phi);
         prop_assume!(!range.is_empty());
         let psi = range.lo + frac_psi * range.width();
-        let (u, v) = hyrecro::mechanism::actuator_lengths(&robot, phi, psi);
-        let modes = hyrecro::mechanism::assemblies(&robot, u, v);
+        let (u, v) = crate::mechanism::actuator_lengths(&robot, phi, psi);
+        let modes = crate::mechanism::assemblies(&robot, u, v);
         prop_assert!(
             modes.iter().any(|&(p, s)| (p - phi).abs() < 1e-7 && (s - psi).abs() < 1e-6),
             "({phi}, {psi}) not among {modes:?}"
         );
         for (p, s) in modes {
-            let (u2, v2) = hyrecro::mechanism::actuator_lengths(&robot, p, s);
+            let (u2, v2) = crate::mechanism::actuator_lengths(&robot, p, s);
             prop_assert!((u2 - u).abs() < 1e-7 && (v2 - v).abs() < 1e-7);
             prop_assert!(p.abs() <= robot.phi_max() && s > 0.0);
         }
@@ -340,7 +340,7 @@ fn forward_samples_are_postures_within_the_limits() {
     let mut rng = rand::rngs::SmallRng::seed_from_u64(3);
     let mut assembled = 0;
     for _ in 0..20_000 {
-        if let Some(q) = hyrecro::forward::sample_posture(&robot, &mut rng) {
+        if let Some(q) = crate::forward::sample_posture(&robot, &mut rng) {
             assert!(q.check_limits(&robot).is_ok(), "{q:?}");
             let joints = q.leg_a().joints(&robot).unwrap();
             for l in [joints.u1, joints.v1, joints.u2, joints.v2] {
@@ -350,13 +350,13 @@ fn forward_samples_are_postures_within_the_limits() {
         }
     }
     assert!(assembled > 2_000, "{assembled}");
-    let structure = hyrecro::structure::Structure::none();
-    let a = hyrecro::forward::sample(&robot, &structure, 30_000, 9);
+    let structure = crate::structure::Structure::none();
+    let a = crate::forward::sample(&robot, &structure, 30_000, 9);
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
-    let b = one.install(|| hyrecro::forward::sample(&robot, &structure, 30_000, 9));
+    let b = one.install(|| crate::forward::sample(&robot, &structure, 30_000, 9));
     assert_eq!(a, b, "seeded, independent of the thread count");
     assert_eq!(
         a.kept() + a.unassembled + a.interfering + a.in_structure,

@@ -1,9 +1,9 @@
 //! Interference of the robot's boxes: hand-built cases, and the crate's box
 //! test and parry's against an independent separating-axis test.
 
-use hyrecro::Robot;
-use hyrecro::collision::{Obb, Pair, Part, RobotBoxes};
-use hyrecro::kinematics::Posture;
+use crate::Robot;
+use crate::collision::{Obb, Pair, Part, RobotBoxes};
+use crate::kinematics::Posture;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use parry3d_f64::query::details::intersection_test_cuboid_cuboid;
 use parry3d_f64::shape::Cuboid;
@@ -206,7 +206,7 @@ fn feet_overlapping_interfere() {
     folded.theta_a = std::f64::consts::PI;
     folded.theta_b = std::f64::consts::PI;
     let boxes = RobotBoxes::new(&robot, &folded);
-    let pos = hyrecro::kinematics::forward(&robot, &folded)
+    let pos = crate::kinematics::forward(&robot, &folded)
         .translation
         .vector;
     assert!((pos - Vector3::new(-15.6, 0.0, 0.0)).norm() < 1e-9, "{pos}");
@@ -236,13 +236,13 @@ fn crossing_legs_interfere_body_to_body() {
     let robot = Robot::default();
     // Foot B at (−30, 0) with leg B upright on σ2 = +1: the hip points to +x,
     // so hip A sits at (−45.6, 60) and leg A, from the origin, crosses leg B.
-    let pose = hyrecro::kinematics::Pose::from_parts(
+    let pose = crate::kinematics::Pose::from_parts(
         Vector3::new(-30.0, 0.0, 0.0).into(),
         nalgebra::Rotation3::identity(),
     );
-    let q = hyrecro::kinematics::InverseKinematics::new(&robot, &pose)
-        .branch(hyrecro::kinematics::Branch::CASE2[0])
-        .solve(&hyrecro::kinematics::Decision {
+    let q = crate::kinematics::InverseKinematics::new(&robot, &pose)
+        .branch(crate::kinematics::Branch::CASE2[0])
+        .solve(&crate::kinematics::Decision {
             phi1_b: 0.0,
             psi_b: 60.0,
             alpha_b: 0.0,
