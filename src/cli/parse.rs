@@ -2,7 +2,7 @@
 //! naming the library's fields after the flags that set them.
 
 use anyhow::{Context, Result, bail};
-use hyrecro::Scene;
+use hyrecro::{Key, Scene};
 
 /// Sets the node counts of the scene's free axes from `--grid`; the error
 /// names the scene when the counts do not match its free axes.
@@ -189,8 +189,11 @@ pub fn parse_point(text: &str, field: &str, default_z: f64) -> Result<nalgebra::
 /// the flag that sets it (`--seed-spacing`).
 pub fn as_flag(e: hyrecro::Error) -> hyrecro::Error {
     match e {
-        hyrecro::Error::Invalid { field, reason } => hyrecro::Error::Invalid {
-            field: format!("--{}", field.replace('_', "-")),
+        hyrecro::Error::Invalid { key, reason } => hyrecro::Error::Invalid {
+            key: match key.as_name() {
+                Some(name) => Key::flag(&name.replace('_', "-")),
+                None => key,
+            },
             reason,
         },
         other => other,
@@ -201,11 +204,11 @@ pub fn as_flag(e: hyrecro::Error) -> hyrecro::Error {
 /// flag that sets it (`--gamma-cost`), for the fields of `names`.
 pub fn rename_fields(e: hyrecro::Error, names: &[(&str, &str)]) -> hyrecro::Error {
     match e {
-        hyrecro::Error::Invalid { field, reason } => hyrecro::Error::Invalid {
-            field: names
+        hyrecro::Error::Invalid { key, reason } => hyrecro::Error::Invalid {
+            key: names
                 .iter()
-                .find(|(f, _)| *f == field)
-                .map_or(field, |(_, flag)| flag.to_string()),
+                .find(|(f, _)| key.as_name() == Some(f))
+                .map_or(key, |(_, flag)| Key::from(*flag)),
             reason,
         },
         other => other,

@@ -9,7 +9,7 @@ use clap::Args;
 use hyrecro::files::create_dir;
 use hyrecro::logging::{self, Recorder};
 use hyrecro::sweep::{self, Design, DesignSet, SweepRow, SweepScene, SweepSpec, Vary};
-use hyrecro::{Error, Scene};
+use hyrecro::{Error, Key, Scene};
 
 use super::{EngineArgs, RobotArgs, apply_grid};
 
@@ -91,8 +91,8 @@ fn as_sweep_flag(e: Error) -> Error {
         _ => None,
     };
     match e {
-        Error::Invalid { field, reason } if flag(&field).is_some() => Error::Invalid {
-            field: flag(&field).unwrap_or_default().to_string(),
+        Error::Invalid { key, reason } => Error::Invalid {
+            key: key.as_name().and_then(flag).map_or(key.clone(), Key::from),
             reason,
         },
         other => other,

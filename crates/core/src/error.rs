@@ -16,10 +16,11 @@ use std::path::PathBuf;
 pub enum Error {
     /// A field of a robot or scene description (or an option) has an
     /// invalid value.
-    #[error("invalid `{field}`: {reason}")]
+    #[error("invalid `{key}`: {reason}")]
     Invalid {
-        /// Dotted name of the field, e.g. `geometry.b`, or the option, e.g. `--sigma1`.
-        field: String,
+        /// Where the value is: the file's key, e.g. `geometry.b` or
+        /// `beam[3].size`, or the option, e.g. `--sigma1`.
+        key: Key,
         /// Why the value is rejected.
         reason: String,
     },
@@ -63,9 +64,9 @@ pub enum Error {
 
 impl Error {
     /// Shorthand for [`Error::Invalid`].
-    pub(crate) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
+    pub(crate) fn invalid(key: impl Into<Key>, reason: impl Into<String>) -> Self {
         Error::Invalid {
-            field: field.into(),
+            key: key.into(),
             reason: reason.into(),
         }
     }
@@ -79,5 +80,166 @@ impl Error {
     }
 }
 
+/// Where an invalid value is: a key of an input file (or a field of an
+/// options struct), segment by segment, or a command-line option.
+///
+/// Its text is the key as the user wrote it: `geometry.b`,
+/// `beam[3].size`, `climb.goals[1].face`, `--spacing`. Built from that
+/// text ([`Key::from`]), which it gives back unchanged.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Key {
+    /// A key of a file or a field of an options struct, outermost first.
+    Path(Vec<Segment>),
+    /// A command-line option as typed, with its dashes (`--spacing`).
+    Flag(String),
+}
+
+/// One step of a [`Key::Path`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Segment {
+    /// A table key or field name (`geometry`, `b`, a beam's name).
+    Name(String),
+    /// An index into an array of tables (`beam[3]`: 3, from 0).
+    Index(usize),
+}
+
+impl Key {
+    /// The option `--name` (dashes included in `name` or not).
+    pub fn flag(name: &str) -> Key {
+        Key::Flag(format!("--{}", name.trim_start_matches('-')))
+    }
+
+    /// The field name when the key is a single name (`seed_spacing`,
+    /// `vary`), as options structs name their fields.
+    pub fn as_name(&self) -> Option<&str> {
+        match self {
+            Key::Path(s) => match s.as_slice() {
+                [Segment::Name(n)] => Some(n),
+                _ => None,
+            },
+            Key::Flag(_) => None,
+        }
+    }
+
+    /// The segments of a path key (none for a flag).
+    pub fn segments(&self) -> &[Segment] {
+        match self {
+            Key::Path(s) => s,
+            Key::Flag(_) => &[],
+        }
+    }
+}
+
+impl From<&str> for Key {
+    /// Reads a key's text: `--x` is a flag; otherwise names split at `.`,
+    /// each followed by any `[k]` indices. Text that is not of that shape
+    /// stays one name, so the text always comes back unchanged.
+    fn from(text: &str) -> Key {
+        if text.starts_with("--") {
+            return Key::Flag(text.to_string());
+        }
+        let mut segments = Vec::new();
+        for piece in text.split('.') {
+            let (name, indices) = split_indices(piece);
+            segments.push(Segment::Name(name.to_string()));
+            segments.extend(indices.into_iter().map(Segment::Index));
+        }
+        Key::Path(segments)
+    }
+}
+
+/// `name[1][2]` as (`name`, [1, 2]); a piece whose brackets are not plain
+/// indices is all name.
+fn split_indices(piece: &str) -> (&str, Vec<usize>) {
+    let mut rest = piece;
+    let mut indices = Vec::new();
+    while let Some(inner) = rest.strip_suffix(']') {
+        let Some(open) = inner.rfind('[') else { break };
+        let digits = &inner[open + 1..];
+        let Ok(k) = digits.parse::<usize>() else {
+            break;
+        };
+        if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+            break;
+        }
+        indices.push(k);
+        rest = &inner[..open];
+    }
+    indices.reverse();
+    (rest, indices)
+}
+
+impl From<String> for Key {
+    fn from(text: String) -> Key {
+        Key::from(text.as_str())
+    }
+}
+
+impl From<&String> for Key {
+    fn from(text: &String) -> Key {
+        Key::from(text.as_str())
+    }
+}
+
+impl std::fmt::Display for Key {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Key::Flag(flag) => f.write_str(flag),
+            Key::Path(segments) => {
+                for (k, s) in segments.iter().enumerate() {
+                    match s {
+                        Segment::Name(n) if k == 0 => f.write_str(n)?,
+                        Segment::Name(n) => write!(f, ".{n}")?,
+                        Segment::Index(i) => write!(f, "[{i}]")?,
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
 /// Result with the crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::{Key, Segment};
+
+    #[test]
+    fn a_key_reads_its_text_and_gives_it_back() {
+        assert_eq!(
+            Key::from("beam[3].size"),
+            Key::Path(vec![
+                Segment::Name("beam".into()),
+                Segment::Index(3),
+                Segment::Name("size".into()),
+            ])
+        );
+        assert_eq!(Key::from("--spacing"), Key::Flag("--spacing".into()));
+        assert_eq!(
+            Key::flag("seed-spacing"),
+            Key::Flag("--seed-spacing".into())
+        );
+        assert_eq!(Key::from("vary").as_name(), Some("vary"));
+        assert_eq!(Key::from("climb.goal").as_name(), None);
+        for text in [
+            "geometry.b",
+            "beam[3].size",
+            "climb.goals[1][2].face",
+            "a[x]",
+            "a[]",
+            "[3]",
+            "a..b",
+            "",
+            "member[top chord 6/web].at",
+            "`--example`/`--scene`",
+            "n[+1]",
+            "--x.y",
+        ] {
+            assert_eq!(Key::from(text).to_string(), text, "{text}");
+        }
+        // A deliberate break: a name with an index is not the plain name.
+        assert_ne!(Key::from("beam[3]"), Key::from("beam"));
+    }
+}

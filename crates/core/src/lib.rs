@@ -115,7 +115,7 @@ pub mod timing;
 pub mod trajectory;
 pub mod workspace;
 
-pub use error::{Error, Result};
+pub use error::{Error, Key, Result};
 pub use feasibility::{Assessment, assess};
 pub use interval::Interval;
 pub use kinematics::{Branch, Decision, InverseKinematics, Pose, Posture, forward};
