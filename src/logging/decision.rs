@@ -18,8 +18,8 @@ use rerun::{
 use super::blueprint::Eye;
 use super::error::Result;
 use super::{branch_color, log_robot, shade};
+use crate::Interval;
 use crate::decision::{Constraint, DecisionSpace, PoseSolutions};
-use crate::interval::Interval;
 use crate::kinematics::Decision;
 use crate::robot::Robot;
 

@@ -50,13 +50,16 @@
 //! ## Modules
 //!
 //! They mirror the model, bottom layer first; a module imports only those
-//! above it in this list (`docs/architecture.md`):
-//! - [`error`], [`files`], [`progress`], [`interval`], [`cache`]: errors
+//! above it in this list (`docs/architecture.md`). The four without a link
+//! are internal: their public types are re-exported where users meet them
+//! ([`Interval`] here; [`kinematics::Leg`], [`kinematics::Actuator`] and
+//! the leg's limits in [`kinematics`]; [`workspace::CertifyOptions`]).
+//! - [`error`], [`files`], [`progress`], `interval`, [`cache`]: errors
 //!   that name the field, files written atomically, progress observers, the
 //!   real intervals the model is written with, a checksummed result cache;
 //! - [`robot`]: design parameters and our reconstruction choices;
-//! - [`mechanism`]: one 2RPR-PR parallel mechanism, the exact interval I(φ);
-//! - [`leg`]: two mechanisms in series, the Minkowski-sum feasibility rule;
+//! - `mechanism`: one 2RPR-PR parallel mechanism, the exact interval I(φ);
+//! - `leg`: two mechanisms in series, the Minkowski-sum feasibility rule;
 //! - [`kinematics`]: postures, branches and cases, forward kinematics, the
 //!   inverse kinematics written once over a number type;
 //! - [`collision`]: the boxes of the robot and their interference;
@@ -67,7 +70,7 @@
 //! - [`motion`]: the continuity bound, the nearest feasible posture, the
 //!   one follower, joint-space planning (RRT-Connect) in a stance's posture
 //!   space and on a slice's IK manifold;
-//! - [`certify`]: interval proofs that a pose has no posture on a branch;
+//! - `certify`: interval proofs that a pose has no posture on a branch;
 //! - [`workspace`]: slices, grids and stacks, the emptiness tests of every
 //!   (node, branch), boundaries, barriers, components, branch changes, the
 //!   node table;
@@ -87,7 +90,7 @@
 #![warn(missing_docs)]
 
 pub mod cache;
-pub mod certify;
+mod certify;
 pub mod climbing;
 pub mod collision;
 pub mod decision;
@@ -97,10 +100,10 @@ pub mod files;
 pub mod formats;
 pub mod forward;
 pub mod inspect;
-pub mod interval;
+mod interval;
 pub mod kinematics;
-pub mod leg;
-pub mod mechanism;
+mod leg;
+mod mechanism;
 pub mod motion;
 pub mod planning;
 pub mod progress;

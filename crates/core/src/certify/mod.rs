@@ -26,7 +26,10 @@ pub(crate) mod node;
 mod real;
 pub(crate) mod search;
 
-pub use interval::Iv;
-pub use node::{DecisionBox, IntervalNode, IvPosture, PairId, PostureTrig, Violation};
-pub(crate) use search::certify_pose;
-pub use search::{Certificate, CertifyOptions, Verdict};
+pub use search::CertifyOptions;
+pub(crate) use search::{Verdict, certify_pose};
+#[cfg(test)]
+pub(crate) use {
+    interval::Iv,
+    node::{DecisionBox, IntervalNode, Violation},
+};

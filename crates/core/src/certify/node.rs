@@ -236,7 +236,9 @@ struct ChainBox {
 pub struct IvPosture {
     /// φ1A (rad; modulo 2π: it may extend past π).
     pub phi1_a: Iv,
-    /// φ2A = αA − φ1A (rad; modulo 2π).
+    /// φ2A = αA − φ1A (rad; modulo 2π): the box tests use its cosine
+    /// (`trig`); the enclosure tests check it.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub phi2_a: Iv,
     /// ψA (cm).
     pub psi_a: Iv,

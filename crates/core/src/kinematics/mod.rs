@@ -16,8 +16,7 @@ use std::f64::consts::{PI, TAU};
 use nalgebra::{IsometryMatrix3, Matrix3, Point3, Rotation3, Translation3, Vector3};
 
 use crate::error::{Error, Result};
-use crate::leg::{Leg, LegCoords, LimitViolation};
-use crate::mechanism::{Actuator, body_anchor, platform_anchor};
+use crate::mechanism::{body_anchor, platform_anchor};
 use crate::robot::Robot;
 
 mod branch;
@@ -33,6 +32,9 @@ pub use branch::{Branch, Case};
 pub(crate) use inverse::hip_direction;
 pub use inverse::{BranchIk, ChainPoint, IkFailure, InverseKinematics};
 pub use real::Real;
+
+pub use crate::leg::{Leg, LegCoords, LegJoints, LegLimit, LimitViolation};
+pub use crate::mechanism::Actuator;
 
 /// A rigid pose: rotation matrix and translation (cm), foot B in frame {A}.
 pub type Pose = IsometryMatrix3<f64>;

@@ -47,6 +47,7 @@ pub use stack::Sweep;
 pub(crate) use stack::common_case;
 pub use table::{COLUMNS, NodeRow, status, write_nodes_csv};
 
+pub use crate::certify::CertifyOptions;
 use crate::error::{Error, Result};
 pub use crate::progress::{Progress, Silent};
 
@@ -64,7 +65,7 @@ pub enum Method {
     MonteCarlo,
     /// The fast method, then a proof for every node it leaves unreachable:
     /// interval branch and prune over the decision variables
-    /// ([`crate::certify`], `docs/certified.md`). Each (node, branch) ends
+    /// (module `certify`, `docs/certified.md`). Each (node, branch) ends
     /// reachable (a witness), unreachable (proved) or undecided.
     Certified,
 }
