@@ -4,6 +4,9 @@
 //! markers, each stance's tested footholds coloured by their answer, foot
 //! traces, the actuator lengths and the separation.
 
+use std::collections::HashMap;
+use std::collections::hash_map::Entry;
+
 use rerun::{Color, LineStrips3D, Points3D, RecordingStream, TextLog, TextLogLevel, Transform3D};
 
 use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
@@ -124,13 +127,23 @@ fn log_candidates(
         Reach::Unreachable => 1,
         Reach::Proved => 2,
     };
+    // Points in the order first met, each with the best answer there.
     let mut best: Vec<([f32; 3], Reach)> = Vec::new();
+    let mut at: HashMap<[u32; 3], usize> = HashMap::new();
     for (h, r) in &step.candidates {
         let p = vec3(&h.pose(robot, &s.beams).translation.vector);
-        match best.iter_mut().find(|(q, _)| *q == p) {
-            Some(e) if rank(*r) < rank(e.1) => e.1 = *r,
-            Some(_) => {}
-            None => best.push((p, *r)),
+        // (+ 0.0: −0 and 0 are one point, as `==` has them.)
+        match at.entry(p.map(|x| (x + 0.0).to_bits())) {
+            Entry::Occupied(e) => {
+                let e = &mut best[*e.get()];
+                if rank(*r) < rank(e.1) {
+                    e.1 = *r;
+                }
+            }
+            Entry::Vacant(v) => {
+                v.insert(best.len());
+                best.push((p, *r));
+            }
         }
     }
     rec.log(

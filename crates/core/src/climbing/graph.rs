@@ -5,18 +5,24 @@
 
 use std::collections::{HashMap, HashSet};
 
+use super::face::Foothold;
 use super::file::{ClimbStructure, Foot, Goal};
 use super::open::{Key, Open, Popped, Stance};
 use super::search::ClimbOptions;
 use super::stance::{Reach, certify_reach, foothold_reach};
 use super::store::Holds;
 use crate::kinematics::Pose;
+use crate::planning::Plan;
 use crate::robot::Robot;
 use crate::structure::BeamSet;
 
 /// What a change of plane between the feet weighs among goal stances, in
 /// the travel's µm: 1 m.
 const PLANE_CHANGE_UM: u64 = 1_000_000;
+
+/// A step's motion's inputs beyond the structure and options: the edge,
+/// and which foot held in which posture (its bits) at the step's start.
+pub(super) type MotionKey = ((Stance, Stance), Option<(Foot, [u64; 8])>);
 
 /// Entries whose edges are tested together, in parallel.
 const PREFETCH: usize = 32;
@@ -36,6 +42,15 @@ pub(super) struct Graph<'a> {
     /// The tested pairs (lower index first) and what the test found.
     pub(super) tested: HashMap<(usize, usize), Reach>,
     pub(super) failed: HashSet<(Stance, Stance)>,
+    /// The motions planned so far that were found, by edge and the posture
+    /// the robot began them in (none: from the stance's pose): a route
+    /// planned again after a failure further on re-uses its first steps'
+    /// motions instead of planning them again (the planner is
+    /// deterministic, so they are the same motions).
+    pub(super) motions: HashMap<MotionKey, Plan>,
+    /// The moves whose motion failed: the fixed foot's foothold, the
+    /// moving foot's from and to (`plan.rs`, `motion_options`).
+    pub(super) failed_moves: Vec<(Foothold, Foothold, Foothold)>,
     /// Whether the last search stopped at [`ClimbOptions::max_stances`].
     pub(super) exhausted: bool,
     /// Whether the last search left a stance unexpanded at

@@ -10,6 +10,7 @@
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
+use super::face::Foothold;
 use super::file::{ClimbStructure, Foot, Goal};
 use super::graph::{Graph, goal_distance, out_of_reach};
 use super::open::Stance;
@@ -22,7 +23,7 @@ use crate::error::Result;
 use crate::kinematics::Posture;
 use crate::mechanism::leg_length_range;
 use crate::motion::Start;
-use crate::planning::PlanOutcome;
+use crate::planning::{PlanOutcome, PosePlanOptions};
 use crate::robot::Robot;
 
 /// How much nearer the goal a leg brings the nearer foot, in steps' reach
@@ -84,6 +85,8 @@ pub fn climb_from(
         options,
         tested: HashMap::new(),
         failed: HashSet::new(),
+        motions: HashMap::new(),
+        failed_moves: Vec::new(),
         exhausted: false,
         depth_cut: false,
         over_budget: false,
@@ -326,9 +329,56 @@ fn no_route(graph: &Graph, out: &Climb, last_failure: &str) -> String {
     }
 }
 
+/// How far (cm) two footholds on one face may lie apart and count as
+/// the same place for [`motion_options`].
+const SIMILAR_CM: f64 = 10.0;
+
+/// The share of the step's RRT-Connect budget a motion gets when one like
+/// it failed: 1/5.
+const SIMILAR_BUDGET_SHARE: usize = 5;
+
+/// The pose planner's options for the move of one foot from `from` to
+/// `to` while the other holds on `fixed`: the climb's, but a fifth of the
+/// RRT-Connect budget when a move like it failed before (each of the
+/// three footholds on the same face within [`SIMILAR_CM`] of the failed
+/// move's, whatever the yaw). Failures cluster: the footholds a lattice
+/// puts a few cm apart around an obstacle fail alike, each at the whole
+/// budget, and a route planned again after a failure tries the next of
+/// them; a move that succeeds mostly does so well within the smaller
+/// budget, and one that does not is one more failed edge.
+fn motion_options(
+    graph: &Graph,
+    (fixed, from, to): (&Foothold, &Foothold, &Foothold),
+) -> PosePlanOptions {
+    let near = |a: &Foothold, b: &Foothold| {
+        a.beam == b.beam
+            && a.face == b.face
+            && (a.at[0] - b.at[0]).hypot(a.at[1] - b.at[1]) <= SIMILAR_CM
+    };
+    let mut options = graph.options.motion;
+    if graph
+        .failed_moves
+        .iter()
+        .any(|(f, a, t)| near(f, fixed) && near(a, from) && near(t, to))
+    {
+        let budget = &mut options.joint.budget.max_iterations;
+        *budget = (*budget / SIMILAR_BUDGET_SHARE).max(1);
+    }
+    options
+}
+
+/// The exact bits of a posture, to key the motions planned from it.
+fn posture_bits(q: &Posture) -> [u64; 8] {
+    [
+        q.phi1_a, q.phi2_a, q.psi_a, q.theta_a, q.phi1_b, q.phi2_b, q.psi_b, q.theta_b,
+    ]
+    .map(f64::to_bits)
+}
+
 /// The motions of `route`, step after step, from `posture` (the robot's,
 /// with the physical foot that holds in it; `None`: any posture at the
-/// route's first stance); on a failure, the edge and why.
+/// route's first stance); on a failure, the edge and why. A motion found
+/// before from the same posture is taken from [`Graph::motions`].
 fn execute(
     graph: &mut Graph,
     route: &[Stance],
@@ -355,17 +405,27 @@ fn execute(
         };
         let list = &graph.holds.list;
         let (fixed, from, target) = (list[st[f]], list[st[m]], list[to[m]]);
-        out.motions_planned += 1;
-        let planned = plan_step_from(robot, beams, &fixed, &start, &target, &graph.options.motion);
-        let motion = match planned {
-            Ok(p) if p.plan.outcome == PlanOutcome::Found => p.plan,
-            Ok(p) => {
-                out.motions_failed += 1;
-                return Err(((st, to), p.plan.describe()));
-            }
-            Err(e) => {
-                out.motions_failed += 1;
-                return Err(((st, to), e.to_string()));
+        let key = ((st, to), posture.map(|(held, q)| (held, posture_bits(&q))));
+        let motion = match graph.motions.get(&key) {
+            Some(motion) => motion.clone(),
+            None => {
+                out.motions_planned += 1;
+                let options = motion_options(graph, (&fixed, &from, &target));
+                let failure = match plan_step_from(robot, beams, &fixed, &start, &target, &options)
+                {
+                    Ok(p) if p.plan.outcome == PlanOutcome::Found => {
+                        graph.motions.insert(key, p.plan.clone());
+                        None
+                    }
+                    Ok(p) => Some(p.plan.describe()),
+                    Err(e) => Some(e.to_string()),
+                };
+                if let Some(why) = failure {
+                    out.motions_failed += 1;
+                    graph.failed_moves.push((fixed, from, target));
+                    return Err(((st, to), why));
+                }
+                graph.motions[&key].clone()
             }
         };
         let step = ClimbStep {

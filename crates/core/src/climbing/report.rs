@@ -147,7 +147,8 @@ pub struct ClimbReport {
     pub footholds_tried: usize,
     /// Of these, the pairs the certified method proved unreachable.
     pub footholds_proved: usize,
-    /// Motions planned.
+    /// Motions planned (each once: a route planned again re-uses the
+    /// motions of its steps found before from the same posture).
     pub motions_planned: usize,
     /// Motions that failed.
     pub motions_failed: usize,
