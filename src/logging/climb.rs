@@ -1,22 +1,27 @@
 //! A climb (timeline `climb`): the structure, the robot at every motion
 //! sample of every step in world coordinates (its frame {A} is the fixed
-//! foot's, a transform per sample), the fixed foot marked, the stances as
-//! markers, each stance's tested footholds coloured by their answer, foot
-//! traces, the actuator lengths and the separation.
+//! foot's, a transform at each step's first sample), the fixed foot marked,
+//! the stances as markers, each stance's tested footholds coloured by their
+//! answer, foot traces, the actuator lengths and the separation (sent as
+//! columns, a step at a time).
 
 use std::collections::HashMap;
 use std::collections::hash_map::Entry;
 
-use rerun::{Color, LineStrips3D, Points3D, RecordingStream, TextLog, TextLogLevel, Transform3D};
+use rerun::{
+    Color, LineStrips3D, Points3D, RecordingStream, Scalars, TextLog, TextLogLevel, TimeColumn,
+    Transform3D,
+};
 
 use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
 use super::error::Result;
 use super::follow::{FOLLOW_CAMERA, log_camera_pose, log_follow_camera, step_cameras};
-use super::plan::log_posture_plots;
 use super::pose_plan::around;
 use super::workspace::log_scene;
 use super::{log_robot, quat, vec3};
 use crate::climbing::{Climb, ClimbOutcome, ClimbStep, ClimbStructure, Reach, world_pose};
+use crate::kinematics::ACTUATOR_NAMES;
+use crate::planning::PlanStep;
 use crate::robot::Robot;
 
 /// A camera on the structure: obliquely from the front, far enough to see
@@ -249,6 +254,8 @@ fn log_stances_and_traces(
 
 /// Step `k`'s samples from `climb` time `t` on: the follow camera, the
 /// hip marker, the robot on its fixed foot, the plots; the time after.
+/// What holds for the whole step (the robot's frame, the fixed foot) is
+/// logged once at its first sample, the plots as columns.
 fn log_step_motion(
     rec: &RecordingStream,
     robot: &Robot,
@@ -259,7 +266,20 @@ fn log_step_motion(
 ) -> Result<i64> {
     let q = nalgebra::UnitQuaternion::from_rotation_matrix(&st.fixed_pose.rotation);
     let p = st.fixed_pose.translation.vector;
+    rec.set_time_sequence("climb", t);
+    rec.set_time_sequence("step", k as i64);
+    rec.log(
+        "world/climb/robot",
+        &Transform3D::from_translation_rotation(vec3(&p), quat(&q)),
+    )?;
+    rec.log(
+        "world/climb/fixed_foot",
+        &Points3D::new([vec3(&p)])
+            .with_colors([Color::from_rgb(255, 255, 255)])
+            .with_radii([1.2]),
+    )?;
     let cameras = step_cameras(robot, s, st);
+    let mut plots = StepPlots::default();
     for (m, (eye, look, hip)) in st.motion.steps.iter().zip(&cameras) {
         rec.set_time_sequence("climb", t);
         rec.set_time_sequence("step", k as i64);
@@ -270,19 +290,54 @@ fn log_step_motion(
                 .with_colors([Color::from_rgb(255, 60, 200)])
                 .with_radii([6.0]),
         )?;
-        rec.log(
-            "world/climb/robot",
-            &Transform3D::from_translation_rotation(vec3(&p), quat(&q)),
-        )?;
         log_robot(rec, "world/climb/robot", robot, &m.posture, &[])?;
-        rec.log(
-            "world/climb/fixed_foot",
-            &Points3D::new([vec3(&p)])
-                .with_colors([Color::from_rgb(255, 255, 255)])
-                .with_radii([1.2]),
-        )?;
-        log_posture_plots(rec, robot, m)?;
+        plots.push(robot, m, t);
         t += 1;
     }
+    plots.send(rec, k)?;
     Ok(t)
+}
+
+/// A step's plots (`plots/actuators/…`, `plots/separation`, as
+/// `plan.rs`'s `log_posture_plots` logs them sample by sample), kept
+/// to be sent as columns on `climb` and `step`.
+#[derive(Default)]
+struct StepPlots {
+    times: Vec<i64>,
+    lengths: [Vec<f64>; 8],
+    separation: Vec<f64>,
+}
+
+impl StepPlots {
+    fn push(&mut self, robot: &Robot, m: &PlanStep, t: i64) {
+        self.times.push(t);
+        for (column, seg) in self
+            .lengths
+            .iter_mut()
+            .zip(m.posture.actuator_segments(robot))
+        {
+            column.push((seg[1] - seg[0]).norm());
+        }
+        self.separation
+            .push(m.assessment.interference.min_separation);
+    }
+
+    fn send(&self, rec: &RecordingStream, k: usize) -> Result<()> {
+        let index = || {
+            [
+                TimeColumn::new_sequence("climb", self.times.iter().copied()),
+                TimeColumn::new_sequence("step", self.times.iter().map(|_| k as i64)),
+            ]
+        };
+        let column = |values: &[f64]| {
+            Scalars::new(values.iter().copied())
+                .columns_of_unit_batches()
+                .map_err(rerun::RecordingStreamError::from)
+        };
+        for (name, values) in ACTUATOR_NAMES.iter().zip(&self.lengths) {
+            rec.send_columns(format!("plots/actuators/{name}"), index(), column(values)?)?;
+        }
+        rec.send_columns("plots/separation", index(), column(&self.separation)?)?;
+        Ok(())
+    }
 }
