@@ -92,7 +92,10 @@ fn as_sweep_flag(e: Error) -> Error {
     };
     match e {
         Error::Invalid { key, reason } => Error::Invalid {
-            key: key.as_name().and_then(flag).map_or(key.clone(), Key::from),
+            key: match key.as_name().and_then(flag) {
+                Some(flag) => Key::from(flag),
+                None => key,
+            },
             reason,
         },
         other => other,

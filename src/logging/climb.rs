@@ -16,6 +16,7 @@ use rerun::{
 use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
 use super::error::Result;
 use super::follow::{FOLLOW_CAMERA, log_camera_pose, log_follow_camera, step_cameras};
+use super::plan::plot_values;
 use super::pose_plan::around;
 use super::workspace::log_scene;
 use super::{log_robot, quat, vec3};
@@ -298,8 +299,8 @@ fn log_step_motion(
     Ok(t)
 }
 
-/// A step's plots (`plots/actuators/…`, `plots/separation`, as
-/// `plan.rs`'s `log_posture_plots` logs them sample by sample), kept
+/// A step's plots (`plots/actuators/…`, `plots/separation`: the values
+/// `plan.rs`'s `log_posture_plots` logs sample by sample), kept
 /// to be sent as columns on `climb` and `step`.
 #[derive(Default)]
 struct StepPlots {
@@ -310,16 +311,12 @@ struct StepPlots {
 
 impl StepPlots {
     fn push(&mut self, robot: &Robot, m: &PlanStep, t: i64) {
+        let (lengths, separation) = plot_values(robot, m);
         self.times.push(t);
-        for (column, seg) in self
-            .lengths
-            .iter_mut()
-            .zip(m.posture.actuator_segments(robot))
-        {
-            column.push((seg[1] - seg[0]).norm());
+        for (column, length) in self.lengths.iter_mut().zip(lengths) {
+            column.push(length);
         }
-        self.separation
-            .push(m.assessment.interference.min_separation);
+        self.separation.push(separation);
     }
 
     fn send(&self, rec: &RecordingStream, k: usize) -> Result<()> {

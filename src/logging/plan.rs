@@ -58,20 +58,22 @@ fn joint_runs(steps: &[PlanStep]) -> Vec<&[PlanStep]> {
 /// smallest separation of the legs (`plots/separation`, cm) at the
 /// current time.
 pub(crate) fn log_posture_plots(rec: &RecordingStream, robot: &Robot, s: &PlanStep) -> Result<()> {
-    for (name, seg) in ACTUATOR_NAMES
-        .iter()
-        .zip(s.posture.actuator_segments(robot))
-    {
-        rec.log(
-            format!("plots/actuators/{name}"),
-            &Scalars::single((seg[1] - seg[0]).norm()),
-        )?;
+    let (lengths, separation) = plot_values(robot, s);
+    for (name, length) in ACTUATOR_NAMES.iter().zip(lengths) {
+        rec.log(format!("plots/actuators/{name}"), &Scalars::single(length))?;
     }
-    rec.log(
-        "plots/separation",
-        &Scalars::single(s.assessment.interference.min_separation),
-    )?;
+    rec.log("plots/separation", &Scalars::single(separation))?;
     Ok(())
+}
+
+/// What the plots show of a step: its actuator lengths (cm, in
+/// `ACTUATOR_NAMES`' order) and the legs' smallest separation (cm).
+pub(crate) fn plot_values(robot: &Robot, s: &PlanStep) -> ([f64; 8], f64) {
+    let lengths = s
+        .posture
+        .actuator_segments(robot)
+        .map(|seg| (seg[1] - seg[0]).norm());
+    (lengths, s.assessment.interference.min_separation)
 }
 
 /// Logs the joint-space segments of a plan over its route (static).

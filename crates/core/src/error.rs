@@ -120,14 +120,6 @@ impl Key {
             Key::Flag(_) => None,
         }
     }
-
-    /// The segments of a path key (none for a flag).
-    pub fn segments(&self) -> &[Segment] {
-        match self {
-            Key::Path(s) => s,
-            Key::Flag(_) => &[],
-        }
-    }
 }
 
 impl From<&str> for Key {

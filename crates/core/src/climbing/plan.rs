@@ -411,21 +411,23 @@ fn execute(
             None => {
                 out.motions_planned += 1;
                 let options = motion_options(graph, (&fixed, &from, &target));
-                let failure = match plan_step_from(robot, beams, &fixed, &start, &target, &options)
+                let planned = match plan_step_from(robot, beams, &fixed, &start, &target, &options)
                 {
-                    Ok(p) if p.plan.outcome == PlanOutcome::Found => {
-                        graph.motions.insert(key, p.plan.clone());
-                        None
-                    }
-                    Ok(p) => Some(p.plan.describe()),
-                    Err(e) => Some(e.to_string()),
+                    Ok(p) if p.plan.outcome == PlanOutcome::Found => Ok(p.plan),
+                    Ok(p) => Err(p.plan.describe()),
+                    Err(e) => Err(e.to_string()),
                 };
-                if let Some(why) = failure {
-                    out.motions_failed += 1;
-                    graph.failed_moves.push((fixed, from, target));
-                    return Err(((st, to), why));
+                match planned {
+                    Ok(motion) => {
+                        graph.motions.insert(key, motion.clone());
+                        motion
+                    }
+                    Err(why) => {
+                        out.motions_failed += 1;
+                        graph.failed_moves.push((fixed, from, target));
+                        return Err(((st, to), why));
+                    }
                 }
-                graph.motions[&key].clone()
             }
         };
         let step = ClimbStep {

@@ -11,31 +11,9 @@ use proptest::prelude::*;
 
 /// Independent separating-axis test of two boxes (15 axes), touching = intersecting.
 fn sat_intersects(a: &Obb, b: &Obb) -> bool {
-    let axes_a: Vec<Vector3<f64>> = (0..3).map(|k| a.axes.column(k).into_owned()).collect();
-    let axes_b: Vec<Vector3<f64>> = (0..3).map(|k| b.axes.column(k).into_owned()).collect();
-    let mut axes = axes_a.clone();
-    axes.extend(axes_b.iter().cloned());
-    for u in &axes_a {
-        for v in &axes_b {
-            let c = u.cross(v);
-            if c.norm() > 1e-9 {
-                axes.push(c.normalize());
-            }
-        }
-    }
-    let d = b.centre - a.centre;
-    for n in axes {
-        let ra: f64 = (0..3)
-            .map(|k| a.half_extents[k] * axes_a[k].dot(&n).abs())
-            .sum();
-        let rb: f64 = (0..3)
-            .map(|k| b.half_extents[k] * axes_b[k].dot(&n).abs())
-            .sum();
-        if d.dot(&n).abs() > ra + rb {
-            return false;
-        }
-    }
-    true
+    super::projection_overlaps(a, b, 1e-9)
+        .iter()
+        .all(|&overlap| overlap >= 0.0)
 }
 
 /// Whether growing or shrinking `b` by 1e-6 cm changes the independent

@@ -10,29 +10,8 @@ use nalgebra::{Matrix3, Vector3};
 /// their projections over the 15 candidate axes, each normalised (written
 /// from scratch with vector algebra, not the crate's SAT).
 fn overlap_depth(a: &Obb, b: &Obb) -> f64 {
-    let axes_a: Vec<Vector3<f64>> = (0..3).map(|k| a.axes.column(k).into_owned()).collect();
-    let axes_b: Vec<Vector3<f64>> = (0..3).map(|k| b.axes.column(k).into_owned()).collect();
-    let mut axes = axes_a.clone();
-    axes.extend(axes_b.iter().cloned());
-    for u in &axes_a {
-        for v in &axes_b {
-            let c = u.cross(v);
-            if c.norm() > 1e-6 {
-                axes.push(c.normalize());
-            }
-        }
-    }
-    let d = b.centre - a.centre;
-    axes.iter()
-        .map(|n| {
-            let ra: f64 = (0..3)
-                .map(|k| a.half_extents[k] * axes_a[k].dot(n).abs())
-                .sum();
-            let rb: f64 = (0..3)
-                .map(|k| b.half_extents[k] * axes_b[k].dot(n).abs())
-                .sum();
-            ra + rb - d.dot(n).abs()
-        })
+    super::projection_overlaps(a, b, 1e-6)
+        .into_iter()
         .fold(f64::INFINITY, f64::min)
 }
 
