@@ -51,6 +51,13 @@ pub(super) struct Graph<'a> {
     /// The moves whose motion failed: the fixed foot's foothold, the
     /// moving foot's from and to (`plan.rs`, `motion_options`).
     pub(super) failed_moves: Vec<(Foothold, Foothold, Foothold)>,
+    /// Whether a move like two or more failed ones is failed without
+    /// planning (`plan.rs`, `SKIP_AFTER`); on at a leg's start, off once
+    /// the leg found no route with it.
+    pub(super) skip_similar: bool,
+    /// The edges failed that way in this leg, restored when the leg
+    /// searches again without skipping.
+    pub(super) skipped: Vec<(Stance, Stance)>,
     /// Whether the last search stopped at [`ClimbOptions::max_stances`].
     pub(super) exhausted: bool,
     /// Whether the last search left a stance unexpanded at

@@ -87,6 +87,8 @@ pub fn climb_from(
         failed: HashSet::new(),
         motions: HashMap::new(),
         failed_moves: Vec::new(),
+        skip_similar: true,
+        skipped: Vec::new(),
         exhausted: false,
         depth_cut: false,
         over_budget: false,
@@ -104,6 +106,7 @@ pub fn climb_from(
         footholds_proved: 0,
         motions_planned: 0,
         motions_failed: 0,
+        motions_skipped: 0,
         legs: 1,
         goals_order: Vec::new(),
         time_s: 0.0,
@@ -206,10 +209,15 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
     // Motions that failed from each stance: past STUCK_FAILURES, the
     // posture the robot reaches it in is the trouble.
     let mut failed_from: HashMap<Stance, Vec<(Stance, Stance)>> = HashMap::new();
+    graph.skip_similar = true;
+    graph.skipped.clear();
     loop {
         let Some(route) = graph.route(start) else {
             if graph.over_budget {
                 return Leg::OverBudget;
+            }
+            if plan_skipped_moves(graph) {
+                continue;
             }
             // A search that ended for want of edges may have missed some:
             // the certified method proves the rejected pairs or finds them
@@ -236,7 +244,7 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
                         graph.failed.remove(&e);
                     }
                     if edge.0 == start {
-                        if posture.is_some() {
+                        if posture.is_some() && !plan_skipped_moves(graph) {
                             return Leg::Stuck(NoClimb::Stuck(last_failure));
                         }
                     } else if let Some(w) = route.windows(2).find(|w| w[1] == edge.0) {
@@ -253,6 +261,21 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
             }
         }
     }
+}
+
+/// When the leg skipped moves like failed ones ([`SKIP_AFTER`]) and then
+/// found no way on, they may have been the only way: skipping stops for
+/// the leg and their edges are restored, to be planned (true); false when
+/// nothing was skipped.
+fn plan_skipped_moves(graph: &mut Graph) -> bool {
+    if !graph.skip_similar || graph.skipped.is_empty() {
+        return false;
+    }
+    graph.skip_similar = false;
+    for e in std::mem::take(&mut graph.skipped) {
+        graph.failed.remove(&e);
+    }
+    true
 }
 
 /// Each step's candidates: the footholds tested from its fixed foothold,
@@ -337,30 +360,38 @@ const SIMILAR_CM: f64 = 10.0;
 /// it failed: 1/5.
 const SIMILAR_BUDGET_SHARE: usize = 5;
 
-/// The pose planner's options for the move of one foot from `from` to
-/// `to` while the other holds on `fixed`: the climb's, but a fifth of the
-/// RRT-Connect budget when a move like it failed before (each of the
-/// three footholds on the same face within [`SIMILAR_CM`] of the failed
-/// move's, whatever the yaw). Failures cluster: the footholds a lattice
-/// puts a few cm apart around an obstacle fail alike, each at the whole
-/// budget, and a route planned again after a failure tries the next of
-/// them; a move that succeeds mostly does so well within the smaller
-/// budget, and one that does not is one more failed edge.
-fn motion_options(
-    graph: &Graph,
-    (fixed, from, to): (&Foothold, &Foothold, &Foothold),
-) -> PosePlanOptions {
+/// Failed moves like a move past which it is failed without planning
+/// (while [`Graph::skip_similar`]).
+pub(super) const SKIP_AFTER: usize = 2;
+
+/// How many of the moves that failed are like the move of one foot from
+/// `from` to `to` while the other holds on `fixed`: each of the three
+/// footholds on the same face within [`SIMILAR_CM`] of the failed move's,
+/// whatever the yaw. Failures cluster: the footholds a lattice puts a few
+/// cm apart around an obstacle fail alike, and a route planned again after
+/// a failure tries the next of them.
+fn similar_failures(graph: &Graph, (fixed, from, to): (&Foothold, &Foothold, &Foothold)) -> usize {
     let near = |a: &Foothold, b: &Foothold| {
         a.beam == b.beam
             && a.face == b.face
             && (a.at[0] - b.at[0]).hypot(a.at[1] - b.at[1]) <= SIMILAR_CM
     };
-    let mut options = graph.options.motion;
-    if graph
+    graph
         .failed_moves
         .iter()
-        .any(|(f, a, t)| near(f, fixed) && near(a, from) && near(t, to))
-    {
+        .filter(|(f, a, t)| near(f, fixed) && near(a, from) && near(t, to))
+        .count()
+}
+
+/// The pose planner's options for a move `similar` failed moves are like
+/// ([`similar_failures`]): the climb's, but a fifth of the RRT-Connect
+/// budget when there is one. A move that succeeds mostly does so well
+/// within the smaller budget (the bridge's successful steps take
+/// 0.005–0.08 s, a failure at the whole budget 0.3–0.4 s), and one that
+/// does not is one more failed edge, found five times cheaper.
+fn motion_options(graph: &Graph, similar: usize) -> PosePlanOptions {
+    let mut options = graph.options.motion;
+    if similar > 0 {
         let budget = &mut options.joint.budget.max_iterations;
         *budget = (*budget / SIMILAR_BUDGET_SHARE).max(1);
     }
@@ -409,8 +440,19 @@ fn execute(
         let motion = match graph.motions.get(&key) {
             Some(motion) => motion.clone(),
             None => {
+                let similar = similar_failures(graph, (&fixed, &from, &target));
+                if graph.skip_similar && similar >= SKIP_AFTER {
+                    out.motions_skipped += 1;
+                    graph.skipped.push((st, to));
+                    return Err((
+                        (st, to),
+                        format!(
+                            "not planned: {similar} moves like it failed (each foothold on the same face within {SIMILAR_CM} cm)"
+                        ),
+                    ));
+                }
                 out.motions_planned += 1;
-                let options = motion_options(graph, (&fixed, &from, &target));
+                let options = motion_options(graph, similar);
                 let planned = match plan_step_from(robot, beams, &fixed, &start, &target, &options)
                 {
                     Ok(p) if p.plan.outcome == PlanOutcome::Found => Ok(p.plan),

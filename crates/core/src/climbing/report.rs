@@ -152,6 +152,8 @@ pub struct ClimbReport {
     pub motions_planned: usize,
     /// Motions that failed.
     pub motions_failed: usize,
+    /// Moves failed without planning, like two or more that failed.
+    pub motions_skipped: usize,
     /// The steps.
     pub steps: Vec<StepRecord>,
     /// The robot used.
@@ -255,6 +257,7 @@ impl ClimbReport {
             footholds_proved: climb.footholds_proved,
             motions_planned: climb.motions_planned,
             motions_failed: climb.motions_failed,
+            motions_skipped: climb.motions_skipped,
             steps,
             robot: robot_source,
             structure: structure_source,

@@ -271,6 +271,9 @@ pub struct Climb {
     pub motions_planned: usize,
     /// Motions that failed.
     pub motions_failed: usize,
+    /// Moves failed without planning: two or more moves like them had
+    /// failed (docs/climbing.md, "Failed motions").
+    pub motions_skipped: usize,
     /// Legs the climb was planned in: 1 when the search for the fewest
     /// steps over the whole climb ended within
     /// [`ClimbOptions::exact_pairs`], else one per reach of progress.
@@ -295,13 +298,14 @@ impl Climb {
                     }
                 }
                 format!(
-                    "climb: found, {} step(s), beams visited: {}; {} footholds, {} pairs tested, {} motions planned ({} failed), {:.2} s",
+                    "climb: found, {} step(s), beams visited: {}; {} footholds, {} pairs tested, {} motions planned ({} failed, {} more skipped), {:.2} s",
                     self.steps.len(),
                     beams.join(", "),
                     self.footholds,
                     self.footholds_tried,
                     self.motions_planned,
                     self.motions_failed,
+                    self.motions_skipped,
                     self.time_s
                 )
             }

@@ -218,6 +218,7 @@ fn plan_tour(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
         footholds_proved: 0,
         motions_planned: 0,
         motions_failed: 0,
+        motions_skipped: 0,
         legs: 0,
         goals_order: Vec::new(),
         time_s: 0.0,
@@ -230,6 +231,7 @@ fn plan_tour(robot: &Robot, s: &ClimbStructure, options: &ClimbOptions) -> Resul
                 out.footholds_proved += c.footholds_proved;
                 out.motions_planned += c.motions_planned;
                 out.motions_failed += c.motions_failed;
+                out.motions_skipped += c.motions_skipped;
                 out.legs += c.legs;
                 out.steps.extend(c.steps.into_iter().map(|mut st| {
                     st.leg = k;
