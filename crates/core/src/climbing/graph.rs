@@ -9,12 +9,12 @@ use super::face::Foothold;
 use super::file::{ClimbStructure, Foot, Goal};
 use super::open::{Key, Open, Popped, Stance};
 use super::search::ClimbOptions;
-use super::stance::{Reach, certify_reach, foothold_reach};
+use super::stance::{Reach, certify_reach, reach_seen, seen_by};
 use super::store::Holds;
 use crate::kinematics::Pose;
 use crate::planning::Plan;
 use crate::robot::Robot;
-use crate::structure::BeamSet;
+use crate::structure::{BeamSet, Structure};
 
 /// What a change of plane between the feet weighs among goal stances, in
 /// the travel's µm: 1 m.
@@ -26,6 +26,11 @@ pub(super) type MotionKey = ((Stance, Stance), Option<(Foot, [u64; 8])>);
 
 /// Entries whose edges are tested together, in parallel.
 const PREFETCH: usize = 32;
+
+/// Stances' obstacles kept at most ([`Graph::seen`]; about 25 kB each on
+/// a bridge, 90 boxes within a stance's reach): past it the cache starts
+/// again.
+const SEEN_KEPT: usize = 4096;
 
 /// The search's state: the footholds, their poses and distances to the
 /// goal, the tested pairs, the edges whose motion failed.
@@ -41,6 +46,12 @@ pub(super) struct Graph<'a> {
     pub(super) options: &'a ClimbOptions,
     /// The tested pairs (lower index first) and what the test found.
     pub(super) tested: HashMap<(usize, usize), Reach>,
+    /// The obstacle of each stance whose fixed foot holds on a foothold
+    /// (its index), as the pair tests see it (`stance.rs`, `seen_by`;
+    /// `None`: the foot's box is inside a beam), built once: a stance's
+    /// pairs are tested in batches, and its structure is a BVH over
+    /// the beams within its reach.
+    pub(super) seen: HashMap<usize, Option<Structure>>,
     pub(super) failed: HashSet<(Stance, Stance)>,
     /// The motions planned so far that were found, by edge and the posture
     /// the robot began them in (none: from the stance's pose): a route
@@ -88,23 +99,49 @@ impl Graph<'_> {
         if let Some(&r) = self.tested.get(&key) {
             return r == Reach::Reachable;
         }
+        self.see(vec![self.oriented(key).0]);
         let r = self.test(key);
         self.tested.insert(key, r);
         r == Reach::Reachable
     }
 
-    /// The emptiness test of the pair `key` (the lower index fixed),
-    /// seeded by the pair.
-    fn test(&self, key: (usize, usize)) -> Reach {
+    /// The pair `key` as its emptiness test takes it: (fixed, moving)
+    /// foothold indices and the seed.
+    fn oriented(&self, key: (usize, usize)) -> (usize, usize, u64) {
         let list = &self.holds.list;
         let (fixed, _, seed) = self.options.pair_test(list[key.0], list[key.1]);
-        let (i, j) = if fixed == list[key.0] {
-            key
+        if fixed == list[key.0] {
+            (key.0, key.1, seed)
         } else {
-            (key.1, key.0)
-        };
+            (key.1, key.0, seed)
+        }
+    }
+
+    /// Builds, in parallel, the obstacles of the stances fixed on
+    /// `fixed` (foothold indices) not yet in [`Graph::seen`].
+    fn see(&mut self, mut fixed: Vec<usize>) {
+        use rayon::prelude::*;
+        fixed.sort_unstable();
+        fixed.dedup();
+        if self.seen.len() + fixed.len() > SEEN_KEPT {
+            self.seen.clear();
+        }
+        fixed.retain(|i| !self.seen.contains_key(i));
+        let (robot, beams, poses) = (self.robot, &self.s.beams, &self.holds.poses);
+        let built: Vec<(usize, Option<Structure>)> = fixed
+            .into_par_iter()
+            .map(|i| (i, seen_by(robot, beams, &poses[i])))
+            .collect();
+        self.seen.extend(built);
+    }
+
+    /// The emptiness test of the pair `key`, seeded by the pair; the
+    /// fixed foothold's obstacle must be in [`Graph::seen`].
+    fn test(&self, key: (usize, usize)) -> Reach {
+        let (i, j, seed) = self.oriented(key);
+        let seen = self.seen[&i].as_ref();
         let (a, b) = (&self.holds.poses[i], &self.holds.poses[j]);
-        foothold_reach(self.robot, &self.s.beams, a, b, self.options.samples, seed)
+        reach_seen(self.robot, seen, a, b, self.options.samples, seed)
     }
 
     /// Submits, in parallel, the pairs the test rejected among `keys` (all
@@ -123,12 +160,14 @@ impl Graph<'_> {
             None => self.tested.keys().copied().filter(rejected).collect(),
         };
         todo.sort_unstable();
+        self.see(todo.iter().map(|k| k.0).collect());
         let this = &*self;
         let answers: Vec<((usize, usize), Reach)> = todo
             .into_par_iter()
             .map(|k| {
                 let (a, b) = (&this.holds.poses[k.0], &this.holds.poses[k.1]);
-                (k, certify_reach(this.robot, &this.s.beams, a, b, &options))
+                let seen = this.seen[&k.0].as_ref();
+                (k, certify_reach(this.robot, seen, a, b, &options))
             })
             .collect();
         let found = answers.iter().filter(|a| a.1 == Reach::Reachable).count();
@@ -287,6 +326,7 @@ impl Graph<'_> {
         keys.sort_unstable();
         keys.dedup();
         if !keys.is_empty() {
+            self.see(keys.iter().map(|&k| self.oriented(k).0).collect());
             let this = &*self;
             let answers: Vec<Reach> = keys.par_iter().map(|&k| this.test(k)).collect();
             self.tested.extend(keys.into_iter().zip(answers));

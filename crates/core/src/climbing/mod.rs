@@ -36,7 +36,7 @@ pub use search::{
 pub use sections::Section;
 pub use stance::{Reach, foothold_reach, structure_in};
 #[cfg(test)]
-pub(crate) use stance::{certify_reach, postures_at};
+pub(crate) use stance::{certify_reach, postures_at, seen_by};
 #[cfg(test)]
 pub(crate) use step::plan_step;
 pub use step::world_pose;

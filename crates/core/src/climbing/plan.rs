@@ -84,6 +84,7 @@ pub fn climb_from(
         psi_max,
         options,
         tested: HashMap::new(),
+        seen: HashMap::new(),
         failed: HashSet::new(),
         motions: HashMap::new(),
         failed_moves: Vec::new(),

@@ -52,12 +52,36 @@ pub fn foothold_reach(
     samples: usize,
     seed: u64,
 ) -> Reach {
-    let Some((structure, rel)) = seen_from(robot, beams, fixed, target) else {
+    let seen = seen_by(robot, beams, fixed);
+    reach_seen(robot, seen.as_ref(), fixed, target, samples, seed)
+}
+
+/// The obstacle of the stance whose fixed foot is at world pose `fixed`,
+/// as [`foothold_reach`] and [`certify_reach`] see it ([`structure_in`],
+/// both feet holding under gravity); `None` when that foot's box is inside
+/// a beam. Built once per fixed foothold by the climb's search.
+pub(crate) fn seen_by(robot: &Robot, beams: &BeamSet, fixed: &Pose) -> Option<Structure> {
+    // The moving foot stands on its face there: both feet hold.
+    structure_in(robot, fixed, beams)
+        .ok()
+        .map(Structure::with_both_feet)
+}
+
+/// [`foothold_reach`] with the stance's obstacle `seen` ([`seen_by`] of
+/// `fixed`).
+pub(crate) fn reach_seen(
+    robot: &Robot,
+    seen: Option<&Structure>,
+    fixed: &Pose,
+    target: &Pose,
+    samples: usize,
+    seed: u64,
+) -> Reach {
+    let Some(structure) = seen else {
         return Reach::Unreachable;
     };
-    // The moving foot stands on its face there: both feet hold.
-    let structure = structure.with_both_feet();
-    match reachable_at(robot, &structure, &rel, samples, seed) {
+    let rel = relative_pose(fixed, target);
+    match reachable_at(robot, structure, &rel, samples, seed) {
         Some(_) => Reach::Reachable,
         None => Reach::Unreachable,
     }
@@ -70,19 +94,21 @@ pub fn foothold_reach(
 /// [`Reach::Proved`] when R_σ is empty on every branch at the relative
 /// pose, else [`Reach::Unreachable`] (undecided, or a fixed foot inside a
 /// beam: no claim).
+/// The stance's obstacle is `seen` ([`seen_by`] of `fixed`).
 pub(crate) fn certify_reach(
     robot: &Robot,
-    beams: &BeamSet,
+    seen: Option<&Structure>,
     fixed: &Pose,
     target: &Pose,
     options: &CertifyOptions,
 ) -> Reach {
-    let Some((structure, rel)) = seen_from(robot, beams, fixed, target) else {
+    let Some(structure) = seen else {
         return Reach::Unreachable;
     };
+    let rel = relative_pose(fixed, target);
     let mut all_empty = true;
     for &branch in InverseKinematics::new(robot, &rel).branches() {
-        match certify_pose(robot, &structure, &rel, branch, options, false).0 {
+        match certify_pose(robot, structure, &rel, branch, options, false).0 {
             // The proofs know nothing of statics: under gravity a posture
             // they find proves nothing, an empty R_σ still does (gravity
             // only adds a constraint).
@@ -97,19 +123,6 @@ pub(crate) fn certify_reach(
     } else {
         Reach::Unreachable
     }
-}
-
-/// The stance's obstacle and the moving foot's pose relative to the
-/// fixed one, both in the fixed foot's frame; `None` when the fixed foot's
-/// box is inside a beam.
-fn seen_from(
-    robot: &Robot,
-    beams: &BeamSet,
-    fixed: &Pose,
-    target: &Pose,
-) -> Option<(Structure, Pose)> {
-    let structure = structure_in(robot, fixed, beams).ok()?;
-    Some((structure, relative_pose(fixed, target)))
 }
 
 /// The beams in the frame of a foot at world pose `fixed` (the model's

@@ -423,7 +423,8 @@ fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
     for (j, target) in poses.iter().enumerate().skip(1).step_by(2) {
         let fixed = &poses[0];
         let sampled = foothold_reach(&robot, &s.beams, fixed, target, 500, j as u64);
-        let certified = certify_reach(&robot, &s.beams, fixed, target, &options);
+        let seen = crate::climbing::seen_by(&robot, &s.beams, fixed);
+        let certified = certify_reach(&robot, seen.as_ref(), fixed, target, &options);
         if sampled == Reach::Reachable {
             reachable += 1;
             assert_ne!(
