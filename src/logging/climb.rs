@@ -15,11 +15,11 @@ use rerun::{
 
 use super::blueprint::{self, Eye, Node, TimeSettings, View, ViewKind};
 use super::error::Result;
-use super::follow::{FOLLOW_CAMERA, log_camera_pose, log_follow_camera, step_cameras};
+use super::follow::{FOLLOW_CAMERA, log_follow_camera, step_cameras};
 use super::plan::plot_values;
 use super::pose_plan::around;
 use super::workspace::log_scene;
-use super::{log_robot, quat, vec3};
+use super::{RobotColumns, quat, vec3};
 use crate::climbing::{Climb, ClimbOutcome, ClimbStep, ClimbStructure, Reach, world_pose};
 use crate::kinematics::ACTUATOR_NAMES;
 use crate::planning::PlanStep;
@@ -68,6 +68,10 @@ fn layout(s: &ClimbStructure) -> Node {
 
 /// Where the overview marks the robot (a large dot at the hip).
 const MARKER: &str = "world/climb/marker";
+
+/// The robot's entity: its frame {A} is the fixed foot's, a transform
+/// logged at each step's first sample.
+const ROBOT: &str = "world/climb/robot";
 
 /// The names of the beams the climb stands on (the follow view only).
 const LABELS: &str = "world/climb/labels";
@@ -178,6 +182,14 @@ pub fn log_climb(
     log_follow_camera(rec)?;
     log_labels(rec, robot, s, climb)?;
     log_stances_and_traces(rec, robot, s, climb)?;
+    // What the steps' columns do not carry: colours, radii, labels.
+    RobotColumns::log_style(rec, ROBOT)?;
+    rec.log_static(
+        MARKER,
+        &Points3D::update_fields()
+            .with_colors([Color::from_rgb(255, 60, 200)])
+            .with_radii([6.0]),
+    )?;
     let mut t = 0i64;
     for (k, st) in climb.steps.iter().enumerate() {
         rec.set_time_sequence("climb", t);
@@ -270,7 +282,7 @@ fn log_step_motion(
     rec.set_time_sequence("climb", t);
     rec.set_time_sequence("step", k as i64);
     rec.log(
-        "world/climb/robot",
+        ROBOT,
         &Transform3D::from_translation_rotation(vec3(&p), quat(&q)),
     )?;
     rec.log(
@@ -281,21 +293,30 @@ fn log_step_motion(
     )?;
     let cameras = step_cameras(robot, s, st);
     let mut plots = StepPlots::default();
+    let mut poses = RobotColumns::default();
+    let (mut eyes, mut turns, mut hips) = (Vec::new(), Vec::new(), Vec::new());
     for (m, (eye, look, hip)) in st.motion.steps.iter().zip(&cameras) {
-        rec.set_time_sequence("climb", t);
-        rec.set_time_sequence("step", k as i64);
-        log_camera_pose(rec, eye, look)?;
-        rec.log(
-            MARKER,
-            &Points3D::new([vec3(hip)])
-                .with_colors([Color::from_rgb(255, 60, 200)])
-                .with_radii([6.0]),
-        )?;
-        log_robot(rec, "world/climb/robot", robot, &m.posture, &[])?;
+        eyes.push(vec3(eye));
+        turns.push(quat(&nalgebra::UnitQuaternion::from_matrix(look)));
+        hips.push(vec3(hip));
+        poses.push(robot, &m.posture);
         plots.push(robot, m, t);
         t += 1;
     }
-    plots.send(rec, k)?;
+    let index = plots.index(k);
+    let camera = Transform3D::update_fields()
+        .with_many_translation(eyes)
+        .with_many_quaternion(turns)
+        .columns_of_unit_batches()
+        .map_err(rerun::RecordingStreamError::from)?;
+    rec.send_columns(FOLLOW_CAMERA, index.clone(), camera)?;
+    let marker = Points3D::update_fields()
+        .with_positions(hips)
+        .columns_of_unit_batches()
+        .map_err(rerun::RecordingStreamError::from)?;
+    rec.send_columns(MARKER, index.clone(), marker)?;
+    poses.send(rec, ROBOT, &index)?;
+    plots.send(rec, &index)?;
     Ok(t)
 }
 
@@ -319,22 +340,32 @@ impl StepPlots {
         self.separation.push(separation);
     }
 
-    fn send(&self, rec: &RecordingStream, k: usize) -> Result<()> {
-        let index = || {
-            [
-                TimeColumn::new_sequence("climb", self.times.iter().copied()),
-                TimeColumn::new_sequence("step", self.times.iter().map(|_| k as i64)),
-            ]
-        };
+    /// The rows' times on `climb` and `step` (step `k`).
+    fn index(&self, k: usize) -> Vec<TimeColumn> {
+        vec![
+            TimeColumn::new_sequence("climb", self.times.iter().copied()),
+            TimeColumn::new_sequence("step", self.times.iter().map(|_| k as i64)),
+        ]
+    }
+
+    fn send(&self, rec: &RecordingStream, index: &[TimeColumn]) -> Result<()> {
         let column = |values: &[f64]| {
             Scalars::new(values.iter().copied())
                 .columns_of_unit_batches()
                 .map_err(rerun::RecordingStreamError::from)
         };
         for (name, values) in ACTUATOR_NAMES.iter().zip(&self.lengths) {
-            rec.send_columns(format!("plots/actuators/{name}"), index(), column(values)?)?;
+            rec.send_columns(
+                format!("plots/actuators/{name}"),
+                index.to_vec(),
+                column(values)?,
+            )?;
         }
-        rec.send_columns("plots/separation", index(), column(&self.separation)?)?;
+        rec.send_columns(
+            "plots/separation",
+            index.to_vec(),
+            column(&self.separation)?,
+        )?;
         Ok(())
     }
 }

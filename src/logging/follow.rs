@@ -5,11 +5,10 @@
 //! over the view's eye). Its direction is fixed for a step (no jitter while
 //! the robot moves), off the fixed foot's face and to the side of the step.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-use rerun::{Pinhole, RecordingStream, Transform3D};
+use nalgebra::{Matrix3, Vector3};
+use rerun::{Pinhole, RecordingStream};
 
 use super::error::Result;
-use super::{quat, vec3};
 use crate::climbing::{ClimbStep, ClimbStructure};
 use crate::collision::{Part, RobotBoxes};
 use crate::kinematics::Posture;
@@ -149,14 +148,4 @@ pub fn step_cameras(
     hips.into_iter()
         .map(|hip| (hip + direction * distance, look, hip))
         .collect()
-}
-
-/// Logs the follow camera's pose (eye, rotation) at the current time.
-pub fn log_camera_pose(rec: &RecordingStream, eye: &Vector3<f64>, r: &Matrix3<f64>) -> Result<()> {
-    let q = UnitQuaternion::from_matrix(r);
-    rec.log(
-        FOLLOW_CAMERA,
-        &Transform3D::from_translation_rotation(vec3(eye), quat(&q)),
-    )?;
-    Ok(())
 }

@@ -52,6 +52,7 @@ pub use self::error::{Error, Result};
 pub use self::follow::{FOLLOW_CAMERA, FOLLOW_FOV_DEG};
 pub use self::plan::{log_plan, log_plan_in};
 pub use self::pose_plan::log_pose_plan;
+pub(crate) use self::robot::RobotColumns;
 pub use self::robot::{log_robot, log_robot_as};
 pub use self::trajectory::{log_attempt_static, log_closed, log_inspections, log_trajectory};
 pub use self::workspace::{log_forward, log_scene, log_workspace};

@@ -1,6 +1,6 @@
 //! A posture of the robot: its collision boxes, actuators, hip and hip axes.
 
-use rerun::{Arrows3D, Boxes3D, Color, FillMode, LineStrips3D, RecordingStream};
+use rerun::{Arrows3D, Boxes3D, Color, FillMode, LineStrips3D, RecordingStream, TimeColumn};
 
 use super::error::Result;
 use super::{BODY_ALPHA, FOOT_ALPHA, colors, quat, vec3};
@@ -36,31 +36,37 @@ fn part_boxes(robot: &Robot, q: &Posture, highlight: &[Part]) -> Vec<(Part, Boxe
         .into_iter()
         .map(|part| {
             let b = boxes.part(part);
-            let leg_color = match part {
-                Part::FootA | Part::BodyA => colors::LEG_A,
-                Part::FootB | Part::BodyB => colors::LEG_B,
-                Part::Hip => colors::HIP_BOX,
-            };
-            let c = if highlight.contains(&part) {
-                colors::COLLISION
-            } else {
-                leg_color
-            };
-            let alpha = if matches!(part, Part::BodyA | Part::BodyB | Part::Hip) {
-                BODY_ALPHA
-            } else {
-                FOOT_ALPHA
-            };
             let drawn =
                 Boxes3D::from_centers_and_half_sizes([vec3(&b.centre)], [vec3(&b.half_extents)])
                     .with_quaternions([quat(&b.quaternion())])
-                    .with_colors([Color::from_unmultiplied_rgba(c[0], c[1], c[2], alpha)])
+                    .with_colors([part_color(part, highlight.contains(&part))])
                     .with_fill_mode(FillMode::Solid)
                     .with_labels([part.name()])
                     .with_show_labels(false);
             (part, drawn)
         })
         .collect()
+}
+
+/// A box's colour: its leg's (red when `highlighted`), bodies and hip
+/// more translucent than the feet.
+fn part_color(part: Part, highlighted: bool) -> Color {
+    let leg_color = match part {
+        Part::FootA | Part::BodyA => colors::LEG_A,
+        Part::FootB | Part::BodyB => colors::LEG_B,
+        Part::Hip => colors::HIP_BOX,
+    };
+    let c = if highlighted {
+        colors::COLLISION
+    } else {
+        leg_color
+    };
+    let alpha = if matches!(part, Part::BodyA | Part::BodyB | Part::Hip) {
+        BODY_ALPHA
+    } else {
+        FOOT_ALPHA
+    };
+    Color::from_unmultiplied_rgba(c[0], c[1], c[2], alpha)
 }
 
 /// [`log_robot`], as static data when `as_static` (visible on every timeline step).
@@ -83,43 +89,174 @@ pub fn log_robot_as(
     for (part, boxes) in part_boxes(robot, q, highlight) {
         log(format!("{base}/{}", part.name()), &boxes)?;
     }
-    let segments = q.actuator_segments(robot);
-    let (lo, hi) = (robot.l_min() - LIMIT_SLACK, robot.l_max() + LIMIT_SLACK);
-    let rgb = |c: [u8; 3]| Color::from_rgb(c[0], c[1], c[2]);
+    let (strips, strip_colors) = actuator_lines(robot, q);
     log(
         format!("{base}/actuators"),
-        &LineStrips3D::new(
-            segments
-                .iter()
-                .map(|s| [vec3(&s[0].coords), vec3(&s[1].coords)]),
-        )
-        .with_colors(segments.iter().enumerate().map(|(k, s)| {
-            let len = (s[1] - s[0]).norm();
-            if len < lo || len > hi {
-                let [r, g, b, _] = colors::COLLISION;
-                Color::from_rgb(r, g, b)
-            } else if k < 4 {
-                rgb(colors::ACTUATOR_A)
-            } else {
-                rgb(colors::ACTUATOR_B)
-            }
-        }))
-        .with_radii([ACTUATOR_RADIUS])
-        .with_labels(ACTUATOR_NAMES)
-        .with_show_labels(false),
+        &LineStrips3D::new(strips)
+            .with_colors(strip_colors)
+            .with_radii([ACTUATOR_RADIUS])
+            .with_labels(ACTUATOR_NAMES)
+            .with_show_labels(false),
     )?;
-    let f = LinkFrames::new(robot, q);
-    let ha = f.distal_a.translation.vector;
-    let hb = f.distal_b.translation.vector;
-    let axis_a = f.distal_a.rotation * nalgebra::Vector3::y() * HIP_AXIS_LENGTH;
-    let axis_b = f.distal_b.rotation * nalgebra::Vector3::y() * HIP_AXIS_LENGTH;
+    let (vectors, origins) = hip_axes(robot, q);
     log(
         format!("{base}/hip_axes"),
-        &Arrows3D::from_vectors([vec3(&axis_a), vec3(&axis_b)])
-            .with_origins([vec3(&ha), vec3(&hb)])
+        &Arrows3D::from_vectors(vectors)
+            .with_origins(origins)
             .with_colors(colors::HIP_AXES.map(rgb))
             .with_labels(["hip axis A", "hip axis B"])
             .with_show_labels(false),
     )?;
     Ok(())
+}
+
+/// An sRGB colour from its three bytes.
+fn rgb(c: [u8; 3]) -> Color {
+    Color::from_rgb(c[0], c[1], c[2])
+}
+
+/// The eight actuators at posture `q` as drawn (frame {A}, cm): each a
+/// segment, red when outside its limits, else its leg's colour.
+fn actuator_lines(robot: &Robot, q: &Posture) -> ([[[f32; 3]; 2]; 8], [Color; 8]) {
+    let segments = q.actuator_segments(robot);
+    let (lo, hi) = (robot.l_min() - LIMIT_SLACK, robot.l_max() + LIMIT_SLACK);
+    let strips = segments.map(|s| [vec3(&s[0].coords), vec3(&s[1].coords)]);
+    let mut k = 0;
+    let colours = segments.map(|s| {
+        let len = (s[1] - s[0]).norm();
+        let c = if len < lo || len > hi {
+            let [r, g, b, _] = colors::COLLISION;
+            Color::from_rgb(r, g, b)
+        } else if k < 4 {
+            rgb(colors::ACTUATOR_A)
+        } else {
+            rgb(colors::ACTUATOR_B)
+        };
+        k += 1;
+        c
+    });
+    (strips, colours)
+}
+
+/// Both hip axes at posture `q` (frame {A}, cm): the arrows' vectors
+/// ([`HIP_AXIS_LENGTH`] along each distal frame's y) and origins (the hip
+/// pivots).
+fn hip_axes(robot: &Robot, q: &Posture) -> ([[f32; 3]; 2], [[f32; 3]; 2]) {
+    let f = LinkFrames::new(robot, q);
+    let axis = |d: &crate::kinematics::Pose| d.rotation * nalgebra::Vector3::y() * HIP_AXIS_LENGTH;
+    (
+        [vec3(&axis(&f.distal_a)), vec3(&axis(&f.distal_b))],
+        [
+            vec3(&f.distal_a.translation.vector),
+            vec3(&f.distal_b.translation.vector),
+        ],
+    )
+}
+
+/// A motion's postures under one entity path, kept to be sent as columns
+/// ([`RobotColumns::send`]): what [`log_robot`] logs at each sample that
+/// changes with the posture (the boxes' centres, half sizes and
+/// orientations, the actuators' segments and colours, the hip axes); the
+/// rest (box colours, fill, labels, radii) is logged once, static, by
+/// [`RobotColumns::log_style`].
+#[derive(Default)]
+pub(crate) struct RobotColumns {
+    boxes: [BoxColumn; 5],
+    strips: Vec<[[f32; 3]; 2]>,
+    strip_colors: Vec<Color>,
+    axes: Vec<[f32; 3]>,
+    axis_origins: Vec<[f32; 3]>,
+    rows: usize,
+}
+
+/// One box's centres, half sizes and orientations (frame {A}, cm).
+#[derive(Default)]
+struct BoxColumn {
+    centres: Vec<[f32; 3]>,
+    halves: Vec<[f32; 3]>,
+    turns: Vec<rerun::Quaternion>,
+}
+
+impl RobotColumns {
+    /// Logs under `base`, static, what [`log_robot`] draws the same at
+    /// every posture (no part highlighted): the boxes' colours, fill and
+    /// labels, the actuators' radius and labels, the hip axes' colours and
+    /// labels.
+    pub(crate) fn log_style(rec: &RecordingStream, base: &str) -> Result<()> {
+        for part in Part::ALL {
+            rec.log_static(
+                format!("{base}/{}", part.name()),
+                &Boxes3D::update_fields()
+                    .with_colors([part_color(part, false)])
+                    .with_fill_mode(FillMode::Solid)
+                    .with_labels([part.name()])
+                    .with_show_labels(false),
+            )?;
+        }
+        rec.log_static(
+            format!("{base}/actuators"),
+            &LineStrips3D::update_fields()
+                .with_radii([ACTUATOR_RADIUS])
+                .with_labels(ACTUATOR_NAMES)
+                .with_show_labels(false),
+        )?;
+        rec.log_static(
+            format!("{base}/hip_axes"),
+            &Arrows3D::update_fields()
+                .with_colors(colors::HIP_AXES.map(rgb))
+                .with_labels(["hip axis A", "hip axis B"])
+                .with_show_labels(false),
+        )?;
+        Ok(())
+    }
+
+    /// Adds posture `q`'s row.
+    pub(crate) fn push(&mut self, robot: &Robot, q: &Posture) {
+        let boxes = RobotBoxes::new(robot, q);
+        for (column, part) in self.boxes.iter_mut().zip(Part::ALL) {
+            let b = boxes.part(part);
+            column.centres.push(vec3(&b.centre));
+            column.halves.push(vec3(&b.half_extents));
+            column.turns.push(quat(&b.quaternion()));
+        }
+        let (strips, colours) = actuator_lines(robot, q);
+        self.strips.extend(strips);
+        self.strip_colors.extend(colours);
+        let (vectors, origins) = hip_axes(robot, q);
+        self.axes.extend(vectors);
+        self.axis_origins.extend(origins);
+        self.rows += 1;
+    }
+
+    /// Sends the rows under `base` (as [`log_robot`]'s entities) at the
+    /// times `index` gives, one per row.
+    pub(crate) fn send(
+        &self,
+        rec: &RecordingStream,
+        base: &str,
+        index: &[TimeColumn],
+    ) -> Result<()> {
+        for (column, part) in self.boxes.iter().zip(Part::ALL) {
+            let boxes = Boxes3D::update_fields()
+                .with_centers(column.centres.iter().copied())
+                .with_half_sizes(column.halves.iter().copied())
+                .with_quaternions(column.turns.iter().copied())
+                .columns_of_unit_batches()
+                .map_err(rerun::RecordingStreamError::from)?;
+            rec.send_columns(format!("{base}/{}", part.name()), index.to_vec(), boxes)?;
+        }
+        let strips = LineStrips3D::update_fields()
+            .with_strips(self.strips.iter().copied())
+            .with_colors(self.strip_colors.iter().copied())
+            .columns(std::iter::repeat_n(8, self.rows))
+            .map_err(rerun::RecordingStreamError::from)?;
+        rec.send_columns(format!("{base}/actuators"), index.to_vec(), strips)?;
+        let axes = Arrows3D::update_fields()
+            .with_vectors(self.axes.iter().copied())
+            .with_origins(self.axis_origins.iter().copied())
+            .columns(std::iter::repeat_n(2, self.rows))
+            .map_err(rerun::RecordingStreamError::from)?;
+        rec.send_columns(format!("{base}/hip_axes"), index.to_vec(), axes)?;
+        Ok(())
+    }
 }
