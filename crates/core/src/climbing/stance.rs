@@ -106,15 +106,19 @@ pub(crate) fn certify_reach(
         return Reach::Unreachable;
     };
     let rel = relative_pose(fixed, target);
+    let under_gravity = structure.support().is_some();
     let mut all_empty = true;
     for &branch in InverseKinematics::new(robot, &rel).branches() {
         match certify_pose(robot, structure, &rel, branch, options, false).0 {
             // The proofs know nothing of statics: under gravity a posture
             // they find proves nothing, an empty R_σ still does (gravity
-            // only adds a constraint).
-            Verdict::Reachable(_) if structure.support().is_some() => all_empty = false,
+            // only adds a constraint). Such a branch leaves the pair
+            // unproved whatever the others give: no more is certified.
+            Verdict::Reachable(_) if under_gravity => return Reach::Unreachable,
             Verdict::Reachable(_) => return Reach::Reachable,
             Verdict::Unreachable { .. } => {}
+            // Under gravity no later branch can give a witness either.
+            Verdict::Undecided { .. } if under_gravity => return Reach::Unreachable,
             Verdict::Undecided { .. } => all_empty = false,
         }
     }
