@@ -67,6 +67,19 @@ pub(crate) struct AngleFrame {
 
 /// The last leg-B angle frame computed by [`NodeProblem::feasible_cached`],
 /// with its setup and (φ1B, αB); valid for every node of that setup.
+/// The constraints a decision is tested against beyond the legs' limits
+/// (and the hip reach).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Checks {
+    /// None: the limits alone.
+    Limits,
+    /// Interference, the beams and (under gravity) statics: feasibility.
+    All,
+    /// Statics alone, for a decision known free of interference and of the
+    /// beams at the node.
+    Statics,
+}
+
 #[derive(Debug, Clone, Default)]
 pub(crate) struct FrameCache {
     /// (the setup's address, φ1B, αB): frames depend on the orientation.
@@ -211,11 +224,14 @@ impl<'a> NodeProblem<'a> {
         if interference && self.blocked {
             return false;
         }
+        let checks = if interference {
+            Checks::All
+        } else {
+            Checks::Limits
+        };
         let alpha_b = self.fixed_alpha_b().unwrap_or(dv.alpha_b);
         match self.angle_frame(dv.phi1_b, alpha_b) {
-            Some(f) => {
-                self.leg_b_and_hip(&f).contains(dv.psi_b) && self.rest(&f, dv.psi_b, interference)
-            }
+            Some(f) => self.leg_b_and_hip(&f).contains(dv.psi_b) && self.rest(&f, dv.psi_b, checks),
             None => false,
         }
     }
@@ -225,6 +241,17 @@ impl<'a> NodeProblem<'a> {
     /// on the node): the continuation tests the same copied witness at node
     /// after node.
     pub(crate) fn feasible_cached(&self, dv: &Decision, cache: &mut FrameCache) -> bool {
+        self.cached(dv, cache, Checks::All)
+    }
+
+    /// [`NodeProblem::feasible_cached`] for a decision known free of
+    /// interference and of the beams at this node (a witness of the same
+    /// structure without gravity): the limits and statics alone.
+    pub(crate) fn holds_cached(&self, dv: &Decision, cache: &mut FrameCache) -> bool {
+        self.cached(dv, cache, Checks::Statics)
+    }
+
+    fn cached(&self, dv: &Decision, cache: &mut FrameCache, checks: Checks) -> bool {
         if self.blocked {
             return false;
         }
@@ -235,7 +262,7 @@ impl<'a> NodeProblem<'a> {
             cache.key = Some(key);
         }
         match &cache.frame {
-            Some(f) => self.leg_b_and_hip(f).contains(dv.psi_b) && self.rest(f, dv.psi_b, true),
+            Some(f) => self.leg_b_and_hip(f).contains(dv.psi_b) && self.rest(f, dv.psi_b, checks),
             None => false,
         }
     }
@@ -244,7 +271,7 @@ impl<'a> NodeProblem<'a> {
     /// satisfy leg B's limits and the hip reach.
     #[inline]
     pub(crate) fn feasible_in(&self, f: &AngleFrame, psi_b: f64) -> bool {
-        !self.blocked && self.rest(f, psi_b, true)
+        !self.blocked && self.rest(f, psi_b, Checks::All)
     }
 
     /// Leg B's angles within limits: the frame of (φ1B, αB), else `None`.
@@ -342,10 +369,10 @@ impl<'a> NodeProblem<'a> {
         f.leg_b.intersect(&hip)
     }
 
-    /// Leg A's limits and (optionally) the box tests, at a ψB that already
+    /// Leg A's limits and the further `checks`, at a ψB that already
     /// satisfies leg B's limits and the hip reach.
     #[inline]
-    fn rest(&self, f: &AngleFrame, psi_b: f64, interference: bool) -> bool {
+    fn rest(&self, f: &AngleFrame, psi_b: f64, checks: Checks) -> bool {
         let p = &self.position;
         // t cos θA: constant in case 2, where the hip height is p_z.
         let (sin_ta, hip_offset) = if self.setup.fixed.is_none() {
@@ -388,23 +415,25 @@ impl<'a> NodeProblem<'a> {
         if psi_a > length_upper_sc(robot, sc1, sc2) || psi_a < length_lower_sc(robot, sc1, sc2) {
             return false;
         }
-        if !interference {
+        if checks == Checks::Limits {
             return true;
         }
-        let (body_a, body_b) = self.bodies(f, psi_b, [s1a, c1a], psi_a);
-        if self.legs_interfere(&body_a, &body_b) {
-            return false;
-        }
-        let hip = || {
-            let theta = [hip_offset / self.setup.t, sin_ta];
-            Obb::hip(robot, &Vector3::new(qx, qy, 0.0), &hip_axes(theta, f.hip))
-        };
-        let feet = [&self.setup.foot_a, &self.foot_b];
-        if self
-            .pieces
-            .robot_hits(&self.setup.pieces, feet, &body_a, &body_b, hip)
-        {
-            return false;
+        if checks == Checks::All {
+            let (body_a, body_b) = self.bodies(f, psi_b, [s1a, c1a], psi_a);
+            if self.legs_interfere(&body_a, &body_b) {
+                return false;
+            }
+            let hip = || {
+                let theta = [hip_offset / self.setup.t, sin_ta];
+                Obb::hip(robot, &Vector3::new(qx, qy, 0.0), &hip_axes(theta, f.hip))
+            };
+            let feet = [&self.setup.foot_a, &self.foot_b];
+            if self
+                .pieces
+                .robot_hits(&self.setup.pieces, feet, &body_a, &body_b, hip)
+            {
+                return false;
+            }
         }
         let Some(support) = &self.setup.support else {
             return true;

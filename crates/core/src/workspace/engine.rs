@@ -258,20 +258,26 @@ impl Prepared {
         let runs = 1 + usize::from(with_beams) + usize::from(self.support.is_some());
         let pairs = runs * slice.grid.len() * self.branches.len();
         progress.start(options.method.name(), pairs as u64);
-        let run = |structure: &Structure, initial: Option<&[Witnesses]>| {
+        let run = |structure: &Structure, initial: Option<&[Witnesses]>, geometric: bool| {
+            let initial = Initial {
+                witnesses: initial,
+                geometric,
+            };
             search(
                 robot, slice, self.case, options, structure, initial, progress,
             )
         };
-        let alone = with_beams.then(|| run(&Structure::none(), None));
+        let alone = with_beams.then(|| run(&Structure::none(), None, false));
         let without_gravity = self
             .support
             .is_some()
-            .then(|| run(&self.geometric, alone.as_deref()));
-        let witnesses = run(
-            &self.structure,
-            without_gravity.as_deref().or(alone.as_deref()),
-        );
+            .then(|| run(&self.geometric, alone.as_deref(), false));
+        // Under gravity the witnesses without it are the same beams': only
+        // statics is left to test of them.
+        let witnesses = match &without_gravity {
+            Some(w) => run(&self.structure, Some(w), true),
+            None => run(&self.structure, alone.as_deref(), false),
+        };
         progress.finish();
         Runs {
             alone,
@@ -395,17 +401,26 @@ fn load_factors(
         .collect()
 }
 
+/// The witnesses a search of [`compute`] starts from, per branch: the
+/// robot alone's (with a structure), or the same structure's without
+/// gravity (`geometric`: only statics is left to test of them).
+#[derive(Clone, Copy)]
+struct Initial<'a> {
+    witnesses: Option<&'a [Witnesses]>,
+    geometric: bool,
+}
+
 /// The witnesses of every branch of the slice against `structure`, up to
 /// [`BRANCHES_AT_ONCE`] branches at once (the small rounds of one fill the
-/// other's idle threads). `initial` witnesses (of the robot alone) that
-/// clear the structure are kept as they are.
+/// other's idle threads). `initial` witnesses that hold among the
+/// structure are kept as they are.
 fn search(
     robot: &Robot,
     slice: &Slice,
     case: Case,
     options: &Options,
     structure: &Structure,
-    initial: Option<&[Witnesses]>,
+    initial: Initial,
     progress: &dyn Progress,
 ) -> Vec<Witnesses> {
     let branches = Branch::all(case);
@@ -416,16 +431,20 @@ fn search(
             .iter()
             .map(|r| BranchSetup::with_psi_range(robot, r.matrix(), branch, structure, psi_range))
             .collect();
-        let initial = initial.map(|w| &w[b]);
+        let geometric = initial.geometric;
+        let initial = initial.witnesses.map(|w| &w[b]);
         match options.method {
             Method::MonteCarlo => {
                 monte_carlo::monte_carlo_branch(&setups, slice, b, options, initial, progress)
             }
             Method::Fast | Method::Certified if planes::by_plane(&slice.grid) => {
-                planes::fast_by_plane(&setups, slice, b, options, initial, progress)
+                planes::fast_by_plane(&setups, slice, b, options, (initial, geometric), progress)
             }
             Method::Fast | Method::Certified => {
-                let within = initial.map(|w| fast_state::Candidates::at(w, 0));
+                let within = initial.map(|w| fast_state::Candidates {
+                    geometric,
+                    ..fast_state::Candidates::at(w, 0)
+                });
                 let candidates: Vec<fast_state::Candidates> = within.into_iter().collect();
                 let start = fast_state::Start {
                     candidates: &candidates,

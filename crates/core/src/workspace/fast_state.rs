@@ -32,6 +32,9 @@ pub(crate) struct Candidates<'a> {
     pub witnesses: &'a Witnesses,
     pub start: usize,
     pub turn: Option<(Matrix3<f64>, Matrix3<f64>)>,
+    /// Whether each witness is known feasible at its node but for statics
+    /// (the same structure's without gravity): only statics is tested.
+    pub geometric: bool,
 }
 
 impl<'a> Candidates<'a> {
@@ -41,6 +44,7 @@ impl<'a> Candidates<'a> {
             witnesses,
             start,
             turn: None,
+            geometric: false,
         }
     }
 
@@ -150,11 +154,23 @@ impl FastState {
             if self.flags[i] & OUTSIDE != 0 {
                 return None;
             }
-            let candidates = initial.iter().zip(last.iter_mut());
-            let mut candidates = candidates.filter_map(|(w, last)| w.get(i, last)).peekable();
-            candidates.peek()?;
-            let problem = setup.node(&grid.position(i));
-            candidates.find(|w| problem.feasible_cached(&w.decision(), cache))
+            let mut problem = None;
+            for (c, last) in initial.iter().zip(last.iter_mut()) {
+                let Some(w) = c.get(i, last) else {
+                    continue;
+                };
+                let problem = problem.get_or_insert_with(|| setup.node(&grid.position(i)));
+                let dv = w.decision();
+                let holds = if c.geometric {
+                    problem.holds_cached(&dv, cache)
+                } else {
+                    problem.feasible_cached(&dv, cache)
+                };
+                if holds {
+                    return Some(w);
+                }
+            }
+            None
         };
         let scratch = || (FrameCache::default(), vec![None; initial.len()]);
         let taken: Vec<Option<Witness>> = (0..grid.len())

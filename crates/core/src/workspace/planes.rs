@@ -80,13 +80,14 @@ pub(crate) fn by_plane(grid: &Grid) -> bool {
 /// across a change of orientation, that witness as it is as well (leg B's
 /// joints kept). With `initial`, only the nodes where it has a witness are
 /// searched (among obstacles the robot reaches no node it does not reach
-/// alone).
+/// alone); `geometric`: its witnesses are the same structure's without
+/// gravity, tested for statics alone.
 pub(crate) fn fast_by_plane(
     setups: &[BranchSetup],
     slice: &Slice,
     b: usize,
     options: &Options,
-    initial: Option<&Witnesses>,
+    (initial, geometric): (Option<&Witnesses>, bool),
     progress: &dyn Progress,
 ) -> Witnesses {
     let planes = planes(&slice.grid);
@@ -94,7 +95,10 @@ pub(crate) fn fast_by_plane(
     for plane in &planes {
         // The robot alone's witnesses: the first candidates, and the nodes
         // searched.
-        let within = initial.map(|w| Candidates::at(w, plane.start));
+        let within = initial.map(|w| Candidates {
+            geometric,
+            ..Candidates::at(w, plane.start)
+        });
         let mut candidates: Vec<Candidates> = within.into_iter().collect();
         let source = plane.from.map(|p| {
             let source = &planes[p];
