@@ -48,9 +48,9 @@ pub(super) struct Graph<'a> {
     pub(super) tested: HashMap<(usize, usize), Reach>,
     /// The obstacle of each stance whose fixed foot holds on a foothold
     /// (its index), as the pair tests see it (`stance.rs`, `seen_by`;
-    /// `None`: the foot's box is inside a beam), built once: a stance's
-    /// pairs are tested in batches, and its structure is a BVH over
-    /// the beams within its reach.
+    /// `None`: the foot's box is inside a beam), kept (up to [`SEEN_KEPT`])
+    /// for the next pair tests and proofs from that foothold: a stance's
+    /// structure is a BVH over the beams within its reach.
     pub(super) seen: HashMap<usize, Option<Structure>>,
     pub(super) failed: HashSet<(Stance, Stance)>,
     /// The motions planned so far that were found, by edge and the posture
@@ -62,13 +62,13 @@ pub(super) struct Graph<'a> {
     /// The moves whose motion failed: the fixed foot's foothold, the
     /// moving foot's from and to (`plan.rs`, `motion_options`).
     pub(super) failed_moves: Vec<(Foothold, Foothold, Foothold)>,
-    /// Whether a move like two or more failed ones is failed without
-    /// planning (`plan.rs`, `SKIP_AFTER`); on at a leg's start, off once
-    /// the leg found no route with it.
+    /// Whether a move like two or more failed ones is skipped: not planned,
+    /// its edge left out of the routes (`plan.rs`, `SKIP_AFTER`); on at a
+    /// leg's start, off once the leg found no way on with it.
     pub(super) skip_similar: bool,
-    /// The edges failed that way in this leg, restored when the leg
-    /// searches again without skipping.
-    pub(super) skipped: Vec<(Stance, Stance)>,
+    /// The edges skipped in this leg: left out of the routes while
+    /// [`Graph::skip_similar`], apart from the edges whose motion failed.
+    pub(super) skipped: HashSet<(Stance, Stance)>,
     /// Whether the last search stopped at [`ClimbOptions::max_stances`].
     pub(super) exhausted: bool,
     /// Whether the last search left a stance unexpanded at
@@ -118,15 +118,19 @@ impl Graph<'_> {
     }
 
     /// Builds, in parallel, the obstacles of the stances fixed on
-    /// `fixed` (foothold indices) not yet in [`Graph::seen`].
+    /// `fixed` (foothold indices, at most [`SEEN_KEPT`] distinct) not yet
+    /// in [`Graph::seen`]; when they would not fit, the cache starts again.
     fn see(&mut self, mut fixed: Vec<usize>) {
         use rayon::prelude::*;
         fixed.sort_unstable();
         fixed.dedup();
-        if self.seen.len() + fixed.len() > SEEN_KEPT {
+        debug_assert!(fixed.len() <= SEEN_KEPT, "a batch fits the cache");
+        let missing = fixed.iter().filter(|i| !self.seen.contains_key(i)).count();
+        if self.seen.len() + missing > SEEN_KEPT {
             self.seen.clear();
+        } else {
+            fixed.retain(|i| !self.seen.contains_key(i));
         }
-        fixed.retain(|i| !self.seen.contains_key(i));
         let (robot, beams, poses) = (self.robot, &self.s.beams, &self.holds.poses);
         let built: Vec<(usize, Option<Structure>)> = fixed
             .into_par_iter()
@@ -160,18 +164,22 @@ impl Graph<'_> {
             None => self.tested.keys().copied().filter(rejected).collect(),
         };
         todo.sort_unstable();
-        self.see(todo.iter().map(|k| k.0).collect());
-        let this = &*self;
-        let answers: Vec<((usize, usize), Reach)> = todo
-            .into_par_iter()
-            .map(|k| {
-                let (a, b) = (&this.holds.poses[k.0], &this.holds.poses[k.1]);
-                let seen = this.seen[&k.0].as_ref();
-                (k, certify_reach(this.robot, seen, a, b, &options))
-            })
-            .collect();
-        let found = answers.iter().filter(|a| a.1 == Reach::Reachable).count();
-        self.tested.extend(answers);
+        let mut found = 0;
+        // At most SEEN_KEPT pairs at a time: as many fixed footholds.
+        for chunk in todo.chunks(SEEN_KEPT) {
+            self.see(chunk.iter().map(|k| k.0).collect());
+            let this = &*self;
+            let answers: Vec<((usize, usize), Reach)> = chunk
+                .par_iter()
+                .map(|&k| {
+                    let (a, b) = (&this.holds.poses[k.0], &this.holds.poses[k.1]);
+                    let seen = this.seen[&k.0].as_ref();
+                    (k, certify_reach(this.robot, seen, a, b, &options))
+                })
+                .collect();
+            found += answers.iter().filter(|a| a.1 == Reach::Reachable).count();
+            self.tested.extend(answers);
+        }
         found
     }
 
@@ -262,7 +270,9 @@ impl Graph<'_> {
                 }
                 let mut to = st;
                 to[moving] = j;
-                if !closed.contains(&to) && !self.failed.contains(&(st, to)) {
+                let left_out = self.failed.contains(&(st, to))
+                    || (self.skip_similar && self.skipped.contains(&(st, to)));
+                if !closed.contains(&to) && !left_out {
                     out.push(((j as u32) << 1) | moving as u32);
                 }
             }

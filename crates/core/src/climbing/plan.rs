@@ -89,7 +89,7 @@ pub fn climb_from(
         motions: HashMap::new(),
         failed_moves: Vec::new(),
         skip_similar: true,
-        skipped: Vec::new(),
+        skipped: HashSet::new(),
         exhausted: false,
         depth_cut: false,
         over_budget: false,
@@ -236,6 +236,11 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
             }
             Err((edge, why)) => {
                 last_failure = why;
+                if graph.skip_similar && graph.skipped.contains(&edge) {
+                    // Not planned: says nothing of the posture; the route
+                    // leaves the edge out while skipping.
+                    continue;
+                }
                 graph.failed.insert(edge);
                 let from = failed_from.entry(edge.0).or_default();
                 from.push(edge);
@@ -266,16 +271,14 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
 
 /// When the leg skipped moves like failed ones ([`SKIP_AFTER`]) and then
 /// found no way on, they may have been the only way: skipping stops for
-/// the leg and their edges are restored, to be planned (true); false when
-/// nothing was skipped.
+/// the leg, and the routes take their edges again, to be planned (true);
+/// false when nothing was skipped.
 fn plan_skipped_moves(graph: &mut Graph) -> bool {
     if !graph.skip_similar || graph.skipped.is_empty() {
         return false;
     }
     graph.skip_similar = false;
-    for e in std::mem::take(&mut graph.skipped) {
-        graph.failed.remove(&e);
-    }
+    graph.skipped.clear();
     true
 }
 
@@ -444,7 +447,7 @@ fn execute(
                 let similar = similar_failures(graph, (&fixed, &from, &target));
                 if graph.skip_similar && similar >= SKIP_AFTER {
                     out.motions_skipped += 1;
-                    graph.skipped.push((st, to));
+                    graph.skipped.insert((st, to));
                     return Err((
                         (st, to),
                         format!(

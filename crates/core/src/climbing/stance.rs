@@ -89,12 +89,12 @@ pub(crate) fn reach_seen(
 
 /// What the certified method finds, within `options`' budget, of the
 /// moving foot at world pose `target` while the other holds at `fixed`,
-/// with `beams` as obstacles: [`Reach::Reachable`] when its search meets a
-/// witness on some branch (a posture the sampled test missed),
+/// with the stance's obstacle `seen` ([`seen_by`] of `fixed`):
+/// [`Reach::Reachable`] when its search meets a witness on some branch (a
+/// posture the sampled test missed; without gravity only),
 /// [`Reach::Proved`] when R_σ is empty on every branch at the relative
-/// pose, else [`Reach::Unreachable`] (undecided, or a fixed foot inside a
-/// beam: no claim).
-/// The stance's obstacle is `seen` ([`seen_by`] of `fixed`).
+/// pose, else [`Reach::Unreachable`] (undecided, a posture under gravity,
+/// or a fixed foot inside a beam: no claim).
 pub(crate) fn certify_reach(
     robot: &Robot,
     seen: Option<&Structure>,
@@ -117,7 +117,8 @@ pub(crate) fn certify_reach(
             Verdict::Reachable(_) if under_gravity => return Reach::Unreachable,
             Verdict::Reachable(_) => return Reach::Reachable,
             Verdict::Unreachable { .. } => {}
-            // Under gravity no later branch can give a witness either.
+            // Under gravity a later branch's posture would prove nothing
+            // either: the pair stays unproved.
             Verdict::Undecided { .. } if under_gravity => return Reach::Unreachable,
             Verdict::Undecided { .. } => all_empty = false,
         }

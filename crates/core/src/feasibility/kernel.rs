@@ -65,8 +65,6 @@ pub(crate) struct AngleFrame {
     leg_b: Interval,
 }
 
-/// The last leg-B angle frame computed by [`NodeProblem::feasible_cached`],
-/// with its setup and (φ1B, αB); valid for every node of that setup.
 /// The constraints a decision is tested against beyond the legs' limits
 /// (and the hip reach).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,6 +78,8 @@ enum Checks {
     Statics,
 }
 
+/// The last leg-B angle frame computed by [`NodeProblem::feasible_cached`],
+/// with its setup and (φ1B, αB); valid for every node of that setup.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct FrameCache {
     /// (the setup's address, φ1B, αB): frames depend on the orientation.

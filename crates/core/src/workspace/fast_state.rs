@@ -33,7 +33,8 @@ pub(crate) struct Candidates<'a> {
     pub start: usize,
     pub turn: Option<(Matrix3<f64>, Matrix3<f64>)>,
     /// Whether each witness is known feasible at its node but for statics
-    /// (the same structure's without gravity): only statics is tested.
+    /// (the same structure's without gravity): only the limits and statics
+    /// are tested.
     pub geometric: bool,
 }
 
@@ -79,7 +80,8 @@ pub(crate) struct Start<'a> {
     pub first: usize,
     /// When set, only the nodes where these witnesses have one are searched
     /// (the robot alone's, for the search with a structure: a node the
-    /// robot alone cannot reach, it cannot reach among obstacles either).
+    /// robot alone cannot reach, it cannot reach among obstacles either;
+    /// the same structure's without gravity, for the search with it).
     pub within: Option<Candidates<'a>>,
 }
 

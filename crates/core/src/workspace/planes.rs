@@ -93,8 +93,8 @@ pub(crate) fn fast_by_plane(
     let planes = planes(&slice.grid);
     let mut out = Witnesses::new(slice.grid.len());
     for plane in &planes {
-        // The robot alone's witnesses: the first candidates, and the nodes
-        // searched.
+        // The robot alone's witnesses (or the same structure's without
+        // gravity): the first candidates, and the nodes searched.
         let within = initial.map(|w| Candidates {
             geometric,
             ..Candidates::at(w, plane.start)
