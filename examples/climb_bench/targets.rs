@@ -131,7 +131,10 @@ fn broad_phase(robot: &Robot) {
 }
 
 /// One `hyrecro climb` process: (wall s, peak RSS MiB, steps, footholds).
-fn climb_process(structure: &Path, extra: &[&str]) -> (f64, Option<f64>, u64, u64) {
+type Process = (f64, Option<f64>, u64, u64);
+
+/// Runs one `hyrecro climb` process on `structure` with the `extra` flags.
+fn climb_process(structure: &Path, extra: &[&str]) -> Process {
     let dir = tempfile::tempdir().expect("temporary directory");
     let out = dir.path().join("climb.json");
     let time = Path::new("/usr/bin/time");
@@ -181,7 +184,9 @@ pub fn run(seeds: u64) {
     broad_phase(&robot);
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/structures/");
     let bridge = PathBuf::from(format!("{dir}pratt_bridge.toml"));
-    println!("Whole `hyrecro climb` processes, default options but the seed");
+    println!(
+        "Whole `hyrecro climb` processes, default options but the seed; seed by seed across the cases"
+    );
     println!();
     println!(
         "| climb | seeds | found | steps (median) | footholds generated (median) | median s | slowest s | peak RSS, largest (MiB) |"
@@ -213,27 +218,32 @@ pub fn run(seeds: u64) {
         ),
         ("tower", &PathBuf::from(format!("{dir}tower.toml")), None, 5),
     ];
-    let mut medians = Vec::new();
-    for (name, path, goal, n) in cases {
-        let (mut times, mut rss, mut steps, mut holds) = (vec![], vec![], vec![], vec![]);
-        for seed in 1..=n {
+    // Seed by seed across the cases (interleaved), so that the machine's
+    // drift from minute to minute falls on every case alike.
+    let mut runs: Vec<Vec<Process>> = vec![Vec::new(); cases.len()];
+    let most = cases.iter().map(|c| c.3).max().unwrap_or(0);
+    for seed in 1..=most {
+        for ((_, path, goal, n), out) in cases.iter().zip(&mut runs) {
+            if seed > *n {
+                continue;
+            }
             let s = seed.to_string();
             let mut extra = vec!["--seed", s.as_str()];
             extra.extend(goal);
-            let (t, m, st, h) = climb_process(path, &extra);
-            times.push(t);
-            rss.extend(m);
-            steps.push(st as f64);
-            holds.push(h as f64);
+            out.push(climb_process(path, &extra));
         }
+    }
+    let mut medians = Vec::new();
+    for ((name, _, _, n), out) in cases.iter().zip(runs) {
+        let times: Vec<f64> = out.iter().map(|r| r.0).collect();
         let slowest = times.iter().copied().fold(0.0, f64::max);
-        let peak = rss.iter().copied().fold(0.0, f64::max);
-        let m = median(times.clone());
+        let peak = out.iter().filter_map(|r| r.1).fold(0.0, f64::max);
+        let m = median(times);
         medians.push(m);
         println!(
             "| {name} | {n} | {n}/{n} | {} | {} | {m:.2} | {slowest:.2} | {peak:.0} |",
-            median(steps),
-            median(holds)
+            median(out.iter().map(|r| r.2 as f64).collect()),
+            median(out.iter().map(|r| r.3 as f64).collect())
         );
     }
     println!();

@@ -374,14 +374,16 @@ pub(super) const SKIP_AFTER: usize = 2;
 /// whatever the yaw. Failures cluster: the footholds a lattice puts a few
 /// cm apart around an obstacle fail alike, and a route planned again after
 /// a failure tries the next of them.
-fn similar_failures(graph: &Graph, (fixed, from, to): (&Foothold, &Foothold, &Foothold)) -> usize {
+pub(super) fn similar_failures(
+    failed: &[(Foothold, Foothold, Foothold)],
+    (fixed, from, to): (&Foothold, &Foothold, &Foothold),
+) -> usize {
     let near = |a: &Foothold, b: &Foothold| {
         a.beam == b.beam
             && a.face == b.face
             && (a.at[0] - b.at[0]).hypot(a.at[1] - b.at[1]) <= SIMILAR_CM
     };
-    graph
-        .failed_moves
+    failed
         .iter()
         .filter(|(f, a, t)| near(f, fixed) && near(a, from) && near(t, to))
         .count()
@@ -444,7 +446,7 @@ fn execute(
         let motion = match graph.motions.get(&key) {
             Some(motion) => motion.clone(),
             None => {
-                let similar = similar_failures(graph, (&fixed, &from, &target));
+                let similar = similar_failures(&graph.failed_moves, (&fixed, &from, &target));
                 if graph.skip_similar && similar >= SKIP_AFTER {
                     out.motions_skipped += 1;
                     graph.skipped.insert((st, to));

@@ -170,3 +170,49 @@ fn a_foothold_in_reach_has_postures_and_one_out_of_reach_has_none() {
             .is_none()
     );
 }
+
+/// A move is like a failed one when each of its three footholds lies on
+/// the same beam and face within 10 cm of the failed move's, whatever the
+/// yaw: the rule that skips moves like two failed ones.
+#[test]
+fn moves_like_failed_ones_are_counted_by_face_and_distance() {
+    let at = |beam: usize, face: Face, u: f64, v: f64, yaw_deg: f64| Foothold {
+        beam,
+        face,
+        at: [u, v],
+        yaw_deg,
+    };
+    let fixed = at(0, Face::PosY, 0.0, 0.0, 90.0);
+    let from = at(0, Face::PosY, 0.0, -40.0, 90.0);
+    let to = at(1, Face::NegZ, 20.0, 0.0, 0.0);
+    let failed = vec![
+        (fixed, from, to),
+        // 6 + 8 cm off: 10 cm from the move's target.
+        (fixed, from, at(1, Face::NegZ, 26.0, 8.0, 180.0)),
+        // Another face of the same beam.
+        (fixed, from, at(1, Face::PosZ, 20.0, 0.0, 0.0)),
+    ];
+    let moves = |t: &Foothold| plan::similar_failures(&failed, (&fixed, &from, t));
+    assert_eq!(
+        moves(&to),
+        2,
+        "itself and the one 10 cm away, not the other face"
+    );
+    assert_eq!(
+        moves(&at(1, Face::NegZ, 20.0, 0.0, 270.0)),
+        2,
+        "whatever the yaw"
+    );
+    assert_eq!(
+        moves(&at(1, Face::NegZ, 9.9, 0.0, 0.0)),
+        0,
+        "10.1 cm and more away"
+    );
+    assert_eq!(moves(&at(2, Face::NegZ, 20.0, 0.0, 0.0)), 0, "another beam");
+    let elsewhere = at(0, Face::PosY, 0.0, 15.0, 90.0);
+    assert_eq!(
+        plan::similar_failures(&failed, (&elsewhere, &from, &to)),
+        0,
+        "the fixed foot 15 cm away"
+    );
+}
