@@ -19,7 +19,7 @@ use super::follow::{FOLLOW_CAMERA, log_follow_camera, step_cameras};
 use super::plan::plot_values;
 use super::pose_plan::around;
 use super::workspace::log_scene;
-use super::{RobotColumns, quat, vec3};
+use super::{RobotColumns, quat, send_columns, vec3};
 use crate::climbing::{Climb, ClimbOutcome, ClimbStep, ClimbStructure, Reach, world_pose};
 use crate::kinematics::ACTUATOR_NAMES;
 use crate::planning::PlanStep;
@@ -291,30 +291,30 @@ fn log_step_motion(
             .with_colors([Color::from_rgb(255, 255, 255)])
             .with_radii([1.2]),
     )?;
-    let cameras = step_cameras(robot, s, st);
+    let (look, cameras) = step_cameras(robot, s, st);
     let mut plots = StepPlots::default();
     let mut poses = RobotColumns::default();
-    let (mut eyes, mut turns, mut hips) = (Vec::new(), Vec::new(), Vec::new());
-    for (m, (eye, look, hip)) in st.motion.steps.iter().zip(&cameras) {
+    let (mut eyes, mut hips) = (Vec::new(), Vec::new());
+    for (m, (eye, hip)) in st.motion.steps.iter().zip(&cameras) {
         eyes.push(vec3(eye));
-        turns.push(quat(&nalgebra::UnitQuaternion::from_matrix(look)));
         hips.push(vec3(hip));
         poses.push(robot, &m.posture);
         plots.push(robot, m, t);
         t += 1;
     }
     let index = plots.index(k);
+    let turn = quat(&nalgebra::UnitQuaternion::from_matrix(&look));
     let camera = Transform3D::update_fields()
-        .with_many_translation(eyes)
-        .with_many_quaternion(turns)
-        .columns_of_unit_batches()
-        .map_err(rerun::RecordingStreamError::from)?;
-    rec.send_columns(FOLLOW_CAMERA, index.clone(), camera)?;
-    let marker = Points3D::update_fields()
-        .with_positions(hips)
-        .columns_of_unit_batches()
-        .map_err(rerun::RecordingStreamError::from)?;
-    rec.send_columns(MARKER, index.clone(), marker)?;
+        .with_many_quaternion(std::iter::repeat_n(turn, eyes.len()))
+        .with_many_translation(eyes);
+    send_columns(
+        rec,
+        FOLLOW_CAMERA.into(),
+        &index,
+        camera.columns_of_unit_batches(),
+    )?;
+    let marker = Points3D::update_fields().with_positions(hips);
+    send_columns(rec, MARKER.into(), &index, marker.columns_of_unit_batches())?;
     poses.send(rec, ROBOT, &index)?;
     plots.send(rec, &index)?;
     Ok(t)
@@ -349,23 +349,21 @@ impl StepPlots {
     }
 
     fn send(&self, rec: &RecordingStream, index: &[TimeColumn]) -> Result<()> {
-        let column = |values: &[f64]| {
-            Scalars::new(values.iter().copied())
-                .columns_of_unit_batches()
-                .map_err(rerun::RecordingStreamError::from)
-        };
+        let column =
+            |values: &[f64]| Scalars::new(values.iter().copied()).columns_of_unit_batches();
         for (name, values) in ACTUATOR_NAMES.iter().zip(&self.lengths) {
-            rec.send_columns(
+            send_columns(
+                rec,
                 format!("plots/actuators/{name}"),
-                index.to_vec(),
-                column(values)?,
+                index,
+                column(values),
             )?;
         }
-        rec.send_columns(
-            "plots/separation",
-            index.to_vec(),
-            column(&self.separation)?,
-        )?;
-        Ok(())
+        send_columns(
+            rec,
+            "plots/separation".into(),
+            index,
+            column(&self.separation),
+        )
     }
 }

@@ -130,13 +130,18 @@ pub fn log_follow_camera(rec: &RecordingStream) -> Result<()> {
     Ok(())
 }
 
-/// The follow camera at every sample of `step`: (eye, rotation, the hip it
-/// looks at), world frame.
+/// The follow camera's eye at a sample and the hip it looks at (world
+/// frame, cm).
+type EyeOnHip = (Vector3<f64>, Vector3<f64>);
+
+/// The follow camera over `step`, world frame: its rotation (one for the
+/// whole step: it keeps its direction and moves with the hip) and at every
+/// sample (eye, the hip it looks at).
 pub fn step_cameras(
     robot: &Robot,
     s: &ClimbStructure,
     step: &ClimbStep,
-) -> Vec<(Vector3<f64>, Matrix3<f64>, Vector3<f64>)> {
+) -> (Matrix3<f64>, Vec<EyeOnHip>) {
     let hips: Vec<Vector3<f64>> = step
         .motion
         .steps
@@ -144,8 +149,9 @@ pub fn step_cameras(
         .map(|m| hip_in_world(robot, step, &m.posture))
         .collect();
     let (direction, distance) = step_view(robot, s, step, &hips);
-    let look = look(&(-direction));
-    hips.into_iter()
-        .map(|hip| (hip + direction * distance, look, hip))
-        .collect()
+    let eyes = hips
+        .into_iter()
+        .map(|hip| (hip + direction * distance, hip))
+        .collect();
+    (look(&(-direction)), eyes)
 }

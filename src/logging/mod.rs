@@ -278,6 +278,19 @@ pub(crate) fn shade(c: [u8; 3], f: f32) -> Color {
     Color::from_rgb(s(c[0]), s(c[1]), s(c[2]))
 }
 
+/// Sends `columns` (as an archetype serialises them) to entity `path` at
+/// the times `index` gives.
+pub(crate) fn send_columns<C: IntoIterator<Item = rerun::SerializedComponentColumn>>(
+    rec: &RecordingStream,
+    path: String,
+    index: &[rerun::TimeColumn],
+    columns: std::result::Result<C, rerun::SerializationError>,
+) -> Result<()> {
+    let columns = columns.map_err(rerun::RecordingStreamError::from)?;
+    rec.send_columns(path, index.to_vec(), columns)?;
+    Ok(())
+}
+
 pub(crate) fn vec3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }

@@ -3,7 +3,7 @@
 use rerun::{Arrows3D, Boxes3D, Color, FillMode, LineStrips3D, RecordingStream, TimeColumn};
 
 use super::error::Result;
-use super::{BODY_ALPHA, FOOT_ALPHA, colors, quat, vec3};
+use super::{BODY_ALPHA, FOOT_ALPHA, colors, quat, send_columns, vec3};
 use crate::collision::{Part, RobotBoxes};
 use crate::kinematics::{ACTUATOR_NAMES, LinkFrames, Posture};
 use crate::robot::Robot;
@@ -28,24 +28,48 @@ pub fn log_robot(
     log_robot_as(rec, base, robot, q, highlight, false)
 }
 
-/// Each box of the robot at posture `q` as drawn: its leg's colour (red
-/// when `highlight`ed), bodies and hip more translucent than the feet.
-fn part_boxes(robot: &Robot, q: &Posture, highlight: &[Part]) -> Vec<(Part, Boxes3D)> {
+/// Each box of the robot at posture `q` as drawn: its place and turn,
+/// and [`part_style`] (red when `highlight`ed).
+fn part_boxes(robot: &Robot, q: &Posture, highlight: &[Part]) -> Vec<(Part, [Boxes3D; 2])> {
     let boxes = RobotBoxes::new(robot, q);
     Part::ALL
         .into_iter()
         .map(|part| {
             let b = boxes.part(part);
-            let drawn =
+            let placed =
                 Boxes3D::from_centers_and_half_sizes([vec3(&b.centre)], [vec3(&b.half_extents)])
-                    .with_quaternions([quat(&b.quaternion())])
-                    .with_colors([part_color(part, highlight.contains(&part))])
-                    .with_fill_mode(FillMode::Solid)
-                    .with_labels([part.name()])
-                    .with_show_labels(false);
-            (part, drawn)
+                    .with_quaternions([quat(&b.quaternion())]);
+            (part, [placed, part_style(part, highlight.contains(&part))])
         })
         .collect()
+}
+
+/// What a box of `part` looks like at any posture: its leg's colour (red
+/// when `highlighted`), solid, labelled with the part's name (hidden).
+fn part_style(part: Part, highlighted: bool) -> Boxes3D {
+    Boxes3D::update_fields()
+        .with_colors([part_color(part, highlighted)])
+        .with_fill_mode(FillMode::Solid)
+        .with_labels([part.name()])
+        .with_show_labels(false)
+}
+
+/// What the actuators look like at any posture: their radius and names
+/// (hidden); their colours follow their lengths ([`actuator_lines`]).
+fn actuator_style() -> LineStrips3D {
+    LineStrips3D::update_fields()
+        .with_radii([ACTUATOR_RADIUS])
+        .with_labels(ACTUATOR_NAMES)
+        .with_show_labels(false)
+}
+
+/// What the hip axes look like at any posture: their colours and names
+/// (hidden).
+fn hip_axes_style() -> Arrows3D {
+    Arrows3D::update_fields()
+        .with_colors(colors::HIP_AXES.map(rgb))
+        .with_labels(["hip axis A", "hip axis B"])
+        .with_show_labels(false)
 }
 
 /// A box's colour: its leg's (red when `highlighted`), bodies and hip
@@ -92,20 +116,18 @@ pub fn log_robot_as(
     let (strips, strip_colors) = actuator_lines(robot, q);
     log(
         format!("{base}/actuators"),
-        &LineStrips3D::new(strips)
-            .with_colors(strip_colors)
-            .with_radii([ACTUATOR_RADIUS])
-            .with_labels(ACTUATOR_NAMES)
-            .with_show_labels(false),
+        &[
+            LineStrips3D::new(strips).with_colors(strip_colors),
+            actuator_style(),
+        ],
     )?;
     let (vectors, origins) = hip_axes(robot, q);
     log(
         format!("{base}/hip_axes"),
-        &Arrows3D::from_vectors(vectors)
-            .with_origins(origins)
-            .with_colors(colors::HIP_AXES.map(rgb))
-            .with_labels(["hip axis A", "hip axis B"])
-            .with_show_labels(false),
+        &[
+            Arrows3D::from_vectors(vectors).with_origins(origins),
+            hip_axes_style(),
+        ],
     )?;
     Ok(())
 }
@@ -166,7 +188,6 @@ pub(crate) struct RobotColumns {
     strip_colors: Vec<Color>,
     axes: Vec<[f32; 3]>,
     axis_origins: Vec<[f32; 3]>,
-    rows: usize,
 }
 
 /// One box's centres, half sizes and orientations (frame {A}, cm).
@@ -184,29 +205,10 @@ impl RobotColumns {
     /// labels.
     pub(crate) fn log_style(rec: &RecordingStream, base: &str) -> Result<()> {
         for part in Part::ALL {
-            rec.log_static(
-                format!("{base}/{}", part.name()),
-                &Boxes3D::update_fields()
-                    .with_colors([part_color(part, false)])
-                    .with_fill_mode(FillMode::Solid)
-                    .with_labels([part.name()])
-                    .with_show_labels(false),
-            )?;
+            rec.log_static(format!("{base}/{}", part.name()), &part_style(part, false))?;
         }
-        rec.log_static(
-            format!("{base}/actuators"),
-            &LineStrips3D::update_fields()
-                .with_radii([ACTUATOR_RADIUS])
-                .with_labels(ACTUATOR_NAMES)
-                .with_show_labels(false),
-        )?;
-        rec.log_static(
-            format!("{base}/hip_axes"),
-            &Arrows3D::update_fields()
-                .with_colors(colors::HIP_AXES.map(rgb))
-                .with_labels(["hip axis A", "hip axis B"])
-                .with_show_labels(false),
-        )?;
+        rec.log_static(format!("{base}/actuators"), &actuator_style())?;
+        rec.log_static(format!("{base}/hip_axes"), &hip_axes_style())?;
         Ok(())
     }
 
@@ -225,7 +227,6 @@ impl RobotColumns {
         let (vectors, origins) = hip_axes(robot, q);
         self.axes.extend(vectors);
         self.axis_origins.extend(origins);
-        self.rows += 1;
     }
 
     /// Sends the rows under `base` (as [`log_robot`]'s entities) at the
@@ -236,27 +237,31 @@ impl RobotColumns {
         base: &str,
         index: &[TimeColumn],
     ) -> Result<()> {
+        let path = |name: &str| format!("{base}/{name}");
         for (column, part) in self.boxes.iter().zip(Part::ALL) {
             let boxes = Boxes3D::update_fields()
                 .with_centers(column.centres.iter().copied())
                 .with_half_sizes(column.halves.iter().copied())
-                .with_quaternions(column.turns.iter().copied())
-                .columns_of_unit_batches()
-                .map_err(rerun::RecordingStreamError::from)?;
-            rec.send_columns(format!("{base}/{}", part.name()), index.to_vec(), boxes)?;
+                .with_quaternions(column.turns.iter().copied());
+            send_columns(
+                rec,
+                path(part.name()),
+                index,
+                boxes.columns_of_unit_batches(),
+            )?;
         }
+        // One row a posture: its eight actuators, its two hip axes.
+        let rows = self.boxes[0].centres.len();
         let strips = LineStrips3D::update_fields()
             .with_strips(self.strips.iter().copied())
-            .with_colors(self.strip_colors.iter().copied())
-            .columns(std::iter::repeat_n(8, self.rows))
-            .map_err(rerun::RecordingStreamError::from)?;
-        rec.send_columns(format!("{base}/actuators"), index.to_vec(), strips)?;
+            .with_colors(self.strip_colors.iter().copied());
+        let strips = strips.columns(std::iter::repeat_n(8, rows));
+        send_columns(rec, path("actuators"), index, strips)?;
         let axes = Arrows3D::update_fields()
             .with_vectors(self.axes.iter().copied())
-            .with_origins(self.axis_origins.iter().copied())
-            .columns(std::iter::repeat_n(2, self.rows))
-            .map_err(rerun::RecordingStreamError::from)?;
-        rec.send_columns(format!("{base}/hip_axes"), index.to_vec(), axes)?;
+            .with_origins(self.axis_origins.iter().copied());
+        let axes = axes.columns(std::iter::repeat_n(2, rows));
+        send_columns(rec, path("hip_axes"), index, axes)?;
         Ok(())
     }
 }

@@ -99,8 +99,9 @@ impl Graph<'_> {
         if let Some(&r) = self.tested.get(&key) {
             return r == Reach::Reachable;
         }
-        self.see(vec![self.oriented(key).0]);
-        let r = self.test(key);
+        let pair = self.oriented(key);
+        self.see(vec![pair.0]);
+        let r = self.test(pair);
         self.tested.insert(key, r);
         r == Reach::Reachable
     }
@@ -139,10 +140,10 @@ impl Graph<'_> {
         self.seen.extend(built);
     }
 
-    /// The emptiness test of the pair `key`, seeded by the pair; the
-    /// fixed foothold's obstacle must be in [`Graph::seen`].
-    fn test(&self, key: (usize, usize)) -> Reach {
-        let (i, j, seed) = self.oriented(key);
+    /// The emptiness test of a pair as [`Graph::oriented`] gives it (fixed
+    /// `i`, moving `j`, the pair's seed); the fixed foothold's obstacle
+    /// must be in [`Graph::seen`].
+    fn test(&self, (i, j, seed): (usize, usize, u64)) -> Reach {
         let seen = self.seen[&i].as_ref();
         let (a, b) = (&self.holds.poses[i], &self.holds.poses[j]);
         reach_seen(self.robot, seen, a, b, self.options.samples, seed)
@@ -336,9 +337,10 @@ impl Graph<'_> {
         keys.sort_unstable();
         keys.dedup();
         if !keys.is_empty() {
-            self.see(keys.iter().map(|&k| self.oriented(k).0).collect());
+            let pairs: Vec<(usize, usize, u64)> = keys.iter().map(|&k| self.oriented(k)).collect();
+            self.see(pairs.iter().map(|p| p.0).collect());
             let this = &*self;
-            let answers: Vec<Reach> = keys.par_iter().map(|&k| this.test(k)).collect();
+            let answers: Vec<Reach> = pairs.par_iter().map(|&p| this.test(p)).collect();
             self.tested.extend(keys.into_iter().zip(answers));
         }
         for p in batch {

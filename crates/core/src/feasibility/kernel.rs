@@ -185,13 +185,13 @@ impl<'a> NodeProblem<'a> {
 
     /// Whether `dv` is feasible: both legs within limits, no interference.
     pub(crate) fn feasible(&self, dv: &Decision) -> bool {
-        self.check(dv, true)
+        self.check(dv, Checks::All)
     }
 
     /// The posture at `dv` when it is feasible (both legs within limits, no
     /// interference), else `None`.
     pub(crate) fn evaluate(&self, dv: &Decision) -> Option<Posture> {
-        if self.check(dv, true) {
+        if self.check(dv, Checks::All) {
             self.solve(dv)
         } else {
             None
@@ -202,7 +202,7 @@ impl<'a> NodeProblem<'a> {
     /// not: what a blocked motion would need if the legs could pass through
     /// each other.
     pub(crate) fn evaluate_limits(&self, dv: &Decision) -> Option<Posture> {
-        if self.check(dv, false) {
+        if self.check(dv, Checks::Limits) {
             self.solve(dv)
         } else {
             None
@@ -220,15 +220,10 @@ impl<'a> NodeProblem<'a> {
             .ok()
     }
 
-    fn check(&self, dv: &Decision, interference: bool) -> bool {
-        if interference && self.blocked {
+    fn check(&self, dv: &Decision, checks: Checks) -> bool {
+        if checks != Checks::Limits && self.blocked {
             return false;
         }
-        let checks = if interference {
-            Checks::All
-        } else {
-            Checks::Limits
-        };
         let alpha_b = self.fixed_alpha_b().unwrap_or(dv.alpha_b);
         match self.angle_frame(dv.phi1_b, alpha_b) {
             Some(f) => self.leg_b_and_hip(&f).contains(dv.psi_b) && self.rest(&f, dv.psi_b, checks),
