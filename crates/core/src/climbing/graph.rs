@@ -16,13 +16,19 @@ use crate::planning::Plan;
 use crate::robot::Robot;
 use crate::structure::{BeamSet, Structure};
 
-/// What a change of plane between the feet weighs among goal stances, in
-/// the travel's µm: 1 m.
+/// What a change of plane between the feet (soles not in one plane, within
+/// [`COPLANAR_CM`]) weighs among goal stances, in the travel's µm: 1 m.
 const PLANE_CHANGE_UM: u64 = 1_000_000;
 
 /// A step's motion's inputs beyond the structure and options: the edge,
 /// and which foot held in which posture (its bits) at the step's start.
 pub(super) type MotionKey = ((Stance, Stance), Option<(Foot, [u64; 8])>);
+
+/// How far (cm) apart along their normal two soles on parallel faces may
+/// be and still stand in one plane (a walk): a quarter of the shipped
+/// foot's height. A sole a few cm below the other (a bracing under a
+/// chord's flange) is a change of plane.
+const COPLANAR_CM: f64 = 0.5;
 
 /// Entries whose edges are tested together, in parallel.
 const PREFETCH: usize = 32;
@@ -287,12 +293,16 @@ impl Graph<'_> {
         let h = self.heuristic(to);
         let near = self.nearer_distance(to);
         let t = travel + self.travel_um(st, to);
-        // Among goal stances the feet on parallel faces first (the gait of
-        // a walk; a change of plane is a harder motion), then the shortest
-        // motion; among the others the most progress.
+        // Among goal stances the soles in one plane first (the gait of a
+        // walk; a change of plane is a harder motion, and from a face just
+        // below the other the next steps are harder too), then the
+        // shortest motion; among the others the most progress.
         let third = if h == 0 {
-            let normal = |i: usize| self.holds.poses[i].rotation.matrix().column(1).into_owned();
-            let turned = normal(to[0]).dot(&normal(to[1])) < 1.0 - 1e-9;
+            let poses = &self.holds.poses;
+            let normal = poses[to[0]].rotation.matrix().column(1).into_owned();
+            let apart = poses[to[1]].translation.vector - poses[to[0]].translation.vector;
+            let turned = normal.dot(&poses[to[1]].rotation.matrix().column(1)) < 1.0 - 1e-9
+                || normal.dot(&apart).abs() > COPLANAR_CM;
             t + if turned { PLANE_CHANGE_UM } else { 0 }
         } else {
             (near * 1e4).round() as u64
