@@ -91,10 +91,11 @@ pub(crate) fn reach_seen(
 /// moving foot at world pose `target` while the other holds at `fixed`,
 /// with the stance's obstacle `seen` ([`seen_by`] of `fixed`):
 /// [`Reach::Reachable`] when its search meets a witness on some branch (a
-/// posture the sampled test missed; without gravity only),
-/// [`Reach::Proved`] when R_σ is empty on every branch at the relative
-/// pose, else [`Reach::Unreachable`] (undecided, a posture under gravity,
-/// or a fixed foot inside a beam: no claim).
+/// posture the sampled test missed; under gravity one that holds on both
+/// feet, as the kernel tests every witness), [`Reach::Proved`] when R_σ is
+/// empty on every branch at the relative pose (by the geometry alone, so
+/// under any gravity), else [`Reach::Unreachable`] (undecided, or a fixed
+/// foot inside a beam: no claim).
 pub(crate) fn certify_reach(
     robot: &Robot,
     seen: Option<&Structure>,
@@ -106,20 +107,14 @@ pub(crate) fn certify_reach(
         return Reach::Unreachable;
     };
     let rel = relative_pose(fixed, target);
-    let under_gravity = structure.support().is_some();
     let mut all_empty = true;
     for &branch in InverseKinematics::new(robot, &rel).branches() {
+        // The pruning knows only the geometry (an empty R_σ holds under
+        // any gravity); a witness passes the whole kernel, statics under
+        // both feet included.
         match certify_pose(robot, structure, &rel, branch, options, false).0 {
-            // The proofs know nothing of statics: under gravity a posture
-            // they find proves nothing, an empty R_σ still does (gravity
-            // only adds a constraint). Such a branch leaves the pair
-            // unproved whatever the others give: no more is certified.
-            Verdict::Reachable(_) if under_gravity => return Reach::Unreachable,
             Verdict::Reachable(_) => return Reach::Reachable,
             Verdict::Unreachable { .. } => {}
-            // Under gravity a later branch's posture would prove nothing
-            // either: the pair stays unproved.
-            Verdict::Undecided { .. } if under_gravity => return Reach::Unreachable,
             Verdict::Undecided { .. } => all_empty = false,
         }
     }

@@ -13,12 +13,12 @@ use nalgebra::{Matrix3, Vector3};
 /// A shipped structure's file read for its geometry alone: its gravity
 /// dropped (the shipped robot holds none of them under the Earth's gravity:
 /// docs/benchmarks.md, "Climbs under gravity").
-fn geometric(mut s: ClimbStructure) -> ClimbStructure {
+pub(super) fn geometric(mut s: ClimbStructure) -> ClimbStructure {
     s.beams = s.beams.with_gravity(None);
     s
 }
 
-fn manifest(path: &str) -> std::path::PathBuf {
+pub(super) fn manifest(path: &str) -> std::path::PathBuf {
     super::repo_root().join(path)
 }
 
@@ -179,7 +179,7 @@ fn a_step_from_beam_1_onto_beam_2_is_valid_in_the_world() {
 /// docs/climbing.md): footholds at both ends of every step, limits, no
 /// interference, no box in a beam, every joint within the bound between
 /// samples, each step starting with the posture the previous ended with.
-fn check_climb(robot: &Robot, s: &ClimbStructure, c: &crate::climbing::Climb) {
+pub(super) fn check_climb(robot: &Robot, s: &ClimbStructure, c: &crate::climbing::Climb) {
     use crate::climbing::{Foot, swap_roles};
     use crate::motion::ContinuityBound;
     assert!(!c.steps.is_empty());
@@ -318,7 +318,7 @@ fn a_goal_from_the_command_line_is_checked_like_the_files() {
 /// A long beam with the start at one end and a cross beam beyond the
 /// other (assets/structures/long_beam.toml): several steps on a coarse
 /// lattice.
-fn long_beam(robot: &Robot) -> ClimbStructure {
+pub(super) fn long_beam(robot: &Robot) -> ClimbStructure {
     geometric(
         ClimbStructure::from_file(&manifest("assets/structures/long_beam.toml"), robot).unwrap(),
     )
@@ -402,81 +402,4 @@ fn the_climb_takes_the_fewest_steps_a_breadth_first_search_finds() {
     let bfs = bfs_steps(&robot, &s, &o).expect("the BFS reaches beam 2");
     assert!(bfs >= 2, "the test needs a climb of several steps ({bfs})");
     assert_eq!(c.steps.len(), bfs, "A* against breadth-first");
-}
-
-#[test]
-fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
-    use crate::certify::CertifyOptions;
-    use crate::climbing::{Lattice, Reach, candidate_footholds, certify_reach, foothold_reach};
-    use crate::workspace::reachable_at;
-    let robot = Robot::default();
-    let s = long_beam(&robot);
-    let lattice = Lattice {
-        spacing: 30.0,
-        yaw_step_deg: 180.0,
-        ..Lattice::default()
-    };
-    let holds = candidate_footholds(&robot, &s, &lattice);
-    let poses: Vec<Pose> = holds.iter().map(|h| h.pose(&robot, &s.beams)).collect();
-    let options = CertifyOptions::default();
-    let (mut proved, mut reachable) = (0, 0);
-    for (j, target) in poses.iter().enumerate().skip(1).step_by(2) {
-        let fixed = &poses[0];
-        let sampled = foothold_reach(&robot, &s.beams, fixed, target, 500, j as u64);
-        let seen = crate::climbing::seen_by(&robot, &s.beams, fixed);
-        let certified = certify_reach(&robot, seen.as_ref(), fixed, target, &options);
-        if sampled == Reach::Reachable {
-            reachable += 1;
-            assert_ne!(
-                certified,
-                Reach::Proved,
-                "foothold {j}: a witness and a proof"
-            );
-        }
-        if certified == Reach::Proved {
-            proved += 1;
-            let structure = crate::climbing::structure_in(&robot, fixed, &s.beams).unwrap();
-            let rel = relative_pose(fixed, target);
-            assert!(
-                reachable_at(&robot, &structure, &rel, 20_000, 7).is_none(),
-                "foothold {j}: proved, yet 20 000 draws find a posture"
-            );
-        }
-    }
-    assert!(
-        proved > 0 && reachable > 0,
-        "{proved} proved, {reachable} reachable"
-    );
-}
-
-#[test]
-fn certified_witnesses_reopen_steps_the_sampled_test_missed() {
-    use crate::climbing::{ClimbOptions, ClimbOutcome, climb};
-    let robot = Robot::default();
-    // A short beam 140 cm beyond beam 1's end: near the limit of a step.
-    let text = std::fs::read_to_string(manifest("assets/structures/example2.toml")).unwrap();
-    let text = text.replace(
-        "centre = [72.0, 45.0, 0.0]\nsize = [10.0, 100.0, 10.0]",
-        "centre = [240.0, -7.0, 0.0]\nsize = [20.0, 10.0, 10.0]",
-    );
-    let s = geometric(ClimbStructure::from_toml_str(&text, "test", &robot).unwrap());
-    let mut o = ClimbOptions::default();
-    o.lattice.spacing = 20.0;
-    o.lattice.yaw_step_deg = 180.0;
-    // Few draws a pair, so that the sampled test misses the steps at the
-    // limit of reach whatever the seeds.
-    o.samples = 20;
-    let with = climb(&robot, &s, &o).unwrap();
-    o.proof_boxes = 0;
-    let without = climb(&robot, &s, &o).unwrap();
-    let ClimbOutcome::NoPath { reason } = &without.outcome else {
-        panic!(
-            "the sampled test alone finds no climb here: {:?}",
-            without.outcome
-        )
-    };
-    assert!(matches!(reason, NoClimb::NoRoute(_)), "{reason:?}");
-    assert!(reason.to_string().contains("not proven"), "{reason}");
-    assert_eq!(with.outcome, ClimbOutcome::Found, "{}", with.describe(&s));
-    check_climb(&robot, &s, &with);
 }

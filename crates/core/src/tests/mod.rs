@@ -8,6 +8,7 @@ mod certified;
 mod climbing;
 mod interference;
 mod kinematics;
+mod proofs;
 mod structure;
 
 use std::path::{Path, PathBuf};
