@@ -187,14 +187,18 @@ pub(crate) fn certify_from(
         };
         let (k, widest) = widest(&b.scaled_widths(parallel));
         let at_limit = widest <= options.min_width;
-        if let Some(point) = point
-            && let Some(dv) = witness_in(&b, parallel, point, at_limit)
-        {
-            return Search {
-                verdict: Verdict::Reachable(dv),
-                leaves,
-                open: Vec::new(),
-            };
+        if let Some(point) = point {
+            if let Some(dv) = witness_in(&b, parallel, point, at_limit) {
+                return Search {
+                    verdict: Verdict::Reachable(dv),
+                    leaves,
+                    open: Vec::new(),
+                };
+            }
+            if unprovable(&b, point) {
+                stack.push(b);
+                break;
+            }
         }
         if at_limit {
             volume += b.volume(parallel);
@@ -281,6 +285,16 @@ fn witness_in(
         return Some(mid);
     }
     at_limit.then(|| probe_leaf(b, parallel, point)).flatten()
+}
+
+/// Whether box `b` can never be discarded under gravity: its midpoint
+/// passes every constraint but statics, and the pruning knows the
+/// geometry alone. No proof then exists; the search stops undecided
+/// rather than spend its budget looking for a posture that holds, which
+/// the sampled tests look for already.
+fn unprovable(b: &DecisionBox, point: &NodeProblem) -> bool {
+    point.under_gravity()
+        && point.feasible_geometrically(&Witness::new(&midpoint(b, point.fixed_alpha_b())).decision())
 }
 
 /// Points of a leaf left at the width limit on a regular 4×4×4 lattice (its

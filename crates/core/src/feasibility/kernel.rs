@@ -73,6 +73,8 @@ enum Checks {
     Limits,
     /// Interference, the beams and (under gravity) statics: feasibility.
     All,
+    /// Interference and the beams, not statics: the geometry alone.
+    Geometry,
     /// Statics alone, for a decision known free of interference and of the
     /// beams at the node.
     Statics,
@@ -186,6 +188,17 @@ impl<'a> NodeProblem<'a> {
     /// Whether `dv` is feasible: both legs within limits, no interference.
     pub(crate) fn feasible(&self, dv: &Decision) -> bool {
         self.check(dv, Checks::All)
+    }
+
+    /// Whether `dv` passes every constraint but statics: both legs within
+    /// limits, no interference, no beam. Without gravity, [`Self::feasible`].
+    pub(crate) fn feasible_geometrically(&self, dv: &Decision) -> bool {
+        self.check(dv, Checks::Geometry)
+    }
+
+    /// Whether the setup has gravity: statics is then a constraint.
+    pub(crate) fn under_gravity(&self) -> bool {
+        self.setup.support.is_some()
     }
 
     /// The posture at `dv` when it is feasible (both legs within limits, no
@@ -413,7 +426,7 @@ impl<'a> NodeProblem<'a> {
         if checks == Checks::Limits {
             return true;
         }
-        if checks == Checks::All {
+        if checks == Checks::All || checks == Checks::Geometry {
             let (body_a, body_b) = self.bodies(f, psi_b, [s1a, c1a], psi_a);
             if self.legs_interfere(&body_a, &body_b) {
                 return false;
@@ -430,7 +443,7 @@ impl<'a> NodeProblem<'a> {
                 return false;
             }
         }
-        let Some(support) = &self.setup.support else {
+        let Some(support) = &self.setup.support.filter(|_| checks != Checks::Geometry) else {
             return true;
         };
         let leg_a = LegA {
