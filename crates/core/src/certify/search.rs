@@ -171,34 +171,24 @@ pub(crate) fn certify_from(
             break;
         }
         boxes += 1;
-        let b = match node.prune(&b) {
-            Err(v) => {
-                if keep {
-                    leaves.push((b, v));
-                }
-                continue;
-            }
-            Ok(narrowed) => {
-                if keep {
-                    leaves.extend(removed_slabs(&b, &narrowed).map(|s| (s, Violation::LegB)));
-                }
-                narrowed
-            }
+        let Some(b) = pruned(node, b, keep, &mut leaves) else {
+            continue;
         };
         let (k, widest) = widest(&b.scaled_widths(parallel));
         let at_limit = widest <= options.min_width;
-        if let Some(point) = point {
-            if let Some(dv) = witness_in(&b, parallel, point, at_limit) {
+        match point.map(|point| probe(&b, parallel, point, at_limit)) {
+            Some(Probe::Witness(dv)) => {
                 return Search {
                     verdict: Verdict::Reachable(dv),
                     leaves,
                     open: Vec::new(),
                 };
             }
-            if unprovable(&b, point) {
+            Some(Probe::Unprovable) => {
                 stack.push(b);
                 break;
             }
+            Some(Probe::Open) | None => {}
         }
         if at_limit {
             volume += b.volume(parallel);
@@ -224,6 +214,30 @@ pub(crate) fn certify_from(
         verdict,
         leaves,
         open,
+    }
+}
+
+/// `b` narrowed by the pruning, or `None` when a constraint certainly
+/// fails on it; with `keep`, what the pruning discarded goes to `leaves`.
+fn pruned(
+    node: &IntervalNode,
+    b: DecisionBox,
+    keep: bool,
+    leaves: &mut Certificate,
+) -> Option<DecisionBox> {
+    match node.prune(&b) {
+        Err(v) => {
+            if keep {
+                leaves.push((b, v));
+            }
+            None
+        }
+        Ok(narrowed) => {
+            if keep {
+                leaves.extend(removed_slabs(&b, &narrowed).map(|s| (s, Violation::LegB)));
+            }
+            Some(narrowed)
+        }
     }
 }
 
@@ -287,14 +301,31 @@ fn witness_in(
     at_limit.then(|| probe_leaf(b, parallel, point)).flatten()
 }
 
-/// Whether box `b` can never be discarded under gravity: its midpoint
-/// passes every constraint but statics, and the pruning knows the
-/// geometry alone. No proof then exists; the search stops undecided
-/// rather than spend its budget looking for a posture that holds, which
-/// the sampled tests look for already.
-fn unprovable(b: &DecisionBox, point: &NodeProblem) -> bool {
-    point.under_gravity()
-        && point.feasible_geometrically(&Witness::new(&midpoint(b, point.fixed_alpha_b())).decision())
+/// What the kernel says of a box the pruning kept.
+enum Probe {
+    /// A posture in it passes every constraint.
+    Witness(Decision),
+    /// Under gravity, its midpoint passes every constraint but statics:
+    /// the pruning knows the geometry alone, so the box can never be
+    /// discarded and no proof exists. The search stops undecided rather
+    /// than spend its budget looking for a posture that holds, which the
+    /// sampled tests look for already.
+    Unprovable,
+    /// Neither: bisect it.
+    Open,
+}
+
+/// [`witness_in`], then (under gravity) whether `b` is [`Probe::Unprovable`].
+fn probe(b: &DecisionBox, parallel: bool, point: &NodeProblem, at_limit: bool) -> Probe {
+    if let Some(dv) = witness_in(b, parallel, point, at_limit) {
+        return Probe::Witness(dv);
+    }
+    let mid = Witness::new(&midpoint(b, point.fixed_alpha_b())).decision();
+    if point.under_gravity() && point.feasible_geometrically(&mid) {
+        Probe::Unprovable
+    } else {
+        Probe::Open
+    }
 }
 
 /// Points of a leaf left at the width limit on a regular 4×4×4 lattice (its
