@@ -66,10 +66,10 @@ pub(super) struct Graph<'a> {
     /// deterministic, so they are the same motions).
     pub(super) motions: HashMap<MotionKey, Plan>,
     /// The moves whose motion failed: the fixed foot's foothold, the
-    /// moving foot's from and to (`plan.rs`, `motion_options`).
+    /// moving foot's from and to (`moves.rs`, `motion_options`).
     pub(super) failed_moves: Vec<(Foothold, Foothold, Foothold)>,
     /// Whether a move like two or more failed ones is skipped: not planned,
-    /// its edge left out of the routes (`plan.rs`, `SKIP_AFTER`); on at a
+    /// its edge left out of the routes (`moves.rs`, `SKIP_AFTER`); on at a
     /// leg's start, off once the leg found no way on with it.
     pub(super) skip_similar: bool,
     /// The edges skipped in this leg: left out of the routes while

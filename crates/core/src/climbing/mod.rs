@@ -12,6 +12,7 @@ mod face;
 mod file;
 mod graph;
 mod members;
+mod moves;
 mod open;
 mod plan;
 mod report;

@@ -4,26 +4,22 @@
 //! the nearer foot half a step's reach (2·ψ_max + t) nearer the goal, the
 //! last leg to the goal itself — so that a long climb costs as many legs as its
 //! route is long. Each leg's motions are planned as it is found, from the
-//! posture the one before ended in; an edge whose motion fails is removed
-//! and the leg searched again.
+//! posture the one before ended in (`moves.rs`); an edge whose motion fails
+//! is removed and the leg searched again.
 
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
-use super::face::Foothold;
 use super::file::{ClimbStructure, Foot, Goal};
 use super::graph::{Graph, goal_distance, out_of_reach};
+use super::moves::execute;
 use super::open::Stance;
 use super::search::{Climb, ClimbOptions, ClimbOutcome, ClimbStep, NoClimb, check_memory};
 use super::stance::Reach;
-use super::step::plan_step_from;
 use super::store::Holds;
-use super::swap::{relative_pose, swap_roles};
 use crate::error::Result;
 use crate::kinematics::Posture;
 use crate::mechanism::leg_length_range;
-use crate::motion::Start;
-use crate::planning::{PlanOutcome, PosePlanOptions};
 use crate::robot::Robot;
 
 /// How much nearer the goal a leg brings the nearer foot, in steps' reach
@@ -164,7 +160,14 @@ fn in_legs(
         }
         let last_leg = graph.subgoal.is_none();
         match found {
-            Leg::Found(route, steps) => {
+            Leg::Found(mut route, mut steps) => {
+                let before = kept.last().map(|k| k.3.0);
+                if let Some((joined, start)) = before.and_then(|b| joined(graph, out, b, &route)) {
+                    // The step before is part of this leg's first move now.
+                    out.steps.pop();
+                    (route, steps) = joined;
+                    (current, posture) = (route[0], Some(start));
+                }
                 let (Some(last), [.., a, b]) = (steps.last(), route.as_slice()) else {
                     return ClimbOutcome::Found;
                 };
@@ -197,6 +200,33 @@ fn in_legs(
             Leg::OverBudget => unreachable!("legs have no pair budget"),
         }
     }
+}
+
+/// A joined leg ([`joined`]): its route and steps, and the posture (with
+/// the foot that holds in it) its first step begins in.
+type Joined = ((Vec<Stance>, Vec<ClimbStep>), (Foot, Posture));
+
+/// A leg's route and steps from the stance `before` the climb's last
+/// step, when the leg's first step moves the foot that step moved (the
+/// other foot holding on the same foothold all along): the two moves made
+/// one, from the posture the last step began in (returned with them).
+/// `None` when the leg starts with the other foot, or when a motion of the
+/// joined route fails (the two moves then stand). Legs end at sub-goals,
+/// so the foot need not stop between them.
+fn joined(graph: &mut Graph, out: &mut Climb, before: Stance, route: &[Stance]) -> Option<Joined> {
+    let last = out.steps.last()?;
+    let (st, to) = (*route.first()?, *route.get(1)?);
+    let moving = if st[0] != to[0] { Foot::A } else { Foot::B };
+    if moving != last.moving {
+        return None;
+    }
+    let start = (last.moving.other(), last.motion.steps.first()?.posture);
+    let route: Vec<Stance> = std::iter::once(before)
+        .chain(route[1..].iter().copied())
+        .collect();
+    let mut steps = execute(graph, &route, out, Some(start)).ok()?;
+    add_candidates(graph, &route, &mut steps);
+    Some(((route, steps), start))
 }
 
 /// One leg from `start` to [`Graph`]'s goal (or sub-goal): the search,
@@ -269,7 +299,7 @@ fn leg(graph: &mut Graph, out: &mut Climb, start: Stance, posture: Option<(Foot,
     }
 }
 
-/// When the leg skipped moves like failed ones ([`SKIP_AFTER`]) and then
+/// When the leg skipped moves like failed ones ([`SKIP_AFTER`](super::moves::SKIP_AFTER)) and then
 /// found no way on, they may have been the only way: skipping stops for
 /// the leg, and the routes take their edges again, to be planned (true);
 /// false when nothing was skipped.
@@ -354,142 +384,4 @@ fn no_route(graph: &Graph, out: &Climb, last_failure: &str) -> String {
             graph.options.proof_boxes
         )
     }
-}
-
-/// How far (cm) two footholds on one face may lie apart and count as
-/// the same place for [`motion_options`].
-const SIMILAR_CM: f64 = 10.0;
-
-/// The share of the step's RRT-Connect budget a motion gets when one like
-/// it failed: 1/5.
-const SIMILAR_BUDGET_SHARE: usize = 5;
-
-/// Failed moves like a move past which it is failed without planning
-/// (while [`Graph::skip_similar`]).
-pub(super) const SKIP_AFTER: usize = 2;
-
-/// How many of the moves that failed are like the move of one foot from
-/// `from` to `to` while the other holds on `fixed`: each of the three
-/// footholds on the same face within [`SIMILAR_CM`] of the failed move's,
-/// whatever the yaw. Failures cluster: the footholds a lattice puts a few
-/// cm apart around an obstacle fail alike, and a route planned again after
-/// a failure tries the next of them.
-pub(super) fn similar_failures(
-    failed: &[(Foothold, Foothold, Foothold)],
-    (fixed, from, to): (&Foothold, &Foothold, &Foothold),
-) -> usize {
-    let near = |a: &Foothold, b: &Foothold| {
-        a.beam == b.beam
-            && a.face == b.face
-            && (a.at[0] - b.at[0]).hypot(a.at[1] - b.at[1]) <= SIMILAR_CM
-    };
-    failed
-        .iter()
-        .filter(|(f, a, t)| near(f, fixed) && near(a, from) && near(t, to))
-        .count()
-}
-
-/// The pose planner's options for a move `similar` failed moves are like
-/// ([`similar_failures`]): the climb's, but a fifth of the RRT-Connect
-/// budget when there is one. A move that succeeds mostly does so well
-/// within the smaller budget (the bridge's successful steps take
-/// 0.005–0.08 s, a failure at the whole budget 0.3–0.4 s), and one that
-/// does not is one more failed edge, found five times cheaper.
-fn motion_options(graph: &Graph, similar: usize) -> PosePlanOptions {
-    let mut options = graph.options.motion;
-    if similar > 0 {
-        let budget = &mut options.joint.budget.max_iterations;
-        *budget = (*budget / SIMILAR_BUDGET_SHARE).max(1);
-    }
-    options
-}
-
-/// The exact bits of a posture, to key the motions planned from it.
-fn posture_bits(q: &Posture) -> [u64; 8] {
-    [
-        q.phi1_a, q.phi2_a, q.psi_a, q.theta_a, q.phi1_b, q.phi2_b, q.psi_b, q.theta_b,
-    ]
-    .map(f64::to_bits)
-}
-
-/// The motions of `route`, step after step, from `posture` (the robot's,
-/// with the physical foot that holds in it; `None`: any posture at the
-/// route's first stance); on a failure, the edge and why. A motion found
-/// before from the same posture is taken from [`Graph::motions`].
-fn execute(
-    graph: &mut Graph,
-    route: &[Stance],
-    out: &mut Climb,
-    mut posture: Option<(Foot, Posture)>,
-) -> std::result::Result<Vec<ClimbStep>, ((Stance, Stance), String)> {
-    let (robot, beams) = (graph.robot, &graph.s.beams);
-    let mut steps: Vec<ClimbStep> = Vec::new();
-    for w in route.windows(2) {
-        let (st, to) = (w[0], w[1]);
-        let moving = if st[0] != to[0] { Foot::A } else { Foot::B };
-        let (m, f) = match moving {
-            Foot::A => (0, 1),
-            Foot::B => (1, 0),
-        };
-        let fixed_foot = moving.other();
-        let start = match posture {
-            Some((held, q)) if held == fixed_foot => Start::Postures(vec![q]),
-            Some((_, q)) => Start::Postures(vec![swap_roles(&q)]),
-            None => Start::Pose(relative_pose(
-                &graph.holds.poses[st[f]],
-                &graph.holds.poses[st[m]],
-            )),
-        };
-        let list = &graph.holds.list;
-        let (fixed, from, target) = (list[st[f]], list[st[m]], list[to[m]]);
-        let key = ((st, to), posture.map(|(held, q)| (held, posture_bits(&q))));
-        let motion = match graph.motions.get(&key) {
-            Some(motion) => motion.clone(),
-            None => {
-                let similar = similar_failures(&graph.failed_moves, (&fixed, &from, &target));
-                if graph.skip_similar && similar >= SKIP_AFTER {
-                    out.motions_skipped += 1;
-                    graph.skipped.insert((st, to));
-                    return Err((
-                        (st, to),
-                        format!(
-                            "not planned: {similar} moves like it failed (each foothold on the same face within {SIMILAR_CM} cm)"
-                        ),
-                    ));
-                }
-                out.motions_planned += 1;
-                let options = motion_options(graph, similar);
-                let planned = match plan_step_from(robot, beams, &fixed, &start, &target, &options)
-                {
-                    Ok(p) if p.plan.outcome == PlanOutcome::Found => Ok(p.plan),
-                    Ok(p) => Err(p.plan.describe()),
-                    Err(e) => Err(e.to_string()),
-                };
-                match planned {
-                    Ok(motion) => {
-                        graph.motions.insert(key, motion.clone());
-                        motion
-                    }
-                    Err(why) => {
-                        out.motions_failed += 1;
-                        graph.failed_moves.push((fixed, from, target));
-                        return Err(((st, to), why));
-                    }
-                }
-            }
-        };
-        let step = ClimbStep {
-            moving,
-            fixed,
-            fixed_pose: graph.holds.poses[st[f]],
-            from,
-            to: target,
-            motion,
-            candidates: Vec::new(),
-            leg: 0,
-        };
-        posture = Some(step.end_posture());
-        steps.push(step);
-    }
-    Ok(steps)
 }

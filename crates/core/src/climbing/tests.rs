@@ -192,7 +192,7 @@ fn moves_like_failed_ones_are_counted_by_face_and_distance() {
         // Another face of the same beam.
         (fixed, from, at(1, Face::PosZ, 20.0, 0.0, 0.0)),
     ];
-    let moves = |t: &Foothold| plan::similar_failures(&failed, (&fixed, &from, t));
+    let moves = |t: &Foothold| moves::similar_failures(&failed, (&fixed, &from, t));
     assert_eq!(
         moves(&to),
         2,
@@ -211,7 +211,7 @@ fn moves_like_failed_ones_are_counted_by_face_and_distance() {
     assert_eq!(moves(&at(2, Face::NegZ, 20.0, 0.0, 0.0)), 0, "another beam");
     let elsewhere = at(0, Face::PosY, 0.0, 15.0, 90.0);
     assert_eq!(
-        plan::similar_failures(&failed, (&elsewhere, &from, &to)),
+        moves::similar_failures(&failed, (&elsewhere, &from, &to)),
         0,
         "the fixed foot 15 cm away"
     );

@@ -403,3 +403,35 @@ fn the_climb_takes_the_fewest_steps_a_breadth_first_search_finds() {
     assert!(bfs >= 2, "the test needs a climb of several steps ({bfs})");
     assert_eq!(c.steps.len(), bfs, "A* against breadth-first");
 }
+
+#[test]
+fn legs_do_not_move_one_foot_twice_in_a_row() {
+    use crate::climbing::{ClimbOptions, ClimbOutcome, climb};
+    let robot = Robot::default();
+    let path = manifest("assets/structures/warren_truss.toml");
+    let s = geometric(ClimbStructure::from_file(&path, &robot).unwrap());
+    // In legs from the start: each leg's first step may move the foot the
+    // leg before moved last (two moves where one does, before the join).
+    let legs = ClimbOptions {
+        exact_pairs: 1,
+        ..ClimbOptions::default()
+    };
+    let c = climb(&robot, &s, &legs).unwrap();
+    assert_eq!(c.outcome, ClimbOutcome::Found, "{}", c.describe(&s));
+    assert!(c.legs > 1, "the climb ran in legs ({})", c.legs);
+    check_climb(&robot, &s, &c);
+    for (i, w) in c.steps.windows(2).enumerate() {
+        assert_ne!(
+            w[0].moving,
+            w[1].moving,
+            "steps {i} and {} move one foot",
+            i + 1
+        );
+    }
+    let whole = climb(&robot, &s, &ClimbOptions::default()).unwrap();
+    assert_eq!(
+        c.steps.len(),
+        whole.steps.len(),
+        "as few steps as the whole search"
+    );
+}
