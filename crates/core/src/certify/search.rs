@@ -81,7 +81,9 @@ pub enum Verdict {
         boxes: usize,
     },
     /// Some boxes reached the width limit (or the budget ran out) with no
-    /// constraint certainly violated and no witness at their midpoints.
+    /// constraint certainly violated and no witness at their midpoints;
+    /// or, under gravity, a box's midpoint failed statics alone (such a box
+    /// is never discarded: the search stops there).
     Undecided {
         /// Boxes examined.
         boxes: usize,
@@ -141,7 +143,8 @@ pub(crate) struct Search {
 /// [`certify`] from the boxes `start` instead of the whole domain: they must
 /// cover every decision point not already proved infeasible for this node
 /// (e.g. the open boxes of a block of nodes holding it, since a proof over
-/// a block holds at each of its nodes). Stops when the budget runs out,
+/// a block holds at each of its nodes). Stops when the budget runs out, or
+/// under gravity at a box that cannot be proved ([`Probe::Unprovable`]),
 /// returning the boxes not examined among the open ones.
 pub(crate) fn certify_from(
     node: &IntervalNode,

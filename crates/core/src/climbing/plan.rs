@@ -145,8 +145,9 @@ fn in_legs(
     out.legs = 0;
     let mut current = start;
     // The legs kept: where each began, in which posture, after how many
-    // steps, and the edge it ended with.
+    // steps, and the edge it ended with; the stance each kept step began at.
     let mut kept: Vec<KeptLeg> = Vec::new();
+    let mut befores: Vec<Stance> = Vec::new();
     let mut backtracks = 0;
     loop {
         let near = graph.nearer_distance(current);
@@ -161,10 +162,11 @@ fn in_legs(
         let last_leg = graph.subgoal.is_none();
         match found {
             Leg::Found(mut route, mut steps) => {
-                let before = kept.last().map(|k| k.3.0);
+                let before = befores.last().copied();
                 if let Some((joined, start)) = before.and_then(|b| joined(graph, out, b, &route)) {
                     // The step before is part of this leg's first move now.
                     out.steps.pop();
+                    befores.pop();
                     (route, steps) = joined;
                     (current, posture) = (route[0], Some(start));
                 }
@@ -172,6 +174,7 @@ fn in_legs(
                     return ClimbOutcome::Found;
                 };
                 kept.push((current, posture, out.steps.len(), (*a, *b)));
+                befores.extend_from_slice(&route[..route.len() - 1]);
                 posture = Some(last.end_posture());
                 current = *b;
                 out.steps.extend(steps);
@@ -186,6 +189,7 @@ fn in_legs(
                 backtracks += 1;
                 graph.failed.insert(edge);
                 out.steps.truncate(steps);
+                befores.truncate(steps);
                 (current, posture) = (at, q);
             }
             Leg::NoPath(reason) | Leg::Stuck(reason) => {
@@ -207,25 +211,38 @@ fn in_legs(
 type Joined = ((Vec<Stance>, Vec<ClimbStep>), (Foot, Posture));
 
 /// A leg's route and steps from the stance `before` the climb's last
-/// step, when the leg's first step moves the foot that step moved (the
-/// other foot holding on the same foothold all along): the two moves made
-/// one, from the posture the last step began in (returned with them).
-/// `None` when the leg starts with the other foot, or when a motion of the
-/// joined route fails (the two moves then stand). Legs end at sub-goals,
+/// step began at, when the leg's first step moves the foot that step moved
+/// (the other foot holding on the same foothold all along) and not back to
+/// where it was: the two moves made one, from the posture the last step
+/// began in (returned with them). `None` otherwise, or when a motion of
+/// the joined route fails: the two moves then stand, and the attempt
+/// leaves no trace (counts, failed moves, skips). Legs end at sub-goals,
 /// so the foot need not stop between them.
 fn joined(graph: &mut Graph, out: &mut Climb, before: Stance, route: &[Stance]) -> Option<Joined> {
     let last = out.steps.last()?;
     let (st, to) = (*route.first()?, *route.get(1)?);
     let moving = if st[0] != to[0] { Foot::A } else { Foot::B };
-    if moving != last.moving {
+    let m = usize::from(moving == Foot::B);
+    let list = &graph.holds.list;
+    // The last step went from `before` to the leg's start, by that foot.
+    let follows = list[before[m]] == last.from && list[st[m]] == last.to;
+    if moving != last.moving || to == before || !follows {
         return None;
     }
     let start = (last.moving.other(), last.motion.steps.first()?.posture);
     let route: Vec<Stance> = std::iter::once(before)
         .chain(route[1..].iter().copied())
         .collect();
-    let mut steps = execute(graph, &route, out, Some(start)).ok()?;
-    add_candidates(graph, &route, &mut steps);
+    let counts = (out.motions_planned, out.motions_failed, out.motions_skipped);
+    let (failed_moves, skipped) = (graph.failed_moves.len(), graph.skipped.clone());
+    let Ok(mut steps) = execute(graph, &route, out, Some(start)) else {
+        (out.motions_planned, out.motions_failed, out.motions_skipped) = counts;
+        graph.failed_moves.truncate(failed_moves);
+        graph.skipped = skipped;
+        return None;
+    };
+    // The same fixed footholds as the leg's own steps: proved already.
+    fill_candidates(graph, &route, &mut steps);
     Some(((route, steps), start))
 }
 
@@ -315,9 +332,22 @@ fn plan_skipped_moves(graph: &mut Graph) -> bool {
 /// Each step's candidates: the footholds tested from its fixed foothold,
 /// the rejected ones submitted to the certified method first.
 fn add_candidates(graph: &mut Graph, route: &[Stance], steps: &mut [ClimbStep]) {
+    for w in route.windows(2) {
+        graph.prove(Some(&graph.tested_with(fixed_of(w))));
+    }
+    fill_candidates(graph, route, steps);
+}
+
+/// The foothold the fixed foot holds on in the step from `w[0]` to `w[1]`.
+fn fixed_of(w: &[Stance]) -> usize {
+    if w[0][0] == w[1][0] { w[0][0] } else { w[0][1] }
+}
+
+/// Each step's candidates as tested (and proved) so far: the footholds
+/// tested from its fixed foothold and what each test found.
+fn fill_candidates(graph: &Graph, route: &[Stance], steps: &mut [ClimbStep]) {
     for (w, step) in route.windows(2).zip(steps.iter_mut()) {
-        let fixed = if w[0][0] == w[1][0] { w[0][0] } else { w[0][1] };
-        graph.prove(Some(&graph.tested_with(fixed)));
+        let fixed = fixed_of(w);
         step.candidates = graph
             .tested_from(fixed)
             .into_iter()
