@@ -9,6 +9,13 @@ mod cli;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    // Stopped by Ctrl-C, SIGTERM (Slurm's scancel) or SIGHUP: the temporary
+    // files of the outputs being written go too (outputs appear only once
+    // complete), and the exit status is 130, as for an interrupt.
+    let _ = ctrlc::set_handler(|| {
+        hyrecro_core::files::remove_unfinished();
+        std::process::exit(130);
+    });
     let args = cli::Cli::parse();
     match cli::run(args) {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -44,6 +44,7 @@ mod workspace;
 use std::path::PathBuf;
 use std::time::Duration;
 
+use hyrecro_core::files::Unfinished;
 use rerun::{Color, Quaternion, RecordingStream};
 
 pub use self::climb::log_climb;
@@ -94,7 +95,7 @@ pub const DELIVERY_TIMEOUT: Duration = Duration::from_secs(10);
 pub struct Recorder {
     /// The Rerun recording stream.
     pub rec: RecordingStream,
-    save: Option<(tempfile::TempPath, PathBuf)>,
+    save: Option<(tempfile::TempPath, PathBuf, Unfinished)>,
     /// Where a streamed recording goes, for messages.
     target: String,
 }
@@ -119,10 +120,11 @@ impl Recorder {
                     .tempfile_in(&dir)
                     .map_err(|e| Error::io(&dir, e))?
                     .into_temp_path();
+                let listed = Unfinished::new(&tmp);
                 let rec = builder.save(&tmp)?;
                 Ok(Recorder {
                     rec,
-                    save: Some((tmp, path.clone())),
+                    save: Some((tmp, path.clone(), listed)),
                     target: path.display().to_string(),
                 })
             }
@@ -157,7 +159,7 @@ impl Recorder {
     pub fn finish(self) -> Result<Option<PathBuf>> {
         let Recorder { rec, save, target } = self;
         match save {
-            Some((tmp, path)) => {
+            Some((tmp, path, _listed)) => {
                 rec.flush_blocking()?;
                 drop(rec);
                 hyrecro_core::files::make_readable(&tmp).map_err(|e| Error::io(&path, e))?;
