@@ -3,6 +3,8 @@
 //! a temporary file beside one: outputs appear only once complete.
 #![cfg(unix)]
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -22,12 +24,7 @@ fn a_climb_stopped_by_a_signal_leaves_no_temporary_file() {
     // The shipped robot four times as strong: its start stance on the long
     // beam holds under the file's gravity, and the search then runs for
     // minutes (docs/benchmarks.md, "Climbs under gravity").
-    let robot = dir.path().join("robot.toml");
-    let text = hyrecro::robot::DEFAULT_ROBOT_TOML
-        .replace("holding_force_n = 200.0", "holding_force_n = 800.0")
-        .replace("max_force_n = 100.0", "max_force_n = 400.0")
-        .replace("max_torque_nm = 4.1", "max_torque_nm = 16.4");
-    std::fs::write(&robot, text).unwrap();
+    let robot = common::robot_times(dir.path(), 4.0);
     let structure = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/assets/structures/long_beam.toml"

@@ -256,6 +256,26 @@ pub fn posture_of(v: &serde_json::Value) -> hyrecro::kinematics::Posture {
     }
 }
 
+/// The shipped robot with its magnet's pull, its actuators' force and its
+/// hip motors' torque all `f` times the shipped ones, written to `dir`.
+pub fn robot_times(dir: &Path, f: f64) -> std::path::PathBuf {
+    let scale = |text: String, key: &str, value: f64| {
+        let shipped = format!("{key} = {value:?}");
+        assert!(
+            text.contains(&shipped),
+            "the shipped robot states {shipped}"
+        );
+        text.replace(&shipped, &format!("{key} = {:?}", value * f))
+    };
+    let text = hyrecro::robot::DEFAULT_ROBOT_TOML.to_string();
+    let text = scale(text, "holding_force_n", 200.0);
+    let text = scale(text, "max_force_n", 100.0);
+    let text = scale(text, "max_torque_nm", 4.1);
+    let path = dir.join(format!("robot_times_{f}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 /// The shipped robot with a ten times stronger magnet and hip motors and
 /// twenty times stronger actuators, written to `dir`: it holds under the
 /// Earth's gravity where the shipped one cannot (docs/benchmarks.md,

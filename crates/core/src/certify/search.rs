@@ -288,25 +288,11 @@ fn widest(w: &[f64; 3]) -> (usize, f64) {
         .expect("three widths")
 }
 
-/// A witness in a box, as it will be stored (f32) and checked as stored:
-/// its midpoint, and for a box at the width limit a lattice of it
-/// ([`probe_leaf`]).
-fn witness_in(
-    b: &DecisionBox,
-    parallel: bool,
-    point: &NodeProblem,
-    at_limit: bool,
-) -> Option<Decision> {
-    let mid = Witness::new(&midpoint(b, point.fixed_alpha_b())).decision();
-    if point.feasible(&mid) {
-        return Some(mid);
-    }
-    at_limit.then(|| probe_leaf(b, parallel, point)).flatten()
-}
-
 /// What the kernel says of a box the pruning kept.
 enum Probe {
-    /// A posture in it passes every constraint.
+    /// A posture in it, as it will be stored (f32) and checked as stored,
+    /// passes every constraint: its midpoint, or for a box at the width
+    /// limit a point of a lattice of it ([`probe_leaf`]).
     Witness(Decision),
     /// Under gravity, its midpoint passes every constraint but statics:
     /// the pruning knows the geometry alone, so the box can never be
@@ -318,13 +304,19 @@ enum Probe {
     Open,
 }
 
-/// [`witness_in`], then (under gravity) whether `b` is [`Probe::Unprovable`].
+/// The [`Probe`] of box `b`: the midpoint's geometry tested once, then
+/// (under gravity) its statics alone.
 fn probe(b: &DecisionBox, parallel: bool, point: &NodeProblem, at_limit: bool) -> Probe {
-    if let Some(dv) = witness_in(b, parallel, point, at_limit) {
+    let mid = Witness::new(&midpoint(b, point.fixed_alpha_b())).decision();
+    let geometric = point.feasible_geometrically(&mid);
+    if geometric && (!point.under_gravity() || point.holds(&mid)) {
+        return Probe::Witness(mid);
+    }
+    if let Some(dv) = at_limit.then(|| probe_leaf(b, parallel, point)).flatten() {
         return Probe::Witness(dv);
     }
-    let mid = Witness::new(&midpoint(b, point.fixed_alpha_b())).decision();
-    if point.under_gravity() && point.feasible_geometrically(&mid) {
+    // Past the witness test a geometric midpoint failed statics.
+    if geometric {
         Probe::Unprovable
     } else {
         Probe::Open

@@ -65,8 +65,7 @@ pub(crate) struct AngleFrame {
     leg_b: Interval,
 }
 
-/// The constraints a decision is tested against beyond the legs' limits
-/// (and the hip reach).
+/// What a decision is tested against beyond the legs' limits and hip reach.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Checks {
     /// None: the limits alone.
@@ -78,6 +77,18 @@ enum Checks {
     /// Statics alone, for a decision known free of interference and of the
     /// beams at the node.
     Statics,
+}
+
+impl Checks {
+    /// Whether the robot's boxes are tested (interference, the beams).
+    fn boxes(self) -> bool {
+        matches!(self, Checks::All | Checks::Geometry)
+    }
+
+    /// Whether statics is tested (when the setup has gravity).
+    fn statics(self) -> bool {
+        matches!(self, Checks::All | Checks::Statics)
+    }
 }
 
 /// The last leg-B angle frame computed by [`NodeProblem::feasible_cached`],
@@ -194,6 +205,11 @@ impl<'a> NodeProblem<'a> {
     /// limits, no interference, no beam. Without gravity, [`Self::feasible`].
     pub(crate) fn feasible_geometrically(&self, dv: &Decision) -> bool {
         self.check(dv, Checks::Geometry)
+    }
+
+    /// The limits and statics at `dv`, known free of interference and beams.
+    pub(crate) fn holds(&self, dv: &Decision) -> bool {
+        self.check(dv, Checks::Statics)
     }
 
     /// Whether the setup has gravity: statics is then a constraint.
@@ -426,7 +442,7 @@ impl<'a> NodeProblem<'a> {
         if checks == Checks::Limits {
             return true;
         }
-        if checks == Checks::All || checks == Checks::Geometry {
+        if checks.boxes() {
             let (body_a, body_b) = self.bodies(f, psi_b, [s1a, c1a], psi_a);
             if self.legs_interfere(&body_a, &body_b) {
                 return false;
@@ -443,7 +459,7 @@ impl<'a> NodeProblem<'a> {
                 return false;
             }
         }
-        let Some(support) = &self.setup.support.filter(|_| checks != Checks::Geometry) else {
+        let Some(support) = self.setup.support.filter(|_| checks.statics()) else {
             return true;
         };
         let leg_a = LegA {

@@ -8,20 +8,26 @@ use crate::climbing::{ClimbStructure, NoClimb, relative_pose};
 use crate::kinematics::Pose;
 use crate::structure::Structure;
 
-#[test]
-fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
-    use crate::certify::CertifyOptions;
-    use crate::climbing::{Lattice, Reach, candidate_footholds, certify_reach, foothold_reach};
-    use crate::workspace::reachable_at;
-    let robot = Robot::default();
-    let s = long_beam(&robot);
+/// The world poses of `s`'s footholds on a coarse lattice (30 cm, 180°).
+fn coarse_footholds(robot: &Robot, s: &ClimbStructure) -> Vec<Pose> {
+    use crate::climbing::{Lattice, candidate_footholds};
     let lattice = Lattice {
         spacing: 30.0,
         yaw_step_deg: 180.0,
         ..Lattice::default()
     };
-    let holds = candidate_footholds(&robot, &s, &lattice);
-    let poses: Vec<Pose> = holds.iter().map(|h| h.pose(&robot, &s.beams)).collect();
+    let holds = candidate_footholds(robot, s, &lattice);
+    holds.iter().map(|h| h.pose(robot, &s.beams)).collect()
+}
+
+#[test]
+fn proved_footholds_are_unreachable_and_reachable_ones_never_proved() {
+    use crate::certify::CertifyOptions;
+    use crate::climbing::{Reach, certify_reach, foothold_reach};
+    use crate::workspace::reachable_at;
+    let robot = Robot::default();
+    let s = long_beam(&robot);
+    let poses = coarse_footholds(&robot, &s);
     let options = CertifyOptions::default();
     let (mut proved, mut reachable) = (0, 0);
     for (j, target) in poses.iter().enumerate().skip(1).step_by(2) {
@@ -88,7 +94,7 @@ fn certified_witnesses_reopen_steps_the_sampled_test_missed() {
 #[test]
 fn certified_witnesses_under_gravity_hold_on_both_feet() {
     use crate::certify::{CertifyOptions, Verdict, certify_pose};
-    use crate::climbing::{Lattice, candidate_footholds, seen_by};
+    use crate::climbing::seen_by;
     use crate::feasibility::posture_is_feasible;
     use crate::kinematics::InverseKinematics;
     // The shipped robot 20 times as strong: it holds some postures of the
@@ -101,13 +107,7 @@ fn certified_witnesses_under_gravity_hold_on_both_feet() {
     let path = manifest("assets/structures/long_beam.toml");
     let s = ClimbStructure::from_file(&path, &robot).unwrap();
     assert!(s.beams.gravity().is_some(), "the file states its gravity");
-    let lattice = Lattice {
-        spacing: 30.0,
-        yaw_step_deg: 180.0,
-        ..Lattice::default()
-    };
-    let holds = candidate_footholds(&robot, &s, &lattice);
-    let poses: Vec<Pose> = holds.iter().map(|h| h.pose(&robot, &s.beams)).collect();
+    let poses = coarse_footholds(&robot, &s);
     let options = CertifyOptions::default();
     let fixed = &poses[0];
     let seen = seen_by(&robot, &s.beams, fixed).expect("the start foot on a face");
